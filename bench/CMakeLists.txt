@@ -1,0 +1,1 @@
+# micro-benchmarks (Google Benchmark)

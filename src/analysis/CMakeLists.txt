@@ -1,0 +1,1 @@
+# Placeholder until the analysis lands: src/analysis/ owns this file.

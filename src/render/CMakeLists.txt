@@ -1,0 +1,1 @@
+# Placeholder until the renderer lands: src/render/ owns this file.
