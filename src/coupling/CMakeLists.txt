@@ -1,1 +1,2 @@
-# filled in by its component
+add_library(af_coupling STATIC deposit.cpp simulation.cpp)
+target_link_libraries(af_coupling PUBLIC af_grains af_gas af_scene)

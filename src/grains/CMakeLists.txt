@@ -1,1 +1,2 @@
-# filled in by its component
+add_library(af_grains STATIC cell_list.cpp grain_system.cpp packing.cpp)
+target_link_libraries(af_grains PUBLIC af_core)

@@ -1,1 +1,2 @@
-# filled in by its component
+add_library(af_scene STATIC scene_keys.cpp scene_parser.cpp)
+target_link_libraries(af_scene PUBLIC af_core tomlplusplus::tomlplusplus)

@@ -1,0 +1,43 @@
+#pragma once
+// coupling/ joins grains/ and gas/; it may include core/, grains/, gas/ and scene/.
+#include <cstdint>
+#include <vector>
+
+#include "core/field2d.hpp"
+
+namespace af {
+
+// Bilinear cloud-in-cell weights of a point on the cell-centred gas grid. Near a wall the
+// weight of the missing ghost cell folds back onto the wall cell, so the weights always sum to
+// one and no solid volume is lost. Interpolation uses the same weights, which makes the grid to
+// grain transfer the exact transpose of the deposit.
+struct CicStencil {
+  int i0, i1, j0, j1;
+  double wx0, wx1, wy0, wy1;
+};
+
+inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
+  const double fx = x / grid.dx - 0.5, fy = y / grid.dy - 0.5;
+  const int ix = static_cast<int>(fx + 1.0) - 1;  // floor for fx > -1
+  const int iy = static_cast<int>(fy + 1.0) - 1;
+  const double tx = fx - ix, ty = fy - iy;
+  auto clampi = [](int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+  return {clampi(ix, grid.nx), clampi(ix + 1, grid.nx), clampi(iy, grid.ny), clampi(iy + 1, grid.ny),
+          1.0 - tx, tx, 1.0 - ty, ty};
+}
+
+// Deposits grain solid volume and momentum on the grid: rho_s = sum V w / (dx dy h) and
+// u = sum V v w / sum V w. Gather-based and deterministic: grains are binned by the cell that
+// holds them (count, scan, fill in grain order) and each grid cell sums the grains of the 3 x 3
+// bins around it in that order, so no two threads write one cell.
+class Depositor {
+ public:
+  void deposit(const double* x, const double* y, const double* vx, const double* vy,
+               const double* volume, std::size_t n, double gap, Field2D& rho_s, Field2D* ux,
+               Field2D* uy);
+
+ private:
+  std::vector<std::uint32_t> start_, members_, bin_;
+};
+
+}  // namespace af

@@ -1,0 +1,252 @@
+#include "coupling/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/hash.hpp"
+#include "core/rng.hpp"
+#include "scene/scene_def.hpp"
+
+namespace af {
+namespace {
+
+struct Stopwatch {
+  double& acc;
+  double t0 = omp_get_wtime();
+  ~Stopwatch() { acc += omp_get_wtime() - t0; }
+};
+
+double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
+  double s = 0, s2 = 0;
+  long n = 0;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      if (interior && (i == 0 || j == 0 || i == f.nx - 1 || j == f.ny - 1)) continue;
+      s += f(i, j), s2 += f(i, j) * f(i, j), ++n;
+    }
+  if (n == 0) return 0.0;
+  const double mean = s / n;
+  if (mean_out) *mean_out = mean;
+  return std::sqrt(std::max(0.0, s2 / n - mean * mean)) / mean;
+}
+
+}  // namespace
+
+Simulation::Simulation(const SceneDef& scene) : scene_(scene) {
+  const auto& cg = scene_.grains;
+  const double h = scene_.cell.gap;
+  grains_move_ = cg.mode == "moving";
+
+  // Grains: packing, masses, solid volumes. A disk of radius a stands for a column of grains
+  // spanning the gap: V = (2/3) pi a^2 h, m = rho_m V (MODEL.md section 2).
+  GrainStore g;
+  PackingDef pd;
+  pd.width = scene_.cell.width;
+  pd.length = scene_.cell.length;
+  pd.diameter = cg.diameter;
+  pd.polydispersity = cg.polydispersity;
+  pd.area_fraction = 1.5 * cg.rho_s0;
+  pd.tolerance = cg.packing_tolerance;
+  pd.seed = scene_.run.seed;
+  info_.packing = make_packing(pd, g);
+  const std::size_t n = g.size();
+  info_.grains = n;
+  volume_.resize(n);
+  double m_min = HUGE_VAL, r2 = 0, r3 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = g.radius[i];
+    volume_[i] = 2.0 / 3.0 * M_PI * a * a * h;
+    g.mass[i] = cg.density * volume_[i];
+    m_min = std::min(m_min, g.mass[i]);
+    r2 += a * a, r3 += a * a * a;
+  }
+  info_.grain_a = r3 / r2;
+  if (cg.initial_speed > 0.0) {
+    Rng rng(scene_.run.seed ^ 0xA5A5A5A5ULL);
+    for (std::size_t i = 0; i < n; ++i) {
+      g.vx[i] = cg.initial_speed * (2.0 * rng.uniform() - 1.0);
+      g.vy[i] = cg.initial_speed * (2.0 * rng.uniform() - 1.0);
+    }
+  }
+
+  // Contact law and time step: t_c of the lightest pair, dt = t_c / n.
+  info_.stiffness = effective_stiffness(scene_);
+  const auto law = SpringDashpot::from_restitution(info_.stiffness, cg.restitution);
+  info_.zeta = SpringDashpot::zeta_from_restitution(cg.restitution);
+  const double m_eff = 0.5 * m_min;
+  info_.contact_time =
+      contact_time(info_.stiffness, law.two_zeta_sqrt_k * std::sqrt(m_eff), m_eff);
+  info_.dt = info_.contact_time / cg.steps_per_contact;
+
+  GrainSystemDef gd;
+  gd.walls = {scene_.cell.width, scene_.cell.length};
+  gd.law = law;
+  gd.skin = cg.skin * cg.diameter;
+  gd.friction = scene_.plates.friction;
+  gd.plate = PlateFriction::make(scene_.plates.stress == "column", scene_.plates.gamma,
+                                 scene_.plates.gamma_lambda, cg.density, scene_.plates.gravity, h);
+  // Volumes follow the grains when the store is re-sorted: keep them by id.
+  grains_ = GrainSystem(gd, std::move(g));
+
+  // Gas grid: square-ish cells of side gas.dx fitted to the cell.
+  const double dx = grid_spacing(scene_);
+  info_.nx = std::max(2, static_cast<int>(std::lround(scene_.cell.width / dx)));
+  info_.ny = std::max(2, static_cast<int>(std::lround(scene_.cell.length / dx)));
+  info_.dx = scene_.cell.width / info_.nx;
+  info_.dy = scene_.cell.length / info_.ny;
+  medium_.rho_s = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
+  medium_.ux = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
+  medium_.uy = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
+  grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
+  volume_ = grains_.store().radius;
+  for (auto& v : volume_) v = 2.0 / 3.0 * M_PI * v * v * h;
+  deposit_medium();
+  info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
+  info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
+
+  if (scene_.gas.mode != "off") {
+    GasParams gp;
+    gp.viscosity = scene_.gas.viscosity;
+    gp.grain_a = info_.grain_a;
+    gp.kappa_cap = kappa_cap(scene_);
+    gp.gap = h;
+    gp.linear = scene_.gas.mode == "linear";
+    GasBoundary bc;
+    bc.p0 = scene_.gas.p0;
+    bc.p_injection = scene_.gas.injection_pressure;
+    bc.ramp_time = scene_.gas.ramp_time;
+    bc.inlet_open = scene_.gas.inlet_open;
+    bc.outlet_open = scene_.gas.outlet_open;
+    if (scene_.gas.solver == "implicit")
+      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc,
+                                  scene_.gas.theta, scene_.gas.tolerance);
+    else
+      gas_ = make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc,
+                                  scene_.gas.safety);
+    gas_->set_medium(medium_.rho_s);
+    gas_->gradient(gx_, gy_, 0.0);
+    update_acceleration();
+    if (grains_move_) {
+      ffx_.assign(n, 0.0);
+      ffy_.assign(n, 0.0);
+    }
+  }
+}
+
+void Simulation::deposit_medium() {
+  const auto& g = grains_.store();
+  depositor_.deposit(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), volume_.data(), g.size(),
+                     scene_.cell.gap, medium_.rho_s, &medium_.ux, &medium_.uy);
+}
+
+void Simulation::refresh_medium() { deposit_medium(); }
+
+// grad P / rho_s per cell, rho_s floored in the denominator (MODEL.md section 3), computed once
+// per gas update.
+void Simulation::update_acceleration() {
+  const Field2D& rs = medium_.rho_s;
+  const double floor = scene_.gas.rho_s_floor;
+  ax_.resize(rs.size());
+  ay_.resize(rs.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < rs.size(); ++c) {
+    const double inv = 1.0 / std::max(rs.data[c], floor);
+    ax_[c] = gx_.data[c] * inv;
+    ay_[c] = gy_.data[c] * inv;
+  }
+}
+
+// Grid to grain: F_f = -V grad P / rho_s interpolated with the deposit's own weights, so that
+// the total force on the grains is minus the total pressure-gradient force on the gas. Each
+// grain writes only its own force.
+void Simulation::fluid_forces() {
+  const auto& g = grains_.store();
+  const std::size_t n = g.size();
+  const Field2D& rs = medium_.rho_s;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const CicStencil s = cic_stencil(g.x[i], g.y[i], rs);
+    const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
+    const double w11 = s.wx1 * s.wy1;
+    const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
+    const std::size_t c = rs.index(s.i0, s.j1), d = rs.index(s.i1, s.j1);
+    const double ax = w00 * ax_[a] + w10 * ax_[b] + w01 * ax_[c] + w11 * ax_[d];
+    const double ay = w00 * ay_[a] + w10 * ay_[b] + w01 * ay_[c] + w11 * ay_[d];
+    ffx_[i] = -volume_[i] * ax;
+    ffy_[i] = -volume_[i] * ay;
+  }
+}
+
+void Simulation::step() {
+  const double dt = info_.dt;
+  if (grains_move_) {
+    Stopwatch sw{timers_.neighbors};
+    const long before = grains_.rebuilds();
+    grains_.prepare();
+    if (grains_.rebuilds() != before) {
+      // The store was re-sorted: solid volumes follow from the radii again.
+      const auto& r = grains_.store().radius;
+      const double h = scene_.cell.gap;
+      for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = 2.0 / 3.0 * M_PI * r[i] * r[i] * h;
+    }
+  }
+  // 1-3. The gas, every n_gas grain steps: deposit, advance P over n_gas dt, grad P on the grid.
+  const int n_gas = scene_.gas.update_interval;
+  bool new_gradient = false;
+  if (gas_ && steps_ % n_gas == 0) {
+    if (grains_move_) {
+      Stopwatch sw{timers_.deposit};
+      deposit_medium();
+    }
+    Stopwatch sw{timers_.gas};
+    const GasStepStats st = gas_->advance(medium_, t_, n_gas * dt);
+    counters_.updates += 1;
+    counters_.substeps += st.substeps;
+    counters_.iterations += st.iterations;
+    counters_.max_residual = std::max(counters_.max_residual, st.residual);
+    if (grains_move_) gas_->gradient(gx_, gy_, t_ + n_gas * dt);
+    new_gradient = true;
+  }
+  if (grains_move_) {
+    // 3. Fluid force on each grain (recomputed every step: the grains move under the field).
+    if (gas_) {
+      Stopwatch sw{timers_.interpolation};
+      if (new_gradient) update_acceleration();
+      fluid_forces();
+    }
+    // 4. Contacts and the elastic stress that sets the plate friction.
+    {
+      Stopwatch sw{timers_.contacts};
+      grains_.compute_forces();
+    }
+    // 5. Kick (with the stick/slip rule) and drift.
+    Stopwatch sw{timers_.integration};
+    grains_.kick_drift(dt, gas_ ? ffx_.data() : nullptr, gas_ ? ffy_.data() : nullptr);
+  }
+  t_ += dt;
+  ++steps_;
+}
+
+Simulation::GasCounters Simulation::take_gas_counters() {
+  GasCounters c = counters_;
+  counters_ = {};
+  return c;
+}
+
+std::uint64_t Simulation::gas_hash() const {
+  Hasher h;
+  if (gas_) h.add(std::span<const double>(gas_->pressure().data));
+  return h.value();
+}
+
+Field2D Simulation::pressure_norm() const {
+  Field2D f = gas_ ? gas_->pressure() : Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
+  const double p0 = scene_.gas.p0, pi = scene_.gas.injection_pressure;
+  for (auto& v : f.data) v = gas_ && pi > 0 ? (v - p0) / pi : 0.0;
+  return f;
+}
+
+}  // namespace af

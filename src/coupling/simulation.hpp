@@ -1,0 +1,107 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "coupling/deposit.hpp"
+#include "gas/gas_grid.hpp"
+#include "gas/pressure_solver.hpp"
+#include "grains/grain_system.hpp"
+#include "grains/packing.hpp"
+#include "scene/scene_def.hpp"
+
+namespace af {
+
+// Numbers derived from the scene when the simulation is built, reported in summary.json.
+struct SimulationInfo {
+  std::size_t grains = 0;
+  double stiffness = 0.0;        // N/m
+  double zeta = 0.0;             // damping ratio from the restitution
+  double contact_time = 0.0;     // s, lightest pair
+  double dt = 0.0;               // s, grain step
+  PackingReport packing;
+  double rho_s_mean = 0.0;            // deposited on the gas-scale grid
+  double rho_s_fluctuation = 0.0;     // std / mean over grid cells (dx = 3 d)
+  double rho_s_fluctuation_interior = 0.0;  // same, cells not touching a wall
+  int nx = 0, ny = 0;            // gas grid
+  double dx = 0.0, dy = 0.0;     // m
+  double grain_a = 0.0;          // m, <r^3>/<r^2>
+};
+
+// Wall-clock seconds spent in each part of the coupled step since the start.
+struct StepTimers {
+  double neighbors = 0, contacts = 0, deposit = 0, gas = 0, interpolation = 0, integration = 0;
+};
+
+// The coupled grain-gas step of MODEL.md section 4. Only the physics the scene asks for is
+// built: with gas off there is no grid, with grains frozen there is no grain step.
+class Simulation {
+ public:
+  explicit Simulation(const SceneDef& scene);
+
+  // One grain step (or, with grains frozen, one gas step of the same dt).
+  void step();
+
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+  double dt() const { return info_.dt; }
+  const SceneDef& scene() const { return scene_; }
+  const SimulationInfo& info() const { return info_; }
+  const StepTimers& timers() const { return timers_; }
+  bool grains_move() const { return grains_move_; }
+  bool has_gas() const { return gas_ != nullptr; }
+
+  GrainSystem& grains() { return grains_; }
+  const GrainSystem& grains() const { return grains_; }
+  const PressureField* gas() const { return gas_.get(); }
+  PressureField* gas() { return gas_.get(); }
+  const MediumFields& medium() const { return medium_; }
+  const std::vector<double>& fluid_fx() const { return ffx_; }
+  const std::vector<double>& fluid_fy() const { return ffy_; }
+  const std::vector<double>& solid_volume() const { return volume_; }
+  const Field2D& grad_px() const { return gx_; }
+  const Field2D& grad_py() const { return gy_; }
+  // Fluid forces of the current state (tests: computed on demand, also with grains frozen).
+  void compute_fluid_forces() {
+    ffx_.resize(grains_.store().size());
+    ffy_.resize(grains_.store().size());
+    if (gas_) gas_->gradient(gx_, gy_, t_), update_acceleration(), fluid_forces();
+  }
+
+  // Gas statistics since the last call (for one metrics row).
+  struct GasCounters {
+    long updates = 0, substeps = 0, iterations = 0;
+    double max_residual = 0.0;
+  };
+  GasCounters take_gas_counters();
+
+  std::uint64_t state_hash() const { return grains_.state_hash(); }
+  std::uint64_t gas_hash() const;
+  // (P - P0) / P_I on the grid, for frames.
+  Field2D pressure_norm() const;
+  // Re-deposits rho_s and u from the current grains (after restoring a state).
+  void refresh_medium();
+  void set_time(double t, long steps) { t_ = t, steps_ = steps; }
+
+ private:
+  void deposit_medium();
+  void update_acceleration();
+  void fluid_forces();
+
+  SceneDef scene_;
+  SimulationInfo info_;
+  StepTimers timers_;
+  GrainSystem grains_;
+  bool grains_move_ = true;
+  std::unique_ptr<PressureField> gas_;
+  MediumFields medium_;
+  Depositor depositor_;
+  Field2D gx_, gy_;
+  std::vector<double> ax_, ay_;  // grad P / rho_s per cell
+  std::vector<double> volume_, ffx_, ffy_;
+  GasCounters counters_;
+  double t_ = 0.0;
+  long steps_ = 0;
+};
+
+}  // namespace af

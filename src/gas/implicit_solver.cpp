@@ -1,0 +1,113 @@
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gas/pressure_solver.hpp"
+
+namespace af {
+namespace {
+
+// Theta scheme with the diffusion coefficients D_f lagged from the start of the step:
+//   phi P' - theta dt L(P') = q + (1 - theta) dt L(P*) - dt A(q),   P* = q / phi,
+// L the diffusion operator, A the advection (explicit: grain velocities are far below the grid
+// CFL limit at the grain step). With D_f lagged and advection explicit the matrix
+// diag(phi) - theta dt L is symmetric positive definite, and with theta = 1 an M-matrix (no
+// new extrema): conjugate gradients with an incomplete Cholesky preconditioner (natural
+// ordering, so its sweeps are in a fixed order), which cuts the iterations several-fold on the
+// stiff operator the h^2/12 cap makes inside fractures. Row-major storage lets Eigen run the
+// matrix-vector products on all threads, row by row, with the same bits for any thread count.
+class ImplicitSolver final : public PressureField {
+ public:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  ImplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double theta,
+                 double tol)
+      : PressureField(nx, ny, dx, dy, p, bc), theta_(theta), tol_(tol),
+        a_(static_cast<Eigen::Index>(nx) * ny, static_cast<Eigen::Index>(nx) * ny) {}
+
+  GasStepStats advance(const MediumFields& m, double t, double dt) override {
+    take_medium(m.rho_s);
+    const int nx = nx_, ny = ny_;
+    const std::size_t n = p_.size();
+    const double p_in0 = bc_.inlet_pressure(t), p_in1 = bc_.inlet_pressure(t + dt);
+    const double p_out = bc_.p0;
+    const double cx = 1.0 / (dx_ * dx_), cy = 1.0 / (dy_ * dy_), cb = 2.0 / (dy_ * dy_);
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(n)), guess(static_cast<Eigen::Index>(n));
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(5 * n);
+    // Lagged boundary coefficients, shared by both halves of the theta step.
+    std::vector<double> d_in(nx), d_out(nx);
+    for (int i = 0; i < nx; ++i) {
+      d_in[i] = bc_.inlet_open ? boundary_d(p_.index(i, 0), p_in0) : 0.0;
+      d_out[i] = bc_.outlet_open ? boundary_d(p_.index(i, ny - 1), p_out) : 0.0;
+    }
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = p_.index(i, j);
+        const double pc = p_.data[c];
+        double diag = phi_.data[c], lp = 0.0, adv = 0.0;
+        auto link = [&](std::size_t b, double w, double u_face, bool c_is_left) {
+          const double d = face_d(c, b) * w;
+          diag += theta_ * dt * d;
+          trip.emplace_back(c, b, -theta_ * dt * d);
+          lp += d * (p_.data[b] - pc);
+          // Advective flux from c into b (u_face > 0 points from left/below to right/above).
+          const double un = c_is_left ? u_face : -u_face;
+          adv += un * (un > 0.0 ? phi_.data[c] * pc : phi_.data[b] * p_.data[b]);
+        };
+        if (i > 0) link(c - 1, cx, 0.5 * (m.ux.data[c] + m.ux.data[c - 1]), false);
+        if (i < nx - 1) link(c + 1, cx, 0.5 * (m.ux.data[c] + m.ux.data[c + 1]), true);
+        if (j > 0) link(c - nx, cy, 0.5 * (m.uy.data[c] + m.uy.data[c - nx]), false);
+        if (j < ny - 1) link(c + nx, cy, 0.5 * (m.uy.data[c] + m.uy.data[c + nx]), true);
+        double bnd = 0.0;
+        if (j == 0) {
+          diag += theta_ * dt * d_in[i] * cb;
+          bnd += theta_ * dt * d_in[i] * cb * p_in1;
+          lp += d_in[i] * cb * (p_in0 - pc);
+        }
+        if (j == ny - 1) {
+          diag += theta_ * dt * d_out[i] * cb;
+          bnd += theta_ * dt * d_out[i] * cb * p_out;
+          lp += d_out[i] * cb * (p_out - pc);
+        }
+        trip.emplace_back(c, c, diag);
+        rhs[c] = phi_.data[c] * pc + (1.0 - theta_) * dt * lp - dt * adv + bnd;
+        guess[c] = pc;
+      }
+    }
+    a_.setFromTriplets(trip.begin(), trip.end());
+    cg_.setTolerance(tol_);
+    cg_.setMaxIterations(std::max<int>(1000, static_cast<int>(2 * n)));
+    cg_.compute(a_);
+    Eigen::VectorXd x = cg_.solveWithGuess(rhs, guess);
+    // Boundary fluxes of the theta step, for the mass balance.
+    double in = 0.0, out = 0.0;
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t b = p_.index(i, 0), a = p_.index(i, ny - 1);
+      in += d_in[i] * (theta_ * (p_in1 - x[b]) + (1 - theta_) * (p_in0 - p_.data[b])) / (0.5 * dy_);
+      out += d_out[i] * (theta_ * (x[a] - p_out) + (1 - theta_) * (p_.data[a] - p_out)) / (0.5 * dy_);
+    }
+    mass_in_ += in * dx_ * par_.gap * dt;
+    mass_out_ += out * dx_ * par_.gap * dt;
+    for (std::size_t c = 0; c < n; ++c) p_.data[c] = x[static_cast<Eigen::Index>(c)];
+    return {1, static_cast<int>(cg_.iterations()), cg_.error()};
+  }
+
+ private:
+  double theta_, tol_;
+  Matrix a_;
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
+                           Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+      cg_;
+};
+
+}  // namespace
+
+std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
+                                                    GasParams params, GasBoundary bc,
+                                                    double theta, double tolerance) {
+  return std::make_unique<ImplicitSolver>(nx, ny, dx, dy, params, bc, theta, tolerance);
+}
+
+}  // namespace af

@@ -1,0 +1,93 @@
+#include <algorithm>
+#include <cmath>
+
+#include "gas/permeability.hpp"
+#include "gas/pressure_solver.hpp"
+
+namespace af {
+
+PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams params,
+                             GasBoundary bc)
+    : nx_(nx), ny_(ny), dx_(dx), dy_(dy), par_(params), bc_(bc),
+      p_(nx, ny, dx, dy, bc.p0), phi_(nx, ny, dx, dy, 1.0), kappa_(nx, ny, dx, dy, params.kappa_cap) {}
+
+void PressureField::set_medium(const Field2D& rho_s) {
+  take_medium(rho_s);
+  std::fill(p_.data.begin(), p_.data.end(), bc_.p0);
+}
+
+void PressureField::take_medium(const Field2D& rho_s) {
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < n; ++c) {
+    // The cell keeps its gas content q = phi P; the pressure follows the new pore volume. phi
+    // is floored at 0.05 so that a transiently overfilled cell cannot divide by zero.
+    const double q = phi_.data[c] * p_.data[c];
+    const double rs = std::clamp(rho_s.data[c], 0.0, 0.95);
+    phi_.data[c] = 1.0 - rs;
+    kappa_.data[c] = carman_kozeny(rs, par_.grain_a, par_.kappa_cap);
+    p_.data[c] = q / phi_.data[c];
+  }
+}
+
+double PressureField::face_d(std::size_t a, std::size_t b) const {
+  const double ka = kappa_.data[a], kb = kappa_.data[b];
+  const double kf = 2.0 * ka * kb / (ka + kb);
+  const double pf = par_.linear ? bc_.p0 : 0.5 * (p_.data[a] + p_.data[b]);
+  return kf * pf / par_.viscosity;
+}
+
+double PressureField::boundary_d(std::size_t a, double p_b) const {
+  const double pf = par_.linear ? bc_.p0 : 0.5 * (p_.data[a] + p_b);
+  return kappa_.data[a] * pf / par_.viscosity;
+}
+
+double PressureField::gas_mass() const {
+  // Summed row by row in a fixed order: the same bits for any thread count.
+  double m = 0.0;
+  for (std::size_t c = 0; c < p_.size(); ++c) m += phi_.data[c] * p_.data[c];
+  return m * dx_ * dy_ * par_.gap;
+}
+
+void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
+  gx = Field2D(nx_, ny_, dx_, dy_);
+  gy = Field2D(nx_, ny_, dx_, dy_);
+  const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      const double pc = p_(i, j);
+      const double w = i > 0 ? 0.5 * (pc + p_(i - 1, j)) : pc;
+      const double e = i < nx_ - 1 ? 0.5 * (pc + p_(i + 1, j)) : pc;
+      const double s = j > 0 ? 0.5 * (pc + p_(i, j - 1)) : (bc_.inlet_open ? p_in : pc);
+      const double n = j < ny_ - 1 ? 0.5 * (pc + p_(i, j + 1)) : (bc_.outlet_open ? p_out : pc);
+      gx(i, j) = (e - w) / dx_;
+      gy(i, j) = (n - s) / dy_;
+    }
+  }
+}
+
+double PressureField::explicit_limit(const MediumFields& medium) const {
+  double limit = HUGE_VAL;
+#pragma omp parallel for schedule(static) reduction(min : limit)
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t c = p_.index(i, j);
+      double sum = 0.0;
+      if (i > 0) sum += face_d(c, c - 1) / (dx_ * dx_);
+      if (i < nx_ - 1) sum += face_d(c, c + 1) / (dx_ * dx_);
+      if (j > 0) sum += face_d(c, c - nx_) / (dy_ * dy_);
+      if (j < ny_ - 1) sum += face_d(c, c + nx_) / (dy_ * dy_);
+      // Boundary faces sit half a cell away; the inlet value may reach P0 + P_I.
+      if (j == 0 && bc_.inlet_open)
+        sum += boundary_d(c, bc_.p0 + bc_.p_injection) / (0.5 * dy_ * dy_);
+      if (j == ny_ - 1 && bc_.outlet_open) sum += boundary_d(c, bc_.p0) / (0.5 * dy_ * dy_);
+      if (sum > 0.0) limit = std::min(limit, phi_.data[c] / sum);
+      const double u = std::abs(medium.ux.data[c]) / dx_ + std::abs(medium.uy.data[c]) / dy_;
+      if (u > 0.0) limit = std::min(limit, 1.0 / u);
+    }
+  }
+  return limit;
+}
+
+}  // namespace af

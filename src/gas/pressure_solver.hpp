@@ -1,0 +1,73 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include "core/field2d.hpp"
+#include "gas/gas_grid.hpp"
+
+namespace af {
+
+struct GasStepStats {
+  int substeps = 0;     // explicit sub-steps taken
+  int iterations = 0;   // implicit solver iterations
+  double residual = 0;  // implicit relative residual reached
+};
+
+// The pressure field and its time stepping, in conservative form:
+//   d(phi P)/dt + div(phi P u) = div(P kappa/mu grad P),   phi = 1 - rho_s,
+// finite volumes on the cell-centred grid. The stored quantity is the gas content q = phi P of
+// each cell; fluxes are computed once per face, so the content changes only by what crosses
+// the inlet and the outlet (tracked in mass_in / mass_out).
+//
+// Diffusive face flux: D_f (P_a - P_b) / h with D_f = kappa_f P_f / mu, kappa_f the harmonic
+// mean of the two cells and P_f their arithmetic mean. Then D_f (P_a - P_b) is exactly
+// kappa_f / (2 mu) (P_a^2 - P_b^2): the steady profile with P^2 linear in y is exact on any grid.
+// Advective face flux: q of the upwind cell times the face velocity (mean of the two cells);
+// grains cannot cross the walls, so no advection through the boundary.
+class PressureField {
+ public:
+  PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc);
+  virtual ~PressureField() = default;
+
+  // Advances from t to t + dt with the medium given (its rho_s replaces the previous one: the
+  // gas content of each cell is kept, its pressure follows the new pore volume).
+  virtual GasStepStats advance(const MediumFields& medium, double t, double dt) = 0;
+
+  const Field2D& pressure() const { return p_; }
+  Field2D& pressure() { return p_; }
+  const Field2D& phi() const { return phi_; }
+  const GasBoundary& boundary() const { return bc_; }
+  const GasParams& params() const { return par_; }
+  double gas_mass() const;  // integral of phi P over the cell volume (Pa m^3)
+  double mass_in() const { return mass_in_; }   // through the inlet since the start (Pa m^3)
+  double mass_out() const { return mass_out_; } // through the outlet since the start
+  // Sets phi from rho_s without moving gas (the initial medium).
+  void set_medium(const Field2D& rho_s);
+  // grad P at cell centres from face values (boundary faces at their Dirichlet value, sealed
+  // ones at the cell's value), so that its integral telescopes to the boundary integral of P.
+  void gradient(Field2D& gx, Field2D& gy, double t) const;
+  // The explicit stability limit dt of the current state (s).
+  double explicit_limit(const MediumFields& medium) const;
+
+ protected:
+  // Updates phi and kappa from rho_s and converts the stored content to pressure.
+  void take_medium(const Field2D& rho_s);
+  double face_d(std::size_t a, std::size_t b) const;  // D_f between two cells
+  double boundary_d(std::size_t a, double p_b) const; // D_f between a cell and a boundary value
+
+  int nx_, ny_;
+  double dx_, dy_;
+  GasParams par_;
+  GasBoundary bc_;
+  Field2D p_, phi_, kappa_;
+  double mass_in_ = 0.0, mass_out_ = 0.0;
+};
+
+std::unique_ptr<PressureField> make_explicit_solver(int nx, int ny, double dx, double dy,
+                                                    GasParams params, GasBoundary bc,
+                                                    double safety);
+std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
+                                                    GasParams params, GasBoundary bc,
+                                                    double theta, double tolerance);
+
+}  // namespace af

@@ -1,0 +1,76 @@
+#include "grains/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace af {
+
+void CellList::build(const double* x, const double* y, std::size_t n, double width,
+                     double length, double min_cell) {
+  nx_ = std::max(1, static_cast<int>(std::floor(width / min_cell)));
+  ny_ = std::max(1, static_cast<int>(std::floor(length / min_cell)));
+  inv_w_ = nx_ / width;
+  inv_h_ = ny_ / length;
+  const int nc = nx_ * ny_;
+  start_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  cell_.resize(n);
+  // Count.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) cell_[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
+  for (std::size_t i = 0; i < n; ++i) ++start_[cell_[i] + 1];
+  // Scan.
+  for (int c = 0; c < nc; ++c) start_[c + 1] += start_[c];
+  // Fill, serially in grain order: members of a cell come out sorted by index.
+  members_.resize(n);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) members_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+int CellList::cell_of(double x, double y) const {
+  const int i = std::clamp(static_cast<int>(x * inv_w_), 0, nx_ - 1);
+  const int j = std::clamp(static_cast<int>(y * inv_h_), 0, ny_ - 1);
+  return j * nx_ + i;
+}
+
+void NeighborList::build(const CellList& cells, const double* x, const double* y,
+                         const double* r, std::size_t n, double skin) {
+  offset.assign(n + 1, 0);
+  const int cnx = cells.nx(), cny = cells.ny();
+  const auto& mem = cells.members();
+  // Both passes walk the same cells in the same order, so the fill matches the count.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const int c = cells.cell_of(x[i], y[i]);
+    const int ci = c % cnx, cj = c / cnx;
+    for (int dj = -1; dj <= 1; ++dj) {
+      const int j = cj + dj;
+      if (j < 0 || j >= cny) continue;
+      for (int di = -1; di <= 1; ++di) {
+        const int ii = ci + di;
+        if (ii < 0 || ii >= cnx) continue;
+        const int cc = j * cnx + ii;
+        for (std::uint32_t m = cells.start(cc); m < cells.start(cc + 1); ++m) {
+          const std::uint32_t k = mem[m];
+          if (k == i) continue;
+          const double dx = x[i] - x[k], dy = y[i] - y[k];
+          const double cut = r[i] + r[k] + skin;
+          if (dx * dx + dy * dy < cut * cut) emit(k);
+        }
+      }
+    }
+  };
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    visit(i, [&](std::uint32_t) { ++count; });
+    offset[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+  index.resize(offset[n]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t at = offset[i];
+    visit(i, [&](std::uint32_t k) { index[at++] = k; });
+  }
+}
+
+}  // namespace af

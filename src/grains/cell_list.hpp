@@ -1,0 +1,39 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace af {
+
+// Uniform bins over [0, width] x [0, length], built by count, exclusive scan and a serial fill
+// in grain order, so that each cell lists its grains in increasing index: the order never
+// depends on the thread count (Cabana's count/scan/permute, without its atomics).
+class CellList {
+ public:
+  void build(const double* x, const double* y, std::size_t n, double width, double length,
+             double min_cell);
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int cell_of(double x, double y) const;
+  // Grains of cell c are members()[start(c) .. start(c + 1)).
+  const std::vector<std::uint32_t>& members() const { return members_; }
+  std::uint32_t start(int c) const { return start_[c]; }
+
+ private:
+  int nx_ = 0, ny_ = 0;
+  double inv_w_ = 0, inv_h_ = 0;
+  std::vector<std::uint32_t> start_, members_, cell_;
+};
+
+// Full neighbour list in CSR form: every grain lists every grain j != i with
+// |x_i - x_j| < r_i + r_j + skin, in cell-sweep order. With full lists each grain computes and
+// writes only its own force (miniMD's compute_fullneigh): no atomics, fixed summation order.
+struct NeighborList {
+  std::vector<std::uint32_t> offset;  // size n + 1
+  std::vector<std::uint32_t> index;
+
+  void build(const CellList& cells, const double* x, const double* y, const double* r,
+             std::size_t n, double skin);
+  std::size_t pairs() const { return index.size(); }
+};
+
+}  // namespace af

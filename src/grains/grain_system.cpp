@@ -1,0 +1,143 @@
+#include "grains/grain_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/hash.hpp"
+#include "grains/contacts.hpp"
+#include "grains/integrator.hpp"
+
+namespace af {
+
+GrainSystem::GrainSystem(GrainSystemDef def, GrainStore store)
+    : def_(std::move(def)), g_(std::move(store)) {
+  for (double r : g_.radius) r_max_ = std::max(r_max_, r);
+}
+
+void GrainSystem::rebuild() {
+  const std::size_t n = g_.size();
+  const double cell = 2.0 * r_max_ + def_.skin;
+  cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
+  if (def_.sort_on_rebuild) {
+    // Reorder the grains by cell (the cell list's fill order): neighbours sit close in memory.
+    const auto& perm = cells_.members();
+    auto permute = [&](auto& v) {
+      auto tmp = v;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) v[i] = tmp[perm[i]];
+    };
+    permute(g_.x), permute(g_.y), permute(g_.vx), permute(g_.vy);
+    permute(g_.radius), permute(g_.mass), permute(g_.id);
+    cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
+  }
+  nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
+  g_.x_ref = g_.x;
+  g_.y_ref = g_.y;
+  valid_ = true;
+  ++rebuilds_;
+}
+
+void GrainSystem::prepare() {
+  if (valid_) {
+    // Rebuild when some grain has moved more than half the skin since the last build: two
+    // grains can then have closed the skin between them. max() is exact in any order.
+    const std::size_t n = g_.size();
+    double worst = 0.0;
+    const double* x = g_.x.data();
+    const double* y = g_.y.data();
+    const double* xr = g_.x_ref.data();
+    const double* yr = g_.y_ref.data();
+#pragma omp parallel for schedule(static) reduction(max : worst)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+      worst = std::max(worst, dx * dx + dy * dy);
+    }
+    const double half = 0.5 * def_.skin;
+    if (worst <= half * half) return;
+  }
+  rebuild();
+}
+
+void GrainSystem::compute_forces() {
+  std::visit(
+      [&](const auto& law) {
+        compute_contact_forces(g_, nl_, def_.walls, law, def_.body_fx, def_.body_fy);
+      },
+      def_.law);
+}
+
+void GrainSystem::kick_drift(double dt, const double* efx, const double* efy) {
+  if (def_.friction)
+    af::kick_drift<true>(g_, dt, efx, efy, def_.plate);
+  else
+    af::kick_drift<false>(g_, dt, efx, efy, def_.plate);
+}
+
+double GrainSystem::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < g_.size(); ++i)
+    e += 0.5 * g_.mass[i] * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i]);
+  return e;
+}
+
+namespace {
+double law_k(const std::variant<SpringDashpot, HookeMassDamped>& law) {
+  return std::visit([](const auto& l) { return l.k; }, law);
+}
+// Calls f(i, j, overlap, pair mean diameter) for each touching pair once (j > i), and
+// f(i, -1, overlap, 2 r_i) for each wall contact.
+template <class F>
+void for_each_overlap(const GrainStore& g, const NeighborList& nl, const Walls& w, F&& f) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+      const std::uint32_t j = nl.index[q];
+      if (j <= i) continue;
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+      const double rs = g.radius[i] + g.radius[j];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d < rs) f(i, static_cast<long>(j), rs - d, rs);
+    }
+    w.for_each_contact(g.x[i], g.y[i], g.radius[i],
+                       [&](double ov, double, double) { f(i, -1L, ov, 2.0 * g.radius[i]); });
+  }
+}
+}  // namespace
+
+double GrainSystem::elastic_energy() const {
+  double e = 0.0;
+  const double k = law_k(def_.law);
+  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double) {
+    e += 0.5 * k * ov * ov;
+  });
+  return e;
+}
+
+double GrainSystem::max_overlap_rel() const {
+  double worst = 0.0;
+  for_each_overlap(g_, nl_, def_.walls,
+                   [&](std::size_t, long, double ov, double d) { worst = std::max(worst, ov / d); });
+  return worst;
+}
+
+double GrainSystem::contacts_per_grain() const {
+  double c = 0.0;
+  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long j, double, double) {
+    if (j >= 0) c += 2.0;
+  });
+  return g_.size() ? c / static_cast<double>(g_.size()) : 0.0;
+}
+
+std::uint64_t GrainSystem::state_hash() const {
+  const std::size_t n = g_.size();
+  std::vector<std::uint32_t> at(n);
+  for (std::size_t i = 0; i < n; ++i) at[g_.id[i]] = static_cast<std::uint32_t>(i);
+  Hasher h;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = at[k];
+    h.add(g_.x[i]), h.add(g_.y[i]), h.add(g_.vx[i]), h.add(g_.vy[i]);
+  }
+  return h.value();
+}
+
+}  // namespace af

@@ -1,0 +1,62 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <variant>
+
+#include "grains/cell_list.hpp"
+#include "grains/contact_law.hpp"
+#include "grains/grain_store.hpp"
+#include "grains/plate_friction.hpp"
+#include "grains/walls.hpp"
+
+namespace af {
+
+struct GrainSystemDef {
+  Walls walls;
+  std::variant<SpringDashpot, HookeMassDamped> law;
+  double skin = 0.0;          // m, Verlet skin
+  bool friction = false;      // plate friction on
+  PlateFriction plate;
+  double body_fx = 0.0, body_fy = 0.0;  // N per grain (benchmark scenes only)
+  bool sort_on_rebuild = true;          // keep grains in cell order (cache locality)
+};
+
+// The grains and everything the grain step needs: the store, the cell and neighbour lists, the
+// contact law and the walls. One step is prepare() (rebuild lists when a grain has moved half
+// the skin), compute_forces(), then kick_drift() with the forces of other components.
+class GrainSystem {
+ public:
+  GrainSystem() = default;
+  GrainSystem(GrainSystemDef def, GrainStore store);
+
+  void prepare();
+  void compute_forces();
+  void kick_drift(double dt, const double* ext_fx = nullptr, const double* ext_fy = nullptr);
+
+  GrainStore& store() { return g_; }
+  const GrainStore& store() const { return g_; }
+  const GrainSystemDef& def() const { return def_; }
+  const NeighborList& neighbors() const { return nl_; }
+  long rebuilds() const { return rebuilds_; }
+  // Forces the next prepare() to rebuild (after the store was changed from outside).
+  void invalidate() { valid_ = false; }
+
+  // Diagnostics (not in the hot path).
+  double kinetic_energy() const;
+  double elastic_energy() const;   // 0.5 k delta^2 over grain pairs and wall contacts
+  double max_overlap_rel() const;  // worst overlap / pair's mean diameter
+  double contacts_per_grain() const;  // grain-grain contacts counted at both grains / N
+  std::uint64_t state_hash() const;   // x, y, vx, vy of every grain, in id order
+
+ private:
+  void rebuild();
+  GrainSystemDef def_;
+  GrainStore g_;
+  CellList cells_;
+  NeighborList nl_;
+  double r_max_ = 0.0;
+  bool valid_ = false;
+  long rebuilds_ = 0;
+};
+
+}  // namespace af

@@ -1,0 +1,64 @@
+#pragma once
+#include <cmath>
+#include <cstddef>
+
+#include "grains/grain_store.hpp"
+#include "grains/plate_friction.hpp"
+
+namespace af {
+
+// Leapfrog (kick, then drift): v(n+1/2) = v(n-1/2) + dt F(n)/m, x(n+1) = x(n) + dt v(n+1/2).
+// It is velocity Verlet for the positions: symplectic, second order, one force evaluation a
+// step, and the kick is the single place where a velocity is set, which is where the plate
+// friction's stick/slip rule belongs. Velocity-dependent forces (dashpots) use v(n-1/2), as
+// LAMMPS' nve does.
+//
+// Plate friction, per grain, with F_o all other forces: the trial velocity v* = v + dt F_o/m is
+// what the grain would reach without friction. If the friction impulse dt F_max can absorb it
+// (|v*| <= dt F_max/m) the grain stops or stays at rest: at rest this is exactly |F_o| <= F_max,
+// and for a moving grain it is "friction would reverse v within the step". Otherwise friction
+// takes dt F_max/m off |v*| along -v*/|v*|: at rest that is F_a = -F_max F_o/|F_o|, and while
+// moving it is F_a = -F_max v/|v| with the direction taken at the end of the step (implicit),
+// which cannot overshoot. MODEL.md's rule, discretised; the difference is O(dt).
+template <bool Friction>
+void kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
+                const double* __restrict ext_fy, const PlateFriction& pf) {
+  const std::size_t n = g.size();
+  double* __restrict x = g.x.data();
+  double* __restrict y = g.y.data();
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fel = g.f_el.data();
+  const double* __restrict r = g.radius.data();
+  const double* __restrict m = g.mass.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double ftx = fx[i], fty = fy[i];
+    if (ext_fx) {
+      ftx += ext_fx[i];
+      fty += ext_fy[i];
+    }
+    const double h = dt / m[i];
+    double ux = vx[i] + h * ftx, uy = vy[i] + h * fty;
+    if constexpr (Friction) {
+      const double lim = h * pf.f_max(r[i], fel[i]);
+      const double s2 = ux * ux + uy * uy;
+      if (s2 <= lim * lim) {
+        ux = 0.0;
+        uy = 0.0;
+      } else {
+        const double scale = 1.0 - lim / std::sqrt(s2);
+        ux *= scale;
+        uy *= scale;
+      }
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+    x[i] += dt * ux;
+    y[i] += dt * uy;
+  }
+}
+
+}  // namespace af

@@ -1,0 +1,104 @@
+#include "grains/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/rng.hpp"
+#include "grains/cell_list.hpp"
+#include "grains/walls.hpp"
+
+namespace af {
+
+PackingReport make_packing(const PackingDef& def, GrainStore& g) {
+  Rng rng(def.seed * 0x9E3779B97F4A7C15ULL + 17);
+  const double r0 = 0.5 * def.diameter, p = def.polydispersity;
+  const double mean_r2 = r0 * r0 * (1.0 + p * p / 3.0);
+  const auto n = static_cast<std::size_t>(
+      std::llround(def.area_fraction * def.width * def.length / (M_PI * mean_r2)));
+  g.resize(n);
+  double area = 0.0, r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    g.radius[i] = r0 * (1.0 + p * (2.0 * rng.uniform() - 1.0));
+    area += M_PI * g.radius[i] * g.radius[i];
+    r_max = std::max(r_max, g.radius[i]);
+  }
+
+  // Strata: a grid of at least n cells with the cell's aspect ratio, visited in random order.
+  int sx = std::max(1, static_cast<int>(std::ceil(std::sqrt(n * def.width / def.length))));
+  int sy = std::max(1, static_cast<int>(std::ceil(static_cast<double>(n) / sx)));
+  std::vector<std::uint32_t> strata(static_cast<std::size_t>(sx) * sy);
+  std::iota(strata.begin(), strata.end(), 0u);
+  for (std::size_t i = strata.size() - 1; i > 0; --i) std::swap(strata[i], strata[rng.below(i + 1)]);
+  const double cw = def.width / sx, ch = def.length / sy;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = strata[i];
+    const double r = g.radius[i];
+    g.x[i] = std::clamp((s % sx + rng.uniform()) * cw, r, def.width - r);
+    g.y[i] = std::clamp((s / sx + rng.uniform()) * ch, r, def.length - r);
+  }
+
+  // Relaxation. The neighbour list (skin 0.3 d) is rebuilt when a grain has moved half of it.
+  const Walls walls{def.width, def.length};
+  const double skin = 0.3 * def.diameter;
+  CellList cells;
+  NeighborList nl;
+  std::vector<double> dx(n), dy(n), xr, yr;
+  PackingReport rep;
+  rep.grains = n;
+  rep.area_fraction = area / (def.width * def.length);
+  bool need_build = true;
+  for (int it = 0; it < def.max_iterations; ++it) {
+    if (need_build) {
+      cells.build(g.x.data(), g.y.data(), n, def.width, def.length, 2.0 * r_max + skin);
+      nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
+      xr = g.x;
+      yr = g.y;
+      need_build = false;
+    }
+    double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+    for (std::size_t i = 0; i < n; ++i) {
+      double sx_ = 0.0, sy_ = 0.0;
+      const double xi = g.x[i], yi = g.y[i], ri = g.radius[i];
+      for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+        const std::uint32_t j = nl.index[q];
+        const double ex = xi - g.x[j], ey = yi - g.y[j];
+        const double rs = ri + g.radius[j];
+        const double d2 = ex * ex + ey * ey;
+        if (d2 >= rs * rs) continue;
+        const double d = std::sqrt(d2);
+        const double ov = rs - d;
+        worst = std::max(worst, ov);
+        // Over-relax slightly (0.55 instead of 0.5 of each overlap): converges faster here.
+        const double s = d > 0 ? 0.55 * ov / d : 0.0;
+        sx_ += s * ex;
+        sy_ += s * ey;
+      }
+      walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
+        worst = std::max(worst, ov);
+        sx_ += ov * nx;
+        sy_ += ov * ny;
+      });
+      dx[i] = sx_;
+      dy[i] = sy_;
+    }
+    rep.iterations = it;
+    rep.worst_overlap_rel = worst / def.diameter;
+    if (rep.worst_overlap_rel <= def.tolerance) break;
+    double moved = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved)
+    for (std::size_t i = 0; i < n; ++i) {
+      g.x[i] += dx[i];
+      g.y[i] += dy[i];
+      const double ex = g.x[i] - xr[i], ey = g.y[i] - yr[i];
+      moved = std::max(moved, ex * ex + ey * ey);
+    }
+    need_build = moved > 0.25 * skin * skin;
+  }
+  std::fill(g.vx.begin(), g.vx.end(), 0.0);
+  std::fill(g.vy.begin(), g.vy.end(), 0.0);
+  return rep;
+}
+
+}  // namespace af

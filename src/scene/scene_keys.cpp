@@ -1,0 +1,102 @@
+#include "scene/scene_keys.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace af {
+
+double mean_radius(const GrainsDef& g) { return 0.5 * g.diameter; }
+
+double effective_stiffness(const SceneDef& s) {
+  if (s.grains.stiffness > 0.0) return s.grains.stiffness;
+  // (choice) k follows the injection pressure so that overlaps stay near 2% of d (MODEL.md 2).
+  return 300.0 * s.cell.gap * std::max(s.gas.injection_pressure, 1.0e5);
+}
+
+double grid_spacing(const SceneDef& s) {
+  return s.gas.dx > 0.0 ? s.gas.dx : 3.0 * s.grains.diameter;
+}
+
+double kappa_cap(const SceneDef& s) {
+  return s.gas.kappa_cap > 0.0 ? s.gas.kappa_cap : s.cell.gap * s.cell.gap / 12.0;
+}
+
+std::vector<SceneKey> scene_keys(SceneDef& d) {
+  auto num = [](std::string name, double* p, double lo, double hi, std::string unit, std::string doc,
+                bool lo_excl = false) {
+    return SceneKey{std::move(name), p, lo, hi, lo_excl, {}, std::move(unit), std::move(doc)};
+  };
+  auto in = [](std::string name, int* p, double lo, double hi, std::string unit, std::string doc) {
+    return SceneKey{std::move(name), p, lo, hi, false, {}, std::move(unit), std::move(doc)};
+  };
+  auto flag = [](std::string name, bool* p, std::string doc) {
+    return SceneKey{std::move(name), p, 0, 0, false, {}, "", std::move(doc)};
+  };
+  auto pick = [](std::string name, std::string* p, std::vector<std::string> c, std::string doc) {
+    return SceneKey{std::move(name), p, 0, 0, false, std::move(c), "", std::move(doc)};
+  };
+  return {
+      num("cell.width", &d.cell.width, 0, 10, "m", "W, width across the cell (x)", true),
+      num("cell.length", &d.cell.length, 0, 10, "m", "L, inlet (y = 0) to outlet (y = L)", true),
+      num("cell.gap", &d.cell.gap, 0, 0.1, "m", "h, gap between the plates", true),
+
+      pick("grains.mode", &d.grains.mode, {"moving", "frozen"}, "frozen grains never move"),
+      num("grains.diameter", &d.grains.diameter, 0, 0.01, "m", "mean grain diameter", true),
+      num("grains.polydispersity", &d.grains.polydispersity, 0, 0.5, "",
+          "half-width of the uniform diameter distribution, relative"),
+      num("grains.density", &d.grains.density, 0, 1e5, "kg/m^3", "rho_m, grain material", true),
+      num("grains.rho_s0", &d.grains.rho_s0, 0, kRhoSMax, "",
+          "initial 3D solid fraction (2/3 of the area fraction); below rho_s_max = 0.60", true),
+      num("grains.stiffness", &d.grains.stiffness, 0, 1e9, "N/m",
+          "contact stiffness k; 0 = 300 h max(P_I, 1e5 Pa)"),
+      num("grains.restitution", &d.grains.restitution, 0, 1, "", "normal restitution e", true),
+      num("grains.steps_per_contact", &d.grains.steps_per_contact, 5, 1e6, "",
+          "n in dt = t_c / n (t_c of the lightest pair)"),
+      num("grains.skin", &d.grains.skin, 0, 2, "", "Verlet skin / mean diameter", true),
+      num("grains.packing_tolerance", &d.grains.packing_tolerance, 0, 0.1, "",
+          "worst initial overlap / mean diameter", true),
+      num("grains.initial_speed", &d.grains.initial_speed, 0, 100, "m/s",
+          "amplitude of random initial velocities"),
+
+      flag("plates.friction", &d.plates.friction, "Janssen + Coulomb plate friction"),
+      num("plates.gamma", &d.plates.gamma, 0, 10, "", "Coulomb coefficient with the plates"),
+      num("plates.gamma_lambda", &d.plates.gamma_lambda, 0, 100, "", "gamma x lambda (Janssen)"),
+      num("plates.gravity", &d.plates.gravity, 0, 1000, "m/s^2", "gravity into the bottom plate"),
+      pick("plates.stress", &d.plates.stress, {"column", "sphere"},
+           "P_par normalisation: column sum|F_I|/(2 pi a h), sphere sum|F_I|/(4 pi a^2)"),
+
+      pick("gas.mode", &d.gas.mode, {"off", "linear", "full"},
+           "off: no gas; linear: D0 = kappa P0/(phi mu); full: the paper's Eq. 1"),
+      num("gas.p0", &d.gas.p0, 0, 1e9, "Pa", "P0, initial and outlet pressure", true),
+      num("gas.injection_pressure", &d.gas.injection_pressure, 0, 1e9, "Pa",
+          "P_I, inlet overpressure above P0"),
+      num("gas.ramp_time", &d.gas.ramp_time, 0, 1e3, "s", "linear ramp of the inlet overpressure"),
+      num("gas.viscosity", &d.gas.viscosity, 0, 1e3, "Pa s", "mu", true),
+      num("gas.dx", &d.gas.dx, 0, 1, "m", "grid spacing; 0 = 3 mean diameters"),
+      num("gas.kappa_cap", &d.gas.kappa_cap, 0, 1, "m^2", "permeability cap; 0 = h^2/12"),
+      num("gas.rho_s_floor", &d.gas.rho_s_floor, 0, 1, "",
+          "rho_s clamp in F_f = -V grad P / rho_s", true),
+      pick("gas.solver", &d.gas.solver, {"explicit", "implicit"}, "pressure time stepping"),
+      num("gas.theta", &d.gas.theta, 0.5, 1, "", "implicit theta (1 backward Euler, 0.5 CN)"),
+      num("gas.tolerance", &d.gas.tolerance, 0, 1e-2, "", "implicit relative residual", true),
+      num("gas.safety", &d.gas.safety, 0, 1, "", "explicit sub-step / stability limit", true),
+      in("gas.update_interval", &d.gas.update_interval, 1, 1e6, "", "grain steps per gas update"),
+      flag("gas.inlet_open", &d.gas.inlet_open, "false seals the inlet"),
+      flag("gas.outlet_open", &d.gas.outlet_open, "false seals the outlet"),
+
+      num("run.end_time", &d.run.end_time, 0, 1e3, "s", "simulated time", true),
+      num("run.output_interval", &d.run.output_interval, 0, 1e3, "s",
+          "simulated time between outputs", true),
+      SceneKey{"run.seed", &d.run.seed, 0, 0, false, {}, "", "random seed (packing, velocities)"},
+      flag("run.dump_fields", &d.run.dump_fields, "write fields/*.npy at every output"),
+
+      flag("render.enabled", &d.render.enabled, "write density and pressure frames"),
+      in("render.long_side_px", &d.render.long_side_px, 64, 8192, "px", "frame long side"),
+      pick("render.density_source", &d.render.density_source, {"grains", "grid"},
+           "density frames from the grains or the grid's rho_s"),
+      flag("render.movie", &d.render.movie, "encode movies with ffmpeg at the end of run"),
+      num("render.movie_fps", &d.render.movie_fps, 0, 240, "1/s", "movie frame rate", true),
+  };
+}
+
+}  // namespace af

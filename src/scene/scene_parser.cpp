@@ -1,0 +1,267 @@
+#include "scene/scene_parser.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "scene/scene_keys.hpp"
+
+namespace af {
+namespace {
+
+// Where each key's value came from, so that validation errors can point at the line.
+using Origins = std::map<std::string, std::string>;
+
+std::string where(const std::string& file, const toml::source_region& src) {
+  return file + ":" + std::to_string(src.begin.line);
+}
+
+std::string describe_allowed(const SceneKey& key) {
+  std::ostringstream os;
+  if (std::holds_alternative<double*>(key.target) || std::holds_alternative<int*>(key.target)) {
+    os << (std::holds_alternative<int*>(key.target) ? "an integer" : "a number");
+    os << " in " << (key.min_exclusive ? "(" : "[") << key.min << ", " << key.max << "]";
+    if (!key.unit.empty()) os << " " << key.unit;
+  } else if (std::holds_alternative<bool*>(key.target)) {
+    os << "true or false";
+  } else if (std::holds_alternative<std::uint64_t*>(key.target)) {
+    os << "a non-negative integer";
+  } else {
+    os << "one of";
+    for (const auto& c : key.choices) os << " \"" << c << "\"";
+  }
+  return os.str();
+}
+
+[[noreturn]] void fail(const std::string& at, const std::string& key, const std::string& what,
+                       const SceneKey* k) {
+  std::string msg = at + ": key '" + key + "': " + what;
+  if (k) msg += "; allowed: " + describe_allowed(*k);
+  throw SceneError(msg);
+}
+
+bool in_range(const SceneKey& k, double v) {
+  if (!std::isfinite(v)) return false;
+  if (k.min_exclusive ? v <= k.min : v < k.min) return false;
+  return v <= k.max;
+}
+
+// Assigns one TOML value to its key, checking type and range.
+void assign(const SceneKey& k, const toml::node& node, const std::string& at) {
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) {
+          std::optional<double> v;
+          if (auto i = node.as_integer()) v = static_cast<double>(i->get());
+          if (auto f = node.as_floating_point()) v = f->get();
+          if (!v) fail(at, k.name, "wrong type, expected a number", &k);
+          if (!in_range(k, *v)) fail(at, k.name, "value " + std::to_string(*v) + " out of range", &k);
+          *p = *v;
+        } else if constexpr (std::is_same_v<T, int>) {
+          auto i = node.as_integer();
+          if (!i) fail(at, k.name, "wrong type, expected an integer", &k);
+          if (!in_range(k, static_cast<double>(i->get())))
+            fail(at, k.name, "value " + std::to_string(i->get()) + " out of range", &k);
+          *p = static_cast<int>(i->get());
+        } else if constexpr (std::is_same_v<T, bool>) {
+          auto b = node.as_boolean();
+          if (!b) fail(at, k.name, "wrong type, expected a boolean", &k);
+          *p = b->get();
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          auto i = node.as_integer();
+          if (!i || i->get() < 0) fail(at, k.name, "wrong type or negative", &k);
+          *p = static_cast<std::uint64_t>(i->get());
+        } else {
+          auto s = node.as_string();
+          if (!s) fail(at, k.name, "wrong type, expected a string", &k);
+          bool ok = false;
+          for (const auto& c : k.choices) ok = ok || c == s->get();
+          if (!ok) fail(at, k.name, "value \"" + s->get() + "\" not allowed", &k);
+          *p = s->get();
+        }
+      },
+      k.target);
+}
+
+const SceneKey* find_key(const std::vector<SceneKey>& keys, const std::string& name) {
+  for (const auto& k : keys)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+void apply_table(SceneDef& def, const toml::table& root, const std::string& file,
+                 Origins& origins) {
+  auto keys = scene_keys(def);
+  for (const auto& [section, node] : root) {
+    const std::string sec(section.str());
+    const auto* table = node.as_table();
+    if (!table)
+      throw SceneError(where(file, node.source()) + ": key '" + sec +
+                       "': expected a section such as [cell], [grains], [plates], [gas], [run], "
+                       "[render]");
+    for (const auto& [name, value] : *table) {
+      const std::string full = sec + "." + std::string(name.str());
+      const SceneKey* k = find_key(keys, full);
+      if (!k) {
+        throw SceneError(where(file, value.source()) + ": unknown key '" + full +
+                         "' (see `aerofrac keys` for every key)");
+      }
+      assign(*k, value, where(file, value.source()));
+      origins[full] = where(file, value.source());
+    }
+  }
+}
+
+void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
+  const auto eq = kv.find('=');
+  const std::string at = "--set " + kv;
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(at + ": expected key=value, e.g. --set gas.injection_pressure=1.5e5");
+  const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  auto keys = scene_keys(def);
+  const SceneKey* k = find_key(keys, key);
+  if (!k) throw SceneError(at + ": unknown key '" + key + "' (see `aerofrac keys`)");
+  toml::table t;
+  try {
+    t = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    if (!std::holds_alternative<std::string*>(k->target))
+      fail(at, key, "'" + value + "' is not a valid value", k);
+    t = toml::table{{"v", value}};  // bare words are strings: --set gas.solver=implicit
+  }
+  if (std::holds_alternative<std::string*>(k->target) && !t["v"].is_string())
+    t = toml::table{{"v", value}};
+  assign(*k, *t.get("v"), at);
+  origins[key] = at;
+}
+
+std::string origin_of(const Origins& o, const std::string& key) {
+  auto it = o.find(key);
+  return it == o.end() ? std::string("built-in default") : it->second;
+}
+
+// Checks that involve several keys; single-key ranges were checked on assignment.
+void validate(const SceneDef& d, const Origins& o) {
+  const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
+  auto bad = [&](const std::string& key, const std::string& what) {
+    throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
+  };
+  if (d.cell.width < 2.0 * d_max || d.cell.length < 2.0 * d_max)
+    bad("cell.width", "the cell (" + std::to_string(d.cell.width) + " x " +
+                          std::to_string(d.cell.length) +
+                          " m) is too small for two of the largest grains (d_max = " +
+                          std::to_string(d_max) + " m)");
+  if (d.grains.diameter * (1.0 + d.grains.polydispersity) > d.cell.gap * 10.0)
+    bad("grains.diameter", "grains must be smaller than ten plate gaps");
+  const double dx = grid_spacing(d);
+  if (d.gas.mode != "off" && (dx > 0.5 * d.cell.width || dx > 0.5 * d.cell.length))
+    bad("gas.dx", "the gas grid needs at least 2 cells across the cell (dx = " +
+                      std::to_string(dx) + " m)");
+  if (d.gas.mode != "off" && dx < d.grains.diameter)
+    bad("gas.dx", "must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
+                      " m): the cloud-in-cell deposit needs several grains per cell");
+  const double n_grains = (1.5 * d.grains.rho_s0) * d.cell.width * d.cell.length /
+                          (M_PI * 0.25 * d.grains.diameter * d.grains.diameter);
+  if (n_grains > 5.0e7)
+    bad("cell.width", "the scene would hold " + std::to_string(static_cast<long long>(n_grains)) +
+                          " grains; at most 5e7 fit in memory here");
+}
+
+SceneDef finish(SceneDef def, Origins& origins, const std::vector<std::string>& overrides) {
+  for (const auto& kv : overrides) apply_override(def, kv, origins);
+  validate(def, origins);
+  return def;
+}
+
+}  // namespace
+
+SceneDef load_scene_text(const std::string& text, const std::string& name,
+                         const std::vector<std::string>& overrides) {
+  SceneDef def = default_scene_def();
+  Origins origins;
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(name + ":" + std::to_string(e.source().begin.line) +
+                     ": malformed TOML: " + std::string(e.description()));
+  }
+  apply_table(def, root, name, origins);
+  return finish(def, origins, overrides);
+}
+
+SceneDef load_scene(const std::optional<std::filesystem::path>& file,
+                    const std::vector<std::string>& overrides) {
+  if (!file) {
+    Origins origins;
+    return finish(default_scene_def(), origins, overrides);
+  }
+  std::FILE* f = std::fopen(file->c_str(), "rb");
+  if (!f) throw SceneError(file->string() + ": cannot open the scene file");
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  return load_scene_text(text, file->string(), overrides);
+}
+
+std::string resolved_scene_toml(const SceneDef& def_in) {
+  SceneDef def = def_in;
+  std::ostringstream os;
+  os << "# aerofrac resolved scene: every key with the value this run used\n";
+  std::string section;
+  for (const auto& k : scene_keys(def)) {
+    const auto dot = k.name.find('.');
+    const std::string sec = k.name.substr(0, dot), key = k.name.substr(dot + 1);
+    if (sec != section) {
+      os << (section.empty() ? "" : "\n") << "[" << sec << "]\n";
+      section = sec;
+    }
+    os << key << " = ";
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, double>) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.17g", *p);
+            std::string s = buf;
+            if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+            os << s;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            os << (*p ? "true" : "false");
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            os << '"' << *p << '"';
+          } else {
+            os << *p;
+          }
+        },
+        k.target);
+    os << "  # " << (k.unit.empty() ? "" : k.unit + ", ") << k.doc << "\n";
+  }
+  return os.str();
+}
+
+std::string scene_keys_markdown() {
+  SceneDef def = default_scene_def();
+  std::ostringstream os;
+  os << "| key | default | unit | allowed | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& k : scene_keys(def)) {
+    os << "| `" << k.name << "` | ";
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, bool>) os << (*p ? "true" : "false");
+          else if constexpr (std::is_same_v<T, std::string>) os << '"' << *p << '"';
+          else os << *p;
+        },
+        k.target);
+    os << " | " << k.unit << " | " << describe_allowed(k) << " | " << k.doc << " |\n";
+  }
+  return os.str();
+}
+
+}  // namespace af
