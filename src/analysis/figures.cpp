@@ -1,0 +1,578 @@
+#include "analysis/figures.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <ostream>
+#include <system_error>
+
+namespace af::analysis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Fig. 5 divides by sqrt(P_I / 1e5 Pa) rather than sqrt(P_I in Pa) so that the scaled tip stays
+// in centimetres and equals Y_t itself at P_I = 1e5 Pa.
+constexpr double kPressureRef = 1e5;
+
+bool same_pressure(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+
+std::string temp_name(const fs::path& p) {
+  // The pid keeps two figure commands writing into one folder from sharing a temporary.
+  return p.string() + ".tmp." + std::to_string(::getpid());
+}
+
+bool write_atomic(const fs::path& path, const std::string& text, std::ostream& log) {
+  const fs::path tmp = temp_name(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      log << "aerofrac figures: cannot write " << tmp.string() << "\n";
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    log << "aerofrac figures: cannot rename " << tmp.string() << " to " << path.string() << ": "
+        << ec.message() << "\n";
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        else
+          out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// Shortest text that reads back to the same double; JSON has no NaN, so null.
+std::string json_number(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : "null";
+}
+
+std::string gnuplot_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string pressure_label(double p) {
+  return fmt::format("{:g} kPa", p / 1e3);
+}
+
+// Value of metric v at time x, or NaN. For k_mean, a 0 on either side of x means "no finger
+// yet" there, so no value.
+double sample(const std::vector<double>& t, const std::vector<double>& v, double x,
+              bool positive_only) {
+  if (t.empty() || !(x >= t.front() && x <= t.back())) return kNaN;
+  auto it = std::lower_bound(t.begin(), t.end(), x);
+  std::size_t k = static_cast<std::size_t>(it - t.begin());
+  auto ok = [&](double a) { return std::isfinite(a) && (!positive_only || a > 0.0); };
+  if (t[k] == x) return ok(v[k]) ? v[k] : kNaN;
+  if (!ok(v[k - 1]) || !ok(v[k])) return kNaN;
+  double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
+  return v[k - 1] + w * (v[k] - v[k - 1]);
+}
+
+struct LinePlot {
+  std::string id;    // fig4
+  std::string stem;  // fig4_tip
+  std::string title;
+  std::string ylabel;
+  std::string column;  // CSV value column prefix, with its unit
+  Metric metric;
+  std::function<double(double p)> scale;  // SI value -> plotted value, for a P_I
+  bool window_lines = false;
+  std::string note;
+  std::string key = "top left";  // where the curves are not
+};
+
+}  // namespace
+
+std::optional<std::vector<RunData>> load_runs(const std::vector<fs::path>& dirs,
+                                              std::string* error) {
+  std::vector<RunData> runs;
+  for (const fs::path& d : dirs) {
+    auto r = read_run(d, error);
+    if (!r) return std::nullopt;
+    runs.push_back(std::move(*r));
+  }
+  std::stable_sort(runs.begin(), runs.end(), [](const RunData& a, const RunData& b) {
+    if (a.injection_pressure != b.injection_pressure)
+      return a.injection_pressure < b.injection_pressure;
+    if (a.seed != b.seed) return a.seed < b.seed;
+    return a.dir.string() < b.dir.string();
+  });
+  return runs;
+}
+
+std::vector<PressureGroup> group_by_pressure(const std::vector<RunData>& runs) {
+  std::vector<PressureGroup> groups;
+  for (const RunData& r : runs) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const PressureGroup& g) {
+      return same_pressure(g.injection_pressure, r.injection_pressure);
+    });
+    if (it == groups.end()) {
+      groups.push_back(PressureGroup{r.injection_pressure, {}});
+      it = groups.end() - 1;
+    }
+    it->runs.push_back(&r);
+  }
+  std::sort(groups.begin(), groups.end(), [](const PressureGroup& a, const PressureGroup& b) {
+    return a.injection_pressure < b.injection_pressure;
+  });
+  for (PressureGroup& g : groups)
+    std::stable_sort(g.runs.begin(), g.runs.end(),
+                     [](const RunData* a, const RunData* b) { return a->seed < b->seed; });
+  return groups;
+}
+
+SeedStats seed_stats(const PressureGroup& g, Metric m) {
+  SeedStats s;
+  s.seeds = static_cast<int>(g.runs.size());
+  if (g.runs.empty()) return s;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (const RunData* r : g.runs) {
+    if (r->t.empty()) return s;
+    lo = std::max(lo, r->t.front());
+    hi = std::min(hi, r->t.back());
+  }
+  const bool k = m == Metric::k_mean;
+  auto values = [&](const RunData& r) -> const std::vector<double>& {
+    return k ? r.k_mean : r.tip_y;
+  };
+  std::vector<double> v(g.runs.size());
+  for (double t : g.runs.front()->t) {
+    if (t < lo || t > hi) continue;
+    bool ok = true;
+    for (std::size_t i = 0; i < g.runs.size() && ok; ++i) {
+      v[i] = sample(g.runs[i]->t, values(*g.runs[i]), t, k);
+      ok = std::isfinite(v[i]);
+    }
+    if (!ok) continue;
+    double sum = 0.0, mn = v[0], mx = v[0];
+    for (double x : v) {
+      sum += x;
+      mn = std::min(mn, x);
+      mx = std::max(mx, x);
+    }
+    double mean = sum / v.size();
+    double var = 0.0;
+    for (double x : v) var += (x - mean) * (x - mean);
+    s.t.push_back(t);
+    s.mean.push_back(mean);
+    s.min.push_back(mn);
+    s.max.push_back(mx);
+    s.stddev.push_back(v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0);
+  }
+  return s;
+}
+
+std::string find_program(const std::string& name) {
+  if (name.empty()) return {};
+  if (name.find('/') != std::string::npos)
+    return ::access(name.c_str(), X_OK) == 0 ? name : std::string();
+  const char* path = std::getenv("PATH");
+  std::string p = path ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t colon = p.find(':', start);
+    std::string dir = p.substr(start, colon - start);
+    if (dir.empty()) dir = ".";
+    std::string cand = dir + "/" + name;
+    std::error_code ec;
+    if (fs::is_regular_file(cand, ec) && ::access(cand.c_str(), X_OK) == 0) return cand;
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return {};
+}
+
+namespace {
+
+// Draws `script` in `dir` into `png` through a temporary file. False, with a message, on failure.
+bool run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& script,
+                 const std::string& png, std::ostream& log) {
+  const fs::path final_png = dir / png;
+  const std::string tmp = fs::path(temp_name(final_png)).filename().string();
+  const std::string cmd = "cd " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) +
+                          " -e " + shell_quote("outfile='" + tmp + "'") + " " + shell_quote(script);
+  log.flush();
+  int status = std::system(cmd.c_str());
+  std::error_code ec;
+  const fs::path tmp_path = dir / tmp;
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (status "
+        << status << ")\n";
+    fs::remove(tmp_path, ec);
+    return false;
+  }
+  if (!fs::is_regular_file(tmp_path, ec) || fs::file_size(tmp_path, ec) == 0) {
+    log << "aerofrac figures: gnuplot wrote no image for " << (dir / script).string() << "\n";
+    fs::remove(tmp_path, ec);
+    return false;
+  }
+  fs::rename(tmp_path, final_png, ec);
+  if (ec) {
+    log << "aerofrac figures: cannot rename " << tmp_path.string() << ": " << ec.message() << "\n";
+    fs::remove(tmp_path, ec);
+    return false;
+  }
+  return true;
+}
+
+struct PlotOutcome {
+  FigureRecord record;
+  bool write_failed = false;
+  bool plot_failed = false;
+};
+
+PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>& groups,
+                           const BetaFit& beta, const FiguresOptions& opt,
+                           const std::string& gnuplot, std::ostream& log) {
+  PlotOutcome o;
+  o.record.id = lp.id;
+  o.record.png = lp.stem + ".png";
+  o.record.csv = lp.stem + ".csv";
+  o.record.script = lp.stem + ".gp";
+  o.record.note = lp.note;
+
+  std::string csv =
+      fmt::format("group,P_I_Pa,t_ms,{0}_mean,{0}_min,{0}_max,{0}_std,seeds\n", lp.column);
+  std::vector<std::string> labels;
+  for (const PressureGroup& g : groups) {
+    if (!(lp.scale(g.injection_pressure) > 0.0 && std::isfinite(lp.scale(g.injection_pressure))))
+      continue;
+    SeedStats s = seed_stats(g, lp.metric);
+    if (s.t.empty()) continue;
+    const double f = lp.scale(g.injection_pressure);
+    const int gi = static_cast<int>(labels.size());
+    for (std::size_t i = 0; i < s.t.size(); ++i)
+      csv += fmt::format("{},{:.10g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", gi,
+                         g.injection_pressure, s.t[i] * 1e3, s.mean[i] * f, s.min[i] * f,
+                         s.max[i] * f, s.stddev[i] * f, s.seeds);
+    std::string label = "P_I = " + pressure_label(g.injection_pressure);
+    if (s.seeds > 1) label += fmt::format(" ({} seeds)", s.seeds);
+    labels.push_back(label);
+  }
+
+  std::string gp;
+  gp += fmt::format(
+      "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
+      "#   gnuplot {0}.gp\n"
+      "# Data: {0}.csv, one block of rows per injection pressure (column 'group'): the mean over\n"
+      "# seeds (line) and, where there are several seeds, their min-max band.\n",
+      lp.stem);
+  gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.png\"\n", lp.stem);
+  gp += "set terminal pngcairo size 1000,700 enhanced font \"DejaVu Sans,12\"\n";
+  gp += "set output outfile\n";
+  gp += "set datafile separator comma\n";
+  gp += "set grid\nset key " + lp.key + "\n";
+  gp += "set xlabel \"t (ms)\"\n";
+  gp += "set ylabel " + gnuplot_string(lp.ylabel) + "\n";
+  std::string title = lp.title;
+  if (lp.window_lines && beta.ok) {
+    title += fmt::format("\nbeta = {:.3f} +- {:.3f} (Y_t ~ P_I^beta, fitted over dashed window)",
+                         beta.beta, beta.beta_uncertainty);
+    gp += fmt::format("# The window of the fit of beta (figures.json).\n");
+    gp += fmt::format(
+        "set arrow 1 from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc "
+        "rgb \"gray40\"\n",
+        beta.t_begin * 1e3, beta.t_begin * 1e3);
+    gp += fmt::format(
+        "set arrow 2 from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc "
+        "rgb \"gray40\"\n",
+        beta.t_end * 1e3, beta.t_end * 1e3);
+  }
+  gp += "set title " + gnuplot_string(title) + " noenhanced\n";
+  gp += fmt::format("ngroups = {}\n", labels.size());
+  if (!labels.empty()) {
+    gp += fmt::format("array label[{}] = [", labels.size());
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      gp += (i ? ", " : "") + gnuplot_string(labels[i]);
+    gp += "]\n";
+    // Rows of other groups evaluate to NaN, which gnuplot skips.
+    gp += fmt::format(
+        "plot for [g=0:ngroups-1] \"{0}.csv\" skip 1 using 3:(column(1)==g ? column(5) : NaN):"
+        "(column(1)==g ? column(6) : NaN) \\\n"
+        "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
+        "     for [g=0:ngroups-1] \"{0}.csv\" skip 1 using 3:(column(1)==g ? column(4) : NaN) \\\n"
+        "       with lines lw 2 lc g+1 title label[g+1] noenhanced\n",
+        lp.stem);
+  }
+
+  const fs::path dir = opt.out_dir;
+  if (!write_atomic(dir / o.record.csv, csv, log) ||
+      !write_atomic(dir / o.record.script, gp, log)) {
+    o.write_failed = true;
+    o.record.note = "could not write its files";
+    return o;
+  }
+  if (labels.empty()) {
+    o.record.note = "no data to draw: " + lp.note;
+    log << "aerofrac figures: " << lp.stem << ": no run has data for it; CSV and script written, "
+        << "no image\n";
+    return o;
+  }
+  if (gnuplot.empty()) {
+    o.plot_failed = true;
+    o.record.note = "gnuplot not found: run `gnuplot " + o.record.script + "` in this folder";
+    return o;
+  }
+  if (!run_gnuplot(gnuplot, dir, o.record.script, o.record.png, log)) {
+    o.plot_failed = true;
+    o.record.note = "gnuplot failed: " + lp.note;
+    return o;
+  }
+  o.record.drawn = true;
+  return o;
+}
+
+}  // namespace
+
+FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
+                            std::ostream& log) {
+  FiguresResult res;
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec || !fs::is_directory(opt.out_dir)) {
+    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
+    res.exit_code = 1;
+    return res;
+  }
+  std::vector<std::string> warnings;
+  for (const RunData& r : runs)
+    for (const std::string& w : r.warnings) warnings.push_back(w);
+
+  std::vector<PressureGroup> groups = group_by_pressure(runs);
+  for (const PressureGroup& g : groups) {
+    for (std::size_t i = 1; i < g.runs.size(); ++i)
+      if (g.runs[i]->seed == g.runs[i - 1]->seed)
+        warnings.push_back(fmt::format("{} and {} have the same P_I and seed {}: both counted",
+                                       g.runs[i - 1]->dir.string(), g.runs[i]->dir.string(),
+                                       g.runs[i]->seed));
+    double end = 0.0;
+    for (const RunData* r : g.runs) end = std::max(end, r->t.back());
+    for (const RunData* r : g.runs)
+      if (r->t.back() < end)
+        warnings.push_back(fmt::format(
+            "{} ends at t = {:g} s, before other seeds of P_I = {}: the mean over seeds stops "
+            "there",
+            r->dir.string(), r->t.back(), pressure_label(g.injection_pressure)));
+  }
+
+  std::vector<TipCurve> curves;
+  for (const RunData& r : runs)
+    curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
+  res.beta = fit_beta_early(curves, opt.window);
+  if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
+  for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
+
+  std::string gnuplot = find_program(opt.gnuplot);
+  if (gnuplot.empty()) {
+    log << "aerofrac figures: "
+        << (opt.gnuplot.empty() ? std::string("drawing turned off")
+                                : "gnuplot not found (looked for '" + opt.gnuplot +
+                                      "'; on Debian: sudo apt-get install gnuplot-nox)")
+        << ": writing the CSVs and gnuplot scripts only; draw later with `gnuplot FILE.gp` in "
+        << opt.out_dir.string() << "\n";
+  }
+
+  const std::vector<LinePlot> plots = {
+      {"fig4", "fig4_tip", "Most advanced finger tip", "Y_t (cm)", "tip_cm", Metric::tip_y,
+       [](double) { return 100.0; }, true,
+       "Y_t(t), the most advanced finger tip, for each P_I (mean over seeds, min-max band)"},
+      {"fig5", "fig5_tip_scaled", "Finger tip rescaled by sqrt(P_I / 100 kPa)",
+       "Y_t / (P_I / 100 kPa)^{1/2} (cm)", "tip_scaled_cm", Metric::tip_y,
+       [](double p) { return p > 0.0 ? 100.0 / std::sqrt(p / kPressureRef) : kNaN; }, true,
+       "Y_t / sqrt(P_I / 1e5 Pa) against t: the curves collapse when Y_t = sqrt(P_I) f(t)"},
+      {"fig6", "fig6_k_mean", "Mean finger wavenumber <k> (Eq. 4)", "<k> (rad/mm)",
+       "k_mean_rad_per_mm", Metric::k_mean, [](double) { return 1e-3; }, false,
+       "<k>(t) = sum k S(k) / sum S(k) over the rows between the inlet and the tip; times "
+       "without fingers (k_mean = 0) left out",
+       "top right"},
+  };
+  bool write_failed = false, plot_failed = false;
+  for (const LinePlot& lp : plots) {
+    PlotOutcome o = make_line_plot(lp, groups, res.beta, opt, gnuplot, log);
+    write_failed = write_failed || o.write_failed;
+    plot_failed = plot_failed || o.plot_failed;
+    res.figures.push_back(std::move(o.record));
+  }
+  std::vector<FigureRecord> all = opt.extra;
+  all.insert(all.end(), res.figures.begin(), res.figures.end());
+  std::sort(all.begin(), all.end(),
+            [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
+
+  // figures.json
+  const BetaFit& b = res.beta;
+  const EarlyWindow& w = opt.window;
+  std::string j = "{\n";
+  j += "  \"beta_fit\": {\n";
+  j += fmt::format("    \"ok\": {},\n", b.ok ? "true" : "false");
+  if (!b.ok) j += "    \"reason\": " + json_string(b.reason) + ",\n";
+  j += "    \"model\": \"Y_t = A P_I^beta f(t)\",\n";
+  j += "    \"method\": " +
+       json_string(
+           "at each window time, a least-squares line through (log P_I, log Y_t) of every run "
+           "(seeds as separate points) gives beta(t) and its standard error; beta is the mean of "
+           "beta(t) over the window; beta_uncertainty = sqrt(beta_spread^2 + beta_stderr_mean^2), "
+           "beta_spread the standard deviation of beta(t) over the window, beta_stderr_mean the "
+           "mean standard error of beta(t). pooled_beta: one least-squares fit of log Y_t = beta "
+           "log P_I + c(t) over all window times (its stderr ignores the correlation between "
+           "times, so it is too small)") +
+       ",\n";
+  j += fmt::format("    \"beta\": {},\n", b.ok ? json_number(b.beta) : "null");
+  j += fmt::format("    \"beta_uncertainty\": {},\n",
+                   b.ok ? json_number(b.beta_uncertainty) : "null");
+  j += fmt::format("    \"beta_spread\": {},\n", b.ok ? json_number(b.beta_spread) : "null");
+  j += fmt::format("    \"beta_stderr_mean\": {},\n",
+                   b.ok ? json_number(b.beta_stderr_mean) : "null");
+  j += fmt::format("    \"pooled_beta\": {},\n", b.ok ? json_number(b.pooled_beta) : "null");
+  j += fmt::format("    \"pooled_stderr\": {},\n", b.ok ? json_number(b.pooled_stderr) : "null");
+  j += "    \"window\": {\n";
+  j += "      \"rule\": " +
+       json_string(fmt::format(
+           "the first unbroken stretch of output times t (the first run's, others interpolated) "
+           "with {} s <= t <= {} s, inside every run's time range, where every run has 0 < Y_t "
+           "< {} L (L = cell.length of its scene)",
+           w.t_min, w.t_max, w.y_max_fraction)) +
+       ",\n";
+  j += fmt::format("      \"t_min_s\": {},\n", json_number(w.t_min));
+  j += fmt::format("      \"t_max_s\": {},\n", json_number(w.t_max));
+  j += fmt::format("      \"y_max_fraction_of_L\": {},\n", json_number(w.y_max_fraction));
+  j += fmt::format("      \"t_begin_s\": {},\n", b.ok ? json_number(b.t_begin) : "null");
+  j += fmt::format("      \"t_end_s\": {},\n", b.ok ? json_number(b.t_end) : "null");
+  j += fmt::format("      \"times\": {}\n", b.times.size());
+  j += "    },\n";
+  j += fmt::format("    \"runs\": {},\n    \"pressures\": {},\n", b.runs, b.pressures);
+  j += "    \"per_time\": [";
+  for (std::size_t i = 0; i < b.times.size(); ++i)
+    j += fmt::format("{}\n      {{\"t_s\": {}, \"beta\": {}, \"stderr\": {}}}", i ? "," : "",
+                     json_number(b.times[i]), json_number(b.slopes[i]), json_number(b.stderrs[i]));
+  j += b.times.empty() ? "]\n" : "\n    ]\n";
+  j += "  },\n";
+
+  j += "  \"pressures\": [";
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const PressureGroup& g = groups[gi];
+    SeedStats s = seed_stats(g, Metric::tip_y);
+    j += fmt::format("{}\n    {{\"injection_pressure_Pa\": {}, \"seeds\": [", gi ? "," : "",
+                     json_number(g.injection_pressure));
+    for (std::size_t i = 0; i < g.runs.size(); ++i)
+      j += fmt::format("{}{}", i ? ", " : "", g.runs[i]->seed);
+    j += "]";
+    if (!s.t.empty()) {
+      j += fmt::format(
+          ", \"t_end_s\": {}, \"final_tip_y_m\": {{\"mean\": {}, \"min\": {}, \"max\": {}, "
+          "\"std\": {}}}",
+          json_number(s.t.back()), json_number(s.mean.back()), json_number(s.min.back()),
+          json_number(s.max.back()), json_number(s.stddev.back()));
+    }
+    j += "}";
+  }
+  j += groups.empty() ? "],\n" : "\n  ],\n";
+
+  j += "  \"runs\": [";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunData& r = runs[i];
+    double tip_max = *std::max_element(r.tip_y.begin(), r.tip_y.end());
+    j += fmt::format(
+        "{}\n    {{\"dir\": {}, \"injection_pressure_Pa\": {}, \"seed\": {}, \"cell_length_m\": "
+        "{}, \"cell_width_m\": {}, \"rows\": {}, \"t_end_s\": {}, \"final_tip_y_m\": {}, "
+        "\"max_tip_y_m\": {}, \"final_tip_fraction_of_L\": {}, \"final_k_mean_rad_per_m\": {}}}",
+        i ? "," : "", json_string(r.dir.string()), json_number(r.injection_pressure), r.seed,
+        r.length > 0 ? json_number(r.length) : "null", r.width > 0 ? json_number(r.width) : "null",
+        r.t.size(), json_number(r.t.back()), json_number(r.tip_y.back()), json_number(tip_max),
+        r.length > 0 ? json_number(r.tip_y.back() / r.length) : "null",
+        json_number(r.k_mean.back()));
+  }
+  j += runs.empty() ? "],\n" : "\n  ],\n";
+
+  j += "  \"figures\": [";
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const FigureRecord& f = all[i];
+    j += fmt::format(
+        "{}\n    {{\"id\": {}, \"png\": {}, \"csv\": {}, \"script\": {}, \"drawn\": {}, "
+        "\"note\": {}}}",
+        i ? "," : "", json_string(f.id), f.png.empty() ? "null" : json_string(f.png),
+        f.csv.empty() ? "null" : json_string(f.csv),
+        f.script.empty() ? "null" : json_string(f.script), f.drawn ? "true" : "false",
+        json_string(f.note));
+  }
+  j += all.empty() ? "],\n" : "\n  ],\n";
+  j += "  \"warnings\": [";
+  for (std::size_t i = 0; i < warnings.size(); ++i)
+    j += (i ? ",\n    " : "\n    ") + json_string(warnings[i]);
+  j += warnings.empty() ? "]\n" : "\n  ]\n";
+  j += "}\n";
+  if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
+
+  if (b.ok)
+    log << fmt::format(
+        "aerofrac figures: beta = {:.4f} +- {:.4f} (Y_t ~ P_I^beta, {} runs at {} pressures, "
+        "t in [{:g}, {:g}] ms, {} times)\n",
+        b.beta, b.beta_uncertainty, b.runs, b.pressures, b.t_begin * 1e3, b.t_end * 1e3,
+        b.times.size());
+  res.exit_code = (write_failed || plot_failed) ? 1 : 0;
+  return res;
+}
+
+}  // namespace af::analysis

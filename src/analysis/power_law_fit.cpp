@@ -1,0 +1,183 @@
+#include "analysis/power_law_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace af::analysis {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool same_pressure(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+}  // namespace
+
+PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) {
+  if (x.size() != y.size()) throw std::invalid_argument("fit_power_law: x and y differ in length");
+  const std::size_t n = x.size();
+  if (n < 2) throw std::invalid_argument("fit_power_law: needs at least 2 points");
+  std::vector<double> lx(n), ly(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] > 0.0 && y[i] > 0.0))
+      throw std::invalid_argument("fit_power_law: values must be finite and positive");
+    lx[i] = std::log(x[i]);
+    ly[i] = std::log(y[i]);
+  }
+  // Centred sums: log P_I values sit close together, and raw sums of squares would cancel.
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += lx[i];
+    my += ly[i];
+  }
+  mx /= n;
+  my /= n;
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (lx[i] - mx) * (lx[i] - mx);
+    sxy += (lx[i] - mx) * (ly[i] - my);
+  }
+  if (!(sxx > 0.0)) throw std::invalid_argument("fit_power_law: all x are equal");
+  PowerLawFit f;
+  f.points = static_cast<int>(n);
+  f.beta = sxy / sxx;
+  f.prefactor = std::exp(my - f.beta * mx);
+  if (n < 3) {
+    f.beta_stderr = kNaN;
+  } else {
+    double ssr = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double r = ly[i] - my - f.beta * (lx[i] - mx);
+      ssr += r * r;
+    }
+    f.beta_stderr = std::sqrt(ssr / (n - 2) / sxx);
+  }
+  return f;
+}
+
+double interpolate(std::span<const double> t, std::span<const double> v, double x) {
+  if (t.empty() || t.size() != v.size() || !(x >= t.front() && x <= t.back())) return kNaN;
+  auto it = std::lower_bound(t.begin(), t.end(), x);
+  std::size_t k = static_cast<std::size_t>(it - t.begin());
+  if (t[k] == x) return v[k];
+  double t0 = t[k - 1], t1 = t[k];
+  double w = (x - t0) / (t1 - t0);
+  return v[k - 1] + w * (v[k] - v[k - 1]);
+}
+
+BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& window) {
+  BetaFit out;
+  std::vector<const TipCurve*> curves;
+  for (const TipCurve& c : curves_in)
+    if (c.injection_pressure > 0.0 && !c.t.empty() && c.t.size() == c.tip_y.size())
+      curves.push_back(&c);
+  out.runs = static_cast<int>(curves.size());
+  std::vector<double> distinct;
+  for (const TipCurve* c : curves)
+    if (std::none_of(distinct.begin(), distinct.end(),
+                     [&](double p) { return same_pressure(p, c->injection_pressure); }))
+      distinct.push_back(c->injection_pressure);
+  out.pressures = static_cast<int>(distinct.size());
+  if (out.pressures < 2) {
+    out.reason = "needs runs at 2 or more injection pressures (P_I > 0), got " +
+                 std::to_string(out.pressures);
+    return out;
+  }
+
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (const TipCurve* c : curves) {
+    lo = std::max(lo, c->t.front());
+    hi = std::min(hi, c->t.back());
+  }
+  lo = std::max(lo, window.t_min);
+  hi = std::min(hi, window.t_max);
+
+  std::vector<double> p(curves.size()), y(curves.size());
+  for (std::size_t r = 0; r < curves.size(); ++r) p[r] = curves[r]->injection_pressure;
+  bool started = false;
+  // Rows of the pooled fit: y values per window time, in run order.
+  std::vector<std::vector<double>> pooled_y;
+  for (double t : curves.front()->t) {
+    if (t < lo || t > hi) continue;
+    bool usable = true;
+    for (std::size_t r = 0; r < curves.size() && usable; ++r) {
+      const TipCurve& c = *curves[r];
+      y[r] = interpolate(c.t, c.tip_y, t);
+      usable = std::isfinite(y[r]) && y[r] > 0.0 &&
+               (c.length <= 0.0 || y[r] < window.y_max_fraction * c.length);
+    }
+    if (!usable) {
+      if (started) break;
+      continue;
+    }
+    started = true;
+    PowerLawFit f = fit_power_law(p, y);
+    out.times.push_back(t);
+    out.slopes.push_back(f.beta);
+    out.stderrs.push_back(f.beta_stderr);
+    pooled_y.push_back(y);
+  }
+  if (out.times.empty()) {
+    out.reason = "no output time where every run has 0 < Y_t < " +
+                 std::to_string(window.y_max_fraction) + " L within the time window";
+    return out;
+  }
+  const std::size_t nt = out.times.size();
+  out.t_begin = out.times.front();
+  out.t_end = out.times.back();
+
+  double mean = 0.0;
+  for (double s : out.slopes) mean += s;
+  mean /= nt;
+  double var = 0.0;
+  for (double s : out.slopes) var += (s - mean) * (s - mean);
+  out.beta = mean;
+  out.beta_spread = nt > 1 ? std::sqrt(var / (nt - 1)) : 0.0;
+  double se = 0.0;
+  int se_n = 0;
+  for (double s : out.stderrs)
+    if (std::isfinite(s)) {
+      se += s;
+      ++se_n;
+    }
+  out.beta_stderr_mean = se_n > 0 ? se / se_n : kNaN;
+  out.beta_uncertainty = std::sqrt(out.beta_spread * out.beta_spread +
+                                   (se_n > 0 ? out.beta_stderr_mean * out.beta_stderr_mean : 0.0));
+
+  // Pooled fit with one intercept per time: the same runs at every time, so the centred
+  // log P_I is the same at every time.
+  const std::size_t nr = curves.size();
+  double mx = 0.0;
+  std::vector<double> lx(nr);
+  for (std::size_t r = 0; r < nr; ++r) mx += (lx[r] = std::log(p[r]));
+  mx /= nr;
+  double sxx = 0.0;
+  for (std::size_t r = 0; r < nr; ++r) sxx += (lx[r] - mx) * (lx[r] - mx);
+  std::vector<double> my(nt, 0.0);
+  double sxy = 0.0;
+  for (std::size_t k = 0; k < nt; ++k) {
+    for (std::size_t r = 0; r < nr; ++r) my[k] += std::log(pooled_y[k][r]);
+    my[k] /= nr;
+    for (std::size_t r = 0; r < nr; ++r) sxy += (lx[r] - mx) * (std::log(pooled_y[k][r]) - my[k]);
+  }
+  out.pooled_beta = sxy / (sxx * nt);
+  const double dof = static_cast<double>(nr * nt) - nt - 1.0;
+  if (dof > 0) {
+    double ssr = 0.0;
+    for (std::size_t k = 0; k < nt; ++k)
+      for (std::size_t r = 0; r < nr; ++r) {
+        double res = std::log(pooled_y[k][r]) - my[k] - out.pooled_beta * (lx[r] - mx);
+        ssr += res * res;
+      }
+    out.pooled_stderr = std::sqrt(ssr / dof / (sxx * nt));
+  } else {
+    out.pooled_stderr = kNaN;
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace af::analysis

@@ -1,0 +1,73 @@
+#pragma once
+// analysis/ may include core/ and its own headers only.
+#include <span>
+#include <string>
+#include <vector>
+
+namespace af::analysis {
+
+// y = prefactor x^beta, fitted by least squares on (log x, log y).
+struct PowerLawFit {
+  double beta = 0.0;
+  double beta_stderr = 0.0;  // standard error of the slope; NaN with fewer than 3 points
+  double prefactor = 0.0;
+  int points = 0;
+};
+
+// Throws std::invalid_argument when the spans differ in length, hold fewer than 2 points, a value
+// is not finite and positive, or all x are equal.
+PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y);
+
+// One run's tip curve Y_t(t).
+struct TipCurve {
+  double injection_pressure = 0.0;  // Pa, P_I
+  double length = 0.0;              // m, cell length L; <= 0 when unknown
+  std::vector<double> t;            // s, increasing
+  std::vector<double> tip_y;        // m
+};
+
+// Which times count as "early" for beta. A time t counts when t_min <= t <= t_max and every run
+// has 0 < Y_t(t) < y_max_fraction L (runs with unknown L skip the second bound): before that
+// some run has no finger yet, after it the finite cell bends the curves (the paper's Fig. 5).
+// The window is the first unbroken stretch of such times on the time grid.
+struct EarlyWindow {
+  double t_min = 0.0;           // s
+  double t_max = 0.01;          // s; the paper's f(t) is almost linear below 0.01 s
+  double y_max_fraction = 0.8;  // of L
+};
+
+// beta of Y_t ~ P_I^beta at early times, from several runs (seeds of one P_I may repeat).
+//
+// Method. The time grid is the output times of the first curve, restricted to the range every
+// curve covers; the other curves are interpolated linearly onto it. At each window time, all runs'
+// (log P_I, log Y_t) points are fitted by a line: its slope beta(t) and standard error. The
+// result is the mean of beta(t) over the window; its uncertainty combines in quadrature the
+// spread (standard deviation) of beta(t) over the window, which says how far Y_t is from
+// separating as P_I^beta f(t), and the mean standard error of beta(t), which carries the scatter
+// of seeds and pressures about the power law at one time. The latter is not divided by the
+// square root of the number of times: successive times of one run are strongly correlated.
+// A pooled fit log Y = beta log P_I + c(t) with one intercept per time is given beside it.
+struct BetaFit {
+  bool ok = false;
+  std::string reason;  // why ok is false
+  double beta = 0.0;
+  double beta_uncertainty = 0.0;
+  double beta_spread = 0.0;       // standard deviation of beta(t) over the window
+  double beta_stderr_mean = 0.0;  // mean standard error of beta(t)
+  double pooled_beta = 0.0;
+  double pooled_stderr = 0.0;
+  double t_begin = 0.0;  // s, first window time
+  double t_end = 0.0;    // s, last window time
+  int runs = 0;
+  int pressures = 0;            // distinct P_I among the runs used
+  std::vector<double> times;    // s, the window times
+  std::vector<double> slopes;   // beta(t)
+  std::vector<double> stderrs;  // standard error of beta(t); NaN with 2 runs
+};
+
+BetaFit fit_beta_early(std::span<const TipCurve> curves, const EarlyWindow& window = {});
+
+// Linear interpolation of (t, v) at time x; NaN outside [t.front(), t.back()].
+double interpolate(std::span<const double> t, std::span<const double> v, double x);
+
+}  // namespace af::analysis

@@ -1,0 +1,145 @@
+#include "analysis/run_data.hpp"
+
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace af::analysis {
+
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r' || s[b] == '"')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r' || s[e - 1] == '"')) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t comma = line.find(',', start);
+    out.push_back(trim(std::string_view(line).substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool parse_double(const std::string& s, double* v) {
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;  // from_chars refuses a leading '+'
+  auto [p, ec] = std::from_chars(b, e, *v);
+  return ec == std::errc() && p == e;
+}
+
+bool fail(std::string* error, std::string msg) {
+  if (error) *error = std::move(msg);
+  return false;
+}
+
+bool read_scene(const std::filesystem::path& file, RunData& run, std::string* error) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << file.string() << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
+    return fail(error, m.str());
+  }
+  auto number = [&](std::string_view section, std::string_view key) -> std::optional<double> {
+    return tbl[section][key].value<double>();
+  };
+  auto p = number("gas", "injection_pressure");
+  if (!p)
+    return fail(error, file.string() +
+                           ": no number gas.injection_pressure (Pa) under [gas]; the figures "
+                           "group runs by it");
+  run.injection_pressure = *p;
+  if (auto s = tbl["run"]["seed"].value<std::int64_t>()) {
+    run.seed = static_cast<std::uint64_t>(*s);
+  } else {
+    run.warnings.push_back(file.string() + ": no run.seed; taken as 0");
+  }
+  if (auto l = number("cell", "length")) run.length = *l;
+  if (auto w = number("cell", "width")) run.width = *w;
+  return true;
+}
+
+bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* error) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return fail(error, file.string() + ": cannot open");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const bool ends_with_newline = !text.empty() && text.back() == '\n';
+  std::vector<std::string> lines;
+  {
+    std::istringstream ss(text);
+    std::string line;
+    while (std::getline(ss, line)) lines.push_back(line);
+  }
+  if (lines.empty()) return fail(error, file.string() + ": empty, expected a header row");
+  std::vector<std::string> header = split_csv(lines[0]);
+  auto column = [&](const std::string& name) -> int {
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (header[c] == name) return static_cast<int>(c);
+    return -1;
+  };
+  const int ct = column("t"), cy = column("tip_y"), ck = column("k_mean");
+  for (auto [c, name] : {std::pair{ct, "t"}, {cy, "tip_y"}, {ck, "k_mean"}})
+    if (c < 0)
+      return fail(error,
+                  file.string() + ": no column '" + name + "' in the header (" + lines[0] + ")");
+  for (std::size_t l = 1; l < lines.size(); ++l) {
+    const std::string& line = lines[l];
+    if (trim(line).empty()) continue;
+    std::vector<std::string> f = split_csv(line);
+    const std::string where = file.string() + ":" + std::to_string(l + 1);
+    if (f.size() != header.size()) {
+      if (l + 1 == lines.size() && !ends_with_newline && f.size() < header.size()) {
+        run.warnings.push_back(where + ": incomplete last row left out (run still writing?)");
+        break;
+      }
+      return fail(error, where + ": " + std::to_string(f.size()) + " fields, the header has " +
+                             std::to_string(header.size()));
+    }
+    double t, y, k;
+    if (!parse_double(f[ct], &t) || !parse_double(f[cy], &y) || !parse_double(f[ck], &k))
+      return fail(error, where + ": t, tip_y or k_mean is not a number");
+    if (!run.t.empty() && !(t > run.t.back()))
+      return fail(error, where + ": t = " + f[ct] + " does not increase");
+    run.t.push_back(t);
+    run.tip_y.push_back(y);
+    run.k_mean.push_back(k);
+  }
+  if (run.t.empty()) return fail(error, file.string() + ": no data rows below the header");
+  return true;
+}
+
+}  // namespace
+
+std::optional<RunData> read_run(const std::filesystem::path& dir, std::string* error) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    fail(error, dir.string() + ": no such run folder");
+    return std::nullopt;
+  }
+  RunData run;
+  run.dir = dir;
+  for (const char* name : {"scene.toml", "metrics.csv"})
+    if (!std::filesystem::is_regular_file(dir / name, ec)) {
+      fail(error, (dir / name).string() +
+                      ": missing (a run folder holds scene.toml and "
+                      "metrics.csv)");
+      return std::nullopt;
+    }
+  if (!read_scene(dir / "scene.toml", run, error)) return std::nullopt;
+  if (!read_metrics(dir / "metrics.csv", run, error)) return std::nullopt;
+  return run;
+}
+
+}  // namespace af::analysis

@@ -1,0 +1,31 @@
+#pragma once
+// analysis/ may include core/ and its own headers only.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace af::analysis {
+
+// What the figures need from one run folder (the run folder contract of issue A):
+// RUN/scene.toml, the resolved scene, and RUN/metrics.csv, one row per output time.
+struct RunData {
+  std::filesystem::path dir;
+  double injection_pressure = 0.0;  // Pa, gas.injection_pressure (required)
+  std::uint64_t seed = 0;           // run.seed (0 when the scene has none)
+  double length = 0.0;              // m, cell.length; 0 when the scene has none
+  double width = 0.0;               // m, cell.width; 0 when the scene has none
+  std::vector<double> t;            // s
+  std::vector<double> tip_y;        // m
+  std::vector<double> k_mean;       // rad/m; 0 where there were no fingers
+  std::vector<std::string> warnings;
+};
+
+// Reads RUN. Returns nullopt and sets *error to a message naming the file (and line or column)
+// when the folder, a file, a key or a column is missing or a value is malformed. Time must
+// increase strictly. A last line without its newline and with too few fields is taken for a
+// row the run is still writing: it is left out, with a warning.
+std::optional<RunData> read_run(const std::filesystem::path& dir, std::string* error);
+
+}  // namespace af::analysis

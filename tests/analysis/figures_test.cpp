@@ -1,0 +1,292 @@
+#include "analysis/figures.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace af::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("af_analysis_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A run folder like `aerofrac run` writes: Y_t = c sqrt(P_I) (t - t0), capped at 0.9 L, with a
+// seed-dependent factor; <k> falling in time, faster at higher P_I.
+fs::path make_run(const fs::path& root, double p, int seed, double length = 0.03, int rows = 41) {
+  fs::path dir = root / ("p" + std::to_string(static_cast<int>(p)) + "_s" + std::to_string(seed));
+  fs::create_directories(dir);
+  std::ostringstream scene;
+  scene << "[cell]\nwidth = 0.03\nlength = " << length << "\ngap = 0.001\n\n"
+        << "[gas]\np0 = 100000.0\ninjection_pressure = " << p << "\nramp_time = 0.0001\n\n"
+        << "[run]\nend_time = 0.01\noutput_interval = 0.00025\nseed = " << seed << "\n";
+  write_text(dir / "scene.toml", scene.str());
+  std::ostringstream csv;
+  csv << "t,step,kinetic_energy,max_overlap_rel,tip_y,k_mean\n";
+  const double seed_factor = 1.0 + 0.04 * ((seed % 3) - 1);
+  for (int k = 0; k < rows; ++k) {
+    double t = 2.5e-4 * k;
+    double y =
+        std::min(0.9 * length, 2.0 * std::sqrt(p / 1e5) * std::max(0.0, t - 5e-4) * seed_factor);
+    double kk = y > 0 ? 6000.0 * std::exp(-t * p / 1e5 / 0.01) : 0.0;
+    csv.precision(12);
+    csv << t << "," << k * 100 << ",1e-6,0.01," << y << "," << kk << "\n";
+  }
+  write_text(dir / "metrics.csv", csv.str());
+  return dir;
+}
+
+// The number after `"key": ` at its first occurrence.
+double json_value(const std::string& json, const std::string& key) {
+  auto pos = json.find("\"" + key + "\": ");
+  if (pos == std::string::npos) return std::nan("");
+  return std::stod(json.substr(pos + key.size() + 4));
+}
+
+bool is_png(const fs::path& p) {
+  std::string s = read_text(p);
+  return s.size() > 100 && s.compare(1, 3, "PNG") == 0;
+}
+
+// Runs `aerofrac figures ARGS...` through the real CLI registration.
+int run_cli(std::vector<std::string> args, std::string* err = nullptr) {
+  CLI::App app("aerofrac");
+  int exit_code = 0;
+  app::register_figures_command(app, exit_code);
+  args.insert(args.begin(), "figures");
+  std::vector<const char*> argv = {"aerofrac"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  ::testing::internal::CaptureStderr();
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    exit_code = app.exit(e);
+  }
+  std::string e = ::testing::internal::GetCapturedStderr();
+  if (err) *err = e;
+  return exit_code;
+}
+
+TEST(ReadRun, ReadsSceneAndMetrics) {
+  TempDir tmp("read");
+  fs::path dir = make_run(tmp.path(), 1.5e5, 4);
+  std::string error;
+  auto run = read_run(dir, &error);
+  ASSERT_TRUE(run) << error;
+  EXPECT_DOUBLE_EQ(run->injection_pressure, 1.5e5);
+  EXPECT_EQ(run->seed, 4u);
+  EXPECT_DOUBLE_EQ(run->length, 0.03);
+  EXPECT_EQ(run->t.size(), 41u);
+  EXPECT_DOUBLE_EQ(run->t[4], 1e-3);
+  EXPECT_GT(run->tip_y.back(), 0.0);
+}
+
+TEST(ReadRun, IncompleteLastRowOfARunningRunIsLeftOut) {
+  TempDir tmp("partial");
+  fs::path dir = make_run(tmp.path(), 1e5, 1);
+  std::ofstream(dir / "metrics.csv", std::ios::app) << "0.0105,4200";  // no newline yet
+  std::string error;
+  auto run = read_run(dir, &error);
+  ASSERT_TRUE(run) << error;
+  EXPECT_EQ(run->t.size(), 41u);
+  ASSERT_EQ(run->warnings.size(), 1u);
+  EXPECT_NE(run->warnings[0].find("metrics.csv:43"), std::string::npos) << run->warnings[0];
+}
+
+TEST(ReadRun, EachKindOfBadInputNamesItsFile) {
+  TempDir tmp("bad");
+  std::string error;
+  EXPECT_FALSE(read_run(tmp.path() / "nope", &error));
+  EXPECT_NE(error.find("nope"), std::string::npos);
+
+  fs::path dir = make_run(tmp.path(), 1e5, 1);
+  fs::remove(dir / "metrics.csv");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("metrics.csv"), std::string::npos) << error;
+
+  dir = make_run(tmp.path(), 2e5, 1);
+  write_text(dir / "metrics.csv", "t,step,tip_y\n0,0,0\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("metrics.csv"), std::string::npos) << error;
+  EXPECT_NE(error.find("'k_mean'"), std::string::npos) << error;
+
+  write_text(dir / "metrics.csv", "t,tip_y,k_mean\n0,0,0\n0.001,abc,0\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("metrics.csv:3"), std::string::npos) << error;
+
+  write_text(dir / "metrics.csv", "t,tip_y,k_mean\n0.001,0,0\n0.001,0,0\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("does not increase"), std::string::npos) << error;
+
+  write_text(dir / "metrics.csv", "t,tip_y,k_mean\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("no data rows"), std::string::npos) << error;
+
+  dir = make_run(tmp.path(), 3e5, 1);
+  write_text(dir / "scene.toml", "[gas]\np0 = 1e5\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("scene.toml"), std::string::npos) << error;
+  EXPECT_NE(error.find("gas.injection_pressure"), std::string::npos) << error;
+
+  write_text(dir / "scene.toml", "[gas\ninjection_pressure = 1e5\n");
+  EXPECT_FALSE(read_run(dir, &error));
+  EXPECT_NE(error.find("scene.toml:1"), std::string::npos) << error;
+}
+
+TEST(SeedStats, MeanAndSpreadOverSeeds) {
+  TempDir tmp("seeds");
+  std::vector<fs::path> dirs = {make_run(tmp.path(), 1e5, 0), make_run(tmp.path(), 1e5, 1),
+                                make_run(tmp.path(), 1e5, 2), make_run(tmp.path(), 2e5, 1)};
+  std::string error;
+  auto runs = load_runs(dirs, &error);
+  ASSERT_TRUE(runs) << error;
+  auto groups = group_by_pressure(*runs);
+  ASSERT_EQ(groups.size(), 2u);
+  ASSERT_EQ(groups[0].runs.size(), 3u);
+  SeedStats s = seed_stats(groups[0], Metric::tip_y);
+  ASSERT_EQ(s.t.size(), 41u);
+  // Seed factors 0.96, 1.0, 1.04 at t = 2.5 ms: Y = 2 x 2e-3 x factor.
+  EXPECT_NEAR(s.mean[10], 4e-3, 1e-12);
+  EXPECT_NEAR(s.min[10], 4e-3 * 0.96, 1e-12);
+  EXPECT_NEAR(s.max[10], 4e-3 * 1.04, 1e-12);
+  EXPECT_NEAR(s.stddev[10], 4e-3 * 0.04, 1e-12);
+  // k_mean is 0 until the finger appears (t > 0.5 ms): those times are left out.
+  SeedStats k = seed_stats(groups[0], Metric::k_mean);
+  EXPECT_EQ(k.t.size(), 41u - 3u);
+  EXPECT_DOUBLE_EQ(k.t.front(), 7.5e-4);
+}
+
+TEST(FiguresCommand, WritesFiguresAndTheFittedBeta) {
+  TempDir tmp("cli");
+  std::vector<std::string> args;
+  for (double p : {0.5e5, 1e5, 1.5e5, 2e5, 2.5e5, 3e5})
+    for (int seed : {1, 2, 3}) args.push_back(make_run(tmp.path() / "runs", p, seed).string());
+  const fs::path out = tmp.path() / "figs";
+  args.push_back("--out");
+  args.push_back(out.string());
+  const bool have_gnuplot = !find_program("gnuplot").empty();
+  std::string err;
+  int code = run_cli(args, &err);
+  EXPECT_EQ(code, have_gnuplot ? 0 : 1) << err;
+
+  for (const char* stem : {"fig4_tip", "fig5_tip_scaled", "fig6_k_mean"}) {
+    EXPECT_GT(fs::file_size(out / (std::string(stem) + ".csv")), 100u) << stem;
+    std::string gp = read_text(out / (std::string(stem) + ".gp"));
+    EXPECT_NE(gp.find(std::string(stem) + ".csv"), std::string::npos) << stem;
+    if (have_gnuplot) {
+      EXPECT_TRUE(is_png(out / (std::string(stem) + ".png"))) << stem;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+
+  std::string json = read_text(out / "figures.json");
+  EXPECT_NEAR(json_value(json, "beta"), 0.5, 1e-6) << json.substr(0, 2000);
+  EXPECT_LT(json_value(json, "beta_uncertainty"), 0.05);
+  // Window: after the 0.5 ms delay, and before the fastest run (P_I = 3e5 Pa, seed factor 1.04:
+  // Y = 2 sqrt(3) 1.04 (t - 0.5 ms)) reaches 0.8 x 3 cm at 7.16 ms; outputs every 0.25 ms.
+  EXPECT_GT(json_value(json, "t_begin_s"), 5e-4);
+  EXPECT_NEAR(json_value(json, "t_end_s"), 7.0e-3, 1e-9);
+  EXPECT_NE(json.find("\"seeds\": [1, 2, 3]"), std::string::npos);
+  EXPECT_NE(json.find("\"id\": \"fig2\""), std::string::npos);
+
+  // Fig. 5 collapses: the scaled tips at one time agree across P_I before the cap.
+  std::string fig5 = read_text(out / "fig5_tip_scaled.csv");
+  std::istringstream lines(fig5);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("group,P_I_Pa,t_ms,tip_scaled_cm_mean", 0), 0u) << line;
+  int checked = 0;
+  while (std::getline(lines, line)) {
+    double g, p, t, mean;
+    char c;
+    std::istringstream ls(line);
+    ls >> g >> c >> p >> c >> t >> c >> mean;
+    if (std::abs(t - 5.0) < 1e-9) {
+      EXPECT_NEAR(mean, 100 * 2.0 * 4.5e-3, 1e-6) << line;  // cm
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 6);
+}
+
+TEST(FiguresCommand, WithoutGnuplotStillWritesDataAndScripts) {
+  TempDir tmp("nognuplot");
+  std::vector<std::string> args = {make_run(tmp.path(), 1e5, 1).string(),
+                                   make_run(tmp.path(), 2e5, 1).string(),
+                                   "--out",
+                                   (tmp.path() / "figs").string(),
+                                   "--gnuplot",
+                                   "/nonexistent/gnuplot"};
+  std::string err;
+  EXPECT_EQ(run_cli(args, &err), 1);
+  EXPECT_NE(err.find("gnuplot not found"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(tmp.path() / "figs" / "fig4_tip.csv"));
+  EXPECT_TRUE(fs::exists(tmp.path() / "figs" / "fig4_tip.gp"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "figs" / "fig4_tip.png"));
+  std::string json = read_text(tmp.path() / "figs" / "figures.json");
+  EXPECT_NEAR(json_value(json, "beta"), 0.5, 1e-6);
+  EXPECT_NE(json.find("\"drawn\": false"), std::string::npos);
+}
+
+TEST(FiguresCommand, BadInputExitsWithTwoAndNamesTheFile) {
+  TempDir tmp("clibad");
+  fs::path good = make_run(tmp.path(), 1e5, 1);
+  fs::path out = tmp.path() / "figs";
+  std::string err;
+  EXPECT_EQ(
+      run_cli({good.string(), (tmp.path() / "missing").string(), "--out", out.string()}, &err), 2);
+  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+
+  fs::path bad = make_run(tmp.path(), 2e5, 1);
+  write_text(bad / "metrics.csv", "t,k_mean\n0,0\n");
+  EXPECT_EQ(run_cli({good.string(), bad.string(), "--out", out.string()}, &err), 2);
+  EXPECT_NE(err.find((bad / "metrics.csv").string()), std::string::npos) << err;
+  EXPECT_NE(err.find("tip_y"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out / "figures.json"));  // nothing written on bad input
+
+  fs::path nometrics = make_run(tmp.path(), 3e5, 1);
+  fs::remove(nometrics / "metrics.csv");
+  EXPECT_EQ(run_cli({nometrics.string(), "--out", out.string()}, &err), 2);
+  EXPECT_NE(err.find((nometrics / "metrics.csv").string()), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace af::analysis
