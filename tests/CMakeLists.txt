@@ -1,5 +1,9 @@
 # Tests: one GoogleTest binary per component folder.
-foreach(sub render analysis)
+set(AF_TEST_DIRS physics render analysis cli)
+if(AEROFRAC_LIBS_ONLY)
+  set(AF_TEST_DIRS physics)
+endif()
+foreach(sub ${AF_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -1,1 +1,2 @@
-# filled in by its component
+add_library(af_io STATIC atomic_file.cpp)
+target_link_libraries(af_io PUBLIC af_core)

@@ -1,0 +1,285 @@
+// Grain engine against oracles: analytic collisions, an O(N^2) contact search, energy
+// conservation, the stick/slip rule, the packing's density.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/rng.hpp"
+#include "coupling/simulation.hpp"
+#include "grains/contacts.hpp"
+#include "grains/grain_system.hpp"
+#include "grains/packing.hpp"
+#include "scene/scene_def.hpp"
+
+namespace af {
+namespace {
+
+GrainStore two_grains(double r1, double r2, double m1, double m2, double gap, double v) {
+  GrainStore g;
+  g.resize(2);
+  g.x = {0.01, 0.01 + r1 + r2 + gap};
+  g.y = {0.01, 0.01};
+  g.radius = {r1, r2};
+  g.mass = {m1, m2};
+  g.vx = {v, -v};
+  return g;
+}
+
+struct Collision {
+  double restitution, contact_time;
+};
+
+// Runs a head-on collision; contact start and end are found by linear interpolation of the
+// overlap between steps.
+Collision collide(double k, double e, double r1, double r2, double m1, double m2, double n) {
+  const double meff = m1 * m2 / (m1 + m2);
+  const auto law = SpringDashpot::from_restitution(k, e);
+  const double tc = contact_time(k, law.two_zeta_sqrt_k * std::sqrt(meff), meff);
+  const double dt = tc / n, v = 0.1;
+  GrainSystemDef def;
+  def.walls = {1.0, 1.0};
+  def.law = law;
+  def.skin = 0.5 * (r1 + r2);
+  GrainSystem s(def, two_grains(r1, r2, m1, m2, 0.5 * v * dt * 3.3, v));
+  auto overlap = [&] {
+    const auto& g = s.store();
+    return g.radius[0] + g.radius[1] - std::abs(g.x[1] - g.x[0]);
+  };
+  auto vrel = [&] {
+    const auto& g = s.store();
+    const std::size_t a = g.id[0] == 0 ? 0 : 1, b = 1 - a;
+    return g.vx[b] - g.vx[a];
+  };
+  const double v_in = -2.0 * v;
+  double t = 0, t_start = -1, t_end = -1, prev = overlap();
+  for (int it = 0; it < 100000 && t_end < 0; ++it) {
+    s.prepare();
+    s.compute_forces();
+    s.kick_drift(dt);
+    t += dt;
+    const double ov = overlap();
+    if (t_start < 0 && prev <= 0 && ov > 0) t_start = t - dt * ov / (ov - prev);
+    if (t_start >= 0 && prev > 0 && ov <= 0) t_end = t - dt * ov / (ov - prev);
+    prev = ov;
+  }
+  return {std::abs(vrel() / v_in), t_end - t_start};
+}
+
+// The leapfrog dashpot sees v(n-1/2), half a step late: the error in e and t_c is first order
+// in dt (about 3.6% in e and 1.8% in t_c at the default n = 20, printed below). The 1% match is
+// asserted at n = 100, and the error must fall with dt.
+TEST(Contacts, HeadOnRestitutionAndContactTimeMatchAnalytic) {
+  const double k = 6e4, m = 2.5e-8;
+  {
+    const Collision c20 = collide(k, 0.5, 70e-6, 70e-6, m, m, 20.0);
+    const Collision c40 = collide(k, 0.5, 70e-6, 70e-6, m, m, 40.0);
+    const double tc = contact_time(k, 2 * SpringDashpot::zeta_from_restitution(0.5) * std::sqrt(k * m / 2), m / 2);
+    std::printf("head-on e=0.5: n=20 e %.4f t_c err %.2f%%; n=40 e %.4f t_c err %.2f%%\n", c20.restitution,
+                100 * (c20.contact_time / tc - 1), c40.restitution, 100 * (c40.contact_time / tc - 1));
+    EXPECT_LT(std::abs(c40.restitution - 0.5), std::abs(c20.restitution - 0.5));
+  }
+  for (double e : {0.5, 0.9}) {
+    for (double mass_ratio : {1.0, 0.6}) {
+      const double m2 = m * mass_ratio;
+      const Collision c = collide(k, e, 70e-6, 65e-6, m, m2, 100.0);
+      const double meff = m * m2 / (m + m2);
+      const double zeta = SpringDashpot::zeta_from_restitution(e);
+      const double eta = 2 * zeta * std::sqrt(k * meff);
+      EXPECT_NEAR(c.restitution, e, 0.01 * e) << "e=" << e << " ratio=" << mass_ratio;
+      EXPECT_NEAR(c.contact_time, contact_time(k, eta, meff), 0.01 * contact_time(k, eta, meff));
+    }
+  }
+}
+
+// Brute-force oracle: every pair and every wall, O(N^2).
+void brute_force(const GrainStore& g, const Walls& w, const SpringDashpot& law,
+                 std::vector<double>& fx, std::vector<double>& fy) {
+  const std::size_t n = g.size();
+  fx.assign(n, 0.0), fy.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+      const double d = std::sqrt(dx * dx + dy * dy), rs = g.radius[i] + g.radius[j];
+      if (d >= rs) continue;
+      const double nx = dx / d, ny = dy / d;
+      const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
+      const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+      const double f = law.elastic(rs - d) + law.damping(vn, meff);
+      fx[i] += f * nx, fy[i] += f * ny;
+    }
+    w.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
+      const double f = law.elastic(ov) + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
+      fx[i] += f * nx, fy[i] += f * ny;
+    });
+  }
+}
+
+TEST(CellList, ContactSetAndForcesEqualBruteForceOnRandomPolydisperseSets) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Rng rng(seed);
+    const double W = 3e-3, L = 2e-3;
+    const std::size_t n = 400;
+    GrainStore g;
+    g.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      g.radius[i] = rng.uniform(30e-6, 110e-6);  // strongly polydisperse
+      g.x[i] = rng.uniform(0.0, W);              // some grains overlap the walls
+      g.y[i] = rng.uniform(0.0, L);
+      g.vx[i] = rng.uniform(-0.1, 0.1), g.vy[i] = rng.uniform(-0.1, 0.1);
+      g.mass[i] = 1e-8 * (1 + rng.uniform());
+    }
+    const double skin = 20e-6;
+    // Neighbour list against the O(N^2) set of pairs within r_i + r_j + skin.
+    CellList cells;
+    double rmax = *std::max_element(g.radius.begin(), g.radius.end());
+    cells.build(g.x.data(), g.y.data(), n, W, L, 2 * rmax + skin);
+    NeighborList nl;
+    nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::set<std::uint32_t> list(nl.index.begin() + nl.offset[i], nl.index.begin() + nl.offset[i + 1]);
+      std::set<std::uint32_t> brute;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], c = g.radius[i] + g.radius[j] + skin;
+        if (j != i && dx * dx + dy * dy < c * c) brute.insert(static_cast<std::uint32_t>(j));
+      }
+      ASSERT_EQ(list, brute) << "grain " << i << " seed " << seed;
+      ASSERT_EQ(list.size(), nl.offset[i + 1] - nl.offset[i]) << "duplicates in the list";
+    }
+    // Forces through the system (which also re-sorts the grains) against brute force.
+    const auto law = SpringDashpot::from_restitution(1e4, 0.5);
+    GrainSystemDef def;
+    def.walls = {W, L};
+    def.law = law;
+    def.skin = skin;
+    GrainSystem s(def, g);
+    s.prepare();
+    s.compute_forces();
+    std::vector<double> fx, fy;
+    brute_force(s.store(), def.walls, law, fx, fy);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double scale = 1e-12 * (std::abs(fx[i]) + std::abs(fy[i]) + 1e-6);
+      ASSERT_NEAR(s.store().fx[i], fx[i], scale);
+      ASSERT_NEAR(s.store().fy[i], fy[i], scale);
+    }
+  }
+}
+
+// Total energy (kinetic at the synchronised velocity + elastic) of an elastic, frictionless
+// packing of colliding grains over a fixed simulated time.
+double energy_drift(double steps_per_contact, long steps) {
+  SceneDef sc;
+  sc.cell.width = sc.cell.length = 4e-3;
+  sc.gas.mode = "off";
+  sc.plates.friction = false;
+  sc.grains.restitution = 1.0;
+  sc.grains.steps_per_contact = steps_per_contact;
+  sc.grains.initial_speed = 0.3;
+  sc.render.enabled = false;
+  Simulation sim(sc);
+  GrainSystem& s = sim.grains();
+  auto& g = s.store();
+  std::vector<double> vx0, vy0;
+  auto energy = [&](bool first) {
+    // E(n) = KE of (v(n-1/2) + v(n+1/2)) / 2 + elastic energy at x(n).
+    s.prepare();
+    s.compute_forces();
+    const double pe = s.elastic_energy();
+    vx0 = g.vx, vy0 = g.vy;
+    s.kick_drift(sim.dt());
+    double ke = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double ux = 0.5 * (vx0[i] + g.vx[i]), uy = 0.5 * (vy0[i] + g.vy[i]);
+      ke += 0.5 * g.mass[i] * (ux * ux + uy * uy);
+    }
+    (void)first;
+    return ke + pe;
+  };
+  const double e0 = energy(true);
+  double worst = 0;
+  for (long k = 1; k < steps; ++k) {
+    if (k % 50 == 0) {
+      worst = std::max(worst, std::abs(energy(false) - e0) / e0);
+    } else {
+      s.prepare(), s.compute_forces(), s.kick_drift(sim.dt());
+    }
+  }
+  return worst;
+}
+
+TEST(Integrator, ElasticPackingConservesEnergySecondOrder) {
+  const double d1 = energy_drift(20.0, 10000);
+  const double d2 = energy_drift(40.0, 20000);
+  EXPECT_LT(d1, 0.01) << "energy drift over 1e4 steps at the default step";
+  EXPECT_LT(d2, d1) << "drift must shrink when dt is halved";
+  const double order = std::log2(d1 / d2);
+  RecordProperty("energy_drift_default", std::to_string(d1));
+  RecordProperty("energy_drift_half", std::to_string(d2));
+  RecordProperty("observed_order", std::to_string(order));
+  std::printf("energy drift: %.3e at dt, %.3e at dt/2, observed order %.2f\n", d1, d2, order);
+  EXPECT_GT(order, 1.5) << "leapfrog is second order";
+}
+
+TEST(PlateFriction, SticksBelowFmaxThenAcceleratesByExcessForce) {
+  const double a = 70e-6, h = 1e-3, rho = 2500.0, m = rho * 2.0 / 3.0 * M_PI * a * a * h;
+  GrainStore g;
+  g.resize(1);
+  g.x = {0.005}, g.y = {0.005}, g.radius = {a}, g.mass = {m};
+  GrainSystemDef def;
+  def.walls = {0.01, 0.01};
+  def.law = SpringDashpot::from_restitution(1e4, 0.5);
+  def.skin = 1e-5;
+  def.friction = true;
+  def.plate = PlateFriction::make(true, 0.5, 4.0, rho, 9.81, h);
+  GrainSystem s(def, g);
+  const double fmax = def.plate.f_max(a, 0.0);
+  ASSERT_NEAR(fmax, 0.5 * M_PI * a * a * rho * 9.81 * h, 1e-20);
+  const double dt = 1e-7;
+  // Below F_max, along a diagonal: the grain stays exactly at rest.
+  std::vector<double> fx = {0.6 * fmax}, fy = {0.6 * fmax};
+  for (int k = 0; k < 1000; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  EXPECT_EQ(s.store().vx[0], 0.0);
+  EXPECT_EQ(s.store().vy[0], 0.0);
+  EXPECT_EQ(s.store().x[0], 0.005);
+  // Above: it accelerates by (|F| - F_max) / m along F.
+  const double f = 3.0 * fmax;
+  fx = {f * 0.6}, fy = {f * 0.8};
+  const int steps = 1000;
+  for (int k = 0; k < steps; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  const double v = std::hypot(s.store().vx[0], s.store().vy[0]);
+  const double expect = (f - fmax) / m * dt * steps;
+  EXPECT_NEAR(v, expect, 1e-9 * expect);
+  EXPECT_NEAR(s.store().vy[0] / s.store().vx[0], 0.8 / 0.6, 1e-12);
+  // Force removed: friction stops it and it stays stopped (no reversal).
+  fx = {0.0}, fy = {0.0};
+  for (int k = 0; k < 3 * steps; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  EXPECT_EQ(s.store().vx[0], 0.0);
+  EXPECT_EQ(s.store().vy[0], 0.0);
+}
+
+TEST(Packing, ReachesRhoS0HomogeneousWithSmallOverlap) {
+  SceneDef sc;  // the default scene's packing
+  sc.render.enabled = false;
+  Simulation sim(sc);
+  const SimulationInfo& info = sim.info();
+  EXPECT_NEAR(info.rho_s_mean, sc.grains.rho_s0, 0.005 * sc.grains.rho_s0);
+  EXPECT_LE(info.packing.worst_overlap_rel, sc.grains.packing_tolerance);
+  // About 7 grains per grid cell: Poisson positions would give 0.37; the stratified packing
+  // gives about 0.054 on cells of 3 d.
+  EXPECT_LT(info.rho_s_fluctuation_interior, 0.07);
+  std::printf("packing: %zu grains, rho_s %.5f, worst overlap %.2e d, fluctuation %.4f (interior %.4f)\n",
+              info.grains, info.rho_s_mean, info.packing.worst_overlap_rel, info.rho_s_fluctuation,
+              info.rho_s_fluctuation_interior);
+  // Every grain inside the cell.
+  for (std::size_t i = 0; i < info.grains; ++i) {
+    const auto& g = sim.grains().store();
+    ASSERT_GE(g.x[i], 0.0);
+    ASSERT_LE(g.x[i], sc.cell.width);
+  }
+}
+
+}  // namespace
+}  // namespace af

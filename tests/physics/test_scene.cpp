@@ -1,0 +1,88 @@
+// Bad scenes: each kind gets its own message naming the file, line and key.
+#include <gtest/gtest.h>
+
+#include "scene/scene_parser.hpp"
+
+namespace af {
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    load_scene_text(text, "bad.toml", sets);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, DefaultsAreMODELValues) {
+  const SceneDef d = load_scene(std::nullopt, {});
+  EXPECT_EQ(d.grains.rho_s0, 0.42);
+  EXPECT_EQ(d.gas.viscosity, 18e-3);
+  EXPECT_EQ(d.plates.gamma_lambda, 4.0);
+  EXPECT_DOUBLE_EQ(effective_stiffness(d), 300 * 1e-3 * 2e5);
+  EXPECT_DOUBLE_EQ(grid_spacing(d), 3 * 140e-6);
+}
+
+TEST(Scene, OverridesAndResolvedRoundTrip) {
+  const SceneDef d = load_scene_text("[gas]\ninjection_pressure = 1.5e5\nsolver = \"implicit\"\n",
+                                     "ok.toml", {"run.seed=7", "gas.theta=0.5"});
+  EXPECT_EQ(d.gas.injection_pressure, 1.5e5);
+  EXPECT_EQ(d.gas.solver, "implicit");
+  EXPECT_EQ(d.run.seed, 7u);
+  EXPECT_EQ(d.gas.theta, 0.5);
+  const std::string resolved = resolved_scene_toml(d);
+  const SceneDef back = load_scene_text(resolved, "resolved.toml");
+  EXPECT_EQ(resolved_scene_toml(back), resolved);
+  EXPECT_NE(resolved.find("injection_pressure = 150000"), std::string::npos);
+}
+
+TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
+  const std::string malformed = error_of("[gas\nmode = 1\n");
+  EXPECT_NE(malformed.find("bad.toml:1"), std::string::npos) << malformed;
+  EXPECT_NE(malformed.find("malformed TOML"), std::string::npos) << malformed;
+
+  const std::string unknown = error_of("[gas]\n\nviscosty = 1.0\n");
+  EXPECT_NE(unknown.find("bad.toml:3"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key 'gas.viscosty'"), std::string::npos) << unknown;
+
+  const std::string section = error_of("[solver]\nx = 1\n");
+  EXPECT_NE(section.find("unknown key 'solver.x'"), std::string::npos) << section;
+
+  const std::string type = error_of("[run]\nseed = \"abc\"\n");
+  EXPECT_NE(type.find("bad.toml:2"), std::string::npos) << type;
+  EXPECT_NE(type.find("key 'run.seed': wrong type"), std::string::npos) << type;
+
+  const std::string range = error_of("[grains]\nrho_s0 = 0.65\n");
+  EXPECT_NE(range.find("bad.toml:2"), std::string::npos) << range;
+  EXPECT_NE(range.find("key 'grains.rho_s0': value 0.650000 out of range"), std::string::npos) << range;
+  EXPECT_NE(range.find("allowed: a number in (0, 0.6]"), std::string::npos) << range;
+
+  const std::string negative = error_of("[gas]\nviscosity = -1\n");
+  EXPECT_NE(negative.find("key 'gas.viscosity'"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("out of range"), std::string::npos) << negative;
+
+  const std::string choice = error_of("[gas]\nsolver = \"magic\"\n");
+  EXPECT_NE(choice.find("value \"magic\" not allowed; allowed: one of \"explicit\" \"implicit\""),
+            std::string::npos) << choice;
+
+  const std::string small = error_of("[cell]\nwidth = 1e-4\n");
+  EXPECT_NE(small.find("bad.toml:2: key 'cell.width': the cell"), std::string::npos) << small;
+  EXPECT_NE(small.find("too small"), std::string::npos) << small;
+
+  const std::string set_nan = error_of("", {"gas.p0=abc"});
+  EXPECT_NE(set_nan.find("--set gas.p0=abc: key 'gas.p0': 'abc' is not a valid value"), std::string::npos)
+      << set_nan;
+  const std::string set_unknown = error_of("", {"gas.nothing=1"});
+  EXPECT_NE(set_unknown.find("unknown key 'gas.nothing'"), std::string::npos) << set_unknown;
+
+  try {
+    load_scene(std::filesystem::path("/nonexistent/scene.toml"), {});
+    FAIL() << "a missing file must be refused";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: cannot open"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace af
