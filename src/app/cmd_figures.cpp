@@ -1,11 +1,17 @@
 // `aerofrac figures RUN... --out DIR`: the paper's figures from finished (or running) run folders.
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/figures.hpp"
 #include "app/commands.hpp"
+#include "render/montage.hpp"
 
 namespace af::app {
 
@@ -16,22 +22,51 @@ struct FiguresArgs {
   std::string out;
   analysis::EarlyWindow window;
   std::string gnuplot = "gnuplot";
+  std::vector<double> montage_times;  // s
 };
 
-// TODO(montage): figs. 2 and 3 (density and pressure montages) come from the renderer's
-// af::render::make_montage, declared in src/render/montage.hpp once it lands. Until then they
-// are recorded in figures.json as not drawn, and the message says so.
+// Figs. 2 and 3 from the frames the runs wrote (the renderer's montage). One row per P_I: the
+// first seed of each, since a montage of every seed would bury the pressure trend. Columns:
+// the given times, else five times evenly spread up to the end of the shortest run. A run
+// without frames (render.enabled = false) leaves the montage undrawn, with a message; that is not
+// an error of the command.
 std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::RunData>& runs,
-                                                  const std::string& out_dir) {
+                                                  std::vector<double> times,
+                                                  const std::filesystem::path& out_dir) {
+  std::vector<std::filesystem::path> dirs;
+  double t_end = std::numeric_limits<double>::infinity();
+  for (const analysis::PressureGroup& g : analysis::group_by_pressure(runs)) {
+    dirs.push_back(g.runs.front()->dir);
+    for (const analysis::RunData* r : g.runs) t_end = std::min(t_end, r->t.back());
+  }
+  if (times.empty())
+    for (int c = 1; c <= 5; ++c) times.push_back(t_end * c / 5.0);
   std::vector<analysis::FigureRecord> out;
-  for (auto [id, what] : {std::pair{"fig2", "density"}, {"fig3", "pressure"}}) {
+  for (auto [id, kind, png] : {std::tuple{"fig2", "density", "fig2_density.png"},
+                               {"fig3", "pressure", "fig3_pressure.png"}}) {
     analysis::FigureRecord r;
     r.id = id;
-    r.note = std::string("TODO: the ") + what +
-             " montage needs the renderer's make_montage (src/render/montage.hpp), not built in "
-             "yet";
-    std::cerr << "aerofrac figures: " << id << " (" << what
-              << " montage) not made: the renderer's montage is not built in yet\n";
+    r.png = png;
+    std::string error;
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    try {
+      r.drawn = render::make_montage(dirs, times, kind, out_dir / png, &error);
+    } catch (const std::exception& e) {
+      r.drawn = false;
+      error = e.what();
+    }
+    std::string when;
+    for (double t : times) when += (when.empty() ? "" : ", ") + fmt::format("{:g}", t * 1e3);
+    if (r.drawn) {
+      r.note = std::string(kind) +
+               " montage: one row per P_I (first seed), columns at t = " + when + " ms";
+    } else {
+      r.png.clear();
+      r.note = std::string(kind) + " montage not made: " + error;
+      std::cerr << "aerofrac figures: " << id << " (" << kind << " montage) not made: " << error
+                << "\n";
+    }
     out.push_back(std::move(r));
   }
   return out;
@@ -60,6 +95,10 @@ void register_figures_command(CLI::App& app, int& exit_code) {
                   "The fit window ends once a run's Y_t reaches this fraction of the cell length")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--montage-times", args->montage_times,
+                  "Times (s, comma-separated) of the montage columns (figs. 2 and 3); default: "
+                  "five times evenly spread up to the end of the shortest run")
+      ->delimiter(',');
   cmd->add_option("--gnuplot", args->gnuplot,
                   "gnuplot program (name in PATH or path); empty: write CSVs and scripts only")
       ->capture_default_str();
@@ -83,7 +122,7 @@ void register_figures_command(CLI::App& app, int& exit_code) {
     opt.out_dir = args->out;
     opt.window = args->window;
     opt.gnuplot = args->gnuplot;
-    opt.extra = make_montages(*runs, args->out);
+    opt.extra = make_montages(*runs, args->montage_times, opt.out_dir);
     analysis::FiguresResult res = analysis::write_figures(*runs, opt, std::cerr);
     exit_code = res.exit_code;
   });

@@ -4,6 +4,7 @@ add_executable(analysis_tests
   power_law_fit_test.cpp
   figures_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/cmd_figures.cpp)
-target_link_libraries(analysis_tests PRIVATE af_analysis CLI11::CLI11 GTest::gtest_main)
+# cmd_figures.cpp draws figs. 2 and 3 with the renderer's montage.
+target_link_libraries(analysis_tests PRIVATE af_analysis af_render CLI11::CLI11 fmt::fmt GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(analysis_tests DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "render/frame_series.hpp"
 
 namespace af::analysis {
 namespace {
@@ -225,7 +226,9 @@ TEST(FiguresCommand, WritesFiguresAndTheFittedBeta) {
   EXPECT_GT(json_value(json, "t_begin_s"), 5e-4);
   EXPECT_NEAR(json_value(json, "t_end_s"), 7.0e-3, 1e-9);
   EXPECT_NE(json.find("\"seeds\": [1, 2, 3]"), std::string::npos);
+  // No frames in these runs: the montages are recorded as not drawn, which is not an error.
   EXPECT_NE(json.find("\"id\": \"fig2\""), std::string::npos);
+  EXPECT_NE(json.find("density montage not made"), std::string::npos);
 
   // Fig. 5 collapses: the scaled tips at one time agree across P_I before the cap.
   std::string fig5 = read_text(out / "fig5_tip_scaled.csv");
@@ -245,6 +248,53 @@ TEST(FiguresCommand, WritesFiguresAndTheFittedBeta) {
     }
   }
   EXPECT_EQ(checked, 6);
+}
+
+// Writes RUN/frames for every metrics row of a run made by make_run, as `aerofrac run` does.
+void write_frames(const fs::path& run, int rows, double p) {
+  render::RenderDef def;
+  def.long_side_px = 128;
+  def.density_from_grid = true;
+  render::FrameSeries frames(def, run / "frames");
+  Field2D rho(24, 24, 0.03 / 24, 0.03 / 24, 0.42), pn(24, 24, 0.03 / 24, 0.03 / 24, 0.0);
+  std::vector<double> x = {0.01}, y = {0.01}, r = {70e-6};
+  for (int k = 0; k < rows; ++k) {
+    for (int j = 0; j < std::min(k, 24); ++j) rho(12, j) = 0.05;  // a growing finger
+    render::FrameInput in;
+    in.width_m = 0.03;
+    in.length_m = 0.03;
+    in.time_s = 2.5e-4 * k;
+    in.injection_pressure = p;
+    in.grains = {x, y, r};
+    in.solid_fraction = &rho;
+    in.pressure_norm = &pn;
+    frames.write(k, in);
+  }
+}
+
+TEST(FiguresCommand, DrawsTheMontagesFromTheRunsFrames) {
+  TempDir tmp("montage");
+  std::vector<std::string> args;
+  try {
+    for (double p : {1e5, 2e5}) {
+      fs::path run = make_run(tmp.path(), p, 1, 0.03, 9);
+      write_frames(run, 9, p);
+      args.push_back(run.string());
+    }
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "no OSMesa context here: " << e.what();
+  }
+  const fs::path out = tmp.path() / "figs";
+  for (const char* a : {"--out", out.c_str(), "--montage-times", "0.0005,0.001,0.002"})
+    args.push_back(a);
+  std::string err;
+  int code = run_cli(args, &err);
+  EXPECT_EQ(code, find_program("gnuplot").empty() ? 1 : 0) << err;
+  EXPECT_TRUE(is_png(out / "fig2_density.png")) << err;
+  EXPECT_TRUE(is_png(out / "fig3_pressure.png")) << err;
+  std::string json = read_text(out / "figures.json");
+  EXPECT_NE(json.find("\"png\": \"fig2_density.png\""), std::string::npos) << json;
+  EXPECT_NE(json.find("columns at t = 0.5, 1, 2 ms"), std::string::npos) << json;
 }
 
 TEST(FiguresCommand, WithoutGnuplotStillWritesDataAndScripts) {
