@@ -2,8 +2,11 @@
 // render/ may include core/ and its own headers only: never grains/, gas/, coupling/ or app/.
 // No GL call outside src/render/.
 #include <filesystem>
+#include <iosfwd>
 #include <memory>
 #include <span>
+#include <string>
+#include <string_view>
 
 #include "core/field2d.hpp"
 
@@ -34,10 +37,25 @@ struct FrameInput {
   const Field2D* pressure_norm = nullptr;   // (P - P0) / P_I, nominally in [0, 1]
 };
 
+// Milliseconds spent in the last write(), both frame kinds together.
+struct FrameTiming {
+  double draw_ms = 0.0;      // GL passes, up to glFinish
+  double readback_ms = 0.0;  // glReadPixels and the row flip into the frame
+  double decorate_ms = 0.0;  // axes, text and colour bar (CPU)
+  double png_ms = 0.0;       // encoding and writing the PNGs
+};
+
 // Writes RUN/frames/density_NNNNN.png and RUN/frames/pressure_NNNNN.png (the latter only when
 // pressure_norm is given), NNNNN = output index. Files are written to a temporary name and
 // renamed. The constructor makes the OSMesa context and throws std::runtime_error with a
 // clear message when it cannot.
+//
+// Frames: inlet (y = 0) along the top edge of the plot, y growing downward. Density: white =
+// empty, grey at the initial packing, black at rho_s / rho_s0 >= 1.5. With density_from_grid
+// but no solid_fraction given, the grains are drawn. One thread at a time per FrameSeries;
+// LP_NUM_THREADS is read by llvmpipe once per process, so the first FrameSeries's `threads`
+// holds for the process. Each PNG records its layout in tEXt chunks ("aerofrac:plot", ...),
+// which make_montage reads.
 class FrameSeries {
  public:
   FrameSeries(const RenderDef& def, std::filesystem::path frames_dir);
@@ -45,16 +63,30 @@ class FrameSeries {
   FrameSeries(const FrameSeries&) = delete;
   FrameSeries& operator=(const FrameSeries&) = delete;
 
+  // Throws std::invalid_argument for a bad FrameInput (non-positive cell, spans of different
+  // lengths) and std::runtime_error for GL or file errors.
   void write(int output_index, const FrameInput& in);
+
+  const FrameTiming& last_timing() const;
+  std::string renderer() const;  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core...)"
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
+// FRAMES_DIR/KIND_NNNNN.png, KIND "density" or "pressure".
+std::filesystem::path frame_path(const std::filesystem::path& frames_dir, std::string_view kind,
+                                 int output_index);
+
 // Encodes RUN/frames/{density,pressure}_*.png into RUN/density.mp4 and RUN/pressure.mp4 with
 // ffmpeg (H.264, yuv420p). Returns false and prints a clear message when ffmpeg is missing or
 // fails; never throws for that.
-bool encode_movies(const std::filesystem::path& run_dir, double fps);
+//
+// ffmpeg is looked up on PATH; each movie is written to NAME.mp4.tmp and renamed. An empty
+// series (no pressure frames in a run without gas) is skipped with a note; the result is true
+// when at least one movie was made and none failed. Messages go to `log`.
+bool encode_movies(const std::filesystem::path& run_dir, double fps, std::ostream& log);
+bool encode_movies(const std::filesystem::path& run_dir, double fps);  // log = std::cerr
 
 }  // namespace af::render

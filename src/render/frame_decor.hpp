@@ -1,0 +1,43 @@
+#pragma once
+// Axes, ticks, colour bars and titles, drawn on the CPU around a plot area that is already in
+// the image. Shared by the frames and the montage, so both read the same.
+#include <string>
+#include <vector>
+
+#include "render/colormap.hpp"
+#include "render/font.hpp"
+#include "render/image.hpp"
+#include "render/layout.hpp"
+
+namespace af::render {
+
+struct AxisStyle {
+  int font_px = 12, label_px = 13, line_px = 1, tick_px = 5, gap_px = 3;
+};
+AxisStyle axis_style(const FrameLayout& l);
+
+// The colour bar's label, with Font markup.
+std::string scale_label(Scale s);
+// Values that get a tick on a colour bar running from 0 to top (the value drawn at the
+// scale's end: 1 for pressure, density_top(rho_s0) for density), and their step.
+std::vector<double> scale_ticks(double top, double* step);
+
+// Ticks below `plot` (x from 0 at its left edge, extent_cm at its right), labels if asked.
+// label_far_end = false leaves the tick at extent_cm unlabelled, where a neighbouring panel's
+// "0" would collide with it.
+void draw_x_ticks(Image& img, Font& font, Rect plot, double extent_cm,
+                  const std::vector<double>& ticks, double step, const AxisStyle& st, bool labels,
+                  bool label_far_end = true);
+// Ticks left of `plot`, 0 (the inlet) at its top edge, extent_cm at its bottom.
+void draw_y_ticks(Image& img, Font& font, Rect plot, double extent_cm,
+                  const std::vector<double>& ticks, double step, const AxisStyle& st, bool labels,
+                  bool label_far_end = true);
+// Gradient, box, ticks and numbers to the right; the label is centred on x = label_cx.
+void draw_colour_bar(Image& img, Font& font, Rect bar, Scale s, double top, const AxisStyle& st,
+                     int label_cx);
+
+// Everything but the plot's pixels: box, ticks, axis labels, colour bar, time and P_I.
+void decorate_frame(Image& frame, Font& font, const FrameLayout& l, Scale s, double top,
+                    double width_m, double length_m, double time_s, double injection_pressure);
+
+}  // namespace af::render

@@ -1,0 +1,311 @@
+#include "render/montage.hpp"
+
+#include <toml++/toml.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "render/colormap.hpp"
+#include "render/font.hpp"
+#include "render/frame_decor.hpp"
+#include "render/frame_series.hpp"
+#include "render/image.hpp"
+#include "render/layout.hpp"
+#include "render/png_io.hpp"
+
+namespace af::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+int px(double v) {
+  return static_cast<int>(std::lround(v));
+}
+
+struct Failure {
+  std::string message;
+};
+
+std::string trim(std::string s) {
+  auto keep = [](unsigned char c) { return !std::isspace(c) && c != '"'; };
+  s.erase(s.begin(), std::find_if(s.begin(), s.end(), keep));
+  s.erase(std::find_if(s.rbegin(), s.rend(), keep).base(), s.end());
+  return s;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
+  return out;
+}
+
+// Output index -> time (s) from RUN/metrics.csv; empty when the file or its column t is absent.
+std::map<int, double> metrics_times(const fs::path& run) {
+  std::map<int, double> times;
+  std::ifstream in(run / "metrics.csv");
+  std::string line;
+  if (!in || !std::getline(in, line)) return times;
+  const auto header = split_csv(line);
+  const auto it = std::find(header.begin(), header.end(), "t");
+  if (it == header.end()) return times;
+  const std::size_t col = static_cast<std::size_t>(it - header.begin());
+  for (int row = 0; std::getline(in, line);) {
+    if (trim(line).empty() || line[0] == '#') continue;
+    const auto cells = split_csv(line);
+    if (col < cells.size()) {
+      try {
+        times[row] = std::stod(cells[col]);
+      } catch (const std::exception&) {
+        throw Failure{(run / "metrics.csv").string() + ": row " + std::to_string(row + 1) +
+                      " has no number in column t"};
+      }
+    }
+    ++row;
+  }
+  return times;
+}
+
+// Output indices that have a KIND frame.
+std::vector<int> frame_indices(const fs::path& run, const std::string& kind) {
+  std::vector<int> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(run / "frames", ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string pre = kind + "_";
+    if (!name.starts_with(pre) || !name.ends_with(".png")) continue;
+    const std::string digits = name.substr(pre.size(), name.size() - pre.size() - 4);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
+    out.push_back(std::stoi(digits));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double number(const PngText& text, const std::string& key, const fs::path& file) {
+  const std::string v = find_text(text, key);
+  try {
+    return std::stod(v);
+  } catch (const std::exception&) {
+    throw Failure{file.string() + ": no " + key + " record; was it written by aerofrac?"};
+  }
+}
+
+struct Panel {
+  Image plot;     // the cropped plot area at the frame's resolution
+  double time_s;  // the frame's time
+};
+
+struct Row {
+  fs::path run;
+  double injection_pressure = 0.0;
+  double width_m = 0.0, length_m = 0.0;
+  double rho_s0 = 0.0;  // from the frames; sets the density scale's top
+  std::vector<Panel> panels;
+};
+
+Row load_row(const fs::path& run, const std::vector<double>& times, const std::string& kind) {
+  Row row;
+  row.run = run;
+  const auto indices = frame_indices(run, kind);
+  if (indices.empty())
+    throw Failure{(run / "frames").string() + ": no " + kind + "_NNNNN.png frames"};
+
+  // Times of the frames: the run's metrics table, else what each frame records.
+  std::map<int, double> t_of = metrics_times(run);
+  std::vector<std::pair<int, double>> candidates;
+  for (int k : indices) {
+    if (auto it = t_of.find(k); it != t_of.end()) {
+      candidates.emplace_back(k, it->second);
+    } else {
+      PngText text;
+      std::string err;
+      const fs::path f = frame_path(run / "frames", kind, k);
+      if (!read_png_text(f, &text, &err)) throw Failure{err};
+      candidates.emplace_back(k, number(text, "aerofrac:time_s", f));
+    }
+  }
+
+  // P_I: the scene first (the authority), else the frames' own record.
+  bool have_pi = false;
+  const fs::path scene = run / "scene.toml";
+  if (fs::exists(scene)) {
+    try {
+      const toml::table tbl = toml::parse_file(scene.string());
+      if (auto v = tbl.at_path("gas.injection_pressure").value<double>()) {
+        row.injection_pressure = *v;
+        have_pi = true;
+      }
+    } catch (const toml::parse_error& e) {
+      throw Failure{scene.string() + ": " + std::string(e.description())};
+    }
+  }
+
+  for (double t : times) {
+    const auto best =
+        std::min_element(candidates.begin(), candidates.end(), [t](const auto& a, const auto& b) {
+          return std::abs(a.second - t) < std::abs(b.second - t);
+        });
+    if (std::abs(best->second - t) > 0.02 * std::abs(t) + 1e-12)
+      std::cerr << "montage: " << run.string() << ": no frame at " << time_text(t)
+                << "; using the nearest, " << time_text(best->second) << "\n";
+    const fs::path f = frame_path(run / "frames", kind, best->first);
+    Image frame;
+    PngText text;
+    std::string err;
+    if (!read_png(f, &frame, &text, &err)) throw Failure{err};
+    Rect r;
+    std::istringstream(find_text(text, "aerofrac:plot")) >> r.x >> r.y >> r.w >> r.h;
+    if (r.w <= 0 || r.h <= 0 || r.right() > frame.width || r.bottom() > frame.height)
+      throw Failure{f.string() + ": no valid aerofrac:plot record; was it written by aerofrac?"};
+    double w = 0, l = 0;
+    std::istringstream(find_text(text, "aerofrac:cell_m")) >> w >> l;
+    if (!(w > 0) || !(l > 0)) throw Failure{f.string() + ": no aerofrac:cell_m record"};
+    if (row.width_m == 0.0) row.width_m = w, row.length_m = l;
+    if (row.rho_s0 == 0.0) row.rho_s0 = number(text, "aerofrac:rho_s0", f);
+    if (!have_pi) {
+      row.injection_pressure = number(text, "aerofrac:injection_pressure_pa", f);
+      have_pi = true;
+    }
+    row.panels.push_back({crop(frame, r), best->second});
+  }
+  return row;
+}
+
+bool same(double a, double b) {
+  return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b));
+}
+
+// rects receives the panels' rectangles, row-major, top row first.
+Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Scale scale,
+              const MontageDef& def, Font& font, std::vector<Rect>* rects) {
+  const double wm = rows[0].width_m, lm = rows[0].length_m;
+  const int n_rows = static_cast<int>(rows.size());
+  const int n_cols = static_cast<int>(times.size());
+
+  // Panel and type sizes from the panel's long side.
+  const int long_px = std::max(64, def.panel_px);
+  const int pw = wm >= lm ? long_px : std::max(8, px(long_px * wm / lm));
+  const int ph = wm >= lm ? std::max(8, px(long_px * lm / wm)) : long_px;
+  const double f = std::max(10.0, std::round(0.05 * long_px));
+  AxisStyle st;
+  st.font_px = px(f);
+  st.label_px = px(1.1 * f);
+  st.line_px = std::max(1, px(long_px / 300.0));
+  st.tick_px = px(0.4 * f);
+  st.gap_px = std::max(2, px(0.3 * f));
+  const int margin = px(0.5 * f);
+  const int text_line = px(1.2 * st.label_px);
+  const int space = std::max(3 * st.line_px, px(0.6 * f));  // between panels
+
+  double xstep = 1, ystep = 1;
+  const auto xticks = nice_ticks(wm * 100.0, std::clamp(pw / px(2.2 * f), 3, 8), &xstep);
+  const auto yticks = nice_ticks(lm * 100.0, std::clamp(ph / px(1.8 * f), 3, 8), &ystep);
+  std::size_t ylabel_chars = 1;
+  for (double t : yticks) ylabel_chars = std::max(ylabel_chars, tick_text(t, ystep).size());
+
+  // Canvas: y label | y ticks | grid | row labels | colour bar | its label.
+  const int axis_out = st.line_px + st.tick_px + st.gap_px;
+  const int left = margin + text_line + st.gap_px + px(0.64 * f * ylabel_chars) + axis_out;
+  const int top = margin + text_line + st.gap_px + st.line_px;
+  const int grid_w = n_cols * pw + (n_cols - 1) * space;
+  const int grid_h = n_rows * ph + (n_rows - 1) * space;
+  const int strip_x = left + grid_w + st.line_px + st.gap_px;
+  const Rect bar{strip_x + text_line + px(f), top, px(f), grid_h};
+  const int width = bar.right() + axis_out + px(0.64 * f * 3) + 2 * st.gap_px + text_line + margin;
+  const int height = top + grid_h + axis_out + px(f) + 2 * st.gap_px + text_line + margin;
+  Image canvas(width + width % 2, height + height % 2, k_white);
+
+  for (int r = 0; r < n_rows; ++r) {
+    const int y = top + r * (ph + space);
+    for (int c = 0; c < n_cols; ++c) {
+      const Rect p{left + c * (pw + space), y, pw, ph};
+      rects->push_back(p);
+      blit(canvas, resample_area(rows[r].panels[c].plot, pw, ph), p.x, p.y);
+      frame_rect(canvas, p, st.line_px, k_black);
+      if (r == 0)
+        font.draw(canvas, time_text(times[c]), st.label_px, p.x + pw / 2,
+                  top - st.line_px - st.gap_px, HAlign::centre, VAlign::bottom);
+      if (r == n_rows - 1)
+        draw_x_ticks(canvas, font, p, wm * 100.0, xticks, xstep, st, true, c == n_cols - 1);
+      if (c == 0)
+        draw_y_ticks(canvas, font, p, lm * 100.0, yticks, ystep, st, true, r == n_rows - 1);
+    }
+    // Row label at the right end of the row, as a facet strip.
+    font.draw_vertical(canvas, injection_text(rows[r].injection_pressure), st.label_px,
+                       strip_x + text_line / 2, y + ph / 2);
+  }
+
+  // Shared axis labels and the one colour bar.
+  font.draw(canvas, "x (cm)", st.label_px, left + grid_w / 2, canvas.height - margin,
+            HAlign::centre, VAlign::bottom);
+  font.draw_vertical(canvas, "distance from inlet (cm)", st.label_px, margin + text_line / 2,
+                     top + grid_h / 2);
+  const double bar_top = scale == Scale::pressure ? 1.0 : density_top(rows[0].rho_s0);
+  draw_colour_bar(canvas, font, bar, scale, bar_top, st, canvas.width - margin - text_line / 2);
+  return canvas;
+}
+
+}  // namespace
+
+bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& times,
+                  const std::string& kind, const fs::path& out_png, std::string* error,
+                  const MontageDef& def) {
+  auto fail = [error](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (kind != "density" && kind != "pressure")
+    return fail("montage: kind must be density or pressure, not \"" + kind + "\"");
+  if (runs.empty()) return fail("montage: no runs given");
+  if (times.empty()) return fail("montage: no times given");
+  try {
+    // Step 1: one row per run, panels cropped from the frames nearest each time.
+    std::vector<Row> rows;
+    for (const auto& run : runs) rows.push_back(load_row(run, times, kind));
+    for (const auto& r : rows)
+      if (!same(r.width_m, rows[0].width_m) || !same(r.length_m, rows[0].length_m))
+        return fail("montage: " + r.run.string() + " has a different cell size from " +
+                    rows[0].run.string() + "; shared axes need one size");
+    for (const auto& r : rows)
+      if (kind == "density" && !same(r.rho_s0, rows[0].rho_s0))
+        return fail("montage: " + r.run.string() + " has a different rho_s0 from " +
+                    rows[0].run.string() + "; one colour bar needs one density scale");
+
+    // Step 2: highest P_I on top, as in the paper; runs of equal P_I keep their order.
+    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+      return a.injection_pressure > b.injection_pressure;
+    });
+
+    // Step 3: compose and write.
+    Font font;
+    std::vector<Rect> rects;
+    const Image canvas = compose(rows, times, kind == "pressure" ? Scale::pressure : Scale::density,
+                                 def, font, &rects);
+    // The panels' places, row-major from the top left, for tests and for anyone post-editing.
+    std::ostringstream panels, order;
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+      const Rect& r = rects[i];
+      panels << (i ? ";" : "") << r.x << " " << r.y << " " << r.w << " " << r.h;
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) order << (i ? ";" : "") << rows[i].run.string();
+    if (out_png.has_parent_path()) fs::create_directories(out_png.parent_path());
+    write_png(out_png, canvas,
+              {{"Software", "aerofrac"},
+               {"aerofrac:kind", "montage-" + kind},
+               {"aerofrac:panels", panels.str()},
+               {"aerofrac:rows", order.str()}});
+  } catch (const Failure& e) {
+    return fail("montage: " + e.message);
+  } catch (const std::exception& e) {
+    return fail(std::string("montage: ") + e.what());
+  }
+  return true;
+}
+
+}  // namespace af::render

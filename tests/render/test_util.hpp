@@ -1,0 +1,64 @@
+#pragma once
+// Helpers shared by the renderer tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "render/image.hpp"
+#include "render/png_io.hpp"
+
+namespace af::render::test {
+
+// A fresh, empty folder per test, named after it.
+inline std::filesystem::path fresh_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "af_render" /
+                            (std::string(info->test_suite_name()) + "." + info->name());
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+inline Image load(const std::filesystem::path& p, PngText* text = nullptr) {
+  Image img;
+  std::string err;
+  EXPECT_TRUE(read_png(p, &img, text, &err)) << err;
+  return img;
+}
+
+// Largest channel difference.
+inline int colour_diff(Rgb a, Rgb b) {
+  return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+}
+
+inline bool is_white(Rgb c) {
+  return c.r == 255 && c.g == 255 && c.b == 255;
+}
+
+// Count of pixels in r darker than `level` (mean of channels).
+inline int dark_pixels(const Image& img, Rect r, int level = 128) {
+  int n = 0;
+  for (int y = std::max(r.y, 0); y < std::min(r.bottom(), img.height); ++y)
+    for (int x = std::max(r.x, 0); x < std::min(r.right(), img.width); ++x) {
+      const Rgb c = img.pixel(x, y);
+      if ((c.r + c.g + c.b) / 3 < level) ++n;
+    }
+  return n;
+}
+
+inline double mean_grey(const Image& img, Rect r) {
+  double s = 0;
+  long n = 0;
+  for (int y = r.y; y < r.bottom(); ++y)
+    for (int x = r.x; x < r.right(); ++x) {
+      const Rgb c = img.pixel(x, y);
+      s += (c.r + c.g + c.b) / 3.0;
+      ++n;
+    }
+  return n ? s / n : 0.0;
+}
+
+}  // namespace af::render::test
