@@ -27,9 +27,10 @@ inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
 }
 
 // Deposits grain solid volume and momentum on the grid: rho_s = sum V w / (dx dy h) and
-// u = sum V v w / sum V w. Gather-based and deterministic: grains are binned by the cell that
-// holds them (count, scan, fill in grain order) and each grid cell sums the grains of the 3 x 3
-// bins around it in that order, so no two threads write one cell.
+// u = sum V v w / sum V w. Gather-based and deterministic: each grain's stencil is computed once,
+// grains are binned by their stencil's lower row (count, scan, fill in grain order), and each
+// grid row sums, in that order, the grains of the two bins that reach it. One thread owns a row,
+// so no two threads write one cell and the sums do not depend on the thread count.
 class Depositor {
  public:
   void deposit(const double* x, const double* y, const double* vx, const double* vy,
@@ -37,7 +38,8 @@ class Depositor {
                Field2D* uy);
 
  private:
-  std::vector<std::uint32_t> start_, members_, bin_;
+  std::vector<std::uint32_t> start_, members_;
+  std::vector<CicStencil> stencil_;
 };
 
 }  // namespace af

@@ -32,7 +32,7 @@ class ExplicitSolver final : public PressureField {
     const double* p = p_.data.data();
     const double* phi = phi_.data.data();
     // x faces: face i sits left of cell i; faces 0 and nx are the sealed sides.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
     for (int j = 0; j < ny; ++j) {
       double* f = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
       f[0] = 0.0;
@@ -45,7 +45,7 @@ class ExplicitSolver final : public PressureField {
       }
     }
     // y faces: face j sits below row j; face 0 is the inlet, face ny the outlet.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
     for (int j = 0; j <= ny; ++j) {
       double* f = fy_.data() + static_cast<std::size_t>(j) * nx;
       for (int i = 0; i < nx; ++i) {
@@ -64,7 +64,7 @@ class ExplicitSolver final : public PressureField {
       }
     }
     double* pw = p_.data.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = p_.index(i, j);

@@ -18,7 +18,7 @@ void PressureField::set_medium(const Field2D& rho_s) {
 
 void PressureField::take_medium(const Field2D& rho_s) {
   const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
   for (std::size_t c = 0; c < n; ++c) {
     // The cell keeps its gas content q = phi P; the pressure follows the new pore volume. phi
     // is floored at 0.05 so that a transiently overfilled cell cannot divide by zero.
@@ -53,7 +53,7 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
   gx = Field2D(nx_, ny_, dx_, dy_);
   gy = Field2D(nx_, ny_, dx_, dy_);
   const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const double pc = p_(i, j);
@@ -69,7 +69,7 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
 
 double PressureField::explicit_limit(const MediumFields& medium) const {
   double limit = HUGE_VAL;
-#pragma omp parallel for schedule(static) reduction(min : limit)
+#pragma omp parallel for schedule(static) reduction(min : limit) if (nx_ * ny_ >= kParallelCells)
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const std::size_t c = p_.index(i, j);

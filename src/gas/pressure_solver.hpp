@@ -7,6 +7,10 @@
 
 namespace af {
 
+// Grids smaller than this run their stencil loops on one thread: a parallel region costs more
+// than a few thousand cell updates. Either way each cell is computed alone: same bits.
+inline constexpr int kParallelCells = 16384;
+
 struct GasStepStats {
   int substeps = 0;     // explicit sub-steps taken
   int iterations = 0;   // implicit solver iterations
