@@ -10,6 +10,9 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   af::app::register_run_command(app, exit_code);
   af::app::register_bench_command(app, exit_code);
+  af::app::register_movie_command(app, exit_code);
+  af::app::register_montage_command(app, exit_code);
+  af::app::register_figures_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
