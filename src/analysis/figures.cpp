@@ -116,14 +116,16 @@ std::string pressure_label(double p) {
   return fmt::format("{:g} kPa", p / 1e3);
 }
 
-// Value of metric v at time x, or NaN. For k_mean, a 0 on either side of x means "no finger
-// yet" there, so no value.
+// Value of metric v at time x (the end values up to `tol` beyond the ends), or NaN. For k_mean,
+// a 0 on either side of x means "no finger yet" there, so no value.
 double sample(const std::vector<double>& t, const std::vector<double>& v, double x,
-              bool positive_only) {
-  if (t.empty() || !(x >= t.front() && x <= t.back())) return kNaN;
+              bool positive_only, double tol) {
+  if (t.empty() || !(x >= t.front() - tol && x <= t.back() + tol)) return kNaN;
+  auto ok = [&](double a) { return std::isfinite(a) && (!positive_only || a > 0.0); };
+  if (x <= t.front()) return ok(v.front()) ? v.front() : kNaN;
+  if (x >= t.back()) return ok(v.back()) ? v.back() : kNaN;
   auto it = std::lower_bound(t.begin(), t.end(), x);
   std::size_t k = static_cast<std::size_t>(it - t.begin());
-  auto ok = [&](double a) { return std::isfinite(a) && (!positive_only || a > 0.0); };
   if (t[k] == x) return ok(v[k]) ? v[k] : kNaN;
   if (!ok(v[k - 1]) || !ok(v[k])) return kNaN;
   double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
@@ -195,6 +197,9 @@ SeedStats seed_stats(const PressureGroup& g, Metric m) {
     hi = std::min(hi, r->t.back());
   }
   const bool k = m == Metric::k_mean;
+  const double tol = time_tolerance(g.runs.front()->t);
+  lo -= tol;
+  hi += tol;
   auto values = [&](const RunData& r) -> const std::vector<double>& {
     return k ? r.k_mean : r.tip_y;
   };
@@ -203,7 +208,7 @@ SeedStats seed_stats(const PressureGroup& g, Metric m) {
     if (t < lo || t > hi) continue;
     bool ok = true;
     for (std::size_t i = 0; i < g.runs.size() && ok; ++i) {
-      v[i] = sample(g.runs[i]->t, values(*g.runs[i]), t, k);
+      v[i] = sample(g.runs[i]->t, values(*g.runs[i]), t, k, tol);
       ok = std::isfinite(v[i]);
     }
     if (!ok) continue;
@@ -410,8 +415,9 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
                                        g.runs[i]->seed));
     double end = 0.0;
     for (const RunData* r : g.runs) end = std::max(end, r->t.back());
+    const double tol = time_tolerance(g.runs.front()->t);
     for (const RunData* r : g.runs)
-      if (r->t.back() < end)
+      if (r->t.back() < end - tol)
         warnings.push_back(fmt::format(
             "{} ends at t = {:g} s, before other seeds of P_I = {}: the mean over seeds stops "
             "there",

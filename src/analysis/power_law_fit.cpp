@@ -57,8 +57,20 @@ PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) 
   return f;
 }
 
-double interpolate(std::span<const double> t, std::span<const double> v, double x) {
-  if (t.empty() || t.size() != v.size() || !(x >= t.front() && x <= t.back())) return kNaN;
+double time_tolerance(std::span<const double> t) {
+  double spacing = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] > t[i - 1]) spacing = std::min(spacing, t[i] - t[i - 1]);
+  return std::isfinite(spacing) ? 0.05 * spacing : 0.0;
+}
+
+double interpolate(std::span<const double> t, std::span<const double> v, double x,
+                   double tolerance) {
+  if (t.empty() || t.size() != v.size() ||
+      !(x >= t.front() - tolerance && x <= t.back() + tolerance))
+    return kNaN;
+  if (x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
   auto it = std::lower_bound(t.begin(), t.end(), x);
   std::size_t k = static_cast<std::size_t>(it - t.begin());
   if (t[k] == x) return v[k];
@@ -92,8 +104,9 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
     lo = std::max(lo, c->t.front());
     hi = std::min(hi, c->t.back());
   }
-  lo = std::max(lo, window.t_min);
-  hi = std::min(hi, window.t_max);
+  const double tol = time_tolerance(curves.front()->t);
+  lo = std::max(lo - tol, window.t_min);
+  hi = std::min(hi + tol, window.t_max);
 
   std::vector<double> p(curves.size()), y(curves.size());
   for (std::size_t r = 0; r < curves.size(); ++r) p[r] = curves[r]->injection_pressure;
@@ -105,7 +118,7 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
     bool usable = true;
     for (std::size_t r = 0; r < curves.size() && usable; ++r) {
       const TipCurve& c = *curves[r];
-      y[r] = interpolate(c.t, c.tip_y, t);
+      y[r] = interpolate(c.t, c.tip_y, t, tol);
       usable = std::isfinite(y[r]) && y[r] > 0.0 &&
                (c.length <= 0.0 || y[r] < window.y_max_fraction * c.length);
     }

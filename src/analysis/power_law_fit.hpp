@@ -39,7 +39,8 @@ struct EarlyWindow {
 // beta of Y_t ~ P_I^beta at early times, from several runs (seeds of one P_I may repeat).
 //
 // Method. The time grid is the output times of the first curve, restricted to the range every
-// curve covers; the other curves are interpolated linearly onto it. At each window time, all runs'
+// curve covers (give or take time_tolerance); the other curves are interpolated linearly onto
+// it. At each window time, all runs'
 // (log P_I, log Y_t) points are fitted by a line: its slope beta(t) and standard error. The
 // result is the mean of beta(t) over the window; its uncertainty combines in quadrature the
 // spread (standard deviation) of beta(t) over the window, which says how far Y_t is from
@@ -67,7 +68,15 @@ struct BetaFit {
 
 BetaFit fit_beta_early(std::span<const TipCurve> curves, const EarlyWindow& window = {});
 
-// Linear interpolation of (t, v) at time x; NaN outside [t.front(), t.back()].
-double interpolate(std::span<const double> t, std::span<const double> v, double x);
+// Linear interpolation of (t, v) at time x; NaN outside [t.front() - tolerance,
+// t.back() + tolerance], the end values within `tolerance` beyond the ends.
+double interpolate(std::span<const double> t, std::span<const double> v, double x,
+                   double tolerance = 0.0);
+
+// How far apart two runs' "same" output times may be: 5% of the smallest output spacing of t.
+// Output times land on the first grain step past each multiple of the output interval, and the
+// grain step differs between seeds (it follows the lightest pair), so seeds of one scene write
+// times a step or so apart. 0 for fewer than 2 times.
+double time_tolerance(std::span<const double> t);
 
 }  // namespace af::analysis

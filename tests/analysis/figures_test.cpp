@@ -50,8 +50,10 @@ std::string read_text(const fs::path& p) {
 }
 
 // A run folder like `aerofrac run` writes: Y_t = c sqrt(P_I) (t - t0), capped at 0.9 L, with a
-// seed-dependent factor; <k> falling in time, faster at higher P_I.
-fs::path make_run(const fs::path& root, double p, int seed, double length = 0.03, int rows = 41) {
+// seed-dependent factor; <k> falling in time, faster at higher P_I. t_shift moves every output
+// time but the first, as a seed's different grain step does.
+fs::path make_run(const fs::path& root, double p, int seed, double length = 0.03, int rows = 41,
+                  double t_shift = 0.0) {
   fs::path dir = root / ("p" + std::to_string(static_cast<int>(p)) + "_s" + std::to_string(seed));
   fs::create_directories(dir);
   std::ostringstream scene;
@@ -63,7 +65,7 @@ fs::path make_run(const fs::path& root, double p, int seed, double length = 0.03
   csv << "t,step,kinetic_energy,max_overlap_rel,tip_y,k_mean\n";
   const double seed_factor = 1.0 + 0.04 * ((seed % 3) - 1);
   for (int k = 0; k < rows; ++k) {
-    double t = 2.5e-4 * k;
+    double t = 2.5e-4 * k + (k > 0 ? t_shift : 0.0);
     double y =
         std::min(0.9 * length, 2.0 * std::sqrt(p / 1e5) * std::max(0.0, t - 5e-4) * seed_factor);
     double kk = y > 0 ? 6000.0 * std::exp(-t * p / 1e5 / 0.01) : 0.0;
@@ -194,6 +196,26 @@ TEST(SeedStats, MeanAndSpreadOverSeeds) {
   EXPECT_DOUBLE_EQ(k.t.front(), 7.5e-4);
 }
 
+TEST(SeedStats, SeedsWhoseOutputTimesDifferByAStepStillAlign) {
+  TempDir tmp("jitter");
+  std::vector<fs::path> dirs = {make_run(tmp.path(), 1e5, 0, 0.03, 41, 0.0),
+                                make_run(tmp.path(), 1e5, 1, 0.03, 41, 6e-8),
+                                make_run(tmp.path(), 1e5, 2, 0.03, 41, -6e-8)};
+  std::string error;
+  auto runs = load_runs(dirs, &error);
+  ASSERT_TRUE(runs) << error;
+  auto groups = group_by_pressure(*runs);
+  SeedStats s = seed_stats(groups[0], Metric::tip_y);
+  EXPECT_EQ(s.t.size(), 41u);  // the last time too, though one seed ends 6e-8 s earlier
+  EXPECT_NEAR(s.mean.back(), 2.0 * 9.5e-3, 1e-6);  // one seed clamped to its last output
+  std::ostringstream log;
+  FiguresOptions opt;
+  opt.out_dir = tmp.path() / "figs";
+  opt.gnuplot = "";
+  write_figures(*runs, opt, log);
+  EXPECT_EQ(log.str().find("before other seeds"), std::string::npos) << log.str();
+}
+
 TEST(FiguresCommand, WritesFiguresAndTheFittedBeta) {
   TempDir tmp("cli");
   std::vector<std::string> args;
@@ -282,7 +304,11 @@ TEST(FiguresCommand, DrawsTheMontagesFromTheRunsFrames) {
       args.push_back(run.string());
     }
   } catch (const std::runtime_error& e) {
-    GTEST_SKIP() << "no OSMesa context here: " << e.what();
+    // Only a machine without an OSMesa context is a reason to skip; any other renderer error
+    // would leave figs. 2 and 3 undrawn for users too.
+    if (std::string(e.what()).find("OSMesa") != std::string::npos)
+      GTEST_SKIP() << "no OSMesa context here: " << e.what();
+    FAIL() << "writing frames failed: " << e.what();
   }
   const fs::path out = tmp.path() / "figs";
   for (const char* a : {"--out", out.c_str(), "--montage-times", "0.0005,0.001,0.002"})

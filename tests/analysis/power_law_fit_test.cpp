@@ -142,6 +142,11 @@ TEST(Interpolate, LinearInsideNanOutside) {
   EXPECT_DOUBLE_EQ(interpolate(t, v, 0.0), 0.0);
   EXPECT_TRUE(std::isnan(interpolate(t, v, 3.5)));
   EXPECT_TRUE(std::isnan(interpolate(t, v, -0.1)));
+  EXPECT_DOUBLE_EQ(interpolate(t, v, 3.05, 0.1), 6.0);  // within the tolerance: the end value
+  EXPECT_DOUBLE_EQ(interpolate(t, v, -0.05, 0.1), 0.0);
+  EXPECT_TRUE(std::isnan(interpolate(t, v, 3.2, 0.1)));
+  EXPECT_DOUBLE_EQ(time_tolerance(t), 0.05);
+  EXPECT_EQ(time_tolerance(std::vector<double>{1.0}), 0.0);
 }
 
 }  // namespace
