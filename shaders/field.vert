@@ -1,6 +1,6 @@
 #version 330 core
-// A single triangle that covers the viewport, from gl_VertexID alone (needs a bound, empty VAO
-// in a core profile). uv runs over [0, 1] across the viewport, (0, 0) at the bottom left.
+// A single triangle that covers the viewport, from gl_VertexID alone (a core profile still
+// needs a bound, empty VAO). uv runs over [0, 1] across the viewport, (0, 0) at the bottom left.
 
 out vec2 uv;
 

@@ -6,6 +6,7 @@
 #include <GL/glext.h>
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,10 @@
 
 namespace af::render {
 namespace {
+
+// Width of the 2D textures that hold 1D arrays (grains, bin starts): within every GL's
+// minimum texture size, and a shift and a mask to index.
+constexpr int k_row = 2048;
 
 const char* shader_source(std::string_view name) {
   for (const auto& s : embedded::k_shaders)
@@ -71,20 +76,42 @@ void check_gl(const char* where) {
   }
 }
 
+void make_texture(GLuint* tex, GLint filter) {
+  glGenTextures(1, tex);
+  glBindTexture(GL_TEXTURE_2D, *tex);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+// Uploads a 1D array of `n` texels as rows of k_row (the last one padded).
+template <class T>
+void upload_rows(GLuint tex, GLint internal, GLenum format, GLenum type, std::vector<T>& data,
+                 std::size_t per_texel) {
+  const std::size_t n = std::max<std::size_t>(1, data.size() / per_texel);
+  const int rows = static_cast<int>((n + k_row - 1) / k_row);
+  data.resize(static_cast<std::size_t>(rows) * k_row * per_texel, T{});
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, internal, k_row, rows, 0, format, type, data.data());
+}
+
 }  // namespace
 
 struct GlRenderer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;  // OSMesa's colour buffer, w x h RGBA
   int w = 0, h = 0;
-  GLuint grain_prog = 0, field_prog = 0;
-  GLuint grain_vao = 0, grain_vbo = 0, empty_vao = 0;
-  GLuint cover_tex = 0, cover_fbo = 0, field_tex = 0;
+  GLuint gather_prog = 0, field_prog = 0;
+  GLuint empty_vao = 0;
+  GLuint grain_tex = 0, bin_tex = 0, field_tex = 0;
   GLuint lut_tex[2] = {0, 0};
-  std::vector<float> staging;
+  std::vector<float> staging, sorted;
+  std::vector<GLint> bin_start;
+  std::vector<int> bin_of;
   std::vector<std::uint8_t> readback;
 
-  // Binds the context to a buffer of the plot's size, and sizes the coverage target with it.
+  // Binds the context to a colour buffer of the plot's size.
   void target(int width, int height) {
     if (width < 1 || height < 1) throw std::invalid_argument("renderer: empty plot area");
     const bool resize = width != w || height != h;
@@ -94,53 +121,18 @@ struct GlRenderer::Impl {
         throw std::runtime_error("renderer: OSMesaMakeCurrent failed for " + std::to_string(width) +
                                  " x " + std::to_string(height) + " px");
     }
-    if (resize && cover_tex) {
-      glBindTexture(GL_TEXTURE_2D, cover_tex);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
-      glBindFramebuffer(GL_FRAMEBUFFER, cover_fbo);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        throw std::runtime_error("renderer: the R32F coverage framebuffer is incomplete");
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    }
     w = width;
     h = height;
   }
 
-  void make_texture(GLuint* tex, GLint filter) {
-    glGenTextures(1, tex);
-    glBindTexture(GL_TEXTURE_2D, *tex);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  }
-
   void create_objects() {
-    grain_prog = link("grain_splat.vert", "grain_splat.frag");
+    gather_prog = link("field.vert", "grain_gather.frag");
     field_prog = link("field.vert", "field.frag");
-
-    // Grains: one vec3 per instance, nothing per vertex (corners come from gl_VertexID).
-    glGenVertexArrays(1, &grain_vao);
-    glGenBuffers(1, &grain_vbo);
-    glBindVertexArray(grain_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, grain_vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glVertexAttribDivisor(0, 1);
-    glBindVertexArray(0);
     // A core profile draws nothing, or errors, without a bound VAO, even with no attributes.
     glGenVertexArrays(1, &empty_vao);
-
-    make_texture(&cover_tex, GL_LINEAR);
-    glGenFramebuffers(1, &cover_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, cover_fbo);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, w, h, 0, GL_RED, GL_FLOAT, nullptr);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, cover_tex, 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("renderer: the R32F coverage framebuffer is incomplete");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    make_texture(&grain_tex, GL_NEAREST);
+    make_texture(&bin_tex, GL_NEAREST);
     make_texture(&field_tex, GL_LINEAR);
-
     for (int k = 0; k < 2; ++k) {
       const ColourTable& t = colour_table(k == 0 ? Scale::pressure : Scale::density);
       std::vector<std::uint8_t> rgba(256 * 4);
@@ -154,23 +146,19 @@ struct GlRenderer::Impl {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
     check_gl("setup");
   }
 
-  // The display pass: a texture through a colour table into the OSMesa buffer.
-  void map_to_screen(GLuint tex, Scale s, double factor, bool inlet_row0) {
+  void bind(int unit, GLuint tex, GLuint prog, const char* name) {
+    glActiveTexture(GL_TEXTURE0 + unit);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glUniform1i(glGetUniformLocation(prog, name), unit);
+  }
+
+  void draw_fullscreen() {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, w, h);
-    glDisable(GL_BLEND);
-    glUseProgram(field_prog);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, tex);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, lut_tex[s == Scale::pressure ? 0 : 1]);
-    glUniform1i(glGetUniformLocation(field_prog, "field"), 0);
-    glUniform1i(glGetUniformLocation(field_prog, "lut"), 1);
-    glUniform1f(glGetUniformLocation(field_prog, "scale"), static_cast<float>(factor));
-    glUniform1i(glGetUniformLocation(field_prog, "inlet_row0"), inlet_row0 ? 1 : 0);
     glBindVertexArray(empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
@@ -235,13 +223,11 @@ GlRenderer::~GlRenderer() {
   Impl& m = *impl_;
   if (OSMesaGetCurrentContext() != m.ctx)
     OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, m.w, m.h);
-  glDeleteProgram(m.grain_prog);
+  glDeleteProgram(m.gather_prog);
   glDeleteProgram(m.field_prog);
-  glDeleteBuffers(1, &m.grain_vbo);
-  glDeleteVertexArrays(1, &m.grain_vao);
   glDeleteVertexArrays(1, &m.empty_vao);
-  glDeleteFramebuffers(1, &m.cover_fbo);
-  glDeleteTextures(1, &m.cover_tex);
+  glDeleteTextures(1, &m.grain_tex);
+  glDeleteTextures(1, &m.bin_tex);
   glDeleteTextures(1, &m.field_tex);
   glDeleteTextures(2, m.lut_tex);
   OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
@@ -256,38 +242,61 @@ void GlRenderer::draw_grains(const GrainsView& grains, double width_m, double le
   if (grains.y.size() != n || grains.radius.size() != n)
     throw std::invalid_argument("renderer: GrainsView x, y and radius differ in length");
 
-  // Step 1: positions and radii to floats (micrometre precision is ample at any frame size).
-  m.staging.resize(3 * n);
+  // Step 1: each grain in pixels (window coordinates, y up, so the inlet y = 0 is the top
+  // row), with its rim radius r_e and gain; the reach r_e + 0.5 sets the bin size. The plot
+  // keeps the cell's aspect ratio to within a pixel, so one scale serves for the radius.
+  const double sx = w / width_m, sy = h / length_m, sr = 0.5 * (sx + sy);
+  m.staging.resize(4 * n);
+  double reach = 1.0;
   for (std::size_t i = 0; i < n; ++i) {
-    m.staging[3 * i] = static_cast<float>(grains.x[i]);
-    m.staging[3 * i + 1] = static_cast<float>(grains.y[i]);
-    m.staging[3 * i + 2] = static_cast<float>(grains.radius[i]);
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, m.grain_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.staging.size() * sizeof(float)),
-               m.staging.data(), GL_STREAM_DRAW);
-
-  // Step 2: coverage, summed by additive blending into the R32F target.
-  glBindFramebuffer(GL_FRAMEBUFFER, m.cover_fbo);
-  glViewport(0, 0, w, h);
-  glClearColor(0.f, 0.f, 0.f, 0.f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  if (n > 0) {
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE);
-    glUseProgram(m.grain_prog);
-    glUniform2f(glGetUniformLocation(m.grain_prog, "cell_m"), static_cast<float>(width_m),
-                static_cast<float>(length_m));
-    glUniform2f(glGetUniformLocation(m.grain_prog, "viewport_px"), static_cast<float>(w),
-                static_cast<float>(h));
-    glBindVertexArray(m.grain_vao);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(n));
-    glBindVertexArray(0);
+    const double r = grains.radius[i] * sr;
+    const bool sub_pixel = r < 0.57735026918962576;  // sqrt(1/3): r_e = 0.5 at the switch
+    const double edge = sub_pixel ? 0.5 : std::sqrt(r * r - 1.0 / 12.0);
+    m.staging[4 * i] = static_cast<float>(grains.x[i] * sx);
+    m.staging[4 * i + 1] = static_cast<float>(h - grains.y[i] * sy);
+    m.staging[4 * i + 2] = static_cast<float>(edge);
+    m.staging[4 * i + 3] = static_cast<float>(sub_pixel ? 3.0 * r * r : 1.0);
+    reach = std::max(reach, edge + 0.5);
   }
 
-  // Step 3: coverage is already the grey scale's coordinate (full cover = black, see
-  // density_top); rho_s0 only labels the scale.
-  m.map_to_screen(m.cover_tex, Scale::density, 1.0, false);
+  // Step 2: counting sort into bins as wide as the largest reach, row-major (the smallest
+  // bins that let a pixel look at its 3 x 3 neighbourhood only).
+  const float bin_px = static_cast<float>(reach);
+  const int nbx = std::max(1, static_cast<int>(std::ceil(w / bin_px)));
+  const int nby = std::max(1, static_cast<int>(std::ceil(h / bin_px)));
+  const std::size_t n_bins = static_cast<std::size_t>(nbx) * nby;
+  m.bin_start.assign(n_bins + 1, 0);
+  m.bin_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Grains just outside the plot still reach in: clamp them to the edge bins.
+    const int bx = std::clamp(static_cast<int>(std::floor(m.staging[4 * i] / bin_px)), 0, nbx - 1);
+    const int by =
+        std::clamp(static_cast<int>(std::floor(m.staging[4 * i + 1] / bin_px)), 0, nby - 1);
+    m.bin_of[i] = by * nbx + bx;
+    ++m.bin_start[m.bin_of[i] + 1];
+  }
+  for (std::size_t k = 0; k < n_bins; ++k) m.bin_start[k + 1] += m.bin_start[k];
+  m.sorted.resize(4 * n);
+  {
+    std::vector<GLint>& next = m.bin_start;  // advanced while filling, restored below
+    for (std::size_t i = 0; i < n; ++i) {
+      const GLint slot = next[m.bin_of[i]]++;
+      std::copy_n(&m.staging[4 * i], 4, &m.sorted[4 * static_cast<std::size_t>(slot)]);
+    }
+    for (std::size_t k = n_bins; k > 0; --k) next[k] = next[k - 1];
+    next[0] = 0;
+  }
+  upload_rows(m.grain_tex, GL_RGBA32F, GL_RGBA, GL_FLOAT, m.sorted, 4);
+  upload_rows(m.bin_tex, GL_R32I, GL_RED_INTEGER, GL_INT, m.bin_start, 1);
+
+  // Step 3: one full-viewport pass, coverage straight into the grey scale.
+  glUseProgram(m.gather_prog);
+  m.bind(0, m.grain_tex, m.gather_prog, "grains");
+  m.bind(1, m.bin_tex, m.gather_prog, "bin_start");
+  m.bind(2, m.lut_tex[1], m.gather_prog, "lut");
+  glUniform2i(glGetUniformLocation(m.gather_prog, "bins"), nbx, nby);
+  glUniform1f(glGetUniformLocation(m.gather_prog, "bin_px"), bin_px);
+  m.draw_fullscreen();
   check_gl("draw_grains");
 }
 
@@ -303,7 +312,11 @@ void GlRenderer::draw_field(const Field2D& field, Scale s, double factor, int w,
   glBindTexture(GL_TEXTURE_2D, m.field_tex);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, field.nx, field.ny, 0, GL_RED, GL_FLOAT,
                m.staging.data());
-  m.map_to_screen(m.field_tex, s, factor, true);
+  glUseProgram(m.field_prog);
+  m.bind(0, m.field_tex, m.field_prog, "field");
+  m.bind(1, m.lut_tex[s == Scale::pressure ? 0 : 1], m.field_prog, "lut");
+  glUniform1f(glGetUniformLocation(m.field_prog, "scale"), static_cast<float>(factor));
+  m.draw_fullscreen();
   check_gl("draw_field");
 }
 

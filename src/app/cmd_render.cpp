@@ -1,0 +1,115 @@
+// `aerofrac movie` and `aerofrac montage`: the renderer's commands on finished runs.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "render/frame_series.hpp"
+#include "render/montage.hpp"
+
+namespace af::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "0.005", "0.005s" or "5ms" -> seconds; false for anything else.
+bool parse_time(const std::string& text, double* seconds) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  const std::string unit = text.substr(used);
+  if (unit.empty() || unit == "s")
+    *seconds = v;
+  else if (unit == "ms")
+    *seconds = v * 1e-3;
+  else
+    return false;
+  return v >= 0.0;
+}
+
+}  // namespace
+
+void register_movie_command(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "movie", "Encode RUN/frames into RUN/density.mp4 and RUN/pressure.mp4 (ffmpeg, H.264)");
+  struct Args {
+    std::string run;
+    double fps = 25.0;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("run", args->run, "Run folder (holds frames/)")->required();
+  cmd->add_option("--fps", args->fps, "Frames per second of the movie (default 25)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args, &exit_code] {
+    if (!fs::is_directory(fs::path(args->run) / "frames")) {
+      std::fprintf(stderr, "aerofrac: %s has no frames/ folder (was the run rendered?)\n",
+                   args->run.c_str());
+      exit_code = 2;
+      return;
+    }
+    exit_code = render::encode_movies(args->run, args->fps) ? 0 : 1;
+  });
+}
+
+void register_montage_command(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "montage",
+      "Compose frames of several runs into one figure: a row per run (highest P_I on top), a "
+      "column per time, shared axes, one colour bar (like the paper's Figs. 2 and 3)");
+  struct Args {
+    std::vector<std::string> runs;
+    std::vector<std::string> times;
+    std::string out;
+    std::string kind = "density";
+    int panel_px = 360;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("runs", args->runs, "Run folders")->required();
+  cmd->add_option("--times", args->times, "Times, comma-separated, in s or with ms: 5ms,10ms")
+      ->required()
+      ->delimiter(',');
+  cmd->add_option("--out", args->out, "Output PNG")->required();
+  cmd->add_option("--kind", args->kind, "density or pressure (default density)")
+      ->check(CLI::IsMember({"density", "pressure"}));
+  cmd->add_option("--panel-px", args->panel_px, "Long side of each panel in px (default 360)")
+      ->check(CLI::Range(64, 4096));
+  cmd->callback([args, &exit_code] {
+    std::vector<double> times;
+    for (const auto& t : args->times) {
+      double s = 0.0;
+      if (!parse_time(t, &s)) {
+        std::fprintf(stderr, "aerofrac: --times: \"%s\" is not a time (use 0.005 or 5ms)\n",
+                     t.c_str());
+        exit_code = 2;
+        return;
+      }
+      times.push_back(s);
+    }
+    for (const auto& r : args->runs) {
+      if (!fs::is_directory(fs::path(r) / "frames")) {
+        std::fprintf(stderr, "aerofrac: %s has no frames/ folder\n", r.c_str());
+        exit_code = 2;
+        return;
+      }
+    }
+    std::vector<fs::path> runs(args->runs.begin(), args->runs.end());
+    std::string error;
+    render::MontageDef def;
+    def.panel_px = args->panel_px;
+    if (!render::make_montage(runs, times, args->kind, args->out, &error, def)) {
+      std::fprintf(stderr, "aerofrac: %s\n", error.c_str());
+      exit_code = 1;
+      return;
+    }
+    std::printf("montage: %s\n", args->out.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace af::app
