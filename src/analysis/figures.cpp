@@ -498,12 +498,14 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
        json_string(fmt::format(
            "the first unbroken stretch of output times t (the first run's, others interpolated) "
            "with {} s <= t <= {} s, inside every run's time range, where every run has 0 < Y_t "
-           "< {} L (L = cell.length of its scene)",
-           w.t_min, w.t_max, w.y_max_fraction)) +
+           "< {} L (L = cell.length of its scene) and Y_t < {} of its own largest Y_t (its "
+           "fingers have not yet stopped)",
+           w.t_min, w.t_max, w.y_max_fraction, w.stall_fraction)) +
        ",\n";
   j += fmt::format("      \"t_min_s\": {},\n", json_number(w.t_min));
   j += fmt::format("      \"t_max_s\": {},\n", json_number(w.t_max));
   j += fmt::format("      \"y_max_fraction_of_L\": {},\n", json_number(w.y_max_fraction));
+  j += fmt::format("      \"stall_fraction\": {},\n", json_number(w.stall_fraction));
   j += fmt::format("      \"t_begin_s\": {},\n", b.ok ? json_number(b.t_begin) : "null");
   j += fmt::format("      \"t_end_s\": {},\n", b.ok ? json_number(b.t_end) : "null");
   j += fmt::format("      \"times\": {}\n", b.times.size());

@@ -92,6 +92,14 @@ struct FingerSpectrum::Impl {
   fftw_complex* out = nullptr;
   fftw_plan plan = nullptr;
   std::vector<double> power;  // summed over rows, index m = 0 .. nx/2
+
+  // Here rather than in ~FingerSpectrum so that a constructor that throws half-way frees too.
+  ~Impl() {
+    std::lock_guard lock(planner_mutex());
+    if (plan) fftw_destroy_plan(plan);
+    fftw_free(in);
+    fftw_free(out);
+  }
 };
 
 FingerSpectrum::FingerSpectrum(int nx) : impl_(std::make_unique<Impl>()) {
@@ -107,13 +115,7 @@ FingerSpectrum::FingerSpectrum(int nx) : impl_(std::make_unique<Impl>()) {
   if (!impl_->plan) throw std::runtime_error("FingerSpectrum: FFTW could not make a plan");
 }
 
-FingerSpectrum::~FingerSpectrum() {
-  if (!impl_) return;
-  std::lock_guard lock(planner_mutex());
-  if (impl_->plan) fftw_destroy_plan(impl_->plan);
-  fftw_free(impl_->in);
-  fftw_free(impl_->out);
-}
+FingerSpectrum::~FingerSpectrum() = default;
 
 int FingerSpectrum::nx() const {
   return impl_->nx;

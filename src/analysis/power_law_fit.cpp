@@ -108,7 +108,10 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
   lo = std::max(lo - tol, window.t_min);
   hi = std::min(hi + tol, window.t_max);
 
-  std::vector<double> p(curves.size()), y(curves.size());
+  std::vector<double> p(curves.size()), y(curves.size()), y_top(curves.size(), 0.0);
+  for (std::size_t r = 0; r < curves.size(); ++r)
+    for (double v : curves[r]->tip_y)
+      if (std::isfinite(v)) y_top[r] = std::max(y_top[r], v);
   for (std::size_t r = 0; r < curves.size(); ++r) p[r] = curves[r]->injection_pressure;
   bool started = false;
   // Rows of the pooled fit: y values per window time, in run order.
@@ -120,7 +123,8 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
       const TipCurve& c = *curves[r];
       y[r] = interpolate(c.t, c.tip_y, t, tol);
       usable = std::isfinite(y[r]) && y[r] > 0.0 &&
-               (c.length <= 0.0 || y[r] < window.y_max_fraction * c.length);
+               (c.length <= 0.0 || y[r] < window.y_max_fraction * c.length) &&
+               y[r] < window.stall_fraction * y_top[r];
     }
     if (!usable) {
       if (started) break;
@@ -135,7 +139,8 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
   }
   if (out.times.empty()) {
     out.reason = "no output time where every run has 0 < Y_t < " +
-                 std::to_string(window.y_max_fraction) + " L within the time window";
+                 std::to_string(window.y_max_fraction) + " L and Y_t < " +
+                 std::to_string(window.stall_fraction) + " of its largest, within the time window";
     return out;
   }
   const std::size_t nt = out.times.size();

@@ -27,13 +27,16 @@ struct TipCurve {
 };
 
 // Which times count as "early" for beta. A time t counts when t_min <= t <= t_max and every run
-// has 0 < Y_t(t) < y_max_fraction L (runs with unknown L skip the second bound): before that
-// some run has no finger yet, after it the finite cell bends the curves (the paper's Fig. 5).
+// has 0 < Y_t(t) < y_max_fraction L (runs with unknown L skip that bound) and Y_t(t) <
+// stall_fraction max_t Y_t: before that some run has no finger yet; after it the finite cell
+// bends the curves (the paper's Fig. 5), or some run's fingers have nearly stopped in the
+// compacted packing, and the plateau heights then set the slope instead of the growth.
 // The window is the first unbroken stretch of such times on the time grid.
 struct EarlyWindow {
   double t_min = 0.0;           // s
   double t_max = 0.01;          // s; the paper's f(t) is almost linear below 0.01 s
   double y_max_fraction = 0.8;  // of L
+  double stall_fraction = 0.9;  // of the run's own largest Y_t; above 1 turns the bound off
 };
 
 // beta of Y_t ~ P_I^beta at early times, from several runs (seeds of one P_I may repeat).

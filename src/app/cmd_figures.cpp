@@ -95,6 +95,11 @@ void register_figures_command(CLI::App& app, int& exit_code) {
                   "The fit window ends once a run's Y_t reaches this fraction of the cell length")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--fit-stall", args->window.stall_fraction,
+                  "The fit window ends once a run's Y_t reaches this fraction of its own largest "
+                  "Y_t (its fingers have stopped); above 1 turns this off")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--montage-times", args->montage_times,
                   "Times (s, comma-separated) of the montage columns (figs. 2 and 3); default: "
                   "five times evenly spread up to the end of the shortest run")

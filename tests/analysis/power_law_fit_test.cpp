@@ -120,6 +120,37 @@ TEST(BetaFit, TheCellLengthEndsTheWindow) {
   EXPECT_NEAR(fit.beta, 0.5, 1e-10);
 }
 
+TEST(BetaFit, StoppedFingersEndTheWindow) {
+  // Growth as P_I^0.5 until the packing is compacted, then plateaus at heights that go as
+  // P_I^0.2 (higher P_I stops earlier relative to its speed), well below 0.8 L: the plateaus
+  // must not pull beta towards 0.2.
+  std::vector<TipCurve> runs;
+  for (int pi = 1; pi <= 6; ++pi) {
+    TipCurve c;
+    c.injection_pressure = 0.5e5 * pi;
+    c.length = 0.05;
+    for (int k = 0; k <= 80; ++k) {
+      double t = 2.5e-4 * k;
+      double grow = 2.0 * std::sqrt(c.injection_pressure / 1e5) * std::max(0.0, t - 5e-4);
+      c.t.push_back(t);
+      c.tip_y.push_back(std::min(grow, 0.006 * std::pow(c.injection_pressure / 1e5, 0.2)));
+    }
+    runs.push_back(std::move(c));
+  }
+  BetaFit fit = fit_beta_early(runs);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.beta, 0.5, 1e-9);
+  // The fastest run stops first: 2 sqrt(3) (t - 0.5 ms) = 0.9 x 0.006 x 3^0.2 at t = 2.4 ms.
+  EXPECT_LT(fit.t_end, 2.4e-3);
+  EXPECT_GE(fit.t_end, 2.0e-3);
+
+  EarlyWindow no_stall;
+  no_stall.stall_fraction = 2.0;
+  BetaFit biased = fit_beta_early(runs, no_stall);
+  ASSERT_TRUE(biased.ok);
+  EXPECT_LT(biased.beta, 0.45);  // what the plateaus do to it
+}
+
 TEST(BetaFit, RunsAtOnePressureCannotGiveBeta) {
   std::vector<TipCurve> runs = synthetic_runs(0.5, 3, 0.05, 0.03, 7);
   runs.resize(3);  // three seeds of P_I = 0.5e5 Pa only
