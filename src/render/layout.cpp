@@ -67,6 +67,27 @@ std::string time_text(double t_s) {
   return buf;
 }
 
+std::vector<std::string> time_texts(const std::vector<double>& t_s) {
+  double t_max = 0.0;
+  for (double t : t_s) t_max = std::max(t_max, t);
+  const bool seconds = t_max >= 1.0;
+  int decimals = 0;
+  for (double t : t_s) {
+    const double v = seconds ? t : t * 1e3;
+    while (decimals < 3 &&
+           std::abs(v * std::pow(10.0, decimals) - std::round(v * std::pow(10.0, decimals))) > 1e-6)
+      ++decimals;
+  }
+  std::vector<std::string> out;
+  for (double t : t_s) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, seconds ? "t = %.*f s" : "t = %.*f ms", decimals,
+                  seconds ? t : t * 1e3);
+    out.push_back(buf);
+  }
+  return out;
+}
+
 std::string injection_text(double pa) {
   char buf[48];
   const double kpa = pa / 1e3;

@@ -36,6 +36,10 @@ std::vector<double> nice_ticks(double extent, int max_ticks, double* step = null
 std::string tick_text(double value, double step);
 // "t = 12.5 ms", "t = 0.25 ms", "t = 1.500 s".
 std::string time_text(double t_s);
+// The same for a set of times shown side by side (montage columns): one format for all, with
+// the fewest decimals that show each of them exactly ("t = 5 ms", "t = 10 ms", "t = 2.5 ms"
+// become 5.0, 10.0, 2.5).
+std::vector<std::string> time_texts(const std::vector<double>& t_s);
 // "P_{I} = 200 kPa" (markup for Font).
 std::string injection_text(double pa);
 

@@ -221,6 +221,7 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   const int height = top + grid_h + axis_out + px(f) + 2 * st.gap_px + text_line + margin;
   Image canvas(width + width % 2, height + height % 2, k_white);
 
+  const std::vector<std::string> headings = time_texts(times);
   for (int r = 0; r < n_rows; ++r) {
     const int y = top + r * (ph + space);
     for (int c = 0; c < n_cols; ++c) {
@@ -229,8 +230,8 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
       blit(canvas, resample_area(rows[r].panels[c].plot, pw, ph), p.x, p.y);
       frame_rect(canvas, p, st.line_px, k_black);
       if (r == 0)
-        font.draw(canvas, time_text(times[c]), st.label_px, p.x + pw / 2,
-                  top - st.line_px - st.gap_px, HAlign::centre, VAlign::bottom);
+        font.draw(canvas, headings[c], st.label_px, p.x + pw / 2, top - st.line_px - st.gap_px,
+                  HAlign::centre, VAlign::bottom);
       if (r == n_rows - 1)
         draw_x_ticks(canvas, font, p, wm * 100.0, xticks, xstep, st, true, c == n_cols - 1);
       if (c == 0)

@@ -50,6 +50,10 @@ TEST(Layout, TextFormats) {
   EXPECT_EQ(time_text(0.0125), "t = 12.5 ms");
   EXPECT_EQ(time_text(0.00025), "t = 0.25 ms");
   EXPECT_EQ(time_text(2.0), "t = 2.000 s");
+  EXPECT_EQ(time_texts({0.005, 0.01, 0.02}),
+            (std::vector<std::string>{"t = 5 ms", "t = 10 ms", "t = 20 ms"}));
+  EXPECT_EQ(time_texts({0.0025, 0.01}), (std::vector<std::string>{"t = 2.5 ms", "t = 10.0 ms"}));
+  EXPECT_EQ(time_texts({0.5, 1.25}), (std::vector<std::string>{"t = 0.50 s", "t = 1.25 s"}));
   EXPECT_EQ(injection_text(2.0e5), "P_{I} = 200 kPa");
   EXPECT_EQ(injection_text(1.25e5), "P_{I} = 125 kPa");
   EXPECT_EQ(injection_text(5.5e3), "P_{I} = 5.5 kPa");
