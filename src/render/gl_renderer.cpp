@@ -104,10 +104,10 @@ struct GlRenderer::Impl {
   int w = 0, h = 0;
   GLuint gather_prog = 0, field_prog = 0;
   GLuint empty_vao = 0;
-  GLuint grain_tex = 0, bin_tex = 0, field_tex = 0;
+  GLuint grain_tex = 0, span_tex = 0, field_tex = 0;
   GLuint lut_tex[2] = {0, 0};
   std::vector<float> staging, sorted;
-  std::vector<GLint> bin_start;
+  std::vector<GLint> bin_start, spans;
   std::vector<int> bin_of;
   std::vector<std::uint8_t> readback;
 
@@ -131,7 +131,7 @@ struct GlRenderer::Impl {
     // A core profile draws nothing, or errors, without a bound VAO, even with no attributes.
     glGenVertexArrays(1, &empty_vao);
     make_texture(&grain_tex, GL_NEAREST);
-    make_texture(&bin_tex, GL_NEAREST);
+    make_texture(&span_tex, GL_NEAREST);
     make_texture(&field_tex, GL_LINEAR);
     for (int k = 0; k < 2; ++k) {
       const ColourTable& t = colour_table(k == 0 ? Scale::pressure : Scale::density);
@@ -227,7 +227,7 @@ GlRenderer::~GlRenderer() {
   glDeleteProgram(m.field_prog);
   glDeleteVertexArrays(1, &m.empty_vao);
   glDeleteTextures(1, &m.grain_tex);
-  glDeleteTextures(1, &m.bin_tex);
+  glDeleteTextures(1, &m.span_tex);
   glDeleteTextures(1, &m.field_tex);
   glDeleteTextures(2, m.lut_tex);
   OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
@@ -286,13 +286,22 @@ void GlRenderer::draw_grains(const GrainsView& grains, double width_m, double le
     for (std::size_t k = n_bins; k > 0; --k) next[k] = next[k - 1];
     next[0] = 0;
   }
+  // Each bin's run of three (fewer at the edges) consecutive bins in its row.
+  m.spans.resize(2 * n_bins);
+  for (int by = 0; by < nby; ++by)
+    for (int bx = 0; bx < nbx; ++bx) {
+      const std::size_t k = static_cast<std::size_t>(by) * nbx + bx;
+      m.spans[2 * k] = m.bin_start[k - (bx > 0)];
+      m.spans[2 * k + 1] = m.bin_start[k + 1 + (bx + 1 < nbx)];
+    }
   upload_rows(m.grain_tex, GL_RGBA32F, GL_RGBA, GL_FLOAT, m.sorted, 4);
-  upload_rows(m.bin_tex, GL_R32I, GL_RED_INTEGER, GL_INT, m.bin_start, 1);
+  glBindTexture(GL_TEXTURE_2D, m.span_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RG32I, nbx, nby, 0, GL_RG_INTEGER, GL_INT, m.spans.data());
 
   // Step 3: one full-viewport pass, coverage straight into the grey scale.
   glUseProgram(m.gather_prog);
   m.bind(0, m.grain_tex, m.gather_prog, "grains");
-  m.bind(1, m.bin_tex, m.gather_prog, "bin_start");
+  m.bind(1, m.span_tex, m.gather_prog, "spans");
   m.bind(2, m.lut_tex[1], m.gather_prog, "lut");
   glUniform2i(glGetUniformLocation(m.gather_prog, "bins"), nbx, nby);
   glUniform1f(glGetUniformLocation(m.gather_prog, "bin_px"), bin_px);

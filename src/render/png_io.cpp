@@ -34,7 +34,7 @@ bool write_file(std::FILE* f, const Image& img, png_text* chunks, int n_chunks,
   }
   png_init_io(png, f);
   png_set_compression_level(png, opt.zlib_level);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, opt.filter);
   png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // Text before the image data, so read_png_text finds it without inflating anything.

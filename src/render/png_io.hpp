@@ -12,10 +12,14 @@ namespace af::render {
 
 using PngText = std::vector<std::pair<std::string, std::string>>;
 
-// Fast settings: zlib level 2 and the SUB filter, which on these frames is within a few percent
-// of the best filter's size at a fraction of adaptive filtering's time.
+// Fast settings: zlib level 2 and one fixed filter, SUB (issue 4 asks for SUB or UP), never
+// libpng's adaptive choice, which tries all five per row. Measured on 1024 px frames: level 2
+// costs about the same as level 1 and is 3-20 % smaller; levels 3 and up are slower for
+// little gain. The unfiltered rows (PNG_FILTER_NONE, 0x08) came out 15-25 % smaller and no
+// slower than SUB on both frame kinds, so that is the one-line change if size matters.
 struct PngOptions {
   int zlib_level = 2;
+  int filter = 0x10;  // a libpng PNG_FILTER_* mask: SUB (0x10)
 };
 
 // Writes img to `path + ".tmp"` and renames it to path, so a killed run never leaves a
