@@ -143,7 +143,6 @@ TEST(Montage, BadInputsGiveMessages) {
   // Different cell sizes cannot share axes.
   {
     FrameSeries fs({.long_side_px = 200}, dir / "c" / "frames");
-    std::vector<double> none;
     FrameInput in;
     in.width_m = 0.02;
     in.length_m = 0.01;

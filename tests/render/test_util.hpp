@@ -12,6 +12,10 @@
 
 namespace af::render::test {
 
+// ctest sets this for every render test; set it here too (before any context exists) so that
+// running render_tests by hand never writes to or reads from ~/.cache/mesa_shader_cache.
+inline const bool k_no_shader_cache = setenv("MESA_SHADER_CACHE_DISABLE", "true", 0) == 0;
+
 // A fresh, empty folder per test, named after it.
 inline std::filesystem::path fresh_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
