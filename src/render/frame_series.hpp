@@ -50,12 +50,14 @@ struct FrameTiming {
 // renamed. The constructor makes the OSMesa context and throws std::runtime_error with a
 // clear message when it cannot.
 //
-// Frames: inlet (y = 0) along the top edge of the plot, y growing downward. Density: white =
-// empty, grey at the initial packing, black at rho_s / rho_s0 >= 1.5. With density_from_grid
-// but no solid_fraction given, the grains are drawn. One thread at a time per FrameSeries;
-// LP_NUM_THREADS is read by llvmpipe once per process, so the first FrameSeries's `threads`
-// holds for the process. Each PNG records its layout in tEXt chunks ("aerofrac:plot", ...),
-// which make_montage reads.
+// Frames: inlet (y = 0) along the top edge of the plot, y growing downward. Density, as
+// rho_s / rho_s0: white = empty, black = a pixel fully covered by grain (rho_s = 2/3, i.e.
+// 1.59 rho_s0 at rho_s0 = 0.42), the initial packing a mid grey. Grains are drawn at frame
+// resolution (each pixel's area coverage), so a gap one grain wide stays visible. With
+// density_from_grid but no solid_fraction given, the grains are drawn. One thread at a time per
+// FrameSeries; LP_NUM_THREADS is read by llvmpipe once per process, so the first FrameSeries's
+// `threads` holds for the process. Each PNG records its layout in tEXt chunks ("aerofrac:plot",
+// ...), which make_montage reads.
 class FrameSeries {
  public:
   FrameSeries(const RenderDef& def, std::filesystem::path frames_dir);

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -80,7 +81,9 @@ std::vector<int> frame_indices(const fs::path& run, const std::string& kind) {
     const std::string pre = kind + "_";
     if (!name.starts_with(pre) || !name.ends_with(".png")) continue;
     const std::string digits = name.substr(pre.size(), name.size() - pre.size() - 4);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
+    const bool numeric = std::all_of(digits.begin(), digits.end(),
+                                     [](unsigned char c) { return std::isdigit(c) != 0; });
+    if (digits.empty() || !numeric) continue;
     out.push_back(std::stoi(digits));
   }
   std::sort(out.begin(), out.end());
