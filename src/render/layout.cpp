@@ -134,7 +134,9 @@ FrameLayout frame_layout(double width_m, double length_m, int long_side_px) {
   }
   if (plot_w < 8 || plot_h < 8)
     throw std::invalid_argument("frame_layout: " + std::to_string(long_side_px) +
-                                " px is too small for this cell's frame");
+                                " px on the long side is too small for this cell's frame: "
+                                "the axes, labels and colour bar need about 160 px (256 px or "
+                                "more reads well)");
   l.width = left + plot_w + right;
   l.height = top + plot_h + bottom;
   l.width += l.width % 2;
