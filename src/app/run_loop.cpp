@@ -105,8 +105,9 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       balance = (gm - expect) / mass0;
     }
     Field2D rho = sim.medium().rho_s;
-    tip = analysis::tip_position(rho, tip_threshold);
-    const int tip_rows = std::min(rho.ny, static_cast<int>(std::ceil(tip / rho.dy)));
+    const analysis::TipRegion region = analysis::inlet_region(rho, tip_threshold);
+    tip = region.tip_y;
+    const int tip_rows = analysis::rows_to_tip(region);
     const double kmean = tip_rows > 0 ? spectrum.k_mean(rho, 0, tip_rows) : 0.0;
     metrics.text += fmt::format(
         "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"

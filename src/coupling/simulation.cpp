@@ -52,6 +52,10 @@ Simulation::Simulation(const SceneDef& scene) : scene_(scene) {
   pd.tolerance = cg.packing_tolerance;
   pd.seed = scene_.run.seed;
   info_.packing = make_packing(pd, g);
+  if (info_.packing.worst_overlap_rel > 10.0 * pd.tolerance)
+    throw std::runtime_error("grains.rho_s0 = " + std::to_string(cg.rho_s0) +
+                             ": the packing did not relax (worst overlap " +
+                             std::to_string(info_.packing.worst_overlap_rel) + " d)");
   const std::size_t n = g.size();
   info_.grains = n;
   volume_.resize(n);

@@ -12,7 +12,7 @@ struct PackingDef {
   double area_fraction = 0.63;       // 2D
   double tolerance = 2e-3;           // worst overlap / mean diameter to stop at
   std::uint64_t seed = 1;
-  int max_iterations = 20000;
+  int max_iterations = 5000;
 };
 
 struct PackingReport {

@@ -88,5 +88,6 @@ double effective_stiffness(const SceneDef& s);  // k, resolving the auto default
 double grid_spacing(const SceneDef& s);         // gas dx, resolving the auto default
 double kappa_cap(const SceneDef& s);            // m^2, resolving the auto default
 constexpr double kRhoSMax = 0.60;               // hexagonal packing 0.907 x 2/3
+constexpr double kRhoSPackMax = 0.55;           // densest initial random packing we build
 
 }  // namespace af

@@ -45,8 +45,9 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("grains.polydispersity", &d.grains.polydispersity, 0, 0.5, "",
           "half-width of the uniform diameter distribution, relative"),
       num("grains.density", &d.grains.density, 0, 1e5, "kg/m^3", "rho_m, grain material", true),
-      num("grains.rho_s0", &d.grains.rho_s0, 0, kRhoSMax, "",
-          "initial 3D solid fraction (2/3 of the area fraction); below rho_s_max = 0.60", true),
+      num("grains.rho_s0", &d.grains.rho_s0, 0, kRhoSPackMax, "",
+          "initial 3D solid fraction (2/3 of the area fraction); the random packing reaches 0.55 "
+          "(area fraction 0.825), below rho_s_max = 0.60", true),
       num("grains.stiffness", &d.grains.stiffness, 0, 1e9, "N/m",
           "contact stiffness k; 0 = 300 h max(P_I, 1e5 Pa)"),
       num("grains.restitution", &d.grains.restitution, 0, 1, "", "normal restitution e", true),
@@ -91,7 +92,7 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       flag("run.dump_fields", &d.run.dump_fields, "write fields/*.npy at every output"),
 
       flag("render.enabled", &d.render.enabled, "write density and pressure frames"),
-      in("render.long_side_px", &d.render.long_side_px, 64, 8192, "px", "frame long side"),
+      in("render.long_side_px", &d.render.long_side_px, 256, 8192, "px", "frame long side"),
       pick("render.density_source", &d.render.density_source, {"grains", "grid"},
            "density frames from the grains or the grid's rho_s"),
       flag("render.movie", &d.render.movie, "encode movies with ffmpeg at the end of run"),

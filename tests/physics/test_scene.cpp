@@ -56,7 +56,7 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
   const std::string range = error_of("[grains]\nrho_s0 = 0.65\n");
   EXPECT_NE(range.find("bad.toml:2"), std::string::npos) << range;
   EXPECT_NE(range.find("key 'grains.rho_s0': value 0.650000 out of range"), std::string::npos) << range;
-  EXPECT_NE(range.find("allowed: a number in (0, 0.6]"), std::string::npos) << range;
+  EXPECT_NE(range.find("allowed: a number in (0, 0.55]"), std::string::npos) << range;
 
   const std::string negative = error_of("[gas]\nviscosity = -1\n");
   EXPECT_NE(negative.find("key 'gas.viscosity'"), std::string::npos) << negative;

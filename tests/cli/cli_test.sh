@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# End-to-end checks of the command line: bad input exits 2 and writes nothing; every shipped
+# scene parses; a tiny run writes the run-folder contract. Usage: cli_test.sh AEROFRAC SOURCE_DIR
+set -u
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0; pass=0
+check() { # name, expected exit code, expected message fragment, command...
+  local name=$1 want=$2 msg=$3; shift 3
+  local out rc; out=$("$@" 2>&1); rc=$?
+  if [[ $rc -ne $want || "$out" != *"$msg"* ]]; then
+    echo "FAIL $name: exit $rc (want $want), output: $out"; fail=$((fail + 1))
+  else pass=$((pass + 1)); fi
+}
+printf '[gas\n' > "$tmp/malformed.toml"
+printf '[gas]\nviscosty = 1\n' > "$tmp/unknown.toml"
+printf '[grains]\nrho_s0 = 0.6\n' > "$tmp/range.toml"
+printf '[run]\nseed = 1.5\n' > "$tmp/type.toml"
+for f in malformed unknown range type; do
+  check "$f" 2 "$tmp/$f.toml:" "$bin" run "$tmp/$f.toml" --out "$tmp/out_$f"
+  [[ -e "$tmp/out_$f" ]] && { echo "FAIL $f: wrote $tmp/out_$f"; fail=$((fail + 1)); }
+done
+check set 2 "--set run.end_time=soon" "$bin" run --set run.end_time=soon --out "$tmp/out_set"
+check missing 2 "cannot open" "$bin" run "$tmp/none.toml" --out "$tmp/out_missing"
+[[ -e "$tmp/out_set" || -e "$tmp/out_missing" ]] && { echo "FAIL: bad input wrote a folder"; fail=$((fail + 1)); }
+# Every shipped scene parses (zero-length run through the same parser: keys only).
+for f in "$src"/configs/*.toml "$src"/configs/*/*.toml; do
+  check "parse $(basename "$f")" 0 "" "$bin" run "$f" --set run.end_time=1e-12 --set render.enabled=false \
+    --set cell.width=0.002 --set cell.length=0.002 --out "$tmp/parse_$(basename "$f")"
+done
+# A tiny coupled run with frames: the run-folder contract.
+check tiny 0 "state_hash" "$bin" run --set cell.width=0.003 --set cell.length=0.003 \
+  --set run.end_time=2e-5 --set run.output_interval=1e-5 --set render.long_side_px=256 \
+  --set render.movie=false --dump-fields --out "$tmp/tiny" --threads 2
+for f in scene.toml metrics.csv summary.json frames/density_00002.png frames/pressure_00002.png \
+         fields/pressure_00002.npy fields/solid_fraction_00002.npy; do
+  [[ -s "$tmp/tiny/$f" ]] || { echo "FAIL tiny: missing $f"; fail=$((fail + 1)); }
+done
+rows=$(($(wc -l < "$tmp/tiny/metrics.csv") - 1))
+[[ $rows -eq 3 ]] || { echo "FAIL tiny: $rows metrics rows, want 3"; fail=$((fail + 1)); }
+# Another scene into the same folder is refused.
+check other 2 "different scene" "$bin" run --set cell.width=0.004 --set cell.length=0.003 \
+  --set run.end_time=1e-5 --out "$tmp/tiny"
+echo "$pass passed, $fail failed"
+[[ $fail -eq 0 ]]
