@@ -55,8 +55,8 @@ struct GasDef {
 };
 
 struct RunDef {
-  double end_time = 0.005;        // s, simulated time (choice: the default scene's 2 minutes)
-  double output_interval = 2.5e-4; // s, simulated time between outputs (metrics row, frames)
+  double end_time = 0.003;         // s, simulated time (choice: the default scene stops by then)
+  double output_interval = 1.5e-4; // s, simulated time between outputs (metrics row, frames)
   std::uint64_t seed = 1;        // packing and initial-velocity seed
   bool dump_fields = false;      // write fields/*.npy at each output time
 };
