@@ -36,6 +36,7 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     };
     for (long i = 0; i < a->warmup; ++i) step();
     const double z = s.system.contacts_per_grain();
+    const double ke0 = s.system.kinetic_energy();
     const long rebuilds0 = s.system.rebuilds();
     const double t0 = omp_get_wtime();
     for (long i = 0; i < a->steps; ++i) step();
@@ -44,8 +45,9 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     std::printf(
         "{\"bench\": \"grains\", \"scene\": \"%s\", \"grains\": %.0f, \"steps\": %ld, "
         "\"threads\": %d, \"box\": [%.6g, %.6g], \"contacts_per_grain\": %.3f, "
-        "\"rebuilds\": %ld, \"wall_s\": %.4f, \"grain_steps_per_s\": %.4g}\n",
-        a->scene.c_str(), n, a->steps, max_threads(), s.box_width, s.box_length, z,
+        "\"kinetic_energy\": [%.3g, %.3g], \"rebuilds\": %ld, \"wall_s\": %.4f, \"grain_steps_per_s\": %.4g}\n",
+        a->scene.c_str(), n, a->steps, max_threads(), s.box_width, s.box_length, z, ke0,
+        s.system.kinetic_energy(),
         s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
     exit_code = 0;
   });
