@@ -30,6 +30,7 @@ class CellList {
 struct NeighborList {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;
+  std::vector<double> damping;        // per entry: the pair's dashpot coefficient (N s/m)
 
   void build(const CellList& cells, const double* x, const double* y, const double* r,
              std::size_t n, double skin);

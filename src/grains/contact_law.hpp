@@ -23,9 +23,9 @@ struct SpringDashpot {
     return {k, 2.0 * zeta_from_restitution(e) * std::sqrt(k)};
   }
   double elastic(double overlap) const { return k * overlap; }
-  double damping(double vn, double m_eff) const {
-    return -two_zeta_sqrt_k * std::sqrt(m_eff) * vn;
-  }
+  // Dashpot coefficient of a pair (N s/m); masses never change, so the neighbour list stores it.
+  double damping_coefficient(double m_eff) const { return two_zeta_sqrt_k * std::sqrt(m_eff); }
+  double damping(double vn, double m_eff) const { return -damping_coefficient(m_eff) * vn; }
 };
 
 // LAMMPS gran/hooke (the benchmark peer): damping force m_eff gamma_n v_n.
@@ -33,7 +33,8 @@ struct HookeMassDamped {
   double k = 0.0;
   double gamma_n = 0.0;  // 1/s
   double elastic(double overlap) const { return k * overlap; }
-  double damping(double vn, double m_eff) const { return -gamma_n * m_eff * vn; }
+  double damping_coefficient(double m_eff) const { return gamma_n * m_eff; }
+  double damping(double vn, double m_eff) const { return -damping_coefficient(m_eff) * vn; }
 };
 
 // Contact time of a damped linear pair (MODEL.md section 4 and 6).

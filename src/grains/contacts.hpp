@@ -28,6 +28,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& 
   double* __restrict fel = g.f_el.data();
   const std::uint32_t* __restrict off = nl.offset.data();
   const std::uint32_t* __restrict idx = nl.index.data();
+  const double* __restrict eta = nl.damping.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
@@ -42,9 +43,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& 
       const double inv = 1.0 / dist;
       const double nx = dx * inv, ny = dy * inv;
       const double vn = (vxi - vx[j]) * nx + (vyi - vy[j]) * ny;
-      const double meff = mi * m[j] / (mi + m[j]);
       const double fe = law.elastic(rs - dist);
-      const double f = fe + law.damping(vn, meff);
+      const double f = fe - eta[q] * vn;
       sx += f * nx;
       sy += f * ny;
       se += fe;

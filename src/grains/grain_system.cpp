@@ -32,30 +32,54 @@ void GrainSystem::rebuild() {
     cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
   }
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
+  fill_damping();
+  max_move2_ = 0.0;
   g_.x_ref = g_.x;
   g_.y_ref = g_.y;
   valid_ = true;
   ++rebuilds_;
 }
 
-void GrainSystem::prepare() {
-  if (valid_) {
-    // Rebuild when some grain has moved more than half the skin since the last build: two
-    // grains can then have closed the skin between them. max() is exact in any order.
-    const std::size_t n = g_.size();
-    double worst = 0.0;
-    const double* x = g_.x.data();
-    const double* y = g_.y.data();
-    const double* xr = g_.x_ref.data();
-    const double* yr = g_.y_ref.data();
-#pragma omp parallel for schedule(static) reduction(max : worst)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-      worst = std::max(worst, dx * dx + dy * dy);
-    }
-    const double half = 0.5 * def_.skin;
-    if (worst <= half * half) return;
+// The dashpot coefficient of every list entry: masses never change, so it is computed once per
+// build instead of a division and a square root per contact and step.
+void GrainSystem::fill_damping() {
+  const std::size_t n = g_.size();
+  nl_.damping.resize(nl_.index.size());
+  std::visit(
+      [&](const auto& law) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+          for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1]; ++q) {
+            const double mi = g_.mass[i], mj = g_.mass[nl_.index[q]];
+            nl_.damping[q] = law.damping_coefficient(mi * mj / (mi + mj));
+          }
+      },
+      def_.law);
+}
+
+void GrainSystem::restore_lists(long rebuild_count) {
+  const std::size_t n = g_.size();
+  r_max_ = 0.0;
+  for (double r : g_.radius) r_max_ = std::max(r_max_, r);
+  const double cell = 2.0 * r_max_ + def_.skin;
+  cells_.build(g_.x_ref.data(), g_.y_ref.data(), n, def_.walls.width, def_.walls.length, cell);
+  nl_.build(cells_, g_.x_ref.data(), g_.y_ref.data(), g_.radius.data(), n, def_.skin);
+  fill_damping();
+  max_move2_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ex = g_.x[i] - g_.x_ref[i], ey = g_.y[i] - g_.y_ref[i];
+    max_move2_ = std::max(max_move2_, ex * ex + ey * ey);
   }
+  valid_ = true;
+  rebuilds_ = rebuild_count;
+}
+
+void GrainSystem::prepare() {
+  // Rebuild when some grain has moved more than half the skin since the last build: two
+  // grains can then have closed the skin between them. The drift measures the displacement
+  // (max() is exact in any order), so this costs no pass over the grains.
+  const double half = 0.5 * def_.skin;
+  if (valid_ && max_move2_ <= half * half) return;
   rebuild();
 }
 
@@ -68,10 +92,8 @@ void GrainSystem::compute_forces() {
 }
 
 void GrainSystem::kick_drift(double dt, const double* efx, const double* efy) {
-  if (def_.friction)
-    af::kick_drift<true>(g_, dt, efx, efy, def_.plate);
-  else
-    af::kick_drift<false>(g_, dt, efx, efy, def_.plate);
+  max_move2_ = def_.friction ? af::kick_drift<true>(g_, dt, efx, efy, def_.plate)
+                             : af::kick_drift<false>(g_, dt, efx, efy, def_.plate);
 }
 
 double GrainSystem::kinetic_energy() const {

@@ -40,6 +40,14 @@ class GrainSystem {
   long rebuilds() const { return rebuilds_; }
   // Forces the next prepare() to rebuild (after the store was changed from outside).
   void invalidate() { valid_ = false; }
+  // Largest squared displacement of a grain since the last list build (m^2).
+  double max_move2() const { return max_move2_; }
+
+  // Checkpoint restore: after the store (in its saved order, with x_ref/y_ref) was put back,
+  // rebuilds the cell and neighbour lists from x_ref/y_ref without re-sorting, which gives the
+  // very lists the saved run had (a list build is a pure function of the positions at build
+  // time), and sets the rebuild counter. The next prepare() decides as the saved run would.
+  void restore_lists(long rebuild_count);
 
   // Diagnostics (not in the hot path).
   double kinetic_energy() const;
@@ -50,11 +58,13 @@ class GrainSystem {
 
  private:
   void rebuild();
+  void fill_damping();
   GrainSystemDef def_;
   GrainStore g_;
   CellList cells_;
   NeighborList nl_;
   double r_max_ = 0.0;
+  double max_move2_ = 0.0;
   bool valid_ = false;
   long rebuilds_ = 0;
 };

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -20,9 +21,11 @@ namespace af {
 // takes dt F_max/m off |v*| along -v*/|v*|: at rest that is F_a = -F_max F_o/|F_o|, and while
 // moving it is F_a = -F_max v/|v| with the direction taken at the end of the step (implicit),
 // which cannot overshoot. MODEL.md's rule, discretised; the difference is O(dt).
+// Returns the largest squared displacement since the last neighbour-list build, measured here
+// where the positions are written anyway.
 template <bool Friction>
-void kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
-                const double* __restrict ext_fy, const PlateFriction& pf) {
+double kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
+                  const double* __restrict ext_fy, const PlateFriction& pf) {
   const std::size_t n = g.size();
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
@@ -33,7 +36,10 @@ void kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
   const double* __restrict fel = g.f_el.data();
   const double* __restrict r = g.radius.data();
   const double* __restrict m = g.mass.data();
-#pragma omp parallel for schedule(static)
+  const double* __restrict xr = g.x_ref.data();
+  const double* __restrict yr = g.y_ref.data();
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
     double ftx = fx[i], fty = fy[i];
     if (ext_fx) {
@@ -58,7 +64,10 @@ void kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
     vy[i] = uy;
     x[i] += dt * ux;
     y[i] += dt * uy;
+    const double ex = x[i] - xr[i], ey = y[i] - yr[i];
+    worst = std::max(worst, ex * ex + ey * ey);
   }
+  return worst;
 }
 
 }  // namespace af
