@@ -4,6 +4,7 @@
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::app {
@@ -16,6 +17,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::string out;
     int threads = 0;
     bool dump_fields = false;
+    std::string resume;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)");
@@ -25,11 +27,38 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("--dump-fields", args->dump_fields, "Write fields/*.npy at every output time");
+  cmd->add_option("--resume", args->resume,
+                  "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
+                  "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
+                  "run.checkpoint_interval, run.checkpoint_wall_minutes)");
   cmd->callback([args, &exit_code] {
     SceneDef scene;
+    const bool resume = !args->resume.empty();
     try {
       std::optional<std::filesystem::path> file;
-      if (!args->scene.empty()) file = args->scene;
+      if (resume) {
+        if (!args->scene.empty())
+          throw SceneError("--resume " + args->resume + " takes the scene from " + args->resume +
+                           "/scene.toml: give no SCENE file (" + args->scene + ")");
+        if (!args->out.empty())
+          throw SceneError("--resume " + args->resume + " continues in its own folder: give no --out (" +
+                           args->out + ")");
+        for (const auto& kv : args->sets) {
+          const std::string key = kv.substr(0, kv.find('='));
+          if (!resume_may_change(key))
+            throw SceneError("--set " + kv + ": with --resume only run.end_time, "
+                             "run.checkpoint_interval and run.checkpoint_wall_minutes may change "
+                             "(the rest of the scene is the run's own, " + args->resume + "/scene.toml)");
+        }
+        const std::filesystem::path st = std::filesystem::path(args->resume) / "scene.toml";
+        if (!std::filesystem::is_directory(args->resume))
+          throw SceneError("--resume " + args->resume + ": no such run folder");
+        if (!std::filesystem::exists(st))
+          throw SceneError("--resume " + args->resume + ": not a run folder (no scene.toml)");
+        file = st;
+      } else if (!args->scene.empty()) {
+        file = args->scene;
+      }
       scene = load_scene(file, args->sets);
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
@@ -37,18 +66,24 @@ void register_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     RunOptions opt;
-    opt.out_dir = args->out.empty()
+    opt.out_dir = resume ? std::filesystem::path(args->resume)
+                  : args->out.empty()
                       ? std::filesystem::path("runs") /
                             (args->scene.empty() ? std::string("default")
                                                  : std::filesystem::path(args->scene).stem().string())
                       : std::filesystem::path(args->out);
     opt.threads = args->threads;
     opt.dump_fields = args->dump_fields;
+    opt.resume = resume;
     try {
-      run_scene(scene, opt);
-      exit_code = 0;
+      const RunResult r = run_scene(scene, opt);
+      // Stopped by a signal after writing a checkpoint: the shell's convention, 128 + signal.
+      exit_code = r.stop_signal ? 128 + r.stop_signal : 0;
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 2;
+    } catch (const CheckpointError& e) {
+      std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
       exit_code = 2;
     } catch (const IoError& e) {
       std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "core/hash.hpp"
 #include "core/rng.hpp"
@@ -251,6 +252,77 @@ Field2D Simulation::pressure_norm() const {
   const double p0 = scene_.gas.p0, pi = scene_.gas.injection_pressure;
   for (auto& v : f.data) v = gas_ && pi > 0 ? (v - p0) / pi : 0.0;
   return f;
+}
+
+// ---- checkpoint snapshot and restore (kept apart from the step) ----
+
+Simulation::State Simulation::snapshot() const {
+  State s;
+  s.grains = grains_.store();
+  s.rebuilds = grains_.rebuilds();
+  s.volume = volume_, s.ffx = ffx_, s.ffy = ffy_, s.ax = ax_, s.ay = ay_;
+  s.gx = gx_, s.gy = gy_;
+  s.medium = medium_;
+  s.has_gas = gas_ != nullptr;
+  if (gas_) {
+    s.p = gas_->pressure();
+    s.phi = gas_->phi();
+    s.kappa = gas_->kappa();
+    s.mass_in = gas_->mass_in();
+    s.mass_out = gas_->mass_out();
+  }
+  s.counters = counters_;
+  s.timers = timers_;
+  s.t = t_;
+  s.steps = steps_;
+  return s;
+}
+
+void Simulation::restore(const State& s) {
+  const std::size_t n = grains_.store().size();
+  auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  const GrainStore& g = s.grains;
+  if (g.size() != n)
+    bad("the state holds " + std::to_string(g.size()) + " grains, the scene makes " +
+        std::to_string(n));
+  for (const auto* v : {&g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass, &g.x_ref,
+                        &g.y_ref, &s.volume})
+    if (v->size() != n) bad("a grain array of the state has the wrong length");
+  if (g.id.size() != n) bad("the grain ids of the state have the wrong length");
+  {
+    std::vector<char> seen(n, 0);
+    for (std::uint32_t id : g.id) {
+      if (id >= n || seen[id]) bad("the grain ids of the state are not a permutation");
+      seen[id] = 1;
+    }
+  }
+  if (s.has_gas != (gas_ != nullptr)) bad("the state and the scene disagree on the gas");
+  auto same_grid = [&](const Field2D& f) {
+    return f.nx == info_.nx && f.ny == info_.ny &&
+           f.data.size() == static_cast<std::size_t>(info_.nx) * info_.ny;
+  };
+  if (!same_grid(s.medium.rho_s) || !same_grid(s.medium.ux) || !same_grid(s.medium.uy))
+    bad("the medium fields of the state do not fit the gas grid");
+  if (gas_) {
+    if (!same_grid(s.p) || !same_grid(s.phi) || !same_grid(s.kappa))
+      bad("the gas fields of the state do not fit the gas grid");
+    if (s.ax.size() != medium_.rho_s.size() || s.ay.size() != medium_.rho_s.size())
+      bad("grad P / rho_s of the state does not fit the gas grid");
+    if (grains_move_ && (s.ffx.size() != n || s.ffy.size() != n))
+      bad("the fluid forces of the state have the wrong length");
+  }
+  if (s.steps < 0) bad("negative step count");
+
+  grains_.store() = g;
+  grains_.restore_lists(s.rebuilds);
+  volume_ = s.volume, ffx_ = s.ffx, ffy_ = s.ffy, ax_ = s.ax, ay_ = s.ay;
+  gx_ = s.gx, gy_ = s.gy;
+  medium_ = s.medium;
+  if (gas_) gas_->restore_state(s.p, s.phi, s.kappa, s.mass_in, s.mass_out);
+  counters_ = s.counters;
+  timers_ = s.timers;
+  t_ = s.t;
+  steps_ = s.steps;
 }
 
 }  // namespace af

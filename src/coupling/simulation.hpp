@@ -83,6 +83,32 @@ class Simulation {
   void refresh_medium();
   void set_time(double t, long steps) { t_ = t, steps_ = steps; }
 
+  // Checkpoints: everything the rest of the run depends on, so that restore() of a snapshot
+  // taken after step k, on a Simulation built from the same scene, continues bit for bit as the
+  // uninterrupted run would: the grain store in its current (cell-sorted) order with x_ref/y_ref
+  // (the neighbour list is rebuilt from them, identically), the solid volumes and fluid forces,
+  // the medium fields, grad P and grad P / rho_s (kept between gas updates), the gas content
+  // (P, and phi of the last medium: q = phi P), kappa, the boundary mass counters, the gas
+  // statistics not yet taken, the step timers, the time and the step counter.
+  struct State {
+    GrainStore grains;
+    long rebuilds = 0;
+    std::vector<double> volume, ffx, ffy, ax, ay;
+    Field2D gx, gy;
+    MediumFields medium;
+    bool has_gas = false;
+    Field2D p, phi, kappa;
+    double mass_in = 0.0, mass_out = 0.0;
+    GasCounters counters;
+    StepTimers timers;
+    double t = 0.0;
+    long steps = 0;
+  };
+  State snapshot() const;
+  // Throws std::invalid_argument when the state does not fit this simulation (another grain
+  // count or grid, gas on in one and off in the other).
+  void restore(const State& s);
+
  private:
   void deposit_medium();
   void update_acceleration();

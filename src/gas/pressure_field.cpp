@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "gas/permeability.hpp"
 #include "gas/pressure_solver.hpp"
@@ -14,6 +16,20 @@ PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams par
 void PressureField::set_medium(const Field2D& rho_s) {
   take_medium(rho_s);
   std::fill(p_.data.begin(), p_.data.end(), bc_.p0);
+}
+
+void PressureField::restore_state(const Field2D& p, const Field2D& phi, const Field2D& kappa,
+                                  double mass_in, double mass_out) {
+  for (const Field2D* f : {&p, &phi, &kappa})
+    if (f->nx != nx_ || f->ny != ny_ || f->size() != p_.size())
+      throw std::invalid_argument("gas state of " + std::to_string(f->nx) + " x " +
+                                  std::to_string(f->ny) + " cells for a grid of " +
+                                  std::to_string(nx_) + " x " + std::to_string(ny_));
+  p_.data = p.data;
+  phi_.data = phi.data;
+  kappa_.data = kappa.data;
+  mass_in_ = mass_in;
+  mass_out_ = mass_out;
 }
 
 void PressureField::take_medium(const Field2D& rho_s) {

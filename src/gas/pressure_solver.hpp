@@ -40,6 +40,7 @@ class PressureField {
   const Field2D& pressure() const { return p_; }
   Field2D& pressure() { return p_; }
   const Field2D& phi() const { return phi_; }
+  const Field2D& kappa() const { return kappa_; }
   const GasBoundary& boundary() const { return bc_; }
   const GasParams& params() const { return par_; }
   double gas_mass() const;  // integral of phi P over the cell volume (Pa m^3)
@@ -52,6 +53,11 @@ class PressureField {
   void gradient(Field2D& gx, Field2D& gy, double t) const;
   // The explicit stability limit dt of the current state (s).
   double explicit_limit(const MediumFields& medium) const;
+  // Checkpoint restore: puts back the whole state the next advance() depends on (the gas
+  // content is phi P with the phi of the last medium, so phi is state, not derived). Throws
+  // std::invalid_argument when a field's size differs from the grid's.
+  void restore_state(const Field2D& p, const Field2D& phi, const Field2D& kappa, double mass_in,
+                     double mass_out);
 
  protected:
   // Updates phi and kappa from rho_s and converts the stored content to pressure.

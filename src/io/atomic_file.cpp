@@ -40,6 +40,18 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     ::unlink(tmp.c_str());
     throw IoError(path.string() + ": rename failed: " + std::strerror(err));
   }
+  if (sync) fsync_directory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
+}
+
+void fsync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw IoError(dir.string() + ": cannot open the folder to sync it: " + std::strerror(errno));
+  if (::fsync(fd) != 0 && errno != EINVAL) {  // EINVAL: a file system without folder fsync
+    const int err = errno;
+    ::close(fd);
+    throw IoError(dir.string() + ": fsync of the folder failed: " + std::strerror(err));
+  }
+  ::close(fd);
 }
 
 std::string npy_bytes(const double* data, int ny, int nx) {

@@ -59,6 +59,8 @@ struct RunDef {
   double output_interval = 1.5e-4; // s, simulated time between outputs (metrics row, frames)
   std::uint64_t seed = 1;        // packing and initial-velocity seed
   bool dump_fields = false;      // write fields/*.npy at each output time
+  double checkpoint_interval = 0.0;      // s, simulated time between checkpoints; 0 = none
+  double checkpoint_wall_minutes = 10.0; // min, wall-clock time between checkpoints; 0 = none
 };
 
 struct RenderSceneDef {

@@ -90,6 +90,11 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           "simulated time between outputs", true),
       SceneKey{"run.seed", &d.run.seed, 0, 0, false, {}, "", "random seed (packing, velocities)"},
       flag("run.dump_fields", &d.run.dump_fields, "write fields/*.npy at every output"),
+      num("run.checkpoint_interval", &d.run.checkpoint_interval, 0, 1e3, "s",
+          "simulated time between checkpoints (RUN/checkpoint.bin); 0 = none (one is still "
+          "written every run.checkpoint_wall_minutes, on SIGINT/SIGTERM and at the end)"),
+      num("run.checkpoint_wall_minutes", &d.run.checkpoint_wall_minutes, 0, 1e6, "min",
+          "wall-clock minutes between checkpoints; 0 = none"),
 
       flag("render.enabled", &d.render.enabled, "write density and pressure frames"),
       in("render.long_side_px", &d.render.long_side_px, 256, 8192, "px", "frame long side"),
