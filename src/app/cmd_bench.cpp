@@ -2,7 +2,14 @@
 
 #include <cstdio>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "app/bench_scenes.hpp"
+#include "coupling/simulation.hpp"
+#include "gas/pressure_solver.hpp"
+#include "scene/scene_parser.hpp"
 #include "app/commands.hpp"
 #include "core/parallel.hpp"
 
@@ -49,6 +56,143 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         a->scene.c_str(), n, a->steps, max_threads(), s.box_width, s.box_length, z, ke0,
         s.system.kinetic_energy(),
         s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
+    exit_code = 0;
+  });
+
+  // Gas stencil against the machine's memory bandwidth, measured in the same run.
+  auto* gas = bench->add_subcommand("gas", "Explicit stencil vs a STREAM triad; implicit solve time");
+  struct GasArgs {
+    int n = 167;  // the paper grid: 7 cm / (3 x 140 um)
+    int threads = 0;
+    int repeats = 5;
+  };
+  auto ga = std::make_shared<GasArgs>();
+  gas->add_option("--cells", ga->n, "Grid cells per side (167 = the paper grid)")->check(CLI::Range(4, 20000));
+  gas->add_option("--threads", ga->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  gas->add_option("--repeats", ga->repeats, "Repeats (the median is reported)")->check(CLI::Range(1, 100));
+  gas->callback([ga, &exit_code] {
+    set_threads(ga->threads);
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    // STREAM triad a = b + s c on arrays far larger than the caches; 24 bytes an element.
+    const std::size_t m = 20'000'000;
+    std::vector<double> a(m), b(m, 1.0), c(m, 2.0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < m; ++i) a[i] = 0.0;
+    std::vector<double> triad;
+    for (int r = 0; r < ga->repeats; ++r) {
+      const double t0 = omp_get_wtime();
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < m; ++i) a[i] = b[i] + 3.0 * c[i];
+      triad.push_back(24.0 * m / (omp_get_wtime() - t0));
+    }
+    const double stream = median(triad);
+    // Explicit stencil on the paper grid, uniform packing, air at full overpressure.
+    const int n = ga->n;
+    const double dx = 4.2e-4;
+    GasParams gp{18e-3, 70e-6, 1e-6 / 12.0, 1e-3, false};
+    GasBoundary bc{1e5, 2e5, 0.0, true, true};
+    MediumFields med;
+    med.rho_s = Field2D(n, n, dx, dx, 0.42);
+    med.ux = Field2D(n, n, dx, dx);
+    med.uy = Field2D(n, n, dx, dx);
+    // A fracture: the open-gap cap along a channel, as in a real run.
+    for (int j = 0; j < n / 2; ++j) med.rho_s(n / 2, j) = 0.0;
+    auto ex = make_explicit_solver(n, n, dx, dx, gp, bc, 0.8);
+    ex->set_medium(med.rho_s);
+    const double limit = ex->explicit_limit(med);
+    std::vector<double> rate;
+    long substeps = 0;
+    for (int r = 0; r < ga->repeats; ++r) {
+      const double t0 = omp_get_wtime();
+      const GasStepStats st = ex->advance(med, 0.0, 200.0 * limit);
+      const double wall = omp_get_wtime() - t0;
+      substeps = st.substeps;
+      rate.push_back(static_cast<double>(st.substeps) * n * n / wall);
+    }
+    const double cups = median(rate);
+    // Bytes a cell update must move at least: read P, phi, kappa, ux, uy; write and read the
+    // two face fluxes; write P: 10 doubles.
+    const double bytes = 80.0;
+    // Implicit: one theta step of a grain-step length, as in a run (6.7e-8 s at 2e5 Pa).
+    auto im = make_implicit_solver(n, n, dx, dx, gp, bc, 1.0, 1e-10);
+    im->set_medium(med.rho_s);
+    std::vector<double> solve;
+    int iters = 0;
+    for (int r = 0; r < ga->repeats; ++r) {
+      const double t0 = omp_get_wtime();
+      const GasStepStats st = im->advance(med, r * 6.7e-8, 6.7e-8);
+      solve.push_back(omp_get_wtime() - t0);
+      iters = st.iterations;
+    }
+    std::vector<double> solve_big;
+    int iters_big = 0;
+    for (int r = 0; r < ga->repeats; ++r) {
+      const double t0 = omp_get_wtime();
+      const GasStepStats st = im->advance(med, 1e-6 + r * 1e-5, 1e-5);
+      solve_big.push_back(omp_get_wtime() - t0);
+      iters_big = st.iterations;
+    }
+    std::printf(
+        "{\"bench\": \"gas\", \"grid\": [%d, %d], \"threads\": %d, \"stream_triad_GBps\": %.3f, "
+        "\"explicit_substeps\": %ld, \"explicit_cell_updates_per_s\": %.4g, "
+        "\"explicit_GBps_at_80B\": %.3f, \"explicit_fraction_of_triad\": %.3f, "
+        "\"implicit_step_s\": %.4g, \"implicit_iterations\": %d, \"implicit_step_1e-5s_s\": %.4g, "
+        "\"implicit_iterations_1e-5s\": %d}\n",
+        n, n, max_threads(), stream / 1e9, substeps, cups, cups * bytes / 1e9, cups * bytes / stream,
+        median(solve), iters, median(solve_big), iters_big);
+    exit_code = 0;
+  });
+
+  // The coupled step's time split on a scene (default: the paper scene, 200,000 grains).
+  auto* coupled = bench->add_subcommand("coupled", "Time split of the coupled step");
+  struct CoupledArgs {
+    std::string scene;
+    std::vector<std::string> sets;
+    long steps = 200;
+    int threads = 0;
+  };
+  auto ca = std::make_shared<CoupledArgs>();
+  coupled->add_option("scene", ca->scene, "Scene (default configs/paper/PI200kPa.toml's numbers)");
+  coupled->add_option("--set", ca->sets, "Override a scene key")->take_all();
+  coupled->add_option("--steps", ca->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
+  coupled->add_option("--threads", ca->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  coupled->callback([ca, &exit_code] {
+    set_threads(ca->threads);
+    SceneDef sc;
+    try {
+      std::vector<std::string> sets = {"cell.width=0.07", "cell.length=0.07", "render.enabled=false"};
+      if (!ca->scene.empty()) sets.clear();
+      sets.insert(sets.end(), ca->sets.begin(), ca->sets.end());
+      sc = load_scene(ca->scene.empty() ? std::nullopt
+                                        : std::optional<std::filesystem::path>(ca->scene),
+                      sets);
+    } catch (const SceneError& e) {
+      std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 2;
+      return;
+    }
+    Simulation sim(sc);
+    // Let the gap open first: the split of a fracturing packing, not of one at rest.
+    for (int k = 0; k < 100; ++k) sim.step();
+    const StepTimers t0 = sim.timers();
+    const double w0 = omp_get_wtime();
+    for (long k = 0; k < ca->steps; ++k) sim.step();
+    const double wall = omp_get_wtime() - w0;
+    const StepTimers t1 = sim.timers();
+    const double n = static_cast<double>(sim.info().grains);
+    auto ms = [&](double a, double b) { return 1e3 * (b - a) / ca->steps; };
+    std::printf(
+        "{\"bench\": \"coupled\", \"grains\": %.0f, \"grid\": [%d, %d], \"threads\": %d, "
+        "\"solver\": \"%s\", \"ms_per_step\": {\"neighbors\": %.3f, \"contacts\": %.3f, "
+        "\"deposit\": %.3f, \"gas\": %.3f, \"interpolation\": %.3f, "
+        "\"integration_and_plate_friction\": %.3f, \"total\": %.3f}, \"grain_steps_per_s\": %.4g}\n",
+        n, sim.info().nx, sim.info().ny, max_threads(), sc.gas.solver.c_str(),
+        ms(t0.neighbors, t1.neighbors), ms(t0.contacts, t1.contacts), ms(t0.deposit, t1.deposit),
+        ms(t0.gas, t1.gas), ms(t0.interpolation, t1.interpolation),
+        ms(t0.integration, t1.integration), 1e3 * wall / ca->steps, n * ca->steps / wall);
     exit_code = 0;
   });
 }
