@@ -13,9 +13,11 @@ namespace af {
 // of the elastic force magnitudes that sets the plate friction (P_par). A pair is evaluated from
 // both sides (full list): each grain writes only its own entries, so the result is bitwise the
 // same for any thread count. A constant body force (benchmark scenes) is added last.
+// `skip`, when given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
 template <class Law>
 void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& walls,
-                            const Law& law, double body_fx, double body_fy) {
+                            const Law& law, double body_fx, double body_fy,
+                            const std::uint8_t* __restrict skip = nullptr) {
   const std::size_t n = g.size();
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
@@ -31,6 +33,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& 
   const double* __restrict eta = nl.damping.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    if (skip && skip[i]) continue;
     const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
     double sx = 0.0, sy = 0.0, se = 0.0;
     for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {

@@ -33,7 +33,9 @@ void GrainSystem::rebuild() {
   }
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
+  forces_fresh_ = false;
   max_move2_ = 0.0;
+  forces_fresh_ = false;  // new list order: every force is summed again
   g_.x_ref = g_.x;
   g_.y_ref = g_.y;
   valid_ = true;
@@ -65,6 +67,7 @@ void GrainSystem::restore_lists(long rebuild_count) {
   cells_.build(g_.x_ref.data(), g_.y_ref.data(), n, def_.walls.width, def_.walls.length, cell);
   nl_.build(cells_, g_.x_ref.data(), g_.y_ref.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
+  forces_fresh_ = false;
   max_move2_ = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double ex = g_.x[i] - g_.x_ref[i], ey = g_.y[i] - g_.y_ref[i];
@@ -83,17 +86,48 @@ void GrainSystem::prepare() {
   rebuild();
 }
 
+// Sleeping grains, exactly. A grain's contact force is a function of its own and its list
+// neighbours' positions and velocities only; a grain at rest before and after a kick has not
+// moved (x + dt 0 = x) and kept v = 0. When a grain and all its neighbours are quiet in that
+// sense, and the list (and so the summation order) is the one its stored force was summed in,
+// the stored force is bitwise what the loop would compute, so it is kept. The stick/slip
+// decision still runs every step in the kick, with the new fluid force: a sleeping grain wakes
+// as soon as its total force beats F_max or a neighbour moves.
 void GrainSystem::compute_forces() {
+  const std::uint8_t* skip = nullptr;
+  std::vector<std::uint8_t> keep;
+  const std::size_t n = g_.size();
+  if (def_.sleeping && forces_fresh_ && quiet_.size() == n) {
+    keep.assign(n, 0);
+    long long skipped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : skipped)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!quiet_[i]) continue;
+      bool all = true;
+      for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1] && all; ++q) all = quiet_[nl_.index[q]];
+      keep[i] = all;
+      skipped += all;
+    }
+    skipped_ += skipped;
+    skip = keep.data();
+  }
+  evaluated_ += static_cast<long long>(n);
   std::visit(
       [&](const auto& law) {
-        compute_contact_forces(g_, nl_, def_.walls, law, def_.body_fx, def_.body_fy);
+        compute_contact_forces(g_, nl_, def_.walls, law, def_.body_fx, def_.body_fy, skip);
       },
       def_.law);
+  forces_fresh_ = true;
 }
 
 void GrainSystem::kick_drift(double dt, const double* efx, const double* efy) {
-  max_move2_ = def_.friction ? af::kick_drift<true>(g_, dt, efx, efy, def_.plate)
-                             : af::kick_drift<false>(g_, dt, efx, efy, def_.plate);
+  std::uint8_t* quiet = nullptr;
+  if (def_.sleeping) {
+    quiet_.resize(g_.size());
+    quiet = quiet_.data();
+  }
+  max_move2_ = def_.friction ? af::kick_drift<true>(g_, dt, efx, efy, def_.plate, quiet)
+                             : af::kick_drift<false>(g_, dt, efx, efy, def_.plate, quiet);
 }
 
 double GrainSystem::kinetic_energy() const {

@@ -19,6 +19,7 @@ struct GrainSystemDef {
   PlateFriction plate;
   double body_fx = 0.0, body_fy = 0.0;  // N per grain (benchmark scenes only)
   bool sort_on_rebuild = true;          // keep grains in cell order (cache locality)
+  bool sleeping = true;                 // reuse the contact force of grains whose inputs are unchanged
 };
 
 // The grains and everything the grain step needs: the store, the cell and neighbour lists, the
@@ -40,6 +41,9 @@ class GrainSystem {
   long rebuilds() const { return rebuilds_; }
   // Forces the next prepare() to rebuild (after the store was changed from outside).
   void invalidate() { valid_ = false; }
+  // Grain-steps whose contact force was reused (sleeping) and all grain-steps, since the start.
+  long long skipped() const { return skipped_; }
+  long long evaluated() const { return evaluated_; }
   // Largest squared displacement of a grain since the last list build (m^2).
   double max_move2() const { return max_move2_; }
 
@@ -65,6 +69,11 @@ class GrainSystem {
   NeighborList nl_;
   double r_max_ = 0.0;
   double max_move2_ = 0.0;
+  // Sleeping: quiet_[i] = 1 when grain i's position and velocity are bitwise what they were at
+  // the previous force evaluation (at rest before and after the last kick).
+  std::vector<std::uint8_t> quiet_;
+  bool forces_fresh_ = false;  // the stored forces belong to the current list and order
+  long long skipped_ = 0, evaluated_ = 0;
   bool valid_ = false;
   long rebuilds_ = 0;
 };

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "grains/grain_store.hpp"
 #include "grains/plate_friction.hpp"
@@ -23,9 +24,12 @@ namespace af {
 // which cannot overshoot. MODEL.md's rule, discretised; the difference is O(dt).
 // Returns the largest squared displacement since the last neighbour-list build, measured here
 // where the positions are written anyway.
+// `quiet`, when given, receives 1 for each grain at rest before and after this kick (it did not
+// move and kept v = 0), for sleeping.
 template <bool Friction>
 double kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
-                  const double* __restrict ext_fy, const PlateFriction& pf) {
+                  const double* __restrict ext_fy, const PlateFriction& pf,
+                  std::uint8_t* __restrict quiet = nullptr) {
   const std::size_t n = g.size();
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
@@ -60,6 +64,7 @@ double kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
         uy *= scale;
       }
     }
+    if (quiet) quiet[i] = vx[i] == 0.0 && vy[i] == 0.0 && ux == 0.0 && uy == 0.0;
     vx[i] = ux;
     vy[i] = uy;
     x[i] += dt * ux;

@@ -26,6 +26,7 @@ struct GrainsDef {
   double skin = 0.2;            // Verlet skin as a fraction of the mean diameter (choice)
   double packing_tolerance = 2e-3;  // worst overlap of the initial packing / mean diameter (choice)
   double initial_speed = 0.0;   // m/s, amplitude of random initial velocities (tests; default rest)
+  bool sleeping = true;         // reuse the contact force of grains at rest among grains at rest (exact)
 };
 
 struct PlatesDef {

@@ -56,6 +56,8 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("grains.skin", &d.grains.skin, 0, 2, "", "Verlet skin / mean diameter", true),
       num("grains.packing_tolerance", &d.grains.packing_tolerance, 0, 0.1, "",
           "worst initial overlap / mean diameter", true),
+      flag("grains.sleeping", &d.grains.sleeping,
+           "skip the contact loop of grains at rest among grains at rest (exact: same results)"),
       num("grains.initial_speed", &d.grains.initial_speed, 0, 100, "m/s",
           "amplitude of random initial velocities"),
 

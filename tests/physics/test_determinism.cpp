@@ -42,3 +42,31 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
 
 }  // namespace
 }  // namespace af
+
+namespace af {
+namespace {
+
+// Sleeping grains are skipped exactly: the same state with sleeping on and off, and the skip
+// really happens (a test that skipped nothing would prove nothing).
+TEST(Sleeping, SameStateHashWithSleepingOnAndOff) {
+  SceneDef sc;
+  sc.cell.width = 6e-3, sc.cell.length = 8e-3;
+  sc.render.enabled = false;
+  omp_set_num_threads(2);
+  std::uint64_t h[2], g[2];
+  double fraction = 0;
+  for (int on = 0; on < 2; ++on) {
+    sc.grains.sleeping = on;
+    Simulation sim(sc);
+    for (int k = 0; k < 3000; ++k) sim.step();
+    h[on] = sim.state_hash(), g[on] = sim.gas_hash();
+    if (on) fraction = double(sim.grains().skipped()) / double(sim.grains().evaluated());
+  }
+  std::printf("sleeping: %.1f%% of grain-steps skipped\n", 100 * fraction);
+  EXPECT_EQ(h[0], h[1]);
+  EXPECT_EQ(g[0], g[1]);
+  EXPECT_GT(fraction, 0.05);
+}
+
+}  // namespace
+}  // namespace af
