@@ -91,6 +91,7 @@ Simulation::Simulation(const SceneDef& scene) : scene_(scene) {
   gd.law = law;
   gd.skin = cg.skin * cg.diameter;
   gd.friction = scene_.plates.friction;
+  gd.sleeping = cg.sleeping;
   gd.plate = PlateFriction::make(scene_.plates.stress == "column", scene_.plates.gamma,
                                  scene_.plates.gamma_lambda, cg.density, scene_.plates.gravity, h);
   // Volumes follow the grains when the store is re-sorted: keep them by id.
