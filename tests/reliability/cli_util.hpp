@@ -1,0 +1,179 @@
+#pragma once
+// Helpers for the reliability tests that drive the aerofrac binary: spawn it, wait for it,
+// snapshot a folder, compare run folders.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/hash.hpp"
+
+namespace af::test {
+namespace fs = std::filesystem;
+
+inline std::string aerofrac_bin() { return AEROFRAC_BIN; }
+
+inline std::string read_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+inline void write_file(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << s;
+}
+
+// A fresh folder under the system's temporary folder, removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "aerofrac-rel-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  fs::path operator/(const std::string& s) const { return path / s; }
+};
+
+struct Proc {
+  pid_t pid = -1;
+  fs::path log;
+};
+
+// Starts aerofrac with `args`, stdout and stderr into `log`.
+inline Proc spawn(const std::vector<std::string>& args, const fs::path& log) {
+  Proc p;
+  p.log = log;
+  std::vector<std::string> all = {aerofrac_bin()};
+  all.insert(all.end(), args.begin(), args.end());
+  p.pid = ::fork();
+  if (p.pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return p;
+}
+
+struct Outcome {
+  int code = -1;    // exit code, or -1 when killed by a signal
+  int signal = 0;   // the signal that killed it
+  std::string out;  // stdout + stderr
+};
+
+inline Outcome wait_for(const Proc& p) {
+  int status = 0;
+  while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  Outcome o;
+  if (WIFEXITED(status)) o.code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
+  o.out = read_file(p.log);
+  return o;
+}
+
+inline Outcome run(const std::vector<std::string>& args, const fs::path& log) {
+  return wait_for(spawn(args, log));
+}
+
+// `run` with the tiny coupled scene of these tests: 367 grains, 7 x 7 gas grid, outputs every 149 steps.
+inline std::vector<std::string> tiny(const std::string& end_time, std::vector<std::string> more = {}) {
+  std::vector<std::string> a = {"run", "--set", "cell.width=0.003", "--set", "cell.length=0.003",
+                                "--set", "run.output_interval=1e-5", "--set",
+                                "render.long_side_px=256", "--set", "render.movie=false",
+                                "--set", "run.end_time=" + end_time};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+inline std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Every file below `dir` (relative path) with a hash of its bytes; symlinks by their target.
+inline std::map<std::string, std::string> folder_snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  if (!fs::exists(dir)) return m;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (e.is_symlink()) {
+      m[rel] = "-> " + fs::read_symlink(e.path()).string();
+    } else if (e.is_regular_file()) {
+      const std::string b = read_file(e.path());
+      Hasher h;
+      h.add_bytes(b.data(), b.size());
+      m[rel] = h.hex();
+    } else {
+      m[rel] = "dir";
+    }
+  }
+  return m;
+}
+
+// metrics.csv without the wall-clock column (the last one).
+inline std::vector<std::string> metrics_rows(const fs::path& run) {
+  std::vector<std::string> rows;
+  std::istringstream in(read_file(run / "metrics.csv"));
+  for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+inline std::string summary_value(const fs::path& run, const std::string& key) {
+  const std::string s = read_file(run / "summary.json");
+  const auto at = s.find("\"" + key + "\": ");
+  if (at == std::string::npos) return "";
+  const auto from = at + key.size() + 4;
+  return s.substr(from, s.find_first_of(",\n", from) - from);
+}
+
+// The same state_hash, metrics rows (but wall_s), frames and fields, byte for byte.
+inline void expect_same_run(const fs::path& a, const fs::path& b) {
+  EXPECT_FALSE(summary_value(a, "state_hash").empty());
+  EXPECT_EQ(summary_value(a, "state_hash"), summary_value(b, "state_hash"));
+  EXPECT_EQ(summary_value(a, "gas_hash"), summary_value(b, "gas_hash"));
+  EXPECT_EQ(summary_value(a, "steps"), summary_value(b, "steps"));
+  EXPECT_EQ(metrics_rows(a), metrics_rows(b));
+  for (const char* sub : {"frames", "fields"}) {
+    auto fa = folder_snapshot(a / sub), fb = folder_snapshot(b / sub);
+    EXPECT_EQ(fa, fb) << sub << " differ between " << a << " and " << b;
+  }
+}
+
+// Waits until RUN/metrics.csv has at least `rows` data rows (or the process ended).
+inline bool wait_rows(const Proc& p, const fs::path& run, std::size_t rows, double timeout_s = 60) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
+    if (metrics_rows(run).size() >= rows + 1) return true;
+    int status;
+    if (::waitpid(p.pid, &status, WNOHANG) == p.pid) return false;  // ended (reaped!)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+}  // namespace af::test
