@@ -12,7 +12,7 @@ lammps_rate() { # ranks, extra args...
   local np=$1; shift
   local out; out=$(mpirun --allow-run-as-root -np "$np" --bind-to core lmp -in in.disks2d -var L 0.07 -var nsteps "$steps" "$@" | grep "Loop time" | tail -1)
   # "Loop time of T on P procs for S steps with N atoms"
-  awk '{print $11 * $9 / $4, $4}' <<< "$out"
+  awk '{printf "{\"grain_steps_per_s\": %.4g, \"loop_s\": %s}\n", $12 * $9 / $4, $4}' <<< "$out"
 }
 for r in $(seq "$reps"); do
   for t in 1 2; do
