@@ -17,6 +17,7 @@
 #include "core/hash.hpp"
 #include "core/parallel.hpp"
 #include "coupling/simulation.hpp"
+#include "coupling/watchdog.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "render/frame_series.hpp"
@@ -416,13 +417,43 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     guarded(output);
   };
 
+  // Watchdog (issue E): at every output time and before every checkpoint. The last state that
+  // passed is kept in memory; on a failure it is written as the checkpoint (unless a newer good
+  // checkpoint exists) and the run stops with the problem, exit code 1.
+  const Watchdog watchdog(sim);
+  Simulation::State good_state;
+  LoopState good_loop;
+  long good_step = -1;
+  auto check_health = [&] {
+    const HealthReport h = watchdog.inspect(sim);
+    if (h.ok()) {
+      good_state = sim.snapshot(), good_loop = ls, good_step = sim.steps();
+      return;
+    }
+    if (tty) std::fprintf(stderr, "\n");
+    std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
+                                fmt_t(sim.time()), sim.steps(), h.problem);
+    if (good_step >= 0 && (!have_checkpoint || good_step > ck_step)) {
+      sim.restore(good_state);
+      ls = good_loop;
+      guarded([&] { checkpoint(false); });
+    }
+    if (have_checkpoint)
+      m += "the last good state (t = " + fmt_t(ck_time) + ", step " + std::to_string(ck_step) +
+           ") is kept in " + ck_path.string();
+    else
+      m += "no good state was recorded before the failure";
+    throw WatchdogError(m);
+  };
+
+  check_health();
   if (!opt.resume) guarded(output);
   const double run_wall0 = omp_get_wtime();
   const long first_step = sim.steps();
   long next_ck_step = next_checkpoint_step(sim.steps());
   while (sim.steps() < total_steps) {
     sim.step();
-    if (sim.steps() >= ls.next_output) output_now();
+    if (sim.steps() >= ls.next_output) check_health(), output_now();
     bool want = false;
     if (next_ck_step >= 0 && sim.steps() >= next_ck_step) {
       want = true;
@@ -432,7 +463,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     const int sig = g_stop_signal;
     if (sig) want = true;
     // The last step's checkpoint is written after the loop, before the forced end output.
-    if (want && sim.steps() < total_steps) guarded([&] { checkpoint(false); });
+    if (want && sim.steps() < total_steps) check_health(), guarded([&] { checkpoint(false); });
     if (sig && sim.steps() < total_steps) {
       if (tty) std::fprintf(stderr, "\n");
       std::fprintf(stderr,
@@ -465,6 +496,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   // The end: a checkpoint of the state an uninterrupted longer run would also have here (so that
   // `--resume RUN --set run.end_time=...` can extend the run), then the end's own output when
   // the end is not an output time.
+  check_health();
   guarded([&] { checkpoint(true); });
   if (ls.last_output_step != sim.steps()) output_now();
   const double wall = wall_now();

@@ -146,6 +146,7 @@ std::string origin_of(const Origins& o, const std::string& key) {
 
 // Checks that involve several keys; single-key ranges were checked on assignment.
 void validate(const SceneDef& d, const Origins& o) {
+  constexpr double kStiffnessPerLoad = 300.0;  // k >= 300 h P_I (tests/extremes)
   const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
   auto bad = [&](const std::string& key, const std::string& what) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
@@ -164,6 +165,23 @@ void validate(const SceneDef& d, const Origins& o) {
   if (d.gas.mode != "off" && dx < d.grains.diameter)
     bad("gas.dx", "must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
                       " m): the cloud-in-cell deposit needs several grains per cell");
+  // An explicit stiffness must carry the gas load: a grain column bears about P_I h d, so the
+  // static overlap is about P_I h / k of d, and the impacts of grains the gas accelerated
+  // multiply it by up to ~10 in loose packings (tests/extremes). Refuse when the static estimate
+  // exceeds 1/300 of d (transients then stay under ~3-4%): k >= 300 h P_I, the auto rule's own.
+  if (d.grains.stiffness > 0.0 && d.gas.mode != "off" && d.grains.mode == "moving") {
+    const double k_min = kStiffnessPerLoad * d.gas.injection_pressure * d.cell.gap;
+    if (d.grains.stiffness < k_min * (1.0 - 1e-9)) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated overlap "
+                    "P_I h / k = %.3g of the diameter is above the limit 1/300 (transients reach "
+                    "~10x that); the limit is k >= 300 h P_I = %g N/m, or 0 (auto, 300 h max(P_I, 1e5 Pa))",
+                    d.grains.stiffness, d.gas.injection_pressure,
+                    d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);
+      bad("grains.stiffness", buf);
+    }
+  }
   const double n_grains = (1.5 * d.grains.rho_s0) * d.cell.width * d.cell.length /
                           (M_PI * 0.25 * d.grains.diameter * d.grains.diameter);
   if (n_grains > 5.0e7)

@@ -1,0 +1,108 @@
+#include "coupling/watchdog.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace af {
+namespace {
+
+std::string num(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+Watchdog::Watchdog(const Simulation& sim, WatchdogLimits limits) : lim_(limits) {
+  const GrainSystem& gs = sim.grains();
+  e0_ = gs.kinetic_energy() + gs.elastic_energy();
+  mass_in0_ = sim.gas() ? sim.gas()->mass_in() : 0.0;
+  const SceneDef& s = sim.scene();
+  floor_ = 1e-9 * s.gas.p0 * s.cell.width * s.cell.length * s.cell.gap;
+}
+
+double Watchdog::energy_bound(const Simulation& sim) const {
+  const SceneDef& s = sim.scene();
+  double work = 0.0;
+  if (sim.gas() && s.gas.injection_pressure > 0.0) {
+    const double in = std::max(0.0, sim.gas()->mass_in() - mass_in0_);
+    // The isothermal work of the gas that came in, expanding to the outlet pressure, plus the
+    // work the pressure gradient can do before the gas flows at all: the total fluid force,
+    // at most about P_I W h, over the length of the cell (slow gas, mu ~ 1 Pa s, does this).
+    work = in * std::log1p(s.gas.injection_pressure / s.gas.p0) +
+           s.gas.injection_pressure * s.cell.width * s.cell.length * s.cell.gap;
+  }
+  return lim_.energy_factor * (e0_ + work) + floor_;
+}
+
+HealthReport Watchdog::inspect(const Simulation& sim) const {
+  HealthReport r;
+  const GrainStore& g = sim.grains().store();
+  const SceneDef& s = sim.scene();
+  const double W = s.cell.width, L = s.cell.length;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double v[6] = {g.x[i], g.y[i], g.vx[i], g.vy[i], g.fx[i], g.fy[i]};
+    for (double e : v)
+      if (!std::isfinite(e)) {
+        r.problem = "grain " + std::to_string(g.id[i]) + " has a NaN or Inf in its state (x " +
+                    num(g.x[i]) + ", y " + num(g.y[i]) + ", vx " + num(g.vx[i]) + ", vy " +
+                    num(g.vy[i]) + ", fx " + num(g.fx[i]) + ", fy " + num(g.fy[i]) + ")";
+        return r;
+      }
+    if (g.x[i] < 0.0 || g.x[i] > W || g.y[i] < 0.0 || g.y[i] > L) {
+      r.problem = "grain " + std::to_string(g.id[i]) + " left the cell (x = " + num(g.x[i]) +
+                  " m, y = " + num(g.y[i]) + " m; the cell is " + num(W) + " x " + num(L) + " m)";
+      return r;
+    }
+  }
+  if (const PressureField* gas = sim.gas()) {
+    const Field2D& p = gas->pressure();
+    for (int j = 0; j < p.ny; ++j)
+      for (int i = 0; i < p.nx; ++i) {
+        const double v = p.data[static_cast<std::size_t>(j) * p.nx + i];
+        if (!std::isfinite(v) || v <= 0.0) {
+          r.problem = "the gas pressure is " + (std::isfinite(v) ? num(v) + " Pa (not positive)"
+                                                                 : std::string("NaN or Inf")) +
+                      " in grid cell (" + std::to_string(i) + ", " + std::to_string(j) + ")";
+          return r;
+        }
+      }
+    if (!std::isfinite(gas->gas_mass())) {
+      r.problem = "the gas mass is NaN or Inf";
+      return r;
+    }
+  }
+  const GrainSystem& gs = sim.grains();
+  if (sim.grains_move()) {
+    const double ov = gs.max_overlap_rel();
+    if (ov > lim_.max_overlap_rel) {
+      r.problem = "a contact overlaps by " + num(100.0 * ov) + "% of the grain diameter (the limit is " +
+                  num(100.0 * lim_.max_overlap_rel) +
+                  "%): the contacts are too soft for the load; raise grains.stiffness (0 = auto, "
+                  "300 h max(P_I, 1e5 Pa))";
+      return r;
+    }
+    const double e = gs.kinetic_energy() + gs.elastic_energy();
+    const double bound = energy_bound(sim);
+    if (!(e <= bound)) {
+      r.problem = "the grains' kinetic + elastic energy (" + num(e) +
+                  " J) grew beyond what could feed it (" + num(bound) + " J = " +
+                  num(lim_.energy_factor) +
+                  " x (initial energy + the work the injected gas can do)): the grain step is unstable; "
+                  "raise grains.steps_per_contact";
+      return r;
+    }
+  }
+  return r;
+}
+
+void Watchdog::check(const Simulation& sim) const {
+  const HealthReport r = inspect(sim);
+  if (r.ok()) return;
+  char b[96];
+  std::snprintf(b, sizeof b, "unstable at t = %.6g s (step %ld): ", sim.time(), sim.steps());
+  throw WatchdogError(std::string(b) + r.problem);
+}
+
+}  // namespace af
