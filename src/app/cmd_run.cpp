@@ -5,6 +5,7 @@
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::app {
@@ -18,6 +19,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     int threads = 0;
     bool dump_fields = false;
     std::string resume;
+    std::string preset;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)");
@@ -27,6 +29,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("--dump-fields", args->dump_fields, "Write fields/*.npy at every output time");
+  cmd->add_option("--preset", args->preset,
+                  "Speed/accuracy preset, applied after SCENE and before --set:\n" + preset_help())
+      ->check(CLI::IsMember(preset_names()));
   cmd->add_option("--resume", args->resume,
                   "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
                   "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
@@ -59,7 +64,13 @@ void register_run_command(CLI::App& app, int& exit_code) {
       } else if (!args->scene.empty()) {
         file = args->scene;
       }
-      scene = load_scene(file, args->sets);
+      std::vector<std::string> sets;
+      if (!args->preset.empty()) {
+        if (resume) throw SceneError("--preset " + args->preset + " with --resume: the run keeps its own scene");
+        sets = preset_overrides(args->preset);
+      }
+      sets.insert(sets.end(), args->sets.begin(), args->sets.end());
+      scene = load_scene(file, sets);
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;
