@@ -10,14 +10,21 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
   const int nx = rho_s.nx, ny = rho_s.ny;
   stencil_.resize(n);
   start_.assign(static_cast<std::size_t>(ny) + 1, 0);
+  row_.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) stencil_[i] = cic_stencil(x[i], y[i], rho_s);
-  for (std::size_t i = 0; i < n; ++i) ++start_[stencil_[i].j0 + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    stencil_[i] = cic_stencil(x[i], y[i], rho_s);
+    row_[i] = static_cast<std::uint32_t>(stencil_[i].j0);
+  }
+  // The serial count and fill read only the compact row array.
+  const std::uint32_t* row = row_.data();
+  for (std::size_t i = 0; i < n; ++i) ++start_[row[i] + 1];
   for (int j = 0; j < ny; ++j) start_[j + 1] += start_[j];
   members_.resize(n);
   {
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members_[fill[stencil_[i].j0]++] = static_cast<std::uint32_t>(i);
+    std::uint32_t* mem = members_.data();
+    for (std::size_t i = 0; i < n; ++i) mem[fill[row[i]]++] = static_cast<std::uint32_t>(i);
   }
   const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
   const bool vel = ux && uy;

@@ -17,7 +17,11 @@ struct CicStencil {
 };
 
 inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
-  const double fx = x / grid.dx - 0.5, fy = y / grid.dy - 0.5;
+  double fx = x / grid.dx - 0.5, fy = y / grid.dy - 0.5;
+  // Keep the index computation defined for any input (a NaN position is the watchdog's to
+  // report, not a reason to write outside the grid).
+  fx = fx > -1.0 ? (fx < grid.nx ? fx : grid.nx) : -1.0;
+  fy = fy > -1.0 ? (fy < grid.ny ? fy : grid.ny) : -1.0;
   const int ix = static_cast<int>(fx + 1.0) - 1;  // floor for fx > -1
   const int iy = static_cast<int>(fy + 1.0) - 1;
   const double tx = fx - ix, ty = fy - iy;
@@ -38,7 +42,7 @@ class Depositor {
                Field2D* uy);
 
  private:
-  std::vector<std::uint32_t> start_, members_;
+  std::vector<std::uint32_t> start_, members_, row_;
   std::vector<CicStencil> stencil_;
 };
 

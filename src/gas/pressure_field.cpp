@@ -84,20 +84,30 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
 }
 
 double PressureField::explicit_limit(const MediumFields& medium) const {
+  // D_f grows with the face pressure, and within one call's sub-steps the pressure can rise up
+  // to the largest value in the field or at the inlet (a step of P_I at t = 0 reaches the first
+  // cells within one sub-step). The limit is therefore taken with every face at that bound:
+  // exact where it binds in a run (the open fractures, which hold nearly the inlet pressure),
+  // conservative elsewhere.
+  double p_bound = bc_.p0 + bc_.p_injection;
+  for (double p : p_.data) p_bound = std::max(p_bound, p);
+  const double pf = par_.linear ? bc_.p0 : p_bound;
   double limit = HUGE_VAL;
 #pragma omp parallel for schedule(static) reduction(min : limit) if (nx_ * ny_ >= kParallelCells)
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const std::size_t c = p_.index(i, j);
+      const double kc = kappa_.data[c];
+      auto kf = [&](std::size_t b) { return 2.0 * kc * kappa_.data[b] / (kc + kappa_.data[b]); };
       double sum = 0.0;
-      if (i > 0) sum += face_d(c, c - 1) / (dx_ * dx_);
-      if (i < nx_ - 1) sum += face_d(c, c + 1) / (dx_ * dx_);
-      if (j > 0) sum += face_d(c, c - nx_) / (dy_ * dy_);
-      if (j < ny_ - 1) sum += face_d(c, c + nx_) / (dy_ * dy_);
-      // Boundary faces sit half a cell away; the inlet value may reach P0 + P_I.
-      if (j == 0 && bc_.inlet_open)
-        sum += boundary_d(c, bc_.p0 + bc_.p_injection) / (0.5 * dy_ * dy_);
-      if (j == ny_ - 1 && bc_.outlet_open) sum += boundary_d(c, bc_.p0) / (0.5 * dy_ * dy_);
+      if (i > 0) sum += kf(c - 1) / (dx_ * dx_);
+      if (i < nx_ - 1) sum += kf(c + 1) / (dx_ * dx_);
+      if (j > 0) sum += kf(c - nx_) / (dy_ * dy_);
+      if (j < ny_ - 1) sum += kf(c + nx_) / (dy_ * dy_);
+      // Boundary faces sit half a cell away.
+      if (j == 0 && bc_.inlet_open) sum += kc / (0.5 * dy_ * dy_);
+      if (j == ny_ - 1 && bc_.outlet_open) sum += kc / (0.5 * dy_ * dy_);
+      sum *= pf / par_.viscosity;
       if (sum > 0.0) limit = std::min(limit, phi_.data[c] / sum);
       const double u = std::abs(medium.ux.data[c]) / dx_ + std::abs(medium.uy.data[c]) / dy_;
       if (u > 0.0) limit = std::min(limit, 1.0 / u);

@@ -124,14 +124,9 @@ TEST_P(Corner, HealthyOrRefused) {
   c.rho_s0 = (b & 4) ? 0.55 : 0.30;
   c.k = (b & 8) ? 1e6 : 1e2;
   c.d = (b & 16) ? 500e-6 : 50e-6;
-  if (b == 9 || b == 25) {
-    // Known bug (gas/explicit_solver.cpp, not this suite's): with the full P_I = 3e6 Pa at once
-    // (gas.ramp_time = 0), air viscosity and a loose packing, the explicit sub-step limit is
-    // taken before the inlet's jump to P0 + P_I, and the first step goes negative (corner 9:
-    // P = -6.4e5 Pa) or NaN (corner 25). The watchdog catches both; the implicit solver and the
-    // default ramp run them healthy (ExplicitGasBugCornersRunWithImplicitOrRamp).
-    GTEST_SKIP() << "known explicit-gas instability on a step start, see the comment";
-  }
+  // Corners 9 and 25 (P_I = 3e6 Pa at once, air, loose) once broke the explicit gas: its
+  // sub-step limit was taken at the pressure of the step's start. It now bounds every face by
+  // the largest pressure the step can reach.
   expect_healthy_or_refused(c);
 }
 
