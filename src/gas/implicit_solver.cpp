@@ -47,19 +47,22 @@ class ImplicitSolver final : public PressureField {
         const std::size_t c = p_.index(i, j);
         const double pc = p_.data[c];
         double diag = phi_.data[c], lp = 0.0, adv = 0.0;
-        auto link = [&](std::size_t b, double w, double u_face, bool c_is_left) {
+        // w = 1 / h^2 for the diffusive flux, 1 / h for the advective one (h the cell size
+        // across the face): both turn a face flux density into a change of the cell content.
+        auto link = [&](std::size_t b, double w, double w_adv, double u_face, bool c_is_left) {
           const double d = face_d(c, b) * w;
           diag += theta_ * dt * d;
           trip.emplace_back(c, b, -theta_ * dt * d);
           lp += d * (p_.data[b] - pc);
           // Advective flux from c into b (u_face > 0 points from left/below to right/above).
           const double un = c_is_left ? u_face : -u_face;
-          adv += un * (un > 0.0 ? phi_.data[c] * pc : phi_.data[b] * p_.data[b]);
+          adv += w_adv * un * (un > 0.0 ? phi_.data[c] * pc : phi_.data[b] * p_.data[b]);
         };
-        if (i > 0) link(c - 1, cx, 0.5 * (m.ux.data[c] + m.ux.data[c - 1]), false);
-        if (i < nx - 1) link(c + 1, cx, 0.5 * (m.ux.data[c] + m.ux.data[c + 1]), true);
-        if (j > 0) link(c - nx, cy, 0.5 * (m.uy.data[c] + m.uy.data[c - nx]), false);
-        if (j < ny - 1) link(c + nx, cy, 0.5 * (m.uy.data[c] + m.uy.data[c + nx]), true);
+        const double ax = 1.0 / dx_, ay = 1.0 / dy_;
+        if (i > 0) link(c - 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c - 1]), false);
+        if (i < nx - 1) link(c + 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c + 1]), true);
+        if (j > 0) link(c - nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c - nx]), false);
+        if (j < ny - 1) link(c + nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c + nx]), true);
         double bnd = 0.0;
         if (j == 0) {
           diag += theta_ * dt * d_in[i] * cb;

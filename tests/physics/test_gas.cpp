@@ -178,3 +178,34 @@ TEST(Coupling, FluidForcesSumToBoundaryIntegralOfPressure) {
 
 }  // namespace
 }  // namespace af
+
+namespace af {
+namespace {
+
+// With moving grains (advection of the gas content, changing porosity) the two solvers must
+// still agree: the implicit theta = 1 step at the grain step against the sub-stepped explicit
+// one. (A missing 1/h on the implicit advective flux once made them differ by half of P_I.)
+TEST(Gas, ExplicitAndImplicitAgreeWithMovingGrains) {
+  Field2D p[2];
+  for (int k = 0; k < 2; ++k) {
+    SceneDef sc;
+    sc.cell.width = sc.cell.length = 6e-3;
+    sc.gas.solver = k ? "implicit" : "explicit";
+    sc.gas.tolerance = 1e-12;
+    sc.render.enabled = false;
+    Simulation sim(sc);
+    for (int s = 0; s < 3000; ++s) sim.step();
+    p[k] = sim.gas()->pressure();
+  }
+  double num = 0, den = 0;
+  for (std::size_t c = 0; c < p[0].size(); ++c) {
+    num += std::pow(p[1].data[c] - p[0].data[c], 2);
+    den += std::pow(p[0].data[c] - 1e5, 2);
+  }
+  const double err = std::sqrt(num / den);
+  std::printf("explicit vs implicit, moving grains: relative L2 of P - P0: %.3e\n", err);
+  EXPECT_LT(err, 0.05);
+}
+
+}  // namespace
+}  // namespace af
