@@ -271,14 +271,15 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     write_file_atomic(out / "tradeoff.md", md);
     write_file_atomic(out / "tradeoff.dat", dat);
     const std::string gp = fmt::format(
-        "set terminal pngcairo size 1000,700\nset output '{0}/tradeoff.png'\nset logscale xy\n"
+        "set terminal pngcairo size 1000,700\nset output 'tradeoff.png'\nset logscale xy\n"
         "set xlabel 'wall time (s)'\nset ylabel 'error against the reference (relative L2)'\n"
         "set title 'aerofrac tradeoff: error against time (reference wall {1:.1f} s)'\nset key top right\nset grid\n"
-        "plot '{0}/tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t)', '' u 1:2:4 w labels offset 0,1 font ',8' notitle, "
+        "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t)', '' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
         "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field'\n",
         out.string(), ref_wall);
     write_file_atomic(out / "tradeoff.gp", gp);
-    const int rc = std::system(("/usr/bin/gnuplot '" + (out / "tradeoff.gp").string() + "'").c_str());
+    // Relative paths: `cd DIR && gnuplot tradeoff.gp` redraws it wherever the folder is copied.
+    const int rc = std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
     if (rc != 0) std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n", rc);
     std::fputs(md.c_str(), stdout);
     exit_code = rows.empty() ? 1 : 0;
