@@ -1,8 +1,8 @@
 #pragma once
-// Named sets of the speed/accuracy keys (issue E item 3). PROVISIONAL: chosen by hand, not yet
-// from the Pareto front `aerofrac tradeoff` measures (that table is still to be run); revise the
-// values when it is. A preset's keys are applied
-// after the scene file and before --set: defaults < scene file < preset < --set.
+// Named sets of the speed/accuracy keys (issue E item 3): preview and standard are points of the
+// Pareto front `aerofrac tradeoff` measured (gallery/tradeoff/, README), paper is its reference.
+// A preset's keys are applied after the scene file and before --set:
+// defaults < scene file < preset < --set.
 #include <string>
 #include <vector>
 
