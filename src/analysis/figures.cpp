@@ -377,8 +377,11 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>&
     return o;
   }
   if (gnuplot.empty()) {
-    o.plot_failed = true;
-    o.record.note = "gnuplot not found: run `gnuplot " + o.record.script + "` in this folder";
+    // --gnuplot "" asks for the data and scripts only: not a failure. A gnuplot that was asked
+    // for and not found is.
+    o.plot_failed = !opt.gnuplot.empty();
+    o.record.note = std::string(opt.gnuplot.empty() ? "drawing turned off" : "gnuplot not found") +
+                    ": run `gnuplot " + o.record.script + "` in this folder";
     return o;
   }
   if (!run_gnuplot(gnuplot, dir, o.record.script, o.record.png, log)) {

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   af::app::register_movie_command(app, exit_code);
   af::app::register_montage_command(app, exit_code);
   af::app::register_figures_command(app, exit_code);
+  af::app::register_sweep_command(app, exit_code);
+  af::app::register_tradeoff_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

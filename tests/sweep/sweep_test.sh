@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# `aerofrac sweep` end to end, on tiny scenes (3 mm cells, about 370 grains): bad sweep files exit
+# 2 naming file, line and key and write nothing; a sweep stopped by SIGTERM during its second run
+# and started again skips the finished run (its files untouched), resumes the stopped one from
+# its checkpoint and runs the one never started, with the state hash of an uninterrupted run;
+# broken runs (no summary.json, with or without a checkpoint) are resumed or restarted; a changed
+# sweep file reruns, a longer end time extends; the figures are made.
+# Usage: sweep_test.sh AEROFRAC
+set -u
+bin=$(realpath "$1")
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0; pass=0
+ok() { pass=$((pass + 1)); }
+no() { echo "FAIL $*"; fail=$((fail + 1)); }
+check() { # name, expected exit code, expected message fragment, command...
+  local name=$1 want=$2 msg=$3; shift 3
+  local out rc; out=$("$@" 2>&1); rc=$?
+  if [[ $rc -ne $want || "$out" != *"$msg"* ]]; then no "$name: exit $rc (want $want), output: $out"; else ok; fi
+}
+has() { # name, file, fragment
+  if grep -qF -- "$3" "$2"; then ok; else no "$1: '$3' not in $2:"; cat "$2"; fi
+}
+hash_of() { sed -n 's/.*"state_hash": "\([0-9a-f]*\)".*/\1/p' "$1/summary.json"; }
+mtime() { stat -c %y "$1"; }
+
+cd "$tmp"
+# Three scenes; b runs long enough (about 75,000 steps) to be stopped in the middle.
+printf '[gas]\ninjection_pressure = 1e5\n[run]\nend_time = 2e-5\noutput_interval = 1e-5\n' > a.toml
+printf '[gas]\ninjection_pressure = 2e5\n[run]\nend_time = 5e-3\noutput_interval = 1e-3\ncheckpoint_wall_minutes = 0\n' > b.toml
+printf '[gas]\ninjection_pressure = 3e5\n[run]\nend_time = 2e-5\noutput_interval = 1e-5\n' > c.toml
+cat > s.toml <<'EOF'
+scenes = ["a.toml", "b.toml", "c.toml"]
+cell = 0.003
+set = ["render.long_side_px=256", "render.movie=false"]
+EOF
+sets=(--set cell.width=0.003 --set cell.length=0.003 --set render.long_side_px=256 --set render.movie=false)
+
+# ---- bad sweep files: exit 2, file:line and key, nothing written ----
+printf 'cell = "big"\n' > e1.toml
+printf 'scenes = ["a.toml"]\ncels = 0.003\n' > e2.toml
+printf 'scenes = ["a.toml"]\nset = ["gas.nope=1"]\n' > e3.toml
+printf 'scenes = ["a.toml"]\ncell = 0.003\nset = ["cell.width=0.004"]\n' > e4.toml
+printf 'scenes = ["a.toml", "missing.toml"]\n' > e5.toml
+printf 'scenes = ["a.toml"]\nend_time = -1\n' > e6.toml
+printf 'scenes = ["a.toml"]\nseeds = [1, 2, 1]\n' > e7.toml
+printf 'scenes = ["a.toml"\n' > e8.toml
+printf 'scenes = ["a.toml"]\n[figures]\nfit_window = 1\n' > e9.toml
+check type 2 "e1.toml:1: key 'cell': wrong type" "$bin" sweep e1.toml --out out_e1
+check unknown 2 "e2.toml:2: unknown key 'cels'" "$bin" sweep e2.toml --out out_e2
+check set 2 "e3.toml:2: key 'set': --set gas.nope=1: unknown key 'gas.nope'" "$bin" sweep e3.toml --out out_e3
+check twice 2 "e4.toml:3: key 'set': 'cell.width' is already set" "$bin" sweep e4.toml --out out_e4
+check scene 2 "e5.toml:1: key 'scenes': cannot open the scene file missing.toml" "$bin" sweep e5.toml --out out_e5
+check range 2 "e6.toml:2: key 'end_time'" "$bin" sweep e6.toml --out out_e6
+check seeds 2 "e7.toml:2: key 'seeds': seed 1 is listed twice" "$bin" sweep e7.toml --out out_e7
+check malformed 2 "e8.toml:" "$bin" sweep e8.toml --out out_e8
+check figures 2 "e9.toml:3: unknown key 'figures.fit_window'" "$bin" sweep e9.toml --out out_e9
+check missing 2 "cannot open the sweep file" "$bin" sweep none.toml --out out_none
+ls -d out_* >/dev/null 2>&1 && no "bad sweep files wrote a folder: $(ls -d out_*)" || ok
+check dry 0 "b-s1: new" "$bin" sweep s.toml --out sw --dry-run
+[[ -e sw ]] && no "--dry-run wrote sw" || ok
+
+# ---- stopped during the second run ----
+"$bin" sweep s.toml --out sw --jobs 1 --threads 1 --gnuplot "" > log1 2>&1 &
+sweep_pid=$!
+# Once b has written its first output, its run loop takes SIGTERM as "checkpoint and stop".
+for _ in $(seq 1200); do [[ -s sw/b-s1/metrics.csv ]] && break; sleep 0.05; done
+kill -TERM $sweep_pid
+wait $sweep_pid; rc=$?
+[[ $rc -eq 143 ]] && ok || { no "stopped sweep: exit $rc, want 143"; cat log1; }
+has stop log1 "a-s1: done in"
+has stop log1 "b-s1: stopped after"
+[[ -f sw/a-s1/summary.json ]] && ok || no "a-s1 has no summary.json"
+[[ ! -f sw/b-s1/summary.json && -f sw/b-s1/checkpoint.bin ]] && ok ||
+  no "b-s1 should be stopped with a checkpoint: $(ls sw/b-s1)"
+[[ ! -e sw/c-s1 ]] && ok || no "c-s1 was started after the stop"
+child=$(sed -n 's/.*b-s1: new -> started, pid \([0-9]*\).*/\1/p' log1)
+[[ -n "$child" ]] && ! kill -0 "$child" 2>/dev/null && ok || no "the run process $child outlived the sweep"
+a_time=$(mtime sw/a-s1/summary.json); a_frame=$(mtime sw/a-s1/frames/density_00002.png)
+
+# ---- started again: skip a, resume b, run c; figures ----
+check again 0 "figures in sw/figures" "$bin" sweep s.toml --out sw --jobs 1 --threads 1 --gnuplot ""
+"$bin" sweep s.toml --out sw --dry-run > log2 2>&1
+has dry2 log2 "3 finished"
+[[ "$(mtime sw/a-s1/summary.json)" == "$a_time" && "$(mtime sw/a-s1/frames/density_00002.png)" == "$a_frame" ]] &&
+  ok || no "a-s1 was rewritten"
+has resume sw/logs/b-s1.log "resuming sw/b-s1 from t ="
+for f in b-s1/summary.json c-s1/summary.json figures/figures.json figures/fig4_tip.csv figures/fig4_tip.gp; do
+  [[ -s sw/$f ]] && ok || no "missing sw/$f"
+done
+# The stopped and resumed run ends in the state of an uninterrupted one.
+"$bin" run b.toml "${sets[@]}" --out ref_b --threads 1 > /dev/null 2>&1
+[[ "$(hash_of sw/b-s1)" == "$(hash_of ref_b)" && -n "$(hash_of ref_b)" ]] && ok ||
+  no "resumed b-s1 hash $(hash_of sw/b-s1) != uninterrupted $(hash_of ref_b)"
+
+# ---- broken runs: no summary.json with a checkpoint (resume), without one (restart) ----
+a_hash=$(hash_of sw/a-s1); c_hash=$(hash_of sw/c-s1); b_time=$(mtime sw/b-s1/summary.json)
+rm sw/a-s1/summary.json
+rm sw/c-s1/summary.json sw/c-s1/checkpoint.bin
+"$bin" sweep s.toml --out sw --jobs 2 --threads 2 --no-figures > log3 2>&1; rc=$?
+[[ $rc -eq 0 ]] && ok || { no "broken runs: exit $rc"; cat log3; }
+has broken log3 "a-s1: unfinished (no summary.json), with a checkpoint: resumed"
+has broken log3 "c-s1: unfinished (no summary.json), no usable checkpoint: restarted"
+has broken log3 "b-s1: finished before (summary.json, same scene): skipped"
+[[ "$(mtime sw/b-s1/summary.json)" == "$b_time" ]] && ok || no "b-s1 was rewritten"
+[[ "$(hash_of sw/a-s1)" == "$a_hash" && "$(hash_of sw/c-s1)" == "$c_hash" ]] && ok ||
+  no "redone runs changed their state hash"
+
+# ---- a changed sweep reruns; a stray file stops the deletion; a longer end time extends ----
+sed 's/render.movie=false"/render.movie=false", "gas.ramp_time=5e-5"/' s.toml > s2.toml
+check changed 0 "a-s1: holds another scene (the sweep changed): run again" "$bin" sweep s2.toml --out sw --dry-run
+touch sw/a-s1/notes.txt
+check stray 2 "holds files a run does not write" "$bin" sweep s2.toml --out sw --dry-run
+rm sw/a-s1/notes.txt
+printf 'scenes = ["a.toml"]\ncell = 0.003\nend_time = 4e-5\nset = ["render.long_side_px=256", "render.movie=false"]\n' > s3.toml
+check extend 0 "a-s1: finished to an earlier end time: continued from its checkpoint" \
+  "$bin" sweep s3.toml --out sw --threads 1 --no-figures
+"$bin" run a.toml "${sets[@]}" --set run.end_time=4e-5 --out ref_a --threads 1 > /dev/null 2>&1
+[[ "$(hash_of sw/a-s1)" == "$(hash_of ref_a)" ]] && ok || no "extended a-s1 differs from a 4e-5 s run"
+[[ $(wc -l < sw/a-s1/metrics.csv) -eq $(wc -l < ref_a/metrics.csv) ]] && ok || no "extended a-s1 metrics rows"
+
+echo "$pass passed, $fail failed"
+[[ $fail -eq 0 ]]
