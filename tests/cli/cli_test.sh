@@ -24,7 +24,7 @@ check set 2 "--set run.end_time=soon" "$bin" run --set run.end_time=soon --out "
 check missing 2 "cannot open" "$bin" run "$tmp/none.toml" --out "$tmp/out_missing"
 [[ -e "$tmp/out_set" || -e "$tmp/out_missing" ]] && { echo "FAIL: bad input wrote a folder"; fail=$((fail + 1)); }
 # Every shipped scene parses (zero-length run through the same parser: keys only).
-for f in "$src"/configs/*.toml "$src"/configs/*/*.toml; do
+for f in "$src"/configs/*.toml "$src"/configs/paper/*.toml "$src"/configs/verify/*.toml; do
   check "parse $(basename "$f")" 0 "" "$bin" run "$f" --set run.end_time=1e-12 --set render.enabled=false \
     --set cell.width=0.002 --set cell.length=0.002 --out "$tmp/parse_$(basename "$f")"
 done
