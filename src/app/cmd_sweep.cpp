@@ -79,7 +79,6 @@ struct SweepDef {
   std::vector<SceneRef> scenes;
   std::vector<Override> overrides;  // cell, width, length, end_time, output_interval, set
   std::vector<std::uint64_t> seeds;  // empty: each scene's own run.seed
-  std::string seeds_at;
   std::vector<std::string> figure_args;  // options of `aerofrac figures`
 };
 
@@ -190,7 +189,6 @@ SweepDef parse_sweep(const fs::path& file) {
     } else if (key == "output_interval") {
       add_number(key, node, "run.output_interval");
     } else if (key == "seeds") {
-      def.seeds_at = at;
       if (auto i = node.as_integer()) {
         if (i->get() < 1 || i->get() > 10000)
           bad(at, key, "a seed count must be in [1, 10000] (or give a list: seeds = [1, 7])");
@@ -625,7 +623,8 @@ int run_sweep(const SweepArgs& a) {
                   done_now == 1 ? "" : "s", runs.size() - to_run, stopped, failed, sweep_wall));
   if (stop_signal) return 128 + stop_signal;
 
-  int rc = failed ? 1 : 0;
+  // A run stopped from outside (its own SIGTERM) is unfinished too: the next sweep resumes it.
+  int rc = failed || stopped ? 1 : 0;
   if (a.no_figures) return rc;
   std::vector<std::string> finished;
   for (const PlannedRun& r : runs)
