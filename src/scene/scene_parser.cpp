@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "scene/scene_keys.hpp"
 
@@ -116,6 +117,48 @@ void apply_table(SceneDef& def, const toml::table& root, const std::string& file
   }
 }
 
+// toml++ 3.3 (Debian's) reaches __builtin_unreachable() on some non-ASCII bytes outside
+// comments (found by scripts/fuzz-scene; upstream issues 190 and 295): undefined behaviour, so
+// such text never reaches it. Scene files are ASCII (units are written um, not the micro sign);
+// comments may hold anything. Returns the 1-based line of the first offending byte, or 0.
+int non_ascii_line(std::string_view s) {
+  enum { code, comment, basic, literal, ml_basic, ml_literal } st = code;
+  int line = 1;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '\n') ++line;
+    if (st == comment) {
+      if (c == '\n') st = code;
+      continue;
+    }
+    if (c >= 0x80) return line;
+    switch (st) {
+      case code:
+        if (c == '#') st = comment;
+        else if (s.substr(i, 3) == "\"\"\"") st = ml_basic, i += 2;
+        else if (s.substr(i, 3) == "'''") st = ml_literal, i += 2;
+        else if (c == '"') st = basic;
+        else if (c == '\'') st = literal;
+        break;
+      case basic:
+      case ml_basic:
+        if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n') ++i;
+        else if (st == basic && (c == '"' || c == '\n')) st = code;
+        else if (st == ml_basic && s.substr(i, 3) == "\"\"\"") st = code, i += 2;
+        break;
+      case literal:
+        if (c == '\'' || c == '\n') st = code;
+        break;
+      case ml_literal:
+        if (s.substr(i, 3) == "'''") st = code, i += 2;
+        break;
+      case comment:
+        break;
+    }
+  }
+  return 0;
+}
+
 void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
   const auto eq = kv.find('=');
   const std::string at = "--set " + kv;
@@ -125,6 +168,9 @@ void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
   auto keys = scene_keys(def);
   const SceneKey* k = find_key(keys, key);
   if (!k) throw SceneError(at + ": unknown key '" + key + "' (see `aerofrac keys`)");
+  for (char ch : kv)
+    if (static_cast<unsigned char>(ch) >= 0x80)
+      throw SceneError(at + ": non-ASCII character; scene values are ASCII");
   toml::table t;
   try {
     t = toml::parse("v = " + value);
@@ -201,6 +247,10 @@ SceneDef load_scene_text(const std::string& text, const std::string& name,
                          const std::vector<std::string>& overrides) {
   SceneDef def = default_scene_def();
   Origins origins;
+  if (const int line = non_ascii_line(text))
+    throw SceneError(name + ":" + std::to_string(line) +
+                     ": non-ASCII character outside a comment (scene files are ASCII: write um, "
+                     "not the micro sign)");
   toml::table root;
   try {
     root = toml::parse(text, name);

@@ -76,6 +76,11 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
   const std::string set_unknown = error_of("", {"gas.nothing=1"});
   EXPECT_NE(set_unknown.find("unknown key 'gas.nothing'"), std::string::npos) << set_unknown;
 
+  // Non-ASCII outside comments never reaches toml++ (undefined behaviour there, see the parser).
+  const std::string micro = error_of("[grains]\n# 140 \xc2\xb5m is fine in a comment\ndiameter = 1.4e-4\xc2\xb5\n");
+  EXPECT_NE(micro.find("bad.toml:3: non-ASCII character outside a comment"), std::string::npos) << micro;
+  EXPECT_EQ(error_of("[grains]\n# 140 \xc2\xb5m\ndiameter = 1.4e-4\n"), "");
+
   try {
     load_scene(std::filesystem::path("/nonexistent/scene.toml"), {});
     FAIL() << "a missing file must be refused";
