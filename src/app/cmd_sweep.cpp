@@ -548,16 +548,26 @@ int run_sweep(const SweepArgs& a) {
   const std::size_t to_run = todo.size();
   const pid_t self = ::getpid();
   int stop_signal = 0;
+  bool forwarded = false;
+  clock::time_point stop_at;
+  constexpr auto kForwardDelay = std::chrono::seconds(3);
   {
     SweepSignals signals;
     while (!todo.empty() || !running.empty()) {
       if (g_sweep_signal && !stop_signal) {
         stop_signal = g_sweep_signal;
+        stop_at = clock::now();
         say(fmt::format("{}: stopping; each running run writes a checkpoint (the next sweep "
                         "resumes it)",
                         stop_signal == SIGINT ? "SIGINT" : "SIGTERM"));
-        for (const auto& [pid, run] : running) ::kill(pid, SIGTERM);
         todo.clear();
+      }
+      // The runs get their SIGTERM after a grace time: a signal sent to every aerofrac process
+      // (kill by name) has reached them already, and the run loop takes a second one as "stop
+      // at once, without a checkpoint".
+      if (stop_signal && !forwarded && clock::now() - stop_at >= kForwardDelay) {
+        for (const auto& [pid, run] : running) ::kill(pid, SIGTERM);
+        forwarded = true;
       }
       while (!stop_signal && static_cast<int>(running.size()) < jobs && !todo.empty()) {
         const std::size_t i = todo.front();
@@ -591,7 +601,13 @@ int run_sweep(const SweepArgs& a) {
       }
       if (running.empty()) break;
       int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, 0);
+      // Blocks until a run ends, except while a stop waits for its grace time to pass.
+      const bool waiting = stop_signal && !forwarded;
+      const pid_t pid = ::waitpid(-1, &status, waiting ? WNOHANG : 0);
+      if (pid == 0) {
+        ::usleep(100000);
+        continue;
+      }
       if (pid < 0) {
         if (errno == EINTR) continue;
         break;

@@ -63,8 +63,12 @@ check dry 0 "b-s1: new" "$bin" sweep s.toml --out sw --dry-run
 "$bin" sweep s.toml --out sw --jobs 1 --threads 1 --gnuplot "" > log1 2>&1 &
 sweep_pid=$!
 # Once b has written its first output, its run loop takes SIGTERM as "checkpoint and stop".
+# SIGTERM to the sweep and its run at once, as a kill by name does: the run must get it once
+# (the sweep forwards its own only to runs still going 3 s later; a second one would stop the
+# run at once, without a checkpoint).
 for _ in $(seq 1200); do [[ -s sw/b-s1/metrics.csv ]] && break; sleep 0.05; done
-kill -TERM $sweep_pid
+child=$(sed -n 's/.*b-s1: new -> started, pid \([0-9]*\).*/\1/p' log1)
+kill -TERM $sweep_pid $child
 wait $sweep_pid; rc=$?
 [[ $rc -eq 143 ]] && ok || { no "stopped sweep: exit $rc, want 143"; cat log1; }
 has stop log1 "a-s1: done in"
@@ -73,7 +77,6 @@ has stop log1 "b-s1: stopped after"
 [[ ! -f sw/b-s1/summary.json && -f sw/b-s1/checkpoint.bin ]] && ok ||
   no "b-s1 should be stopped with a checkpoint: $(ls sw/b-s1)"
 [[ ! -e sw/c-s1 ]] && ok || no "c-s1 was started after the stop"
-child=$(sed -n 's/.*b-s1: new -> started, pid \([0-9]*\).*/\1/p' log1)
 [[ -n "$child" ]] && ! kill -0 "$child" 2>/dev/null && ok || no "the run process $child outlived the sweep"
 a_time=$(mtime sw/a-s1/summary.json); a_frame=$(mtime sw/a-s1/frames/density_00002.png)
 
