@@ -11,9 +11,9 @@ set key top left
 set xlabel "t (ms)"
 set ylabel "Y_t / (P_I / 100 kPa)^{1/2} (cm)"
 # The window of the fit of beta (figures.json).
-set arrow 1 from 0.250020663, graph 0 to 0.250020663, graph 1 nohead dt 2 lc rgb "gray40"
-set arrow 2 from 1.87501297, graph 0 to 1.87501297, graph 1 nohead dt 2 lc rgb "gray40"
-set title "Finger tip rescaled by sqrt(P_I / 100 kPa)\nbeta = 0.504 +- 0.094 (Y_t ~ P_I^beta, fitted over dashed window)" noenhanced
+set arrow 1 from 0.149955596, graph 0 to 0.149955596, graph 1 nohead dt 2 lc rgb "gray40"
+set arrow 2 from 2.24999663, graph 0 to 2.24999663, graph 1 nohead dt 2 lc rgb "gray40"
+set title "Finger tip rescaled by sqrt(P_I / 100 kPa)\nbeta = 0.481 +- 0.083 (Y_t ~ P_I^beta, fitted over dashed window)" noenhanced
 ngroups = 6
 array label[6] = ["P_I = 50 kPa", "P_I = 100 kPa", "P_I = 150 kPa", "P_I = 200 kPa", "P_I = 250 kPa", "P_I = 300 kPa"]
 plot for [g=0:ngroups-1] "fig5_tip_scaled.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \
