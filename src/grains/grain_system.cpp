@@ -95,21 +95,24 @@ void GrainSystem::prepare() {
 // as soon as its total force beats F_max or a neighbour moves.
 void GrainSystem::compute_forces() {
   const std::uint8_t* skip = nullptr;
-  std::vector<std::uint8_t> keep;
   const std::size_t n = g_.size();
   if (def_.sleeping && forces_fresh_ && quiet_.size() == n) {
-    keep.assign(n, 0);
+    keep_.resize(n);  // every entry is written below; kept across steps to avoid an allocation
+    std::uint8_t* keep = keep_.data();
     long long skipped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : skipped)
     for (std::size_t i = 0; i < n; ++i) {
-      if (!quiet_[i]) continue;
+      if (!quiet_[i]) {
+        keep[i] = 0;
+        continue;
+      }
       bool all = true;
       for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1] && all; ++q) all = quiet_[nl_.index[q]];
       keep[i] = all;
       skipped += all;
     }
     skipped_ += skipped;
-    skip = keep.data();
+    skip = keep;
   }
   evaluated_ += static_cast<long long>(n);
   std::visit(

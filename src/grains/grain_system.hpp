@@ -72,6 +72,7 @@ class GrainSystem {
   // Sleeping: quiet_[i] = 1 when grain i's position and velocity are bitwise what they were at
   // the previous force evaluation (at rest before and after the last kick).
   std::vector<std::uint8_t> quiet_;
+  std::vector<std::uint8_t> keep_;  // per step: the grains whose stored force is kept
   bool forces_fresh_ = false;  // the stored forces belong to the current list and order
   long long skipped_ = 0, evaluated_ = 0;
   bool valid_ = false;
