@@ -10,16 +10,23 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AEROFRAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(AEROFRAC_NATIVE "Tune for the build machine (-march=native)" OFF)
+# The release binary is built on the machine that runs it (README's first command), so it is
+# tuned for it: the pair pass of contacts.hpp vectorises with gathers (AVX-512 or AVX2). Grain and
+# explicit-gas results are bitwise those of a portable build (correctly rounded vector sqrt and
+# division, no contraction); OFF for a binary to copy to other machines.
+option(AEROFRAC_NATIVE "Tune for the build machine (-march=native)" ON)
 option(AEROFRAC_TESTS "Build the tests" ON)
 option(AEROFRAC_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 
 # Bitwise determinism: no fused multiply-add contraction that could differ between code paths
 # (Box2D does the same). Every loop must give the same bits whatever the thread count.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-fast-math -fno-math-errno -fno-trapping-math)
 if(AEROFRAC_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Eigen's vectorised sqrt is an rsqrt estimate refined by Newton steps unless told otherwise:
+# keep IEEE square roots, so a wider vector unit does not change the preconditioner.
+add_compile_definitions(EIGEN_FAST_MATH=0)
 if(AEROFRAC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

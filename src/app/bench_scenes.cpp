@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/rng.hpp"
 #include "grains/packing.hpp"
@@ -13,6 +16,78 @@ namespace {
 constexpr double kD0 = 140e-6, kPd = 0.10, kSigma = 0.35, kK = 1.0e3, kGammaN = 1.4e5;
 constexpr double kFb = 5.0e-7, kPhi = 0.63, kPhiDense = 0.87;
 }  // namespace
+
+namespace {
+BenchScene finish(GrainStore g, double width, double length) {
+  for (std::size_t i = 0; i < g.size(); ++i) g.mass[i] = kSigma * M_PI * g.radius[i] * g.radius[i];
+  GrainSystemDef def;
+  def.walls = {width, length};
+  def.law = HookeMassDamped{kK, kGammaN};
+  def.skin = 0.2 * kD0;
+  def.body_fx = -kFb;
+  return BenchScene{GrainSystem(def, std::move(g)), 1.5e-7, width, length};
+}
+}  // namespace
+
+BenchScene read_lammps_dense(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open the LAMMPS data file");
+  std::string line;
+  long n = -1, lineno = 0;
+  double xhi = 0, yhi = 0;
+  GrainStore g;
+  auto fail = [&](const std::string& why) {
+    return std::runtime_error(path + ":" + std::to_string(lineno) + ": " + why);
+  };
+  // Header lines until "Atoms"; then n rows; a "Velocities" section sets v by id.
+  std::vector<long> ids;
+  while (std::getline(f, line)) {
+    ++lineno;
+    std::istringstream ss(line);
+    double a = 0, b = 0;
+    std::string w1, w2;
+    if (line.find(" atoms") != std::string::npos && (ss >> n)) continue;
+    if (line.find("xlo xhi") != std::string::npos && (ss >> a >> b)) { xhi = b; continue; }
+    if (line.find("ylo yhi") != std::string::npos && (ss >> a >> b)) { yhi = b; continue; }
+    if (line.rfind("Atoms", 0) == 0) {
+      if (n <= 0) throw fail("no atom count before the Atoms section");
+      if (line.find("sphere") == std::string::npos) throw fail("the Atoms section must be atom_style sphere");
+      g.resize(static_cast<std::size_t>(n));
+      ids.resize(static_cast<std::size_t>(n));
+      for (long i = 0; i < n;) {
+        if (!std::getline(f, line)) throw fail("the file ends inside the Atoms section");
+        ++lineno;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::istringstream r(line);
+        long id, type;
+        double d, rho, x, y;
+        if (!(r >> id >> type >> d >> rho >> x >> y)) throw fail("expected: id type diameter density x y ...");
+        ids[i] = id, g.radius[i] = 0.5 * d, g.x[i] = x, g.y[i] = y;
+        ++i;
+      }
+      continue;
+    }
+    if (line.rfind("Velocities", 0) == 0) {
+      std::vector<long> order(ids.size());
+      std::unordered_map<long, std::size_t> at;
+      for (std::size_t i = 0; i < ids.size(); ++i) at[ids[i]] = i;
+      for (long i = 0; i < n;) {
+        if (!std::getline(f, line)) throw fail("the file ends inside the Velocities section");
+        ++lineno;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::istringstream r(line);
+        long id;
+        double vx, vy;
+        if (!(r >> id >> vx >> vy) || !at.count(id)) throw fail("expected: id vx vy ... of a known atom");
+        g.vx[at[id]] = vx, g.vy[at[id]] = vy;
+        ++i;
+      }
+    }
+  }
+  if (g.size() == 0) throw fail("no Atoms section");
+  if (xhi <= 0 || yhi <= 0) throw fail("no xlo xhi / ylo yhi box lines");
+  return finish(std::move(g), xhi, yhi);
+}
 
 BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t seed) {
   const double d2m = kD0 * kD0 * (1.0 + kPd * kPd / 3.0);
@@ -55,14 +130,7 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
   } else {
     throw std::invalid_argument("bench scene must be loose or dense, not '" + kind + "'");
   }
-  for (std::size_t i = 0; i < g.size(); ++i) g.mass[i] = kSigma * M_PI * g.radius[i] * g.radius[i];
-
-  GrainSystemDef def;
-  def.walls = {width, L};
-  def.law = HookeMassDamped{kK, kGammaN};
-  def.skin = 0.2 * kD0;
-  def.body_fx = -kFb;
-  BenchScene s{GrainSystem(def, std::move(g)), 1.5e-7, width, L};
+  BenchScene s = finish(std::move(g), width, L);
   if (kind == "dense") {
     // Quench: damped dynamics (every velocity scaled by 0.99 a step, a time constant of 100
     // steps, about the peer's quench) settle the packing against x = 0 under the body

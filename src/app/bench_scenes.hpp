@@ -18,4 +18,10 @@ struct BenchScene {
 
 BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t seed);
 
+// The dense scene from the peer's own state: a LAMMPS data file written by in.dense_prep
+// (`Atoms # sphere` rows: id type diameter density x y z ...), so that both codes start from the
+// same disks at the same places. Velocities are the file's (zero after the prep). Throws
+// std::runtime_error naming the file and line on a file it cannot read.
+BenchScene read_lammps_dense(const std::string& path);
+
 }  // namespace af::app

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "app/bench_scenes.hpp"
@@ -25,6 +26,7 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     long steps = 2000;
     long warmup = 200;
     int threads = 0;
+    std::string data;
   };
   auto a = std::make_shared<Args>();
   grains->add_option("--scene", a->scene, "loose | dense")->check(CLI::IsMember({"loose", "dense"}));
@@ -33,9 +35,25 @@ void register_bench_command(CLI::App& app, int& exit_code) {
   grains->add_option("--steps", a->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
   grains->add_option("--warmup", a->warmup, "Untimed steps first");
   grains->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  grains->add_option("--data", a->data,
+                     "Dense scene from the peer's LAMMPS data file (in.dense_prep's dense_L.data): both codes "
+                     "start from the same state; --grains is then the file's");
   grains->callback([a, &exit_code] {
     set_threads(a->threads);
-    BenchScene s = make_bench_scene(a->scene, a->grains, 12345);
+    if (!a->data.empty() && a->scene != "dense") {
+      std::fprintf(stderr, "aerofrac: bench grains --data: only with --scene dense\n");
+      exit_code = 2;
+      return;
+    }
+    std::optional<BenchScene> made;
+    try {
+      made.emplace(a->data.empty() ? make_bench_scene(a->scene, a->grains, 12345) : read_lammps_dense(a->data));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "aerofrac: bench grains: %s\n", e.what());
+      exit_code = 2;
+      return;
+    }
+    BenchScene& s = *made;
     auto step = [&] {
       s.system.prepare();
       s.system.compute_forces();
@@ -53,7 +71,7 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         "{\"bench\": \"grains\", \"scene\": \"%s\", \"grains\": %.0f, \"steps\": %ld, "
         "\"threads\": %d, \"box\": [%.6g, %.6g], \"contacts_per_grain\": %.3f, "
         "\"kinetic_energy\": [%.3g, %.3g], \"rebuilds\": %ld, \"wall_s\": %.4f, \"grain_steps_per_s\": %.4g}\n",
-        a->scene.c_str(), n, a->steps, max_threads(), s.box_width, s.box_length, z, ke0,
+        a->data.empty() ? a->scene.c_str() : "dense-peer-data", n, a->steps, max_threads(), s.box_width, s.box_length, z, ke0,
         s.system.kinetic_energy(),
         s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
     exit_code = 0;

@@ -49,6 +49,7 @@
 #include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::app {
@@ -271,7 +272,7 @@ SweepDef parse_sweep(const fs::path& file) {
 }
 
 // Every run of the sweep, each scene loaded and validated with the sweep's overrides.
-std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out) {
+std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out, const std::string& preset) {
   std::vector<PlannedRun> runs;
   std::map<std::string, fs::path> names;
   std::vector<std::optional<std::uint64_t>> seeds;
@@ -279,7 +280,8 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out) {
   for (auto s : def.seeds) seeds.push_back(s);
   for (const auto& ref : def.scenes) {
     for (const auto& seed : seeds) {
-      std::vector<std::string> ov;
+      // As on `run`: the preset after the scene file, the sweep's own keys after the preset.
+      std::vector<std::string> ov = preset.empty() ? std::vector<std::string>{} : preset_overrides(preset);
       for (const Override& o : def.overrides) ov.push_back(o.assignment);
       if (seed) ov.push_back("run.seed=" + std::to_string(*seed));
       PlannedRun r;
@@ -480,6 +482,7 @@ struct SweepArgs {
   bool dry_run = false;
   bool no_figures = false;
   std::string gnuplot = "gnuplot";
+  std::string preset;
 };
 
 int run_sweep(const SweepArgs& a) {
@@ -488,7 +491,7 @@ int run_sweep(const SweepArgs& a) {
   const fs::path out = a.out.empty() ? fs::path("runs") / fs::path(a.file).stem() : fs::path(a.out);
   try {
     def = parse_sweep(a.file);
-    runs = plan_runs(def, out);
+    runs = plan_runs(def, out, a.preset);
   } catch (const SweepError& e) {
     std::fprintf(stderr, "aerofrac sweep: %s\n", e.what());
     return 2;
@@ -694,6 +697,10 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads in all (default: all cores); each run gets threads / jobs")
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--preset", args->preset,
+                  "Speed/accuracy preset for every run, applied after each scene file and before the "
+                  "sweep file's keys (see `aerofrac run --help` and the README's tradeoff table)")
+      ->check(CLI::IsMember(preset_names()));
   cmd->add_flag("--dry-run", args->dry_run, "Validate and say what would be run; run nothing");
   cmd->add_flag("--no-figures", args->no_figures, "Do not make the figures at the end");
   cmd->add_option("--gnuplot", args->gnuplot,

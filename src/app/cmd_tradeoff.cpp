@@ -97,10 +97,15 @@ struct Rung {
   std::vector<std::string> sets;
 };
 
+// One setting over the seeds: the speed, the errors of each seed's run against the reference
+// run of the same seed (pointwise: every change moves the fingers by about a grain, so these
+// sit on the chaos floor), and the errors of the seed-ensemble means against the reference's
+// (bias: what remains when the trajectory noise is averaged out).
 struct Row {
   Rung rung;
   double wall = 0, gsps = 0, grains = 0, steps = 0;
   double e_tip = NAN, e_p = NAN, e_rho = NAN, balance = NAN;
+  double b_tip = NAN, b_prof = NAN;
 };
 
 // Linear interpolation of (t, y) at time s.
@@ -114,29 +119,64 @@ double interp(const std::vector<double>& t, const std::vector<double>& y, double
   return (1 - a) * y[j - 1] + a * y[j];
 }
 
-// Errors of the run in `dir` against the reference run in `ref`.
-void compare(Row& r, const fs::path& dir, const fs::path& ref, int outputs) {
-  const Metrics a = read_metrics(dir / "metrics.csv"), b = read_metrics(ref / "metrics.csv");
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < b.t.size(); ++i) {
-    const double d = interp(a.t, a.tip, b.t[i]) - b.tip[i];
-    num += d * d, den += b.tip[i] * b.tip[i];
-  }
-  r.e_tip = den > 0 ? std::sqrt(num / den) : (num > 0 ? INFINITY : 0.0);
-  r.balance = 0;
-  for (double v : a.balance) r.balance = std::max(r.balance, std::abs(v));
-  // Fields at every output time, sampled on the reference grid. The pressure error is on P - P0.
-  double pn = 0, pd = 0, rn = 0, rd = 0;
-  const double p0 = 0.0;
+struct RunData {
+  Metrics m;
+  std::vector<Grid> p, rho;  // per output time
+};
+
+RunData load_run(const fs::path& dir, int outputs) {
+  RunData d;
+  d.m = read_metrics(dir / "metrics.csv");
   for (int k = 0; k < outputs; ++k) {
     const std::string idx = fmt::format("{:05d}", k);
-    const Grid pa = read_npy(dir / "fields" / ("pressure_" + idx + ".npy"));
-    const Grid pb = read_npy(ref / "fields" / ("pressure_" + idx + ".npy"));
-    const Grid sa = read_npy(dir / "fields" / ("solid_fraction_" + idx + ".npy"));
-    const Grid sb = read_npy(ref / "fields" / ("solid_fraction_" + idx + ".npy"));
+    d.p.push_back(read_npy(dir / "fields" / ("pressure_" + idx + ".npy")));
+    d.rho.push_back(read_npy(dir / "fields" / ("solid_fraction_" + idx + ".npy")));
+  }
+  return d;
+}
+
+// Y_t of run a at the reference's metric times.
+std::vector<double> tip_on(const RunData& a, const RunData& ref) {
+  std::vector<double> v;
+  for (double t : ref.m.t) v.push_back(interp(a.m.t, a.m.tip, t));
+  return v;
+}
+
+double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) num += (a[i] - b[i]) * (a[i] - b[i]), den += b[i] * b[i];
+  return den > 0 ? std::sqrt(num / den) : (num > 0 ? INFINITY : 0.0);
+}
+
+// The width-averaged excess pressure P(y) - P0 of every output time, on the reference's rows,
+// concatenated: the gas profile along the cell, which does not care where across it a finger is.
+std::vector<double> profile_on(const RunData& a, const RunData& ref) {
+  std::vector<double> v;
+  for (std::size_t k = 0; k < ref.p.size(); ++k) {
+    const Grid& pb = ref.p[k];
+    const Grid& pa = a.p[k];
+    if (pb.empty() || pa.empty()) continue;
+    const double base = pb.v[static_cast<std::size_t>(pb.ny - 1) * pb.nx];
+    for (int j = 0; j < pb.ny; ++j) {
+      double sum = 0;
+      for (int i = 0; i < pb.nx; ++i) sum += pa.at((i + 0.5) / pb.nx, (j + 0.5) / pb.ny) - base;
+      v.push_back(sum / pb.nx);
+    }
+  }
+  return v;
+}
+
+// Pointwise errors of run a against the reference run of the same seed.
+void compare(const RunData& a, const RunData& b, double& e_tip, double& e_p, double& e_rho, double& balance) {
+  e_tip = rel_l2(tip_on(a, b), b.m.tip);
+  balance = 0;
+  for (double v : a.m.balance) balance = std::max(balance, std::abs(v));
+  // Fields at every output time, sampled on the reference grid. The pressure error is on P - P0.
+  double pn = 0, pd = 0, rn = 0, rd = 0;
+  for (std::size_t k = 0; k < b.p.size(); ++k) {
+    const Grid &pa = a.p[k], &pb = b.p[k], &sa = a.rho[k], &sb = b.rho[k];
     if (pa.empty() || pb.empty() || sa.empty() || sb.empty()) continue;
     const double base = pb.v[static_cast<std::size_t>(pb.ny - 1) * pb.nx];  // outlet row ~ P0
-    (void)p0;
     for (int j = 0; j < pb.ny; ++j)
       for (int i = 0; i < pb.nx; ++i) {
         const double fx = (i + 0.5) / pb.nx, fy = (j + 0.5) / pb.ny;
@@ -147,14 +187,15 @@ void compare(Row& r, const fs::path& dir, const fs::path& ref, int outputs) {
         rn += std::abs(sa.at(fx, fy) - rs), rd += std::abs(rs);
       }
   }
-  r.e_p = pd > 0 ? std::sqrt(pn / pd) : NAN;
-  r.e_rho = rd > 0 ? rn / rd : NAN;
+  e_p = pd > 0 ? std::sqrt(pn / pd) : NAN;
+  e_rho = rd > 0 ? rn / rd : NAN;
 }
 
 std::vector<Rung> ladder() {
   return {
       {"reference", "n = 40 steps per contact, explicit gas every step", {"grains.steps_per_contact=40"}},
       {"finer", "n = 80 (convergence check of the reference)", {"grains.steps_per_contact=80"}},
+      {"perturbed", "the reference, every grain moved by 1e-9 d at t = 0 (the chaos floor)", {"grains.steps_per_contact=40", "PERTURB"}},
       {"n20", "n = 20 (the default)", {"grains.steps_per_contact=20"}},
       {"n10", "n = 10", {"grains.steps_per_contact=10"}},
       {"n5", "n = 5", {"grains.steps_per_contact=5"}},
@@ -181,6 +222,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     std::vector<std::string> sets, only;
     double size = 0, end_time = 0;
     int threads = 0;
+    int seeds = 1;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "Scene file (TOML; default: the built-in default scene)");
@@ -189,6 +231,10 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)");
   cmd->add_option("--end-time", a->end_time, "Simulated time, s");
   cmd->add_option("--threads", a->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+  cmd->add_option("--seeds", a->seeds,
+                  "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "
+                  "columns need N >= 2")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--only", a->only, "Run only these settings (names from the table)")->take_all();
   cmd->callback([a, &exit_code] {
     std::vector<std::string> base = a->sets;
@@ -211,61 +257,136 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     const int outputs = static_cast<int>(std::lround(s0.run.end_time / s0.run.output_interval)) + 1;
     const fs::path out = a->out;
     fs::create_directories(out / "runs");
+    std::vector<std::uint64_t> seeds;
+    for (int k = 1; k <= a->seeds; ++k) seeds.push_back(a->seeds == 1 ? s0.run.seed : static_cast<std::uint64_t>(k));
     std::vector<Row> rows;
+    std::vector<RunData> ref_runs;  // the reference of each seed
     for (const Rung& rung : ladder()) {
       if (!a->only.empty() && rung.name != "reference" &&
           std::find(a->only.begin(), a->only.end(), rung.name) == a->only.end())
         continue;
-      std::vector<std::string> sets = base;
-      for (std::string kv : rung.sets) {
-        if (kv.rfind("PRESET=", 0) == 0) {
-          for (const auto& p : preset_overrides(kv.substr(7))) sets.insert(sets.begin(), p);
-          continue;
-        }
-        if (kv == "grains.diameter=DIAM2") kv = fmt::format("grains.diameter={:.9g}", 2 * s0.grains.diameter);
-        sets.push_back(kv);
-      }
       Row r;
       r.rung = rung;
-      const fs::path dir = out / "runs" / rung.name;
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      try {
-        const SceneDef sc = load_scene(file, sets);
-        RunOptions opt;
-        opt.out_dir = dir, opt.threads = a->threads, opt.dump_fields = true, opt.progress = false, opt.quiet = true;
-        std::printf("aerofrac tradeoff: %-18s %s ...\n", rung.name.c_str(), rung.what.c_str());
-        std::fflush(stdout);
-        const RunResult res = run_scene(sc, opt);
-        r.wall = res.wall_s, r.steps = res.steps;
-        r.gsps = json_number(dir / "summary.json", "grain_steps_per_s");
-        r.grains = json_number(dir / "summary.json", "grains");
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "aerofrac tradeoff: %s failed: %s\n", rung.name.c_str(), e.what());
-        continue;
+      bool failed = false;
+      double e_tip = 0, e_p = 0, e_rho = 0;
+      std::vector<double> tip_mean, ref_tip_mean, prof_mean, ref_prof_mean;
+      r.balance = 0;
+      for (std::size_t si = 0; si < seeds.size() && !failed; ++si) {
+        std::vector<std::string> sets = base;
+        double perturb = 0;
+        for (std::string kv : rung.sets) {
+          if (kv.rfind("PRESET=", 0) == 0) {
+            for (const auto& p : preset_overrides(kv.substr(7))) sets.insert(sets.begin(), p);
+            continue;
+          }
+          if (kv == "PERTURB") {
+            perturb = 1e-9 * s0.grains.diameter;
+            continue;
+          }
+          if (kv == "grains.diameter=DIAM2") kv = fmt::format("grains.diameter={:.9g}", 2 * s0.grains.diameter);
+          sets.push_back(kv);
+        }
+        if (a->seeds > 1) sets.push_back(fmt::format("run.seed={}", seeds[si]));
+        const std::string run_name = a->seeds > 1 ? fmt::format("{}-s{}", rung.name, seeds[si]) : rung.name;
+        const fs::path dir = out / "runs" / run_name;
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        try {
+          const SceneDef sc = load_scene(file, sets);
+          RunOptions opt;
+          opt.out_dir = dir, opt.threads = a->threads, opt.dump_fields = true, opt.progress = false, opt.quiet = true;
+          opt.perturb = perturb;
+          std::printf("aerofrac tradeoff: %-22s %s ...\n", run_name.c_str(), rung.what.c_str());
+          std::fflush(stdout);
+          const RunResult res = run_scene(sc, opt);
+          r.wall += res.wall_s, r.steps += res.steps;
+          r.gsps += json_number(dir / "summary.json", "grain_steps_per_s") / seeds.size();
+          r.grains += json_number(dir / "summary.json", "grains") / seeds.size();
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "aerofrac tradeoff: %s failed: %s\n", run_name.c_str(), e.what());
+          failed = true;
+          break;
+        }
+        RunData run = load_run(dir, outputs);
+        if (rung.name == "reference") ref_runs.push_back(run);
+        const RunData& ref = ref_runs[si];
+        double et, ep, er, bal;
+        compare(run, ref, et, ep, er, bal);
+        e_tip += et / seeds.size(), e_p += ep / seeds.size(), e_rho += er / seeds.size();
+        r.balance = std::max(r.balance, bal);
+        auto accumulate = [&](std::vector<double>& sum, const std::vector<double>& v) {
+          if (sum.empty()) sum.assign(v.size(), 0.0);
+          for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i) sum[i] += v[i] / seeds.size();
+        };
+        accumulate(tip_mean, tip_on(run, ref)), accumulate(ref_tip_mean, ref.m.tip);
+        accumulate(prof_mean, profile_on(run, ref)), accumulate(ref_prof_mean, profile_on(ref, ref));
       }
-      compare(r, dir, out / "runs" / "reference", outputs);
-      std::printf("  wall %.1f s, %.3g grain-steps/s, error Y_t %s, P %s, rho_s %s, balance %s\n", r.wall,
-                  r.gsps, fmt_e(r.e_tip).c_str(), fmt_e(r.e_p).c_str(), fmt_e(r.e_rho).c_str(), fmt_e(r.balance).c_str());
+      if (failed) continue;
+      r.wall /= seeds.size(), r.steps /= seeds.size();
+      r.e_tip = e_tip, r.e_p = e_p, r.e_rho = e_rho;
+      r.b_tip = rel_l2(tip_mean, ref_tip_mean);
+      r.b_prof = rel_l2(prof_mean, ref_prof_mean);
+      std::printf("  wall %.1f s, %.3g grain-steps/s, error Y_t %s, P %s, rho_s %s, balance %s; bias Y_t %s, P(y) %s\n",
+                  r.wall, r.gsps, fmt_e(r.e_tip).c_str(), fmt_e(r.e_p).c_str(), fmt_e(r.e_rho).c_str(),
+                  fmt_e(r.balance).c_str(), fmt_e(r.b_tip).c_str(), fmt_e(r.b_prof).c_str());
       std::fflush(stdout);
       rows.push_back(r);
+      if (rung.name == "reference" && ref_runs.size() != seeds.size()) break;
     }
-    std::string csv = "setting,description,grains,steps,wall_s,grain_steps_per_s,speedup,err_tip_l2,err_pressure_l2,err_solid_fraction_l1,mass_balance_max\n";
+    std::string csv =
+        "setting,description,grains,steps,wall_s,grain_steps_per_s,speedup,err_tip_l2,err_pressure_l2,"
+        "err_solid_fraction_l1,mass_balance_max,bias_tip_l2,bias_pressure_profile_l2,seeds\n";
     const double ref_wall = rows.empty() ? 1.0 : rows.front().wall;
     std::string md = fmt::format(
-        "Scene: {}, cell {:.3g} x {:.3g} m, {:.3g} s simulated, P_I = {:.3g} Pa. Errors against `reference`; "
-        "speed-up = reference wall time / wall time.\n\n"
-        "| setting | what | grains | wall s | grain-steps/s | speed-up | Y_t err (L2) | P err (L2) | rho_s err (L1) | mass balance |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n",
-        a->scene.empty() ? "default" : a->scene, s0.cell.width, s0.cell.length, s0.run.end_time, s0.gas.injection_pressure);
+        "Scene: {}, cell {:.3g} x {:.3g} m, {:.3g} s simulated, P_I = {:.3g} Pa, {} seed(s). Speed-up = reference "
+        "wall time / wall time. *Error*: each seed's run against the reference run of the same seed, averaged "
+        "over the seeds (Y_t(t) and the pressure field P - P0 at the output times: relative L2; solid fraction: "
+        "relative L1). *Bias*: the seed-ensemble mean of Y_t(t) and of the width-averaged pressure profile "
+        "P(y) - P0 against the reference's ensemble mean (relative L2): what is left when the trajectory noise "
+        "averages out.\n\n"
+        "| setting | what | grains | wall s | grain-steps/s | speed-up | Y_t err | P err | rho_s err | Y_t bias | P(y) bias | mass balance |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        a->scene.empty() ? "default" : a->scene, s0.cell.width, s0.cell.length, s0.run.end_time,
+        s0.gas.injection_pressure, seeds.size());
     std::string dat;
     for (const Row& r : rows) {
-      csv += fmt::format("{},\"{}\",{:.0f},{:.0f},{:.3f},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g},{:.3g}\n", r.rung.name, r.rung.what,
-                         r.grains, r.steps, r.wall, r.gsps, ref_wall / r.wall, r.e_tip, r.e_p, r.e_rho, r.balance);
-      md += fmt::format("| `{}` | {} | {:.0f} | {:.1f} | {:.3g} | {:.2f} | {} | {} | {} | {} |\n", r.rung.name, r.rung.what,
-                        r.grains, r.wall, r.gsps, ref_wall / r.wall, fmt_e(r.e_tip), fmt_e(r.e_p), fmt_e(r.e_rho), fmt_e(r.balance));
+      csv += fmt::format("{},\"{}\",{:.0f},{:.0f},{:.3f},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g},{:.3g},{:.4g},{:.4g},{}\n",
+                         r.rung.name, r.rung.what, r.grains, r.steps, r.wall, r.gsps, ref_wall / r.wall, r.e_tip,
+                         r.e_p, r.e_rho, r.balance, r.b_tip, r.b_prof, seeds.size());
+      md += fmt::format("| `{}` | {} | {:.0f} | {:.1f} | {:.3g} | {:.2f} | {} | {} | {} | {} | {} | {} |\n", r.rung.name,
+                        r.rung.what, r.grains, r.wall, r.gsps, ref_wall / r.wall, fmt_e(r.e_tip), fmt_e(r.e_p),
+                        fmt_e(r.e_rho), fmt_e(r.b_tip), fmt_e(r.b_prof), fmt_e(r.balance));
       if (r.rung.name != "reference")
-        dat += fmt::format("{:.4g} {:.4g} {:.4g} {}\n", r.wall, std::max(r.e_tip, 1e-6), std::max(r.e_p, 1e-6), r.rung.name);
+        dat += fmt::format("{:.4g} {:.4g} {:.4g} {} {:.4g} {:.4g}\n", r.wall, std::max(r.e_tip, 1e-6),
+                           std::max(r.e_p, 1e-6), r.rung.name, std::max(r.b_tip, 1e-6), std::max(r.b_prof, 1e-6));
+    }
+    // Is the reference converged? A step finer must change it by much less than the cheapest
+    // setting's error. Pointwise, every setting (a step finer too) is as far as a rounding-size
+    // perturbation: the chaos floor; the seed-ensemble bias is what can show convergence.
+    auto find = [&](const std::string& n) -> const Row* {
+      for (const Row& r : rows)
+        if (r.rung.name == n) return &r;
+      return nullptr;
+    };
+    const Row* finer = find("finer");
+    const Row* floor_run = find("perturbed");
+    const Row* cheapest = nullptr;
+    for (const Row& r : rows)
+      if (r.rung.name != "reference" && r.rung.name != "finer" && r.rung.name != "perturbed" &&
+          (!cheapest || r.wall < cheapest->wall))
+        cheapest = &r;
+    if (finer && cheapest) {
+      md += fmt::format(
+          "\nConvergence of the reference: a step finer (`finer`) changes Y_t by {} pointwise and {} in the "
+          "ensemble mean, P(y) by {}; the cheapest setting (`{}`, {:.1f}x) by {} / {} and {}.",
+          fmt_e(finer->e_tip), fmt_e(finer->b_tip), fmt_e(finer->b_prof), cheapest->rung.name,
+          ref_wall / cheapest->wall, fmt_e(cheapest->e_tip), fmt_e(cheapest->b_tip), fmt_e(cheapest->b_prof));
+      if (floor_run)
+        md += fmt::format(
+            " The chaos floor (`perturbed`: the reference with every grain moved by 1e-9 d) is Y_t {}, P {}, "
+            "rho_s {} pointwise: pointwise errors at that size say only that the trajectory was disturbed.",
+            fmt_e(floor_run->e_tip), fmt_e(floor_run->e_p), fmt_e(floor_run->e_rho));
+      md += "\n";
     }
     write_file_atomic(out / "tradeoff.csv", csv);
     write_file_atomic(out / "tradeoff.md", md);
@@ -274,10 +395,22 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
         "set terminal pngcairo size 1000,700\nset output 'tradeoff.png'\nset logscale xy\n"
         "set xlabel 'wall time (s)'\nset ylabel 'error against the reference (relative L2)'\n"
         "set title 'aerofrac tradeoff: error against time (reference wall {1:.1f} s)'\nset key top right\nset grid\n"
-        "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t)', '' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
-        "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field'\n",
+        "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t) error', '' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
+        "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t 'Y_t(t) bias (seed ensemble)', "
+        "'' u 1:6 w p pt 4 ps 1.2 t 'P(y) bias (seed ensemble)'\n",
         out.string(), ref_wall);
-    write_file_atomic(out / "tradeoff.gp", gp);
+    // The chaos floor of the ensemble means as dashed lines: bias below them is not resolved.
+    std::string floor_lines;
+    for (const Row& r : rows)
+      if (r.rung.name == "perturbed" && seeds.size() > 1)
+        floor_lines = fmt::format(
+            "set arrow from graph 0, first {0:.4g} to graph 1, first {0:.4g} nohead dt 2 lc rgb '#e69f00'\n"
+            "set label 'Y_t bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 font ',8' tc rgb '#e69f00'\n"
+            "set arrow from graph 0, first {1:.4g} to graph 1, first {1:.4g} nohead dt 2 lc rgb '#c8b400'\n"
+            "set label 'P(y) bias floor (perturbed)' at graph 0.02, first {1:.4g} offset 0,0.6 font ',8' tc rgb '#c8b400'\n",
+            r.b_tip, r.b_prof);
+    const std::size_t plot_at = gp.find("plot '");
+    write_file_atomic(out / "tradeoff.gp", gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at));
     // Relative paths: `cd DIR && gnuplot tradeoff.gp` redraws it wherever the folder is copied.
     const int rc = std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
     if (rc != 0) std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n", rc);

@@ -238,7 +238,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   SignalGuard signals;
   set_threads(opt.threads);
   const double wall0 = omp_get_wtime();
-  Simulation sim(scene);
+  Simulation sim(scene, opt.resume ? 0.0 : opt.perturb);
   const SimulationInfo& info = sim.info();
   const long total_steps = std::max(1L, std::lround(scene.run.end_time / info.dt));
   const double interval_steps = scene.run.output_interval / info.dt;
@@ -523,13 +523,16 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       "\"rho_s_fluctuation_interior\": {:.4g}, \"iterations\": {}}},\n"
       "  \"grid\": {{\"nx\": {}, \"ny\": {}, \"dx\": {:.9g}, \"dy\": {:.9g}, \"origin\": [0.0, 0.0]}},\n"
       "  \"timers_s\": {{\"neighbors\": {:.3f}, \"contacts\": {:.3f}, \"deposit\": {:.3f}, "
-      "\"gas\": {:.3f}, \"interpolation\": {:.3f}, \"integration_and_plate_friction\": {:.3f}}}\n}}\n",
+      "\"gas\": {:.3f}, \"interpolation\": {:.3f}, \"integration_and_plate_friction\": {:.3f}}},\n"
+      "  \"sleeping_skipped_fraction\": {:.4g}\n}}\n",
       res.steps, res.sim_time, wall, run_wall, gsps, max_threads(), Hasher::to_hex(res.state_hash),
       Hasher::to_hex(sim.gas_hash()), info.grains, info.dt, info.contact_time, info.stiffness,
       ls.tip, res.resumed_from_step, wall_before, info.packing.area_fraction, info.rho_s_mean,
       info.packing.worst_overlap_rel, info.rho_s_fluctuation, info.rho_s_fluctuation_interior,
       info.packing.iterations, info.nx, info.ny, info.dx, info.dy, tm.neighbors, tm.contacts,
-      tm.deposit, tm.gas, tm.interpolation, tm.integration);
+      tm.deposit, tm.gas, tm.interpolation, tm.integration,
+      // Of this session's grain-steps, the share whose contact force sleeping kept.
+      sim.grains().evaluated() > 0 ? static_cast<double>(sim.grains().skipped()) / sim.grains().evaluated() : 0.0);
   guarded([&] { write_file_atomic(opt.out_dir / "summary.json", js); });
   if (g_stop_signal) {
     // Stopped during the end's output: the run is complete; only the movies are left out.

@@ -16,6 +16,9 @@ struct RunOptions {
   // Continue the run in out_dir from out_dir/checkpoint.bin (`run --resume RUN`). The scene
   // must be the one of out_dir/scene.toml; only the keys of resume_may_change() may differ.
   bool resume = false;
+  // Moves every grain of the packing by up to this much (m) before the run (0: none); the
+  // tradeoff's chaos-floor run. Not a scene key: it is no physics a user would choose.
+  double perturb = 0.0;
 };
 
 struct RunResult {

@@ -36,7 +36,7 @@ double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
 
 }  // namespace
 
-Simulation::Simulation(const SceneDef& scene) : scene_(scene) {
+Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   const auto& cg = scene_.grains;
   const double h = scene_.cell.gap;
   grains_move_ = cg.mode == "moving";
@@ -58,6 +58,13 @@ Simulation::Simulation(const SceneDef& scene) : scene_(scene) {
                              ": the packing did not relax (worst overlap " +
                              std::to_string(info_.packing.worst_overlap_rel) + " d)");
   const std::size_t n = g.size();
+  if (perturb > 0.0) {
+    Rng rng(scene_.run.seed ^ 0x5EED5EEDULL);
+    for (std::size_t i = 0; i < n; ++i) {
+      g.x[i] += perturb * (2.0 * rng.uniform() - 1.0);
+      g.y[i] += perturb * (2.0 * rng.uniform() - 1.0);
+    }
+  }
   info_.grains = n;
   volume_.resize(n);
   double m_min = HUGE_VAL, r2 = 0, r3 = 0;

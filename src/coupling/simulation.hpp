@@ -37,7 +37,9 @@ struct StepTimers {
 // built: with gas off there is no grid, with grains frozen there is no grain step.
 class Simulation {
  public:
-  explicit Simulation(const SceneDef& scene);
+  // `perturb` (m, default 0) moves every grain of the packing by up to that much in x and y
+  // before anything else: `aerofrac tradeoff` measures the chaos floor with a rounding-size one.
+  explicit Simulation(const SceneDef& scene, double perturb = 0.0);
 
   // One grain step (or, with grains frozen, one gas step of the same dt).
   void step();

@@ -1,5 +1,7 @@
 #include "grains/cell_list.hpp"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 
@@ -71,6 +73,41 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
     std::uint32_t at = offset[i];
     visit(i, [&](std::uint32_t k) { index[at++] = k; });
   }
+}
+
+void NeighborList::build_pairs() {
+  const std::size_t n = offset.empty() ? 0 : offset.size() - 1;
+  half_offset.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q) c += index[q] > i;
+    half_offset[i + 1] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) half_offset[i + 1] += half_offset[i];
+  const std::size_t np = half_offset[n];
+  pair_i.resize(np), pair_j.resize(np), pair_damping.resize(np), slot.resize(index.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t p = half_offset[i];
+    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q)
+      if (index[q] > i) {
+        pair_i[p] = static_cast<std::uint32_t>(i), pair_j[p] = index[q];
+        pair_damping[p] = damping.empty() ? 0.0 : damping[q];
+        slot[q] = p++;
+      }
+  }
+  // Entries (i, j < i): the pair sits in j's half row.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q) {
+      const std::uint32_t j = index[q];
+      if (j > i) continue;
+      std::uint32_t p = half_offset[j];
+      while (p < half_offset[j + 1] && pair_j[p] != i) ++p;
+      if (p == half_offset[j + 1]) std::abort();  // cannot happen: the cut-off test is symmetric
+      slot[q] = p;
+    }
 }
 
 }  // namespace af

@@ -1,6 +1,10 @@
 #pragma once
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "grains/cell_list.hpp"
 #include "grains/grain_store.hpp"
@@ -8,14 +12,86 @@
 
 namespace af {
 
+// Per pair of the half list: the force on its lower-index grain along the line of centres and
+// the elastic magnitude (scratch, rewritten every evaluation).
+struct PairScratch {
+  std::vector<double> fx, fy, fe;
+};
+
+// The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
+// part; zeros for a pair apart. Evaluated from j's side it gives exactly minus that force and the
+// same elastic part: IEEE a - b = -(b - a), and every other operand is symmetric in i and j (the
+// squares, r_i + r_j, the pair's dashpot coefficient). That lets each pair be computed once.
+template <class Law>
+inline void pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri, double xj,
+                       double yj, double vxj, double vyj, double rj, double eta, double& fx, double& fy,
+                       double& fe) {
+  const double dx = xi - xj, dy = yi - yj;
+  const double rs = ri + rj;
+  const double d2 = dx * dx + dy * dy;
+  if (d2 >= rs * rs) {
+    fx = fy = fe = 0.0;
+    return;
+  }
+  const double dist = std::sqrt(d2);
+  const double inv = 1.0 / dist;
+  const double nx = dx * inv, ny = dy * inv;
+  const double vn = (vxi - vxj) * nx + (vyi - vyj) * ny;
+  fe = law.elastic(rs - dist);
+  const double f = fe - eta * vn;
+  fx = f * nx;
+  fy = f * ny;
+}
+
+// The pair pass over pairs [p0, p1) of the half list: every lane does the IEEE operations of
+// pair_force, a pair apart is masked to zero (no branch: about a third of the listed pairs do not
+// touch, in no predictable order). Its own function with plain restrict pointers so that the
+// compiler vectorises it (gathers with -march=native); vector square roots and divisions are
+// correctly rounded too, so the result does not depend on the vector width.
+template <class Law>
+[[gnu::noinline]] void pair_pass(std::uint32_t p0, std::uint32_t p1, const std::uint32_t* __restrict pi,
+                                 const std::uint32_t* __restrict pj, const double* __restrict x,
+                                 const double* __restrict y, const double* __restrict vx,
+                                 const double* __restrict vy, const double* __restrict r,
+                                 const double* __restrict peta, const Law law, double* __restrict px,
+                                 double* __restrict py, double* __restrict pe) {
+#pragma omp simd
+  for (std::uint32_t p = p0; p < p1; ++p) {
+    const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double rs = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy;
+    const bool touch = d2 < rs * rs;
+    const double dist = std::sqrt(d2);
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv;
+    const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
+    const double fe = law.elastic(rs - dist);
+    const double f = fe - peta[p] * vn;
+    const double ax = f * nx, ay = f * ny;
+    px[p] = touch ? ax : 0.0;
+    py[p] = touch ? ay : 0.0;
+    pe[p] = touch ? fe : 0.0;
+  }
+}
+
 // The one neighbour loop. For every grain i: the spring-dashpot force of each touching
 // neighbour j and of each touching wall, summed in list order into i's own force, plus the sum
-// of the elastic force magnitudes that sets the plate friction (P_par). A pair is evaluated from
-// both sides (full list): each grain writes only its own entries, so the result is bitwise the
-// same for any thread count. A constant body force (benchmark scenes) is added last.
+// of the elastic force magnitudes that sets the plate friction (P_par). A constant body force
+// (benchmark scenes) is added last.
+//
+// Each pair is computed once, in the half list, and both of its grains read it: the lower-index
+// one as it is, the other negated (exactly what it would compute itself, see pair_force). The
+// pair pass has no branches and writes one slot per pair, so it vectorises; the square root and
+// the division that bound it are done half as often as with a plain full list. Grains go in
+// blocks small enough for the slots to stay in cache: a block first computes its own pairs,
+// then sums. A pair reaching back into another thread's share is computed from both sides
+// instead. Every grain writes only its own force and sums in its list order, so the result is
+// bitwise the same for any thread count, block size and vector width, and the same as summing
+// the full list directly.
 // `skip`, when given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
 template <class Law>
-void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& walls,
+void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& pair, const Walls& walls,
                             const Law& law, double body_fx, double body_fy,
                             const std::uint8_t* __restrict skip = nullptr) {
   const std::size_t n = g.size();
@@ -30,38 +106,55 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, const Walls& 
   double* __restrict fel = g.f_el.data();
   const std::uint32_t* __restrict off = nl.offset.data();
   const std::uint32_t* __restrict idx = nl.index.data();
+  const std::uint32_t* __restrict slot = nl.slot.data();
   const double* __restrict eta = nl.damping.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (skip && skip[i]) continue;
-    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
-    double sx = 0.0, sy = 0.0, se = 0.0;
-    for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
-      const std::uint32_t j = idx[q];
-      const double dx = xi - x[j], dy = yi - y[j];
-      const double rs = ri + r[j];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= rs * rs) continue;
-      const double dist = std::sqrt(d2);
-      const double inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv;
-      const double vn = (vxi - vx[j]) * nx + (vyi - vy[j]) * ny;
-      const double fe = law.elastic(rs - dist);
-      const double f = fe - eta[q] * vn;
-      sx += f * nx;
-      sy += f * ny;
-      se += fe;
+  const std::uint32_t* __restrict hoff = nl.half_offset.data();
+  const std::uint32_t* __restrict pi = nl.pair_i.data();
+  const std::uint32_t* __restrict pj = nl.pair_j.data();
+  const double* __restrict peta = nl.pair_damping.data();
+  pair.fx.resize(nl.pair_i.size());
+  pair.fy.resize(nl.pair_i.size());
+  pair.fe.resize(nl.pair_i.size());
+  double* __restrict px = pair.fx.data();
+  double* __restrict py = pair.fy.data();
+  double* __restrict pe = pair.fe.data();
+  constexpr std::size_t kBlock = 512;
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {
+      const std::size_t b1 = std::min(hi, b0 + kBlock);
+      pair_pass(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
+      for (std::size_t i = b0; i < b1; ++i) {
+        if (skip && skip[i]) continue;
+        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
+        double sx = 0.0, sy = 0.0, se = 0.0;
+        for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
+          const std::uint32_t j = idx[q], k = slot[q];
+          if (j > i) {
+            sx += px[k], sy += py[k], se += pe[k];
+          } else if (j >= lo) {
+            sx += -px[k], sy += -py[k], se += pe[k];
+          } else {
+            double ax, ay, ae;
+            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
+            sx += ax, sy += ay, se += ae;
+          }
+        }
+        walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
+          const double fe = law.elastic(ov);
+          const double f = fe + law.damping(vxi * nx + vyi * ny, mi);
+          sx += f * nx;
+          sy += f * ny;
+          se += fe;
+        });
+        fx[i] = sx + body_fx;
+        fy[i] = sy + body_fy;
+        fel[i] = se;
+      }
     }
-    walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
-      const double fe = law.elastic(ov);
-      const double f = fe + law.damping(vxi * nx + vyi * ny, mi);
-      sx += f * nx;
-      sy += f * ny;
-      se += fe;
-    });
-    fx[i] = sx + body_fx;
-    fy[i] = sy + body_fy;
-    fel[i] = se;
   }
 }
 

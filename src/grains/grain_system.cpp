@@ -33,6 +33,7 @@ void GrainSystem::rebuild() {
   }
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
+  nl_.build_pairs();
   forces_fresh_ = false;
   max_move2_ = 0.0;
   forces_fresh_ = false;  // new list order: every force is summed again
@@ -67,6 +68,7 @@ void GrainSystem::restore_lists(long rebuild_count) {
   cells_.build(g_.x_ref.data(), g_.y_ref.data(), n, def_.walls.width, def_.walls.length, cell);
   nl_.build(cells_, g_.x_ref.data(), g_.y_ref.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
+  nl_.build_pairs();
   forces_fresh_ = false;
   max_move2_ = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -117,7 +119,7 @@ void GrainSystem::compute_forces() {
   evaluated_ += static_cast<long long>(n);
   std::visit(
       [&](const auto& law) {
-        compute_contact_forces(g_, nl_, def_.walls, law, def_.body_fx, def_.body_fy, skip);
+        compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy, skip);
       },
       def_.law);
   forces_fresh_ = true;

@@ -4,6 +4,7 @@
 #include <variant>
 
 #include "grains/cell_list.hpp"
+#include "grains/contacts.hpp"
 #include "grains/contact_law.hpp"
 #include "grains/grain_store.hpp"
 #include "grains/plate_friction.hpp"
@@ -67,6 +68,7 @@ class GrainSystem {
   GrainStore g_;
   CellList cells_;
   NeighborList nl_;
+  PairScratch pair_;  // per-entry pair forces of the pair-once loop (contacts.hpp)
   double r_max_ = 0.0;
   double max_move2_ = 0.0;
   // Sleeping: quiet_[i] = 1 when grain i's position and velocity are bitwise what they were at

@@ -41,5 +41,20 @@ rows=$(($(wc -l < "$tmp/tiny/metrics.csv") - 1))
 # Another scene into the same folder is refused.
 check other 2 "different scene" "$bin" run --set cell.width=0.004 --set cell.length=0.003 \
   --set run.end_time=1e-5 --out "$tmp/tiny"
+# tradeoff on a tiny scene, two seeds: the reference against itself is exactly 0; a 1e-9 d
+# perturbation moves the pressure field, but only a little this early; the table has every row.
+check tradeoff 0 "Convergence of the reference" "$bin" tradeoff --size 0.003 --end-time 2e-5 --seeds 2 \
+  --threads 1 --only finer perturbed n5 --out "$tmp/trade"
+csv="$tmp/trade/tradeoff.csv"
+row() { grep "^$1," "$csv" | sed 's/"[^"]*"//' ; }  # drop the quoted description
+col() { row "$1" | awk -F, -v c="$2" '{print $c}'; }  # fields: 1 name, 2 (empty), 3 grains, ...
+[[ $(grep -c . "$csv") -eq 5 ]] || { echo "FAIL tradeoff rows: $(cat "$csv")"; fail=$((fail + 1)); }
+[[ "$(col reference 8) $(col reference 9) $(col reference 12)" == "0 0 0" ]] ||
+  { echo "FAIL tradeoff: reference against itself: $(row reference)"; fail=$((fail + 1)); }
+awk -v e="$(col perturbed 9)" 'BEGIN { exit !(e > 0 && e < 1e-3) }' ||
+  { echo "FAIL tradeoff: perturbed P error $(col perturbed 9) not in (0, 1e-3)"; fail=$((fail + 1)); }
+[[ "$(col n5 14)" == "2" && -s "$tmp/trade/tradeoff.md" && -d "$tmp/trade/runs/n5-s2" ]] ||
+  { echo "FAIL tradeoff: seeds column or files: $(row n5)"; fail=$((fail + 1)); }
+
 echo "$pass passed, $fail failed"
 [[ $fail -eq 0 ]]

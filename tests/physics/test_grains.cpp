@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "core/rng.hpp"
@@ -166,6 +167,84 @@ TEST(CellList, ContactSetAndForcesEqualBruteForceOnRandomPolydisperseSets) {
       ASSERT_NEAR(s.store().fy[i], fy[i], scale);
     }
   }
+}
+
+// The pair-once loop (each pair computed by its lower-index grain, read back negated by the
+// other, recomputed across thread shares) against the plain full-list loop it replaces: every
+// grain sums its own neighbours in list order. Bitwise equal, at 1 to 4 threads, with and
+// without a skip mask.
+TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
+  Rng rng(7);
+  const double W = 4e-3, L = 3e-3;
+  const std::size_t n = 3000;  // several blocks of the loop, many pairs across thread shares
+  GrainStore g;
+  g.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    g.radius[i] = rng.uniform(30e-6, 45e-6);
+    g.x[i] = rng.uniform(0.0, W), g.y[i] = rng.uniform(0.0, L);
+    g.vx[i] = rng.uniform(-0.1, 0.1), g.vy[i] = rng.uniform(-0.1, 0.1);
+    g.mass[i] = 1e-8 * (1 + rng.uniform());
+  }
+  const double skin = 10e-6;
+  CellList cells;
+  cells.build(g.x.data(), g.y.data(), n, W, L, 2 * 45e-6 + skin);
+  NeighborList nl;
+  nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
+  const auto law = SpringDashpot::from_restitution(1e4, 0.5);
+  nl.damping.resize(nl.index.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+      const double mi = g.mass[i], mj = g.mass[nl.index[q]];
+      nl.damping[q] = law.damping_coefficient(mi * mj / (mi + mj));
+    }
+  nl.build_pairs();
+  ASSERT_EQ(nl.pair_i.size() * 2, nl.index.size());
+  const Walls walls{W, L};
+  // The plain loop: i's own evaluation of every entry, in order.
+  std::vector<double> ex(n), ey(n), ee(n);
+  long touching = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double sx = 0, sy = 0, se = 0;
+    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+      const std::uint32_t j = nl.index[q];
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], rs = g.radius[i] + g.radius[j];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= rs * rs) continue;
+      ++touching;
+      const double dist = std::sqrt(d2), inv = 1.0 / dist, nx = dx * inv, ny = dy * inv;
+      const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
+      const double fe = law.elastic(rs - dist), f = fe - nl.damping[q] * vn;
+      sx += f * nx, sy += f * ny, se += fe;
+    }
+    walls.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
+      const double fe = law.elastic(ov), f = fe + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
+      sx += f * nx, sy += f * ny, se += fe;
+    });
+    ex[i] = sx, ey[i] = sy, ee[i] = se;
+  }
+  ASSERT_GT(touching, static_cast<long>(n));  // a dense set: the test means something
+  std::vector<std::uint8_t> skip(n);
+  for (auto& s : skip) s = rng.uniform() < 0.3;
+  const int threads0 = omp_get_max_threads();
+  for (int threads : {1, 2, 3, 4})
+    for (bool with_skip : {false, true}) {
+      omp_set_num_threads(threads);
+      GrainStore h = g;
+      const double mark = -12345.0;  // a skipped grain keeps what it had
+      std::fill(h.fx.begin(), h.fx.end(), mark);
+      PairScratch pair;
+      compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0, with_skip ? skip.data() : nullptr);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (with_skip && skip[i]) {
+          ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
+          continue;
+        }
+        ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0) << "fx, grain " << i << ", " << threads << " threads";
+        ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0) << "fy, grain " << i << ", " << threads << " threads";
+        ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0) << "f_el, grain " << i;
+      }
+    }
+  omp_set_num_threads(threads0);
 }
 
 // Total energy (kinetic at the synchronised velocity + elastic) of an elastic, frictionless

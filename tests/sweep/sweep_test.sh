@@ -121,5 +121,19 @@ check extend 0 "a-s1: finished to an earlier end time: continued from its checkp
 [[ "$(hash_of sw/a-s1)" == "$(hash_of ref_a)" ]] && ok || no "extended a-s1 differs from a 4e-5 s run"
 [[ $(wc -l < sw/a-s1/metrics.csv) -eq $(wc -l < ref_a/metrics.csv) ]] && ok || no "extended a-s1 metrics rows"
 
+# ---- --preset: applied to every run as on `run` (after the scene file, before the sweep's keys) ----
+check preset_changed 0 "a-s1: holds another scene (the sweep changed): run again" \
+  "$bin" sweep s3.toml --out sw --preset preview --dry-run
+check preset_bad 2 "preset" "$bin" sweep s3.toml --out swq --preset fastest
+[[ -e swq ]] && no "a bad --preset wrote swq" || ok
+"$bin" sweep s3.toml --out swp --preset preview --threads 1 --no-figures > logp 2>&1; rc=$?
+[[ $rc -eq 0 ]] && ok || { no "sweep --preset: exit $rc"; cat logp; }
+has preset swp/a-s1/scene.toml "steps_per_contact = 10.0"
+has preset swp/a-s1/scene.toml 'solver = "implicit"'
+"$bin" run a.toml "${sets[@]}" --set run.end_time=4e-5 --preset preview --out ref_p --threads 1 > /dev/null 2>&1
+[[ -n "$(hash_of ref_p)" && "$(hash_of swp/a-s1)" == "$(hash_of ref_p)" ]] && ok ||
+  no "sweep --preset preview differs from run --preset preview"
+[[ "$(hash_of swp/a-s1)" != "$(hash_of sw/a-s1)" ]] && ok || no "--preset preview changed nothing"
+
 echo "$pass passed, $fail failed"
 [[ $fail -eq 0 ]]
