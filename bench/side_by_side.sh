@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Times aerofrac's grain benchmark and LAMMPS (Debian's `lammps`) on the same scene, side by
 # side in one run: ../shared/peers/lammps/ at 200,000 grains, loose and dense, 1 and 2 threads
-# (LAMMPS: 1 and 2 MPI ranks; Debian's build has no OPENMP package). Prints one line per run.
+# (LAMMPS: 1 and 2 MPI ranks; Debian's build has no OPENMP package), interleaved, REPEATS times;
+# the dense runs of both codes start from the same state (the peer's in.dense_prep data file,
+# read by `aerofrac bench grains --data`). Each repeat also times the gas stencil against a
+# STREAM triad (`aerofrac bench gas`). Prints one line per run, then the medians and ratios.
 # Usage: bench/side_by_side.sh AEROFRAC [STEPS] [REPEATS]
 set -euo pipefail
-bin=$(realpath "$1"); steps=${2:-2000}; reps=${3:-3}
+bin=$(realpath "$1"); steps=${2:-2000}; reps=${3:-5}
 peer=$(cd "$(dirname "$0")/../../shared/peers/lammps" 2>/dev/null && pwd || echo /work/shared/peers/lammps)
 work=${BENCH_WORK:-/tmp/aerofrac-lammps}; mkdir -p "$work"; cd "$work"; cp "$peer"/in.* .
 [[ -f dense_0.07.data ]] || mpirun --allow-run-as-root -np 2 lmp -in in.dense_prep -var L 0.07 -var phid 0.87 > prep.log
@@ -14,11 +17,36 @@ lammps_rate() { # ranks, extra args...
   # "Loop time of T on P procs for S steps with N atoms"
   awk '{printf "{\"grain_steps_per_s\": %.4g, \"loop_s\": %s}\n", $12 * $9 / $4, $4}' <<< "$out"
 }
+log=$(mktemp)
 for r in $(seq "$reps"); do
   for t in 1 2; do
-    echo "lammps loose np=$t $(lammps_rate $t)"
-    echo "aerofrac loose threads=$t $("$bin" bench grains --scene loose --grains 200000 --steps "$steps" --threads $t)"
-    echo "lammps dense np=$t $(lammps_rate $t -var init data -var datafile dense_0.07.data)"
-    echo "aerofrac dense threads=$t $("$bin" bench grains --scene dense --grains 200000 --steps "$steps" --threads $t)"
+    echo "lammps loose $t $(lammps_rate $t)" | tee -a "$log"
+    echo "aerofrac loose $t $("$bin" bench grains --scene loose --grains 200000 --steps "$steps" --threads $t)" | tee -a "$log"
+    echo "lammps dense $t $(lammps_rate $t -var init data -var datafile dense_0.07.data)" | tee -a "$log"
+    echo "aerofrac dense $t $("$bin" bench grains --scene dense --data dense_0.07.data --steps "$steps" --threads $t)" | tee -a "$log"
+    echo "gas stencil $t $("$bin" bench gas --threads $t)" | tee -a "$log"
   done
 done
+python3 - "$log" <<'PY'
+import json, statistics, sys
+rows = {}
+for line in open(sys.argv[1]):
+    code, scene, t, js = line.split(" ", 3)
+    rows.setdefault((code, scene, int(t)), []).append(json.loads(js))
+med = lambda k, f: statistics.median(d[f] for d in rows[k])
+print(f"\nmedians of {len(rows[('lammps', 'loose', 1)])} repeats, grain-steps/s:")
+print("| scene | threads / ranks | LAMMPS | aerofrac | ratio |\n|---|---|---|---|---|")
+for scene in ("loose", "dense"):
+    for t in (1, 2):
+        a, b = med(("lammps", scene, t), "grain_steps_per_s"), med(("aerofrac", scene, t), "grain_steps_per_s")
+        print(f"| {scene} | {t} | {a:.3g} | {b:.3g} | {b / a:.2f} |")
+for scene in ("loose", "dense"):
+    for code in ("lammps", "aerofrac"):
+        s = med((code, scene, 2), "grain_steps_per_s") / med((code, scene, 1), "grain_steps_per_s")
+        print(f"2-thread speed-up, {code} {scene}: {s:.2f}")
+for t in (1, 2):
+    k = ("gas", "stencil", t)
+    print(f"gas stencil, {t} thread(s): triad {med(k, 'stream_triad_GBps'):.2f} GB/s, "
+          f"explicit {med(k, 'explicit_GBps_at_80B'):.2f} GB/s = {med(k, 'explicit_fraction_of_triad'):.2f} of the triad")
+PY
+rm -f "$log"

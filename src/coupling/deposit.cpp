@@ -1,5 +1,7 @@
 #include "coupling/deposit.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 
 namespace af {
@@ -10,21 +12,39 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
   const int nx = rho_s.nx, ny = rho_s.ny;
   stencil_.resize(n);
   start_.assign(static_cast<std::size_t>(ny) + 1, 0);
-  row_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    stencil_[i] = cic_stencil(x[i], y[i], rho_s);
-    row_[i] = static_cast<std::uint32_t>(stencil_[i].j0);
-  }
-  // The serial count and fill read only the compact row array.
-  const std::uint32_t* row = row_.data();
-  for (std::size_t i = 0; i < n; ++i) ++start_[row[i] + 1];
-  for (int j = 0; j < ny; ++j) start_[j + 1] += start_[j];
   members_.resize(n);
+  // Stencils, then the grains binned by lower stencil row: each thread counts its contiguous
+  // share of grains per row, one scan turns the counts into per-thread offsets (row by row,
+  // threads in order), and each thread fills its share in grain order. The bins come out
+  // exactly as a serial fill in grain order, for any thread count.
+#pragma omp parallel
   {
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    std::uint32_t* mem = members_.data();
-    for (std::size_t i = 0; i < n; ++i) mem[fill[row[i]]++] = static_cast<std::uint32_t>(i);
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    const std::size_t stride = static_cast<std::size_t>(ny);
+#pragma omp single
+    counts_.assign(nt * stride, 0);
+    std::uint32_t* c = counts_.data() + t * stride;
+    for (std::size_t i = lo; i < hi; ++i) {
+      stencil_[i] = cic_stencil(x[i], y[i], rho_s);
+      ++c[stencil_[i].j0];
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::uint32_t acc = 0;
+      for (int j = 0; j < ny; ++j) {
+        start_[j] = acc;
+        for (std::size_t u = 0; u < nt; ++u) {
+          const std::uint32_t k = counts_[u * stride + j];
+          counts_[u * stride + j] = acc;
+          acc += k;
+        }
+      }
+      start_[ny] = acc;
+    }
+    for (std::size_t i = lo; i < hi; ++i) members_[c[stencil_[i].j0]++] = static_cast<std::uint32_t>(i);
   }
   const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
   const bool vel = ux && uy;

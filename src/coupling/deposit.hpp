@@ -32,7 +32,8 @@ inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
 
 // Deposits grain solid volume and momentum on the grid: rho_s = sum V w / (dx dy h) and
 // u = sum V v w / sum V w. Gather-based and deterministic: each grain's stencil is computed once,
-// grains are binned by their stencil's lower row (count, scan, fill in grain order), and each
+// grains are binned by their stencil's lower row (count, scan, fill in grain order: in parallel,
+// per-thread counts scanned row by row, so the same bins as a serial fill), and each
 // grid row sums, in that order, the grains of the two bins that reach it. One thread owns a row,
 // so no two threads write one cell and the sums do not depend on the thread count.
 class Depositor {
@@ -42,7 +43,7 @@ class Depositor {
                Field2D* uy);
 
  private:
-  std::vector<std::uint32_t> start_, members_, row_;
+  std::vector<std::uint32_t> start_, members_, counts_;
   std::vector<CicStencil> stencil_;
 };
 

@@ -16,6 +16,11 @@ namespace af {
 // the elastic magnitude (scratch, rewritten every evaluation).
 struct PairScratch {
   std::vector<double> fx, fy, fe;
+  // Per block, at its first grain's index: 1 when the block's listed pairs touched often enough
+  // at the first evaluation after the last list build for the pair pass to pay (see
+  // compute_contact_forces); `recount` asks for that count (set on every list build).
+  std::vector<std::uint8_t> dense;
+  bool recount = true;
 };
 
 // The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
@@ -44,19 +49,19 @@ inline void pair_force(const Law& law, double xi, double yi, double vxi, double 
 }
 
 // The pair pass over pairs [p0, p1) of the half list: every lane does the IEEE operations of
-// pair_force, a pair apart is masked to zero (no branch: about a third of the listed pairs do not
-// touch, in no predictable order). Its own function with plain restrict pointers so that the
+// pair_force, a pair apart is masked to zero (no branch: about a third of a dense packing's
+// listed pairs do not touch, in no predictable order); returns the touching count if Count. Its own function with plain restrict pointers so that the
 // compiler vectorises it (gathers with -march=native); vector square roots and divisions are
 // correctly rounded too, so the result does not depend on the vector width.
-template <class Law>
-[[gnu::noinline]] void pair_pass(std::uint32_t p0, std::uint32_t p1, const std::uint32_t* __restrict pi,
+template <bool Count, class Law>
+[[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1, const std::uint32_t* __restrict pi,
                                  const std::uint32_t* __restrict pj, const double* __restrict x,
                                  const double* __restrict y, const double* __restrict vx,
                                  const double* __restrict vy, const double* __restrict r,
                                  const double* __restrict peta, const Law law, double* __restrict px,
                                  double* __restrict py, double* __restrict pe) {
-#pragma omp simd
-  for (std::uint32_t p = p0; p < p1; ++p) {
+  // One pair; returns whether it touches.
+  auto pair = [&](std::uint32_t p) {
     const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
     const double dx = x[i] - x[j], dy = y[i] - y[j];
     const double rs = r[i] + r[j];
@@ -72,7 +77,18 @@ template <class Law>
     px[p] = touch ? ax : 0.0;
     py[p] = touch ? ay : 0.0;
     pe[p] = touch ? fe : 0.0;
+    return touch;
+  };
+  std::uint32_t touching = 0;
+  // Counting costs the vector loop a tenth: only when asked (the first pass after a list build).
+  if constexpr (Count) {
+#pragma omp simd reduction(+ : touching)
+    for (std::uint32_t p = p0; p < p1; ++p) touching += pair(p);
+  } else {
+#pragma omp simd
+    for (std::uint32_t p = p0; p < p1; ++p) pair(p);
   }
+  return touching;
 }
 
 // The one neighbour loop. For every grain i: the spring-dashpot force of each touching
@@ -85,8 +101,8 @@ template <class Law>
 // pair pass has no branches and writes one slot per pair, so it vectorises; the square root and
 // the division that bound it are done half as often as with a plain full list. Grains go in
 // blocks small enough for the slots to stay in cache: a block first computes its own pairs,
-// then sums. A pair reaching back into another thread's share is computed from both sides
-// instead. Every grain writes only its own force and sums in its list order, so the result is
+// then sums. A pair reaching back into another thread's share, or into a block that went the
+// own-side way (a loose block, see below), is computed from this side instead. Every grain writes only its own force and sums in its list order, so the result is
 // bitwise the same for any thread count, block size and vector width, and the same as summing
 // the full list directly.
 // `skip`, when given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
@@ -118,7 +134,10 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   double* __restrict px = pair.fx.data();
   double* __restrict py = pair.fy.data();
   double* __restrict pe = pair.fe.data();
-  constexpr std::size_t kBlock = 512;
+  if (pair.dense.size() != n) pair.dense.assign(n, 1), pair.recount = true;
+  std::uint8_t* __restrict dense_block = pair.dense.data();
+  const bool recount = pair.recount;
+  constexpr std::size_t kBlock = 512;  // a power of two
 #pragma omp parallel
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
@@ -126,23 +145,14 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {
       const std::size_t b1 = std::min(hi, b0 + kBlock);
-      pair_pass(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
-      for (std::size_t i = b0; i < b1; ++i) {
-        if (skip && skip[i]) continue;
+      // Where few listed pairs touch (a loose packing), the pair pass would compute and store
+      // mostly zeros: such blocks test each entry from its own side and skip the pairs apart.
+      // Both ways give the same bits; the choice follows the touching share measured after the
+      // last list build (contacts change little before the next one).
+      std::uint32_t touching = 0;
+      // Walls and body force, then i's own force: the end of both ways.
+      auto finish = [&](std::size_t i, double sx, double sy, double se) {
         const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
-        double sx = 0.0, sy = 0.0, se = 0.0;
-        for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
-          const std::uint32_t j = idx[q], k = slot[q];
-          if (j > i) {
-            sx += px[k], sy += py[k], se += pe[k];
-          } else if (j >= lo) {
-            sx += -px[k], sy += -py[k], se += pe[k];
-          } else {
-            double ax, ay, ae;
-            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
-            sx += ax, sy += ay, se += ae;
-          }
-        }
         walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
           const double fe = law.elastic(ov);
           const double f = fe + law.damping(vxi * nx + vyi * ny, mi);
@@ -153,9 +163,50 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
         fx[i] = sx + body_fx;
         fy[i] = sy + body_fy;
         fel[i] = se;
+      };
+      if (dense_block[b0]) {
+        touching = recount ? pair_pass<true>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe)
+                           : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
+        for (std::size_t i = b0; i < b1; ++i) {
+          if (skip && skip[i]) continue;
+          double sx = 0.0, sy = 0.0, se = 0.0;
+          for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
+            const std::uint32_t j = idx[q], k = slot[q];
+            if (j > i) {
+              sx += px[k], sy += py[k], se += pe[k];
+            } else if (j >= b0 || (j >= lo && dense_block[lo + ((j - lo) & ~(kBlock - 1))])) {
+              sx += -px[k], sy += -py[k], se += pe[k];
+            } else {  // j in another thread's share, or in a block that went the own-side way
+              double ax, ay, ae;
+              pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
+              sx += ax, sy += ay, se += ae;
+            }
+          }
+          finish(i, sx, sy, se);
+        }
+      } else {
+        for (std::size_t i = b0; i < b1; ++i) {
+          if (skip && skip[i]) continue;
+          const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i];
+          double sx = 0.0, sy = 0.0, se = 0.0;
+          for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
+            const std::uint32_t j = idx[q];
+            const double dx = xi - x[j], dy = yi - y[j], rs = ri + r[j];
+            if (dx * dx + dy * dy >= rs * rs) continue;
+            double ax, ay, ae;
+            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
+            sx += ax, sy += ay, se += ae;
+            touching += j > i;
+          }
+          finish(i, sx, sy, se);
+        }
       }
+      // Skipped grains do not count their pairs in the loop above: the share then reads low,
+      // which only picks the cheaper way for a block that is mostly asleep.
+      if (recount) dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
     }
   }
+  pair.recount = false;
 }
 
 }  // namespace af

@@ -34,6 +34,7 @@ void GrainSystem::rebuild() {
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
   nl_.build_pairs();
+  pair_.recount = true;
   forces_fresh_ = false;
   max_move2_ = 0.0;
   forces_fresh_ = false;  // new list order: every force is summed again
@@ -69,6 +70,7 @@ void GrainSystem::restore_lists(long rebuild_count) {
   nl_.build(cells_, g_.x_ref.data(), g_.y_ref.data(), g_.radius.data(), n, def_.skin);
   fill_damping();
   nl_.build_pairs();
+  pair_.recount = true;
   forces_fresh_ = false;
   max_move2_ = 0.0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -217,7 +217,8 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
       sx += f * nx, sy += f * ny, se += fe;
     }
     walls.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
-      const double fe = law.elastic(ov), f = fe + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
+      const double fe = law.elastic(ov),
+                   f = fe + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
       sx += f * nx, sy += f * ny, se += fe;
     });
     ex[i] = sx, ey[i] = sy, ee[i] = se;
@@ -226,24 +227,40 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   std::vector<std::uint8_t> skip(n);
   for (auto& s : skip) s = rng.uniform() < 0.3;
   const int threads0 = omp_get_max_threads();
+  // Blocks go the pair-pass way (dense), the own-side way (sparse, as for a loose packing), or
+  // each its own way at random (mixed): the same bits every way.
   for (int threads : {1, 2, 3, 4})
-    for (bool with_skip : {false, true}) {
-      omp_set_num_threads(threads);
-      GrainStore h = g;
-      const double mark = -12345.0;  // a skipped grain keeps what it had
-      std::fill(h.fx.begin(), h.fx.end(), mark);
-      PairScratch pair;
-      compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0, with_skip ? skip.data() : nullptr);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (with_skip && skip[i]) {
-          ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
-          continue;
+    for (bool with_skip : {false, true})
+      for (int way : {0, 1, 2}) {
+        omp_set_num_threads(threads);
+        GrainStore h = g;
+        const double mark = -12345.0;  // a skipped grain keeps what it had
+        std::fill(h.fx.begin(), h.fx.end(), mark);
+        PairScratch pair;
+        if (way > 0) {
+          pair.dense.assign(n, 0);
+          if (way == 2)
+            for (auto& d : pair.dense) d = rng.uniform() < 0.5;
+          pair.recount = false;
         }
-        ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0) << "fx, grain " << i << ", " << threads << " threads";
-        ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0) << "fy, grain " << i << ", " << threads << " threads";
-        ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0) << "f_el, grain " << i;
+        compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0,
+                               with_skip ? skip.data() : nullptr);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (with_skip && skip[i]) {
+            ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
+            continue;
+          }
+          ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0)
+              << "fx, grain " << i << ", " << threads << " threads, way " << way;
+          ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0)
+              << "fy, grain " << i << ", " << threads << " threads";
+          ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0)
+              << "f_el, grain " << i << ", way " << way;
+        }
+        if (way == 0 && !with_skip) {  // the count after a build found this dense set dense
+          ASSERT_EQ(std::count(pair.dense.begin(), pair.dense.end(), 0), 0);
+        }
       }
-    }
   omp_set_num_threads(threads0);
 }
 
