@@ -40,6 +40,14 @@ for scene in ("loose", "dense"):
     for t in (1, 2):
         a, b = med(("lammps", scene, t), "grain_steps_per_s"), med(("aerofrac", scene, t), "grain_steps_per_s")
         print(f"| {scene} | {t} | {a:.3g} | {b:.3g} | {b / a:.2f} |")
+# Each repeat runs both codes back to back, so its ratio sees the same machine; the median of
+# the per-repeat ratios resists a neighbour's load better than the ratio of medians.
+for scene in ("loose", "dense"):
+    for t in (1, 2):
+        rs = [b["grain_steps_per_s"] / a["grain_steps_per_s"]
+              for a, b in zip(rows[("lammps", scene, t)], rows[("aerofrac", scene, t)])]
+        print(f"{scene} {t}: per-repeat ratios " + ", ".join(f"{x:.2f}" for x in rs) +
+              f"; median {statistics.median(rs):.2f}")
 for scene in ("loose", "dense"):
     for code in ("lammps", "aerofrac"):
         s = med((code, scene, 2), "grain_steps_per_s") / med((code, scene, 1), "grain_steps_per_s")

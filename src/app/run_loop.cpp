@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -424,10 +425,13 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   Simulation::State good_state;
   LoopState good_loop;
   long good_step = -1;
-  auto check_health = [&] {
+  auto remember_good = [&] { good_state = sim.snapshot(), good_loop = ls, good_step = sim.steps(); };
+  // `remember = false` at an output time: the good state is taken after the output, so that its
+  // loop state says the output was made (a resume from it must not make it again).
+  auto check_health = [&](bool remember = true) {
     const HealthReport h = watchdog.inspect(sim);
     if (h.ok()) {
-      good_state = sim.snapshot(), good_loop = ls, good_step = sim.steps();
+      if (remember) remember_good();
       return;
     }
     if (tty) std::fprintf(stderr, "\n");
@@ -451,9 +455,14 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   const double run_wall0 = omp_get_wtime();
   const long first_step = sim.steps();
   long next_ck_step = next_checkpoint_step(sim.steps());
+  // Test hook of the end-to-end watchdog test (tests/reliability): AEROFRAC_TEST_NAN_AT_STEP=N
+  // puts a NaN into one grain's velocity after step N, a run gone unstable on demand.
+  const char* nan_env = std::getenv("AEROFRAC_TEST_NAN_AT_STEP");
+  const long nan_step = nan_env ? std::atol(nan_env) : -1;
   while (sim.steps() < total_steps) {
     sim.step();
-    if (sim.steps() >= ls.next_output) check_health(), output_now();
+    if (sim.steps() == nan_step && sim.grains().store().size() > 0) sim.grains().store().vx[0] = NAN;
+    if (sim.steps() >= ls.next_output) check_health(false), output_now(), remember_good();
     bool want = false;
     if (next_ck_step >= 0 && sim.steps() >= next_ck_step) {
       want = true;

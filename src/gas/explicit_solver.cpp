@@ -19,7 +19,10 @@ class ExplicitSolver final : public PressureField {
   GasStepStats advance(const MediumFields& medium, double t, double dt) override {
     take_medium(medium.rho_s);
     const double limit = safety_ * explicit_limit(medium);
-    const int n = std::max(1, static_cast<int>(std::ceil(dt / limit)));
+    // A NaN limit (a state gone bad: the watchdog reports it at the next output) takes one
+    // sub-step instead of converting NaN to int.
+    const double k = std::ceil(dt / limit);
+    const int n = !(k >= 1.0) ? 1 : (k < 1e9 ? static_cast<int>(k) : 1000000000);
     const double h = dt / n;
     for (int s = 0; s < n; ++s) substep(medium, t + s * h, h);
     return {n, 0, 0.0};

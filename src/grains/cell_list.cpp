@@ -29,9 +29,10 @@ void CellList::build(const double* x, const double* y, std::size_t n, double wid
 }
 
 int CellList::cell_of(double x, double y) const {
-  const int i = std::clamp(static_cast<int>(x * inv_w_), 0, nx_ - 1);
-  const int j = std::clamp(static_cast<int>(y * inv_h_), 0, ny_ - 1);
-  return j * nx_ + i;
+  // Clamped before the conversion: a grain far outside, or a NaN (the watchdog's to report),
+  // lands in an edge cell instead of converting out of int's range.
+  auto bin = [](double f, int n) { return f >= 0.0 ? (f < n ? static_cast<int>(f) : n - 1) : 0; };
+  return bin(y * inv_h_, ny_) * nx_ + bin(x * inv_w_, nx_);
 }
 
 void NeighborList::build(const CellList& cells, const double* x, const double* y,

@@ -206,3 +206,35 @@ TEST(Checkpoints, WallClockCheckpointsAreWrittenDuringTheRun) {
 
 }  // namespace
 }  // namespace af::test
+
+namespace af::test {
+namespace {
+
+// The watchdog end to end: a run that goes unstable (a NaN put into a grain's velocity after
+// step 400, by the run loop's test hook) stops at the next output time (step 447) with exit 1,
+// a message naming the time, the problem and the checkpoint of the last good state (the output
+// at step 298); resumed from that checkpoint without the fault, it ends exactly as a run that
+// never failed.
+TEST(Watchdog, AnUnstableRunStopsKeepingTheLastGoodStateWhichResumesToTheCleanRun) {
+  TempDir tmp;
+  ASSERT_EQ(full_run(tmp, "clean").code, 0);
+  ::setenv("AEROFRAC_TEST_NAN_AT_STEP", "400", 1);
+  const Outcome bad = full_run(tmp, "bad");
+  ::unsetenv("AEROFRAC_TEST_NAN_AT_STEP");
+  ASSERT_EQ(bad.code, 1) << bad.out;
+  EXPECT_NE(bad.out.find("unstable at t = "), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("(step 447)"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("NaN"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("step 298) is kept in " + (tmp / "bad" / "checkpoint.bin").string()), std::string::npos)
+      << bad.out;
+  EXPECT_FALSE(fs::exists(tmp / "bad" / "summary.json"));
+  const CheckpointHeader h = header_of(tmp / "bad");
+  EXPECT_EQ(h.step, 298);
+  EXPECT_FALSE(h.finished);
+  const Outcome r = run({"run", "--resume", (tmp / "bad").string(), "--dump-fields", "--threads", "2"}, tmp / "r.log");
+  ASSERT_EQ(r.code, 0) << r.out;
+  expect_same_run(tmp / "clean", tmp / "bad");
+}
+
+}  // namespace
+}  // namespace af::test
