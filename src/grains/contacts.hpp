@@ -21,6 +21,7 @@ struct PairScratch {
   // compute_contact_forces); `recount` asks for that count (set on every list build).
   std::vector<std::uint8_t> dense;
   bool recount = true;
+  std::vector<std::uint8_t> used;  // per block: 1 when this evaluation took the pair pass
 };
 
 // The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
@@ -136,6 +137,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   double* __restrict pe = pair.fe.data();
   if (pair.dense.size() != n) pair.dense.assign(n, 1), pair.recount = true;
   std::uint8_t* __restrict dense_block = pair.dense.data();
+  pair.used.resize(n);
+  std::uint8_t* __restrict used_block = pair.used.data();
   const bool recount = pair.recount;
   constexpr std::size_t kBlock = 512;  // a power of two
 #pragma omp parallel
@@ -164,7 +167,16 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
         fy[i] = sy + body_fy;
         fel[i] = se;
       };
-      if (dense_block[b0]) {
+      // The pair pass computes every pair of the block, asleep or not: a block mostly asleep
+      // goes the own-side way, which skips the sleeping grains whole.
+      bool dense = dense_block[b0];
+      if (dense && skip) {
+        std::size_t asleep = 0;
+        for (std::size_t i = b0; i < b1; ++i) asleep += skip[i];
+        dense = 2 * asleep < b1 - b0;
+      }
+      used_block[b0] = dense;
+      if (dense) {
         touching = recount ? pair_pass<true>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe)
                            : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
         for (std::size_t i = b0; i < b1; ++i) {
@@ -174,7 +186,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
             const std::uint32_t j = idx[q], k = slot[q];
             if (j > i) {
               sx += px[k], sy += py[k], se += pe[k];
-            } else if (j >= b0 || (j >= lo && dense_block[lo + ((j - lo) & ~(kBlock - 1))])) {
+            } else if (j >= b0 || (j >= lo && used_block[lo + ((j - lo) & ~(kBlock - 1))])) {
               sx += -px[k], sy += -py[k], se += pe[k];
             } else {  // j in another thread's share, or in a block that went the own-side way
               double ax, ay, ae;
@@ -201,9 +213,10 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
           finish(i, sx, sy, se);
         }
       }
-      // Skipped grains do not count their pairs in the loop above: the share then reads low,
-      // which only picks the cheaper way for a block that is mostly asleep.
-      if (recount) dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
+      // Skipped grains do not count their pairs in the own-side loop: the share then reads low,
+      // which only picks the cheaper way for a block that is mostly asleep. A block that went
+      // that way only because it slept keeps its recommendation.
+      if (recount && (dense || !dense_block[b0])) dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
     }
   }
   pair.recount = false;

@@ -225,7 +225,8 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   }
   ASSERT_GT(touching, static_cast<long>(n));  // a dense set: the test means something
   std::vector<std::uint8_t> skip(n);
-  for (auto& s : skip) s = rng.uniform() < 0.3;
+  // Every other 512-grain stretch mostly asleep: those blocks go the own-side way for it.
+  for (std::size_t i = 0; i < n; ++i) skip[i] = rng.uniform() < ((i / 512) % 2 ? 0.8 : 0.2);
   const int threads0 = omp_get_max_threads();
   // Blocks go the pair-pass way (dense), the own-side way (sparse, as for a loose packing), or
   // each its own way at random (mixed): the same bits every way.
