@@ -1,9 +1,10 @@
 #include "grains/cell_list.hpp"
 
-#include <cstdlib>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace af {
 
@@ -39,40 +40,48 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
                          const double* r, std::size_t n, double skin) {
   offset.assign(n + 1, 0);
   const int cnx = cells.nx(), cny = cells.ny();
-  const auto& mem = cells.members();
-  // Both passes walk the same cells in the same order, so the fill matches the count.
+  const std::uint32_t* mem = cells.members().data();
+  // The three cells of a row of the 3 x 3 stencil are consecutive cells, so their members are
+  // one range: three loops instead of nine, visiting the same grains in the same order.
   auto visit = [&](std::size_t i, auto&& emit) {
     const int c = cells.cell_of(x[i], y[i]);
     const int ci = c % cnx, cj = c / cnx;
-    for (int dj = -1; dj <= 1; ++dj) {
-      const int j = cj + dj;
-      if (j < 0 || j >= cny) continue;
-      for (int di = -1; di <= 1; ++di) {
-        const int ii = ci + di;
-        if (ii < 0 || ii >= cnx) continue;
-        const int cc = j * cnx + ii;
-        for (std::uint32_t m = cells.start(cc); m < cells.start(cc + 1); ++m) {
-          const std::uint32_t k = mem[m];
-          if (k == i) continue;
-          const double dx = x[i] - x[k], dy = y[i] - y[k];
-          const double cut = r[i] + r[k] + skin;
-          if (dx * dx + dy * dy < cut * cut) emit(k);
-        }
+    const int i0 = ci > 0 ? ci - 1 : 0, i1 = ci + 1 < cnx ? ci + 1 : cnx - 1;
+    const double xi = x[i], yi = y[i], ri = r[i];
+    for (int j = cj > 0 ? cj - 1 : 0; j <= cj + 1 && j < cny; ++j) {
+      const std::uint32_t m1 = cells.start(j * cnx + i1 + 1);
+      for (std::uint32_t m = cells.start(j * cnx + i0); m < m1; ++m) {
+        const std::uint32_t k = mem[m];
+        const double dx = xi - x[k], dy = yi - y[k];
+        const double cut = ri + r[k] + skin;  // in this order: the same for (i, k) and (k, i)
+        if (dx * dx + dy * dy < cut * cut && k != i) emit(k);
       }
     }
   };
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    visit(i, [&](std::uint32_t) { ++count; });
-    offset[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  index.resize(offset[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t at = offset[i];
-    visit(i, [&](std::uint32_t k) { index[at++] = k; });
+  // One pass: each thread lists its contiguous share of grains into its own buffer, the counts
+  // become offsets by one scan, and each buffer is copied to its place. The same list as a
+  // count pass and a fill pass over the grains in order, for any thread count.
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+#pragma omp single
+    if (buffers_.size() < nt) buffers_.resize(nt);
+    std::vector<std::uint32_t>& buf = buffers_[t];
+    buf.clear();
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t before = buf.size();
+      visit(i, [&](std::uint32_t k) { buf.push_back(k); });
+      offset[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+      index.resize(offset[n]);
+    }
+    std::copy(buf.begin(), buf.end(), index.begin() + offset[lo]);
   }
 }
 

@@ -35,6 +35,7 @@ struct NeighborList {
   // pair_j[p]; grain i's are [half_offset[i], half_offset[i + 1]). slot[q]: the pair of entry q.
   std::vector<std::uint32_t> half_offset, pair_i, pair_j, slot;
   std::vector<double> pair_damping;
+  std::vector<std::vector<std::uint32_t>> buffers_;  // build's per-thread scratch
 
   void build(const CellList& cells, const double* x, const double* y, const double* r,
              std::size_t n, double skin);
