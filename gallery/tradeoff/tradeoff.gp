@@ -3,7 +3,7 @@ set output 'tradeoff.png'
 set logscale xy
 set xlabel 'wall time (s)'
 set ylabel 'error against the reference (relative L2)'
-set title 'aerofrac tradeoff: error against time (reference wall 7.3 s)'
+set title 'aerofrac tradeoff: error against time (reference wall 8.3 s)'
 set key top right
 set grid
 set arrow from graph 0, first 0.01742 to graph 1, first 0.01742 nohead dt 2 lc rgb '#e69f00'

@@ -55,7 +55,8 @@ struct FiguresOptions {
 };
 
 struct FiguresResult {
-  int exit_code = 0;  // 0 ok; 1 when a file could not be written or a gnuplot asked for is missing or failed
+  int exit_code =
+      0;  // 0 ok; 1 when a file could not be written or a gnuplot asked for is missing or failed
   BetaFit beta;
   std::vector<FigureRecord> figures;
 };

@@ -47,11 +47,18 @@ BenchScene read_lammps_dense(const std::string& path) {
     double a = 0, b = 0;
     std::string w1, w2;
     if (line.find(" atoms") != std::string::npos && (ss >> n)) continue;
-    if (line.find("xlo xhi") != std::string::npos && (ss >> a >> b)) { xhi = b; continue; }
-    if (line.find("ylo yhi") != std::string::npos && (ss >> a >> b)) { yhi = b; continue; }
+    if (line.find("xlo xhi") != std::string::npos && (ss >> a >> b)) {
+      xhi = b;
+      continue;
+    }
+    if (line.find("ylo yhi") != std::string::npos && (ss >> a >> b)) {
+      yhi = b;
+      continue;
+    }
     if (line.rfind("Atoms", 0) == 0) {
       if (n <= 0) throw fail("no atom count before the Atoms section");
-      if (line.find("sphere") == std::string::npos) throw fail("the Atoms section must be atom_style sphere");
+      if (line.find("sphere") == std::string::npos)
+        throw fail("the Atoms section must be atom_style sphere");
       g.resize(static_cast<std::size_t>(n));
       ids.resize(static_cast<std::size_t>(n));
       for (long i = 0; i < n;) {
@@ -61,7 +68,8 @@ BenchScene read_lammps_dense(const std::string& path) {
         std::istringstream r(line);
         long id, type;
         double d, rho, x, y;
-        if (!(r >> id >> type >> d >> rho >> x >> y)) throw fail("expected: id type diameter density x y ...");
+        if (!(r >> id >> type >> d >> rho >> x >> y))
+          throw fail("expected: id type diameter density x y ...");
         ids[i] = id, g.radius[i] = 0.5 * d, g.x[i] = x, g.y[i] = y;
         ++i;
       }
@@ -78,7 +86,8 @@ BenchScene read_lammps_dense(const std::string& path) {
         std::istringstream r(line);
         long id;
         double vx, vy;
-        if (!(r >> id >> vx >> vy) || !at.count(id)) throw fail("expected: id vx vy ... of a known atom");
+        if (!(r >> id >> vx >> vy) || !at.count(id))
+          throw fail("expected: id vx vy ... of a known atom");
         g.vx[at[id]] = vx, g.vy[at[id]] = vy;
         ++i;
       }
@@ -136,8 +145,8 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
     // steps, about the peer's quench) settle the packing against x = 0 under the body
     // force, until the kinetic energy is as low as the peer's (~1e-6 J at 200,000 disks);
     // then it starts from rest, contacts kept. The settled state is cached (not timed anyway).
-    const std::string cache = "/tmp/aerofrac-bench-dense-" + std::to_string(grains) + "-" +
-                              std::to_string(seed) + ".bin";
+    const std::string cache =
+        "/tmp/aerofrac-bench-dense-" + std::to_string(grains) + "-" + std::to_string(seed) + ".bin";
     auto& st = s.system.store();
     const char* env = std::getenv("AEROFRAC_QUENCH_STEPS");
     const int quench_steps = env ? std::atoi(env) : 6000;
@@ -165,7 +174,8 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
     if (std::FILE* f = std::fopen(cache.c_str(), "wb")) {
       const std::size_t n = st.size();
       std::fwrite(&n, sizeof n, 1, f);
-      for (auto* v : {&st.x, &st.y, &st.radius, &st.mass}) std::fwrite(v->data(), sizeof(double), n, f);
+      for (auto* v : {&st.x, &st.y, &st.radius, &st.mass})
+        std::fwrite(v->data(), sizeof(double), n, f);
       std::fclose(f);
     }
   }

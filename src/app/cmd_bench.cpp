@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "app/bench_scenes.hpp"
+#include "app/commands.hpp"
+#include "core/parallel.hpp"
 #include "coupling/simulation.hpp"
 #include "gas/pressure_solver.hpp"
 #include "scene/scene_parser.hpp"
-#include "app/commands.hpp"
-#include "core/parallel.hpp"
 
 namespace af::app {
 
@@ -29,15 +29,17 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     std::string data;
   };
   auto a = std::make_shared<Args>();
-  grains->add_option("--scene", a->scene, "loose | dense")->check(CLI::IsMember({"loose", "dense"}));
+  grains->add_option("--scene", a->scene, "loose | dense")
+      ->check(CLI::IsMember({"loose", "dense"}));
   grains->add_option("--grains", a->grains, "Number of grains (sets the box side)")
       ->check(CLI::Range(100L, 100000000L));
   grains->add_option("--steps", a->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
   grains->add_option("--warmup", a->warmup, "Untimed steps first");
   grains->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-  grains->add_option("--data", a->data,
-                     "Dense scene from the peer's LAMMPS data file (in.dense_prep's dense_L.data): both codes "
-                     "start from the same state; --grains is then the file's");
+  grains->add_option(
+      "--data", a->data,
+      "Dense scene from the peer's LAMMPS data file (in.dense_prep's dense_L.data): both codes "
+      "start from the same state; --grains is then the file's");
   grains->callback([a, &exit_code] {
     set_threads(a->threads);
     if (!a->data.empty() && a->scene != "dense") {
@@ -47,7 +49,8 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     }
     std::optional<BenchScene> made;
     try {
-      made.emplace(a->data.empty() ? make_bench_scene(a->scene, a->grains, 12345) : read_lammps_dense(a->data));
+      made.emplace(a->data.empty() ? make_bench_scene(a->scene, a->grains, 12345)
+                                   : read_lammps_dense(a->data));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "aerofrac: bench grains: %s\n", e.what());
       exit_code = 2;
@@ -70,24 +73,28 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     std::printf(
         "{\"bench\": \"grains\", \"scene\": \"%s\", \"grains\": %.0f, \"steps\": %ld, "
         "\"threads\": %d, \"box\": [%.6g, %.6g], \"contacts_per_grain\": %.3f, "
-        "\"kinetic_energy\": [%.3g, %.3g], \"rebuilds\": %ld, \"wall_s\": %.4f, \"grain_steps_per_s\": %.4g}\n",
-        a->data.empty() ? a->scene.c_str() : "dense-peer-data", n, a->steps, max_threads(), s.box_width, s.box_length, z, ke0,
-        s.system.kinetic_energy(),
+        "\"kinetic_energy\": [%.3g, %.3g], \"rebuilds\": %ld, \"wall_s\": %.4f, "
+        "\"grain_steps_per_s\": %.4g}\n",
+        a->data.empty() ? a->scene.c_str() : "dense-peer-data", n, a->steps, max_threads(),
+        s.box_width, s.box_length, z, ke0, s.system.kinetic_energy(),
         s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
     exit_code = 0;
   });
 
   // Gas stencil against the machine's memory bandwidth, measured in the same run.
-  auto* gas = bench->add_subcommand("gas", "Explicit stencil vs a STREAM triad; implicit solve time");
+  auto* gas =
+      bench->add_subcommand("gas", "Explicit stencil vs a STREAM triad; implicit solve time");
   struct GasArgs {
     int n = 167;  // the paper grid: 7 cm / (3 x 140 um)
     int threads = 0;
     int repeats = 5;
   };
   auto ga = std::make_shared<GasArgs>();
-  gas->add_option("--cells", ga->n, "Grid cells per side (167 = the paper grid)")->check(CLI::Range(4, 20000));
+  gas->add_option("--cells", ga->n, "Grid cells per side (167 = the paper grid)")
+      ->check(CLI::Range(4, 20000));
   gas->add_option("--threads", ga->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-  gas->add_option("--repeats", ga->repeats, "Repeats (the median is reported)")->check(CLI::Range(1, 100));
+  gas->add_option("--repeats", ga->repeats, "Repeats (the median is reported)")
+      ->check(CLI::Range(1, 100));
   gas->callback([ga, &exit_code] {
     set_threads(ga->threads);
     auto median = [](std::vector<double> v) {
@@ -159,8 +166,8 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         "\"explicit_GBps_at_80B\": %.3f, \"explicit_fraction_of_triad\": %.3f, "
         "\"implicit_step_s\": %.4g, \"implicit_iterations\": %d, \"implicit_step_1e-5s_s\": %.4g, "
         "\"implicit_iterations_1e-5s\": %d}\n",
-        n, n, max_threads(), stream / 1e9, substeps, cups, cups * bytes / 1e9, cups * bytes / stream,
-        median(solve), iters, median(solve_big), iters_big);
+        n, n, max_threads(), stream / 1e9, substeps, cups, cups * bytes / 1e9,
+        cups * bytes / stream, median(solve), iters, median(solve_big), iters_big);
     exit_code = 0;
   });
 
@@ -181,12 +188,12 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     set_threads(ca->threads);
     SceneDef sc;
     try {
-      std::vector<std::string> sets = {"cell.width=0.07", "cell.length=0.07", "render.enabled=false"};
+      std::vector<std::string> sets = {"cell.width=0.07", "cell.length=0.07",
+                                       "render.enabled=false"};
       if (!ca->scene.empty()) sets.clear();
       sets.insert(sets.end(), ca->sets.begin(), ca->sets.end());
-      sc = load_scene(ca->scene.empty() ? std::nullopt
-                                        : std::optional<std::filesystem::path>(ca->scene),
-                      sets);
+      sc = load_scene(
+          ca->scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(ca->scene), sets);
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;
@@ -206,7 +213,8 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         "{\"bench\": \"coupled\", \"grains\": %.0f, \"grid\": [%d, %d], \"threads\": %d, "
         "\"solver\": \"%s\", \"ms_per_step\": {\"neighbors\": %.3f, \"contacts\": %.3f, "
         "\"deposit\": %.3f, \"gas\": %.3f, \"interpolation\": %.3f, "
-        "\"integration_and_plate_friction\": %.3f, \"total\": %.3f}, \"grain_steps_per_s\": %.4g}\n",
+        "\"integration_and_plate_friction\": %.3f, \"total\": %.3f}, \"grain_steps_per_s\": "
+        "%.4g}\n",
         n, sim.info().nx, sim.info().ny, max_threads(), sc.gas.solver.c_str(),
         ms(t0.neighbors, t1.neighbors), ms(t0.contacts, t1.contacts), ms(t0.deposit, t1.deposit),
         ms(t0.gas, t1.gas), ms(t0.interpolation, t1.interpolation),

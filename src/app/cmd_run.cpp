@@ -46,14 +46,16 @@ void register_run_command(CLI::App& app, int& exit_code) {
           throw SceneError("--resume " + args->resume + " takes the scene from " + args->resume +
                            "/scene.toml: give no SCENE file (" + args->scene + ")");
         if (!args->out.empty())
-          throw SceneError("--resume " + args->resume + " continues in its own folder: give no --out (" +
-                           args->out + ")");
+          throw SceneError("--resume " + args->resume +
+                           " continues in its own folder: give no --out (" + args->out + ")");
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
-            throw SceneError("--set " + kv + ": with --resume only run.end_time, "
+            throw SceneError("--set " + kv +
+                             ": with --resume only run.end_time, "
                              "run.checkpoint_interval and run.checkpoint_wall_minutes may change "
-                             "(the rest of the scene is the run's own, " + args->resume + "/scene.toml)");
+                             "(the rest of the scene is the run's own, " +
+                             args->resume + "/scene.toml)");
         }
         const std::filesystem::path st = std::filesystem::path(args->resume) / "scene.toml";
         if (!std::filesystem::is_directory(args->resume))
@@ -66,7 +68,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
       }
       std::vector<std::string> sets;
       if (!args->preset.empty()) {
-        if (resume) throw SceneError("--preset " + args->preset + " with --resume: the run keeps its own scene");
+        if (resume)
+          throw SceneError("--preset " + args->preset +
+                           " with --resume: the run keeps its own scene");
         sets = preset_overrides(args->preset);
       }
       sets.insert(sets.end(), args->sets.begin(), args->sets.end());
@@ -77,12 +81,13 @@ void register_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     RunOptions opt;
-    opt.out_dir = resume ? std::filesystem::path(args->resume)
-                  : args->out.empty()
-                      ? std::filesystem::path("runs") /
-                            (args->scene.empty() ? std::string("default")
-                                                 : std::filesystem::path(args->scene).stem().string())
-                      : std::filesystem::path(args->out);
+    opt.out_dir =
+        resume ? std::filesystem::path(args->resume)
+        : args->out.empty()
+            ? std::filesystem::path("runs") /
+                  (args->scene.empty() ? std::string("default")
+                                       : std::filesystem::path(args->scene).stem().string())
+            : std::filesystem::path(args->out);
     opt.threads = args->threads;
     opt.dump_fields = args->dump_fields;
     opt.resume = resume;
@@ -105,7 +110,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
     }
   });
 
-  auto* keys = app.add_subcommand("keys", "Print every scene key with its default, unit and meaning");
+  auto* keys =
+      app.add_subcommand("keys", "Print every scene key with its default, unit and meaning");
   keys->callback([&exit_code] {
     std::fputs(scene_keys_markdown().c_str(), stdout);
     exit_code = 0;

@@ -78,8 +78,8 @@ struct SweepDef {
     std::string at;
   };
   std::vector<SceneRef> scenes;
-  std::vector<Override> overrides;  // cell, width, length, end_time, output_interval, set
-  std::vector<std::uint64_t> seeds;  // empty: each scene's own run.seed
+  std::vector<Override> overrides;       // cell, width, length, end_time, output_interval, set
+  std::vector<std::uint64_t> seeds;      // empty: each scene's own run.seed
   std::vector<std::string> figure_args;  // options of `aerofrac figures`
 };
 
@@ -107,7 +107,9 @@ std::string at_line(const fs::path& file, const toml::node& n) {
 }
 
 // Shortest text that reads back to the same double (TOML and the scene parser take it).
-std::string number_text(double v) { return fmt::format("{}", v); }
+std::string number_text(double v) {
+  return fmt::format("{}", v);
+}
 
 double number_of(const fs::path& file, const std::string& key, const toml::node& n) {
   if (auto i = n.as_integer()) return static_cast<double>(i->get());
@@ -118,7 +120,8 @@ double number_of(const fs::path& file, const std::string& key, const toml::node&
 // The default scene list: the six paper scenes. Sweep files live in configs/sweeps/, so
 // ../paper/ beside the sweep file first, then configs/paper/ below the working folder.
 std::vector<fs::path> default_scenes(const fs::path& sweep_file, const std::string& at) {
-  const fs::path candidates[] = {sweep_file.parent_path() / ".." / "paper", fs::path("configs/paper")};
+  const fs::path candidates[] = {sweep_file.parent_path() / ".." / "paper",
+                                 fs::path("configs/paper")};
   for (const fs::path& dir : candidates) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
@@ -128,7 +131,8 @@ std::vector<fs::path> default_scenes(const fs::path& sweep_file, const std::stri
     std::sort(found.begin(), found.end());
     if (!found.empty()) return found;
   }
-  throw SweepError(at + ": key 'scenes' not given and no default scenes found (looked for *.toml in " +
+  throw SweepError(at +
+                   ": key 'scenes' not given and no default scenes found (looked for *.toml in " +
                    candidates[0].lexically_normal().string() + " and " + candidates[1].string() +
                    "); list them: scenes = [\"PI50kPa.toml\", ...]");
 }
@@ -140,7 +144,8 @@ SweepDef parse_sweep(const fs::path& file) {
   SweepDef def;
   def.file = file;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw SweepError(file.string() + ": cannot open the sweep file");
+  if (!fs::is_regular_file(file, ec))
+    throw SweepError(file.string() + ": cannot open the sweep file");
   toml::table root;
   try {
     root = toml::parse(read_text(file), file.string());
@@ -164,7 +169,9 @@ SweepDef parse_sweep(const fs::path& file) {
     const std::string at = at_line(file, node);
     if (key == "scenes") {
       const auto* arr = node.as_array();
-      if (!arr) bad(at, key, "wrong type, expected a list of scene files, e.g. [\"../paper/PI50kPa.toml\"]");
+      if (!arr)
+        bad(at, key,
+            "wrong type, expected a list of scene files, e.g. [\"../paper/PI50kPa.toml\"]");
       if (arr->empty()) bad(at, key, "the list is empty");
       for (const auto& e : *arr) {
         const auto* s = e.as_string();
@@ -193,26 +200,32 @@ SweepDef parse_sweep(const fs::path& file) {
       if (auto i = node.as_integer()) {
         if (i->get() < 1 || i->get() > 10000)
           bad(at, key, "a seed count must be in [1, 10000] (or give a list: seeds = [1, 7])");
-        for (std::int64_t s = 1; s <= i->get(); ++s) def.seeds.push_back(static_cast<std::uint64_t>(s));
+        for (std::int64_t s = 1; s <= i->get(); ++s)
+          def.seeds.push_back(static_cast<std::uint64_t>(s));
       } else if (const auto* arr = node.as_array()) {
         if (arr->empty()) bad(at, key, "the list is empty");
         for (const auto& e : *arr) {
           auto s = e.as_integer();
-          if (!s || s->get() < 0) bad(at_line(file, e), key, "wrong type, expected non-negative integers");
+          if (!s || s->get() < 0)
+            bad(at_line(file, e), key, "wrong type, expected non-negative integers");
           const auto v = static_cast<std::uint64_t>(s->get());
           if (std::find(def.seeds.begin(), def.seeds.end(), v) != def.seeds.end())
             bad(at_line(file, e), key, "seed " + std::to_string(v) + " is listed twice");
           def.seeds.push_back(v);
         }
       } else {
-        bad(at, key, "wrong type, expected a seed count (seeds = 3: seeds 1, 2, 3) or a list of seeds");
+        bad(at, key,
+            "wrong type, expected a seed count (seeds = 3: seeds 1, 2, 3) or a list of seeds");
       }
       dedicated.insert("run.seed");
     } else if (key == "set") {
       const auto* arr = node.as_array();
-      if (!arr) bad(at, key, "wrong type, expected a list of \"key=value\" strings, e.g. [\"render.movie=false\"]");
+      if (!arr)
+        bad(at, key,
+            "wrong type, expected a list of \"key=value\" strings, e.g. [\"render.movie=false\"]");
       for (const auto& e : *arr) {
-        if (!e.as_string()) bad(at_line(file, e), key, "wrong type, expected a \"key=value\" string");
+        if (!e.as_string())
+          bad(at_line(file, e), key, "wrong type, expected a \"key=value\" string");
         sets.emplace_back(e.as_string()->get(), &e);
       }
     } else if (key == "figures") {
@@ -223,7 +236,8 @@ SweepDef parse_sweep(const fs::path& file) {
         const std::string full = "figures." + name;
         if (name == "montage_times") {
           const auto* arr = fnode.as_array();
-          if (!arr || arr->empty()) bad(at_line(file, fnode), full, "expected a list of times in s");
+          if (!arr || arr->empty())
+            bad(at_line(file, fnode), full, "expected a list of times in s");
           std::string list;
           for (const auto& e : *arr) {
             const double v = number_of(file, full, e);
@@ -239,8 +253,9 @@ SweepDef parse_sweep(const fs::path& file) {
           std::replace(opt.begin(), opt.end(), '_', '-');
           def.figure_args.insert(def.figure_args.end(), {opt, number_text(v)});
         } else {
-          throw SweepError(at_line(file, fnode) + ": unknown key '" + full +
-                           "' (figures keys: montage_times, fit_t_min, fit_t_max, fit_y_max, fit_stall)");
+          throw SweepError(
+              at_line(file, fnode) + ": unknown key '" + full +
+              "' (figures keys: montage_times, fit_t_min, fit_t_max, fit_y_max, fit_stall)");
         }
       }
     } else {
@@ -254,8 +269,9 @@ SweepDef parse_sweep(const fs::path& file) {
     const std::string scene_key = assignment.substr(0, eq == std::string::npos ? 0 : eq);
     if (dedicated.count(scene_key))
       bad(at_line(file, *node), "set",
-          "'" + scene_key + "' is already set by another sweep key (cell, width, length, "
-          "end_time, output_interval, seeds)");
+          "'" + scene_key +
+              "' is already set by another sweep key (cell, width, length, "
+              "end_time, output_interval, seeds)");
     def.overrides.push_back({assignment, at_line(file, *node), "set"});
   }
   // Each override on its own against the built-in scene: a bad value is reported at its line.
@@ -272,7 +288,8 @@ SweepDef parse_sweep(const fs::path& file) {
 }
 
 // Every run of the sweep, each scene loaded and validated with the sweep's overrides.
-std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out, const std::string& preset) {
+std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out,
+                                  const std::string& preset) {
   std::vector<PlannedRun> runs;
   std::map<std::string, fs::path> names;
   std::vector<std::optional<std::uint64_t>> seeds;
@@ -281,7 +298,8 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out, cons
   for (const auto& ref : def.scenes) {
     for (const auto& seed : seeds) {
       // As on `run`: the preset after the scene file, the sweep's own keys after the preset.
-      std::vector<std::string> ov = preset.empty() ? std::vector<std::string>{} : preset_overrides(preset);
+      std::vector<std::string> ov =
+          preset.empty() ? std::vector<std::string>{} : preset_overrides(preset);
       for (const Override& o : def.overrides) ov.push_back(o.assignment);
       if (seed) ov.push_back("run.seed=" + std::to_string(*seed));
       PlannedRun r;
@@ -310,12 +328,12 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out, cons
 
 // What a run folder holds, against the run the sweep would make.
 enum class RunState {
-  fresh,      // no folder: run
-  finished,   // summary.json, the same scene: skip
-  resume,     // stopped (no summary.json) with a checkpoint of this scene: continue from it
-  extend,     // finished, the sweep's end time grew, a checkpoint at its end: continue from it
-  restart,    // stopped without a usable checkpoint: delete and run again
-  changed,    // another scene (the sweep file changed): delete and run again
+  fresh,     // no folder: run
+  finished,  // summary.json, the same scene: skip
+  resume,    // stopped (no summary.json) with a checkpoint of this scene: continue from it
+  extend,    // finished, the sweep's end time grew, a checkpoint at its end: continue from it
+  restart,   // stopped without a usable checkpoint: delete and run again
+  changed,   // another scene (the sweep file changed): delete and run again
 };
 
 // The resolved scene of a run folder, or nullopt when it has none or it no longer parses.
@@ -344,7 +362,8 @@ RunState inspect(const PlannedRun& r) {
   same.run.end_time = r.scene.run.end_time;
   same.run.checkpoint_interval = r.scene.run.checkpoint_interval;
   same.run.checkpoint_wall_minutes = r.scene.run.checkpoint_wall_minutes;
-  if (resolved_scene_toml(same) != r.scene_text) return summary ? RunState::changed : RunState::restart;
+  if (resolved_scene_toml(same) != r.scene_text)
+    return summary ? RunState::changed : RunState::restart;
   const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
   if (t_done == t_want) {
     if (summary) return RunState::finished;
@@ -356,8 +375,9 @@ RunState inspect(const PlannedRun& r) {
 
 // Only a folder the run loop could have made is deleted: its files and nothing else.
 bool looks_like_run_folder(const fs::path& dir) {
-  static const std::set<std::string> known = {"scene.toml", "metrics.csv", "summary.json", "frames",
-                                              "fields", "density.mp4", "pressure.mp4", "checkpoint.bin"};
+  static const std::set<std::string> known = {"scene.toml",   "metrics.csv",   "summary.json",
+                                              "frames",       "fields",        "density.mp4",
+                                              "pressure.mp4", "checkpoint.bin"};
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
@@ -369,12 +389,18 @@ bool looks_like_run_folder(const fs::path& dir) {
 
 const char* state_text(RunState s) {
   switch (s) {
-    case RunState::fresh: return "new";
-    case RunState::finished: return "finished";
-    case RunState::resume: return "unfinished (no summary.json), with a checkpoint: resumed";
-    case RunState::extend: return "finished to an earlier end time: continued from its checkpoint";
-    case RunState::restart: return "unfinished (no summary.json), no usable checkpoint: restarted";
-    case RunState::changed: return "holds another scene (the sweep changed): run again";
+    case RunState::fresh:
+      return "new";
+    case RunState::finished:
+      return "finished";
+    case RunState::resume:
+      return "unfinished (no summary.json), with a checkpoint: resumed";
+    case RunState::extend:
+      return "finished to an earlier end time: continued from its checkpoint";
+    case RunState::restart:
+      return "unfinished (no summary.json), no usable checkpoint: restarted";
+    case RunState::changed:
+      return "holds another scene (the sweep changed): run again";
   }
   return "";
 }
@@ -415,7 +441,8 @@ void say(const std::string& line) {
       res = run_scene(r.scene, opt);
     } catch (const CheckpointError& e) {
       if (!resume) throw;
-      std::printf("aerofrac sweep: cannot resume (%s): starting %s over\n", e.what(), r.name.c_str());
+      std::printf("aerofrac sweep: cannot resume (%s): starting %s over\n", e.what(),
+                  r.name.c_str());
       std::fflush(stdout);
       std::error_code ec;
       fs::remove_all(r.dir, ec);
@@ -447,7 +474,9 @@ std::string last_line(const fs::path& p) {
 }
 
 volatile std::sig_atomic_t g_sweep_signal = 0;
-extern "C" void on_sweep_signal(int sig) { g_sweep_signal = sig; }
+extern "C" void on_sweep_signal(int sig) {
+  g_sweep_signal = sig;
+}
 
 // SIGINT/SIGTERM while the sweep runs: stop starting runs, send each running one SIGTERM (it
 // writes a checkpoint and stops), wait for them. No SA_RESTART, so waitpid returns EINTR;
@@ -471,7 +500,8 @@ class SweepSignals {
   SweepSignals& operator=(const SweepSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 struct SweepArgs {
@@ -507,13 +537,13 @@ int run_sweep(const SweepArgs& a) {
     ++count[states.back()];
   }
   const std::size_t n_seeds = std::max<std::size_t>(1, def.seeds.size());
-  say(fmt::format("{} runs into {} ({} scene{} x {} seed{}): {} finished, {} to resume, {} to "
-                  "extend, {} to restart, {} changed, {} new; {} at a time, {} thread{} each",
-                  runs.size(), out.string(), def.scenes.size(), def.scenes.size() == 1 ? "" : "s",
-                  n_seeds, n_seeds == 1 ? "" : "s", count[RunState::finished],
-                  count[RunState::resume], count[RunState::extend], count[RunState::restart],
-                  count[RunState::changed], count[RunState::fresh], jobs, threads,
-                  threads == 1 ? "" : "s"));
+  say(fmt::format(
+      "{} runs into {} ({} scene{} x {} seed{}): {} finished, {} to resume, {} to "
+      "extend, {} to restart, {} changed, {} new; {} at a time, {} thread{} each",
+      runs.size(), out.string(), def.scenes.size(), def.scenes.size() == 1 ? "" : "s", n_seeds,
+      n_seeds == 1 ? "" : "s", count[RunState::finished], count[RunState::resume],
+      count[RunState::extend], count[RunState::restart], count[RunState::changed],
+      count[RunState::fresh], jobs, threads, threads == 1 ? "" : "s"));
   for (std::size_t i = 0; i < runs.size(); ++i)
     if ((states[i] == RunState::restart || states[i] == RunState::changed) &&
         !looks_like_run_folder(runs[i].dir)) {
@@ -525,7 +555,8 @@ int run_sweep(const SweepArgs& a) {
     }
   if (a.dry_run) {
     for (std::size_t i = 0; i < runs.size(); ++i)
-      say(fmt::format("{}: {} ({})", runs[i].name, state_text(states[i]), runs[i].scene_file.string()));
+      say(fmt::format("{}: {} ({})", runs[i].name, state_text(states[i]),
+                      runs[i].scene_file.string()));
     return 0;
   }
 
@@ -560,7 +591,8 @@ int run_sweep(const SweepArgs& a) {
       if (g_sweep_signal && !stop_signal) {
         stop_signal = g_sweep_signal;
         stop_at = clock::now();
-        say(fmt::format("{}: stopping; each running run writes a checkpoint (the next sweep "
+        say(
+            fmt::format("{}: stopping; each running run writes a checkpoint (the next sweep "
                         "resumes it)",
                         stop_signal == SIGINT ? "SIGINT" : "SIGTERM"));
         todo.clear();
@@ -580,11 +612,13 @@ int run_sweep(const SweepArgs& a) {
         const fs::path log = out / "logs" / (r.name + ".log");
         // A fresh log for a fresh run; a resumed run's log goes on.
         if (!resume) fs::remove(log, ec);
-        if (states[i] == RunState::restart || states[i] == RunState::changed) fs::remove_all(r.dir, ec);
+        if (states[i] == RunState::restart || states[i] == RunState::changed)
+          fs::remove_all(r.dir, ec);
         // The extended run writes summary.json again at its new end: until then it is unfinished.
         if (states[i] == RunState::extend) fs::remove(r.dir / "summary.json", ec);
         if (ec) {
-          std::fprintf(stderr, "aerofrac sweep: cannot clear %s: %s\n", r.dir.c_str(), ec.message().c_str());
+          std::fprintf(stderr, "aerofrac sweep: cannot clear %s: %s\n", r.dir.c_str(),
+                       ec.message().c_str());
           ++failed;
           continue;
         }
@@ -599,8 +633,8 @@ int run_sweep(const SweepArgs& a) {
         ::setpgid(pid, pid);  // also here, so that a signal sent right away finds the group
         running[pid] = {i, clock::now()};
         ++started;
-        say(fmt::format("{}: {} -> started, pid {} ({} of {}; log {})", r.name, state_text(states[i]),
-                        pid, started, to_run, log.string()));
+        say(fmt::format("{}: {} -> started, pid {} ({} of {}; log {})", r.name,
+                        state_text(states[i]), pid, started, to_run, log.string()));
       }
       if (running.empty()) break;
       int status = 0;
@@ -631,9 +665,11 @@ int run_sweep(const SweepArgs& a) {
                         last_line(log)));
       } else {
         ++failed;
-        const std::string why = WIFSIGNALED(status) ? fmt::format("killed by signal {}", WTERMSIG(status))
-                                                    : fmt::format("exit {}", code);
-        say(fmt::format("{}: FAILED ({}) after {:.0f} s: {}", runs[i].name, why, wall, last_line(log)));
+        const std::string why = WIFSIGNALED(status)
+                                    ? fmt::format("killed by signal {}", WTERMSIG(status))
+                                    : fmt::format("exit {}", code);
+        say(fmt::format("{}: FAILED ({}) after {:.0f} s: {}", runs[i].name, why, wall,
+                        last_line(log)));
       }
     }
   }
@@ -693,13 +729,16 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       "paper's figures of all runs into DIR/figures/");
   cmd->add_option("sweep", args->file, "Sweep file (TOML; see configs/sweeps/)")->required();
   cmd->add_option("--out", args->out, "Sweep folder (default runs/<sweep file name>)");
-  cmd->add_option("--jobs", args->jobs, "Runs at a time")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--jobs", args->jobs, "Runs at a time")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads in all (default: all cores); each run gets threads / jobs")
       ->check(CLI::Range(1, 1024));
-  cmd->add_option("--preset", args->preset,
-                  "Speed/accuracy preset for every run, applied after each scene file and before the "
-                  "sweep file's keys (see `aerofrac run --help` and the README's tradeoff table)")
+  cmd->add_option(
+         "--preset", args->preset,
+         "Speed/accuracy preset for every run, applied after each scene file and before the "
+         "sweep file's keys (see `aerofrac run --help` and the README's tradeoff table)")
       ->check(CLI::IsMember(preset_names()));
   cmd->add_flag("--dry-run", args->dry_run, "Validate and say what would be run; run nothing");
   cmd->add_flag("--no-figures", args->no_figures, "Do not make the figures at the end");

@@ -16,8 +16,8 @@
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
-#include "scene/scene_parser.hpp"
 #include "scene/presets.hpp"
+#include "scene/scene_parser.hpp"
 
 namespace af::app {
 namespace fs = std::filesystem;
@@ -29,12 +29,16 @@ struct Grid {
   bool empty() const { return v.empty(); }
   // Bilinear sample at the fractional position (fx, fy) in [0, 1] of the cell.
   double at(double fx, double fy) const {
-    const double x = std::clamp(fx * nx - 0.5, 0.0, nx - 1.0), y = std::clamp(fy * ny - 0.5, 0.0, ny - 1.0);
+    const double x = std::clamp(fx * nx - 0.5, 0.0, nx - 1.0),
+                 y = std::clamp(fy * ny - 0.5, 0.0, ny - 1.0);
     const int i = std::min(static_cast<int>(x), nx - 2 < 0 ? 0 : nx - 2);
     const int j = std::min(static_cast<int>(y), ny - 2 < 0 ? 0 : ny - 2);
     const double ax = nx > 1 ? x - i : 0.0, ay = ny > 1 ? y - j : 0.0;
-    auto g = [&](int a, int b) { return v[static_cast<std::size_t>(std::min(b, ny - 1)) * nx + std::min(a, nx - 1)]; };
-    return (1 - ay) * ((1 - ax) * g(i, j) + ax * g(i + 1, j)) + ay * ((1 - ax) * g(i, j + 1) + ax * g(i + 1, j + 1));
+    auto g = [&](int a, int b) {
+      return v[static_cast<std::size_t>(std::min(b, ny - 1)) * nx + std::min(a, nx - 1)];
+    };
+    return (1 - ay) * ((1 - ax) * g(i, j) + ax * g(i + 1, j)) +
+           ay * ((1 - ax) * g(i, j + 1) + ax * g(i + 1, j + 1));
   }
 };
 
@@ -45,9 +49,12 @@ Grid read_npy(const fs::path& p) {
   std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (s.size() < 10 || s.compare(1, 5, "NUMPY") != 0) return g;
   std::size_t hlen, off;
-  if (s[6] == 1) hlen = static_cast<unsigned char>(s[8]) | (static_cast<unsigned char>(s[9]) << 8), off = 10;
-  else hlen = static_cast<unsigned char>(s[8]) | (static_cast<unsigned char>(s[9]) << 8) |
-              (static_cast<std::size_t>(static_cast<unsigned char>(s[10])) << 16), off = 12;
+  if (s[6] == 1)
+    hlen = static_cast<unsigned char>(s[8]) | (static_cast<unsigned char>(s[9]) << 8), off = 10;
+  else
+    hlen = static_cast<unsigned char>(s[8]) | (static_cast<unsigned char>(s[9]) << 8) |
+           (static_cast<std::size_t>(static_cast<unsigned char>(s[10])) << 16),
+    off = 12;
   const std::string h = s.substr(off, hlen);
   const auto a = h.find("'shape': (");
   if (a == std::string::npos) return g;
@@ -73,7 +80,9 @@ Metrics read_metrics(const fs::path& p) {
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
   }
-  auto col = [&](const char* n) { return static_cast<int>(std::find(head.begin(), head.end(), n) - head.begin()); };
+  auto col = [&](const char* n) {
+    return static_cast<int>(std::find(head.begin(), head.end(), n) - head.begin());
+  };
   const int ct = col("t"), cy = col("tip_y"), cb = col("mass_balance_rel");
   while (std::getline(f, line)) {
     std::vector<double> v;
@@ -144,7 +153,8 @@ std::vector<double> tip_on(const RunData& a, const RunData& ref) {
 
 double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {
   double num = 0, den = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) num += (a[i] - b[i]) * (a[i] - b[i]), den += b[i] * b[i];
+  for (std::size_t i = 0; i < b.size(); ++i)
+    num += (a[i] - b[i]) * (a[i] - b[i]), den += b[i] * b[i];
   return den > 0 ? std::sqrt(num / den) : (num > 0 ? INFINITY : 0.0);
 }
 
@@ -167,7 +177,8 @@ std::vector<double> profile_on(const RunData& a, const RunData& ref) {
 }
 
 // Pointwise errors of run a against the reference run of the same seed.
-void compare(const RunData& a, const RunData& b, double& e_tip, double& e_p, double& e_rho, double& balance) {
+void compare(const RunData& a, const RunData& b, double& e_tip, double& e_p, double& e_rho,
+             double& balance) {
   e_tip = rel_l2(tip_on(a, b), b.m.tip);
   balance = 0;
   for (double v : a.m.balance) balance = std::max(balance, std::abs(v));
@@ -193,30 +204,49 @@ void compare(const RunData& a, const RunData& b, double& e_tip, double& e_p, dou
 
 std::vector<Rung> ladder() {
   return {
-      {"reference", "n = 40 steps per contact, explicit gas every step", {"grains.steps_per_contact=40"}},
+      {"reference",
+       "n = 40 steps per contact, explicit gas every step",
+       {"grains.steps_per_contact=40"}},
       {"finer", "n = 80 (convergence check of the reference)", {"grains.steps_per_contact=80"}},
-      {"perturbed", "the reference, every grain moved by 1e-9 d at t = 0 (the chaos floor)", {"grains.steps_per_contact=40", "PERTURB"}},
+      {"perturbed",
+       "the reference, every grain moved by 1e-9 d at t = 0 (the chaos floor)",
+       {"grains.steps_per_contact=40", "PERTURB"}},
       {"n20", "n = 20 (the default)", {"grains.steps_per_contact=20"}},
       {"n10", "n = 10", {"grains.steps_per_contact=10"}},
       {"n5", "n = 5", {"grains.steps_per_contact=5"}},
-      {"gas_every_5", "n = 20, gas every 5 grain steps", {"grains.steps_per_contact=20", "gas.update_interval=5"}},
-      {"gas_every_20", "n = 20, gas every 20 grain steps", {"grains.steps_per_contact=20", "gas.update_interval=20"}},
-      {"implicit", "n = 20, implicit gas (theta = 1)", {"grains.steps_per_contact=20", "gas.solver=\"implicit\""}},
-      {"implicit_every_10", "n = 20, implicit gas every 10 steps", {"grains.steps_per_contact=20", "gas.solver=\"implicit\"", "gas.update_interval=10"}},
+      {"gas_every_5",
+       "n = 20, gas every 5 grain steps",
+       {"grains.steps_per_contact=20", "gas.update_interval=5"}},
+      {"gas_every_20",
+       "n = 20, gas every 20 grain steps",
+       {"grains.steps_per_contact=20", "gas.update_interval=20"}},
+      {"implicit",
+       "n = 20, implicit gas (theta = 1)",
+       {"grains.steps_per_contact=20", "gas.solver=\"implicit\""}},
+      {"implicit_every_10",
+       "n = 20, implicit gas every 10 steps",
+       {"grains.steps_per_contact=20", "gas.solver=\"implicit\"", "gas.update_interval=10"}},
       {"skin_0.5", "n = 20, Verlet skin 0.5 d", {"grains.steps_per_contact=20", "grains.skin=0.5"}},
-      {"frames_256", "n = 20, frames 256 px", {"grains.steps_per_contact=20", "render.long_side_px=256"}},
-      {"grains_x2", "n = 20, grains 2x the diameter (1/4 as many; dx = 3 d follows)", {"grains.steps_per_contact=20", "grains.diameter=DIAM2"}},
+      {"frames_256",
+       "n = 20, frames 256 px",
+       {"grains.steps_per_contact=20", "render.long_side_px=256"}},
+      {"grains_x2",
+       "n = 20, grains 2x the diameter (1/4 as many; dx = 3 d follows)",
+       {"grains.steps_per_contact=20", "grains.diameter=DIAM2"}},
       {"preset_preview", "the preview preset", {"PRESET=preview"}},
       {"preset_standard", "the standard preset", {"PRESET=standard"}},
   };
 }
 
-std::string fmt_e(double v) { return std::isnan(v) ? "-" : fmt::format("{:.3g}", v); }
+std::string fmt_e(double v) {
+  return std::isnan(v) ? "-" : fmt::format("{:.3g}", v);
+}
 
 }  // namespace
 
 void register_tradeoff_command(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("tradeoff", "Speed against accuracy: a reference and a ladder of cheaper settings");
+  auto* cmd = app.add_subcommand(
+      "tradeoff", "Speed against accuracy: a reference and a ladder of cheaper settings");
   struct Args {
     std::string scene, out = "runs/tradeoff";
     std::vector<std::string> sets, only;
@@ -227,18 +257,22 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "Scene file (TOML; default: the built-in default scene)");
   cmd->add_option("--set", a->sets, "Override a scene key for every setting")->take_all();
-  cmd->add_option("--out", a->out, "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png, runs/)");
+  cmd->add_option("--out", a->out,
+                  "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png, runs/)");
   cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)");
   cmd->add_option("--end-time", a->end_time, "Simulated time, s");
   cmd->add_option("--threads", a->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
-  cmd->add_option("--seeds", a->seeds,
-                  "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "
-                  "columns need N >= 2")
+  cmd->add_option(
+         "--seeds", a->seeds,
+         "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "
+         "columns need N >= 2")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--only", a->only, "Run only these settings (names from the table)")->take_all();
   cmd->callback([a, &exit_code] {
     std::vector<std::string> base = a->sets;
-    if (a->size > 0) base.push_back(fmt::format("cell.width={:.9g}", a->size)), base.push_back(fmt::format("cell.length={:.9g}", a->size));
+    if (a->size > 0)
+      base.push_back(fmt::format("cell.width={:.9g}", a->size)),
+          base.push_back(fmt::format("cell.length={:.9g}", a->size));
     if (a->end_time > 0) {
       base.push_back(fmt::format("run.end_time={:.9g}", a->end_time));
       base.push_back(fmt::format("run.output_interval={:.9g}", a->end_time / 10));
@@ -258,7 +292,8 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     const fs::path out = a->out;
     fs::create_directories(out / "runs");
     std::vector<std::uint64_t> seeds;
-    for (int k = 1; k <= a->seeds; ++k) seeds.push_back(a->seeds == 1 ? s0.run.seed : static_cast<std::uint64_t>(k));
+    for (int k = 1; k <= a->seeds; ++k)
+      seeds.push_back(a->seeds == 1 ? s0.run.seed : static_cast<std::uint64_t>(k));
     std::vector<Row> rows;
     std::vector<RunData> ref_runs;  // the reference of each seed
     for (const Rung& rung : ladder()) {
@@ -283,18 +318,21 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
             perturb = 1e-9 * s0.grains.diameter;
             continue;
           }
-          if (kv == "grains.diameter=DIAM2") kv = fmt::format("grains.diameter={:.9g}", 2 * s0.grains.diameter);
+          if (kv == "grains.diameter=DIAM2")
+            kv = fmt::format("grains.diameter={:.9g}", 2 * s0.grains.diameter);
           sets.push_back(kv);
         }
         if (a->seeds > 1) sets.push_back(fmt::format("run.seed={}", seeds[si]));
-        const std::string run_name = a->seeds > 1 ? fmt::format("{}-s{}", rung.name, seeds[si]) : rung.name;
+        const std::string run_name =
+            a->seeds > 1 ? fmt::format("{}-s{}", rung.name, seeds[si]) : rung.name;
         const fs::path dir = out / "runs" / run_name;
         std::error_code ec;
         fs::remove_all(dir, ec);
         try {
           const SceneDef sc = load_scene(file, sets);
           RunOptions opt;
-          opt.out_dir = dir, opt.threads = a->threads, opt.dump_fields = true, opt.progress = false, opt.quiet = true;
+          opt.out_dir = dir, opt.threads = a->threads, opt.dump_fields = true, opt.progress = false,
+          opt.quiet = true;
           opt.perturb = perturb;
           std::printf("aerofrac tradeoff: %-22s %s ...\n", run_name.c_str(), rung.what.c_str());
           std::fflush(stdout);
@@ -316,49 +354,64 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
         r.balance = std::max(r.balance, bal);
         auto accumulate = [&](std::vector<double>& sum, const std::vector<double>& v) {
           if (sum.empty()) sum.assign(v.size(), 0.0);
-          for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i) sum[i] += v[i] / seeds.size();
+          for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i)
+            sum[i] += v[i] / seeds.size();
         };
         accumulate(tip_mean, tip_on(run, ref)), accumulate(ref_tip_mean, ref.m.tip);
-        accumulate(prof_mean, profile_on(run, ref)), accumulate(ref_prof_mean, profile_on(ref, ref));
+        accumulate(prof_mean, profile_on(run, ref)),
+            accumulate(ref_prof_mean, profile_on(ref, ref));
       }
       if (failed) continue;
       r.wall /= seeds.size(), r.steps /= seeds.size();
       r.e_tip = e_tip, r.e_p = e_p, r.e_rho = e_rho;
       r.b_tip = rel_l2(tip_mean, ref_tip_mean);
       r.b_prof = rel_l2(prof_mean, ref_prof_mean);
-      std::printf("  wall %.1f s, %.3g grain-steps/s, error Y_t %s, P %s, rho_s %s, balance %s; bias Y_t %s, P(y) %s\n",
-                  r.wall, r.gsps, fmt_e(r.e_tip).c_str(), fmt_e(r.e_p).c_str(), fmt_e(r.e_rho).c_str(),
-                  fmt_e(r.balance).c_str(), fmt_e(r.b_tip).c_str(), fmt_e(r.b_prof).c_str());
+      std::printf(
+          "  wall %.1f s, %.3g grain-steps/s, error Y_t %s, P %s, rho_s %s, balance %s; bias Y_t "
+          "%s, P(y) %s\n",
+          r.wall, r.gsps, fmt_e(r.e_tip).c_str(), fmt_e(r.e_p).c_str(), fmt_e(r.e_rho).c_str(),
+          fmt_e(r.balance).c_str(), fmt_e(r.b_tip).c_str(), fmt_e(r.b_prof).c_str());
       std::fflush(stdout);
       rows.push_back(r);
       if (rung.name == "reference" && ref_runs.size() != seeds.size()) break;
     }
     std::string csv =
-        "setting,description,grains,steps,wall_s,grain_steps_per_s,speedup,err_tip_l2,err_pressure_l2,"
+        "setting,description,grains,steps,wall_s,grain_steps_per_s,speedup,err_tip_l2,err_pressure_"
+        "l2,"
         "err_solid_fraction_l1,mass_balance_max,bias_tip_l2,bias_pressure_profile_l2,seeds\n";
     const double ref_wall = rows.empty() ? 1.0 : rows.front().wall;
     std::string md = fmt::format(
-        "Scene: {}, cell {:.3g} x {:.3g} m, {:.3g} s simulated, P_I = {:.3g} Pa, {} seed(s). Speed-up = reference "
-        "wall time / wall time. *Error*: each seed's run against the reference run of the same seed, averaged "
-        "over the seeds (Y_t(t) and the pressure field P - P0 at the output times: relative L2; solid fraction: "
-        "relative L1). *Bias*: the seed-ensemble mean of Y_t(t) and of the width-averaged pressure profile "
-        "P(y) - P0 against the reference's ensemble mean (relative L2): what is left when the trajectory noise "
+        "Scene: {}, cell {:.3g} x {:.3g} m, {:.3g} s simulated, P_I = {:.3g} Pa, {} seed(s). "
+        "Speed-up = reference "
+        "wall time / wall time. *Error*: each seed's run against the reference run of the same "
+        "seed, averaged "
+        "over the seeds (Y_t(t) and the pressure field P - P0 at the output times: relative L2; "
+        "solid fraction: "
+        "relative L1). *Bias*: the seed-ensemble mean of Y_t(t) and of the width-averaged pressure "
+        "profile "
+        "P(y) - P0 against the reference's ensemble mean (relative L2): what is left when the "
+        "trajectory noise "
         "averages out.\n\n"
-        "| setting | what | grains | wall s | grain-steps/s | speed-up | Y_t err | P err | rho_s err | Y_t bias | P(y) bias | mass balance |\n"
+        "| setting | what | grains | wall s | grain-steps/s | speed-up | Y_t err | P err | rho_s "
+        "err | Y_t bias | P(y) bias | mass balance |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         a->scene.empty() ? "default" : a->scene, s0.cell.width, s0.cell.length, s0.run.end_time,
         s0.gas.injection_pressure, seeds.size());
     std::string dat;
     for (const Row& r : rows) {
-      csv += fmt::format("{},\"{}\",{:.0f},{:.0f},{:.3f},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g},{:.3g},{:.4g},{:.4g},{}\n",
-                         r.rung.name, r.rung.what, r.grains, r.steps, r.wall, r.gsps, ref_wall / r.wall, r.e_tip,
-                         r.e_p, r.e_rho, r.balance, r.b_tip, r.b_prof, seeds.size());
-      md += fmt::format("| `{}` | {} | {:.0f} | {:.1f} | {:.3g} | {:.2f} | {} | {} | {} | {} | {} | {} |\n", r.rung.name,
-                        r.rung.what, r.grains, r.wall, r.gsps, ref_wall / r.wall, fmt_e(r.e_tip), fmt_e(r.e_p),
-                        fmt_e(r.e_rho), fmt_e(r.b_tip), fmt_e(r.b_prof), fmt_e(r.balance));
+      csv += fmt::format(
+          "{},\"{}\",{:.0f},{:.0f},{:.3f},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g},{:.3g},{:.4g},{:.4g},{"
+          "}\n",
+          r.rung.name, r.rung.what, r.grains, r.steps, r.wall, r.gsps, ref_wall / r.wall, r.e_tip,
+          r.e_p, r.e_rho, r.balance, r.b_tip, r.b_prof, seeds.size());
+      md += fmt::format(
+          "| `{}` | {} | {:.0f} | {:.1f} | {:.3g} | {:.2f} | {} | {} | {} | {} | {} | {} |\n",
+          r.rung.name, r.rung.what, r.grains, r.wall, r.gsps, ref_wall / r.wall, fmt_e(r.e_tip),
+          fmt_e(r.e_p), fmt_e(r.e_rho), fmt_e(r.b_tip), fmt_e(r.b_prof), fmt_e(r.balance));
       if (r.rung.name != "reference")
-        dat += fmt::format("{:.4g} {:.4g} {:.4g} {} {:.4g} {:.4g}\n", r.wall, std::max(r.e_tip, 1e-6),
-                           std::max(r.e_p, 1e-6), r.rung.name, std::max(r.b_tip, 1e-6), std::max(r.b_prof, 1e-6));
+        dat += fmt::format("{:.4g} {:.4g} {:.4g} {} {:.4g} {:.4g}\n", r.wall,
+                           std::max(r.e_tip, 1e-6), std::max(r.e_p, 1e-6), r.rung.name,
+                           std::max(r.b_tip, 1e-6), std::max(r.b_prof, 1e-6));
     }
     // Is the reference converged? A step finer must change it by much less than the cheapest
     // setting's error. Pointwise, every setting (a step finer too) is as far as a rounding-size
@@ -377,14 +430,18 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
         cheapest = &r;
     if (finer && cheapest) {
       md += fmt::format(
-          "\nConvergence of the reference: a step finer (`finer`) changes Y_t by {} pointwise and {} in the "
+          "\nConvergence of the reference: a step finer (`finer`) changes Y_t by {} pointwise and "
+          "{} in the "
           "ensemble mean, P(y) by {}; the cheapest setting (`{}`, {:.1f}x) by {} / {} and {}.",
           fmt_e(finer->e_tip), fmt_e(finer->b_tip), fmt_e(finer->b_prof), cheapest->rung.name,
-          ref_wall / cheapest->wall, fmt_e(cheapest->e_tip), fmt_e(cheapest->b_tip), fmt_e(cheapest->b_prof));
+          ref_wall / cheapest->wall, fmt_e(cheapest->e_tip), fmt_e(cheapest->b_tip),
+          fmt_e(cheapest->b_prof));
       if (floor_run)
         md += fmt::format(
-            " The chaos floor (`perturbed`: the reference with every grain moved by 1e-9 d) is Y_t {}, P {}, "
-            "rho_s {} pointwise: pointwise errors at that size say only that the trajectory was disturbed.",
+            " The chaos floor (`perturbed`: the reference with every grain moved by 1e-9 d) is Y_t "
+            "{}, P {}, "
+            "rho_s {} pointwise: pointwise errors at that size say only that the trajectory was "
+            "disturbed.",
             fmt_e(floor_run->e_tip), fmt_e(floor_run->e_p), fmt_e(floor_run->e_rho));
       md += "\n";
     }
@@ -394,9 +451,12 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     const std::string gp = fmt::format(
         "set terminal pngcairo size 1000,700\nset output 'tradeoff.png'\nset logscale xy\n"
         "set xlabel 'wall time (s)'\nset ylabel 'error against the reference (relative L2)'\n"
-        "set title 'aerofrac tradeoff: error against time (reference wall {1:.1f} s)'\nset key top right\nset grid\n"
-        "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t) error', '' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
-        "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t 'Y_t(t) bias (seed ensemble)', "
+        "set title 'aerofrac tradeoff: error against time (reference wall {1:.1f} s)'\nset key top "
+        "right\nset grid\n"
+        "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t) error', '' u 1:2:4 w labels offset "
+        "0,1 font ',8' noenhanced notitle, "
+        "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t 'Y_t(t) "
+        "bias (seed ensemble)', "
         "'' u 1:6 w p pt 4 ps 1.2 t 'P(y) bias (seed ensemble)'\n",
         out.string(), ref_wall);
     // The chaos floor of the ensemble means as dashed lines: bias below them is not resolved.
@@ -404,16 +464,24 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     for (const Row& r : rows)
       if (r.rung.name == "perturbed" && seeds.size() > 1)
         floor_lines = fmt::format(
-            "set arrow from graph 0, first {0:.4g} to graph 1, first {0:.4g} nohead dt 2 lc rgb '#e69f00'\n"
-            "set label 'Y_t bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 font ',8' tc rgb '#e69f00'\n"
-            "set arrow from graph 0, first {1:.4g} to graph 1, first {1:.4g} nohead dt 2 lc rgb '#c8b400'\n"
-            "set label 'P(y) bias floor (perturbed)' at graph 0.02, first {1:.4g} offset 0,0.6 font ',8' tc rgb '#c8b400'\n",
+            "set arrow from graph 0, first {0:.4g} to graph 1, first {0:.4g} nohead dt 2 lc rgb "
+            "'#e69f00'\n"
+            "set label 'Y_t bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 font "
+            "',8' tc rgb '#e69f00'\n"
+            "set arrow from graph 0, first {1:.4g} to graph 1, first {1:.4g} nohead dt 2 lc rgb "
+            "'#c8b400'\n"
+            "set label 'P(y) bias floor (perturbed)' at graph 0.02, first {1:.4g} offset 0,0.6 "
+            "font ',8' tc rgb '#c8b400'\n",
             r.b_tip, r.b_prof);
     const std::size_t plot_at = gp.find("plot '");
-    write_file_atomic(out / "tradeoff.gp", gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at));
+    write_file_atomic(out / "tradeoff.gp",
+                      gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at));
     // Relative paths: `cd DIR && gnuplot tradeoff.gp` redraws it wherever the folder is copied.
-    const int rc = std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
-    if (rc != 0) std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n", rc);
+    const int rc =
+        std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
+    if (rc != 0)
+      std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n",
+                   rc);
     std::fputs(md.c_str(), stdout);
     exit_code = rows.empty() ? 1 : 0;
   });

@@ -4,10 +4,10 @@
 #include <omp.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
-#include <cstdlib>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -35,13 +35,17 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
-std::string fmt_t(double t) { return fmt::format("{:.6g} s", t); }
+std::string fmt_t(double t) {
+  return fmt::format("{:.6g} s", t);
+}
 
 // ---- signals: the handler only sets a flag; the loop checkpoints at the end of the step ----
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
 
 // Installs the SIGINT/SIGTERM handler for the life of the run. SA_RESETHAND: a second signal
 // takes the default action (stops at once); the previous checkpoint stays intact.
@@ -64,10 +68,13 @@ class SignalGuard {
   SignalGuard& operator=(const SignalGuard&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal"; }
+const char* signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal";
+}
 
 // A run folder may be reused only by the same scene: never overwrite another scene's results.
 void claim_run_dir(const fs::path& dir, const std::string& scene_text) {
@@ -81,12 +88,14 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text) {
     try {
       const LoadedCheckpoint c = read_checkpoint(ck);
       if (!c.header.finished)
-        throw SceneError(dir.string() + ": this folder holds an interrupted run (checkpoint at t = " +
+        throw SceneError(dir.string() +
+                         ": this folder holds an interrupted run (checkpoint at t = " +
                          fmt_t(c.header.time) + ", step " + std::to_string(c.header.step) +
                          "): continue it with `aerofrac run --resume " + dir.string() +
                          "`, or delete " + ck.string() + " to start it over");
     } catch (const CheckpointError& e) {
-      std::fprintf(stderr, "aerofrac: note: ignoring an unusable checkpoint (%s); this run starts over\n",
+      std::fprintf(stderr,
+                   "aerofrac: note: ignoring an unusable checkpoint (%s); this run starts over\n",
                    e.what());
     }
   }
@@ -107,7 +116,7 @@ struct LoopState {
   std::int64_t last_output_step = -1;
   double tip = 0.0;
   double mass0 = 0.0;
-  double wall_s = 0.0;                // wall seconds of the run up to this state, all sessions
+  double wall_s = 0.0;  // wall seconds of the run up to this state, all sessions
   std::string metrics = kMetricsHeader;
 };
 
@@ -144,14 +153,15 @@ std::string encode(const Simulation::State& s, const LoopState& l) {
   ByteWriter w;
   w.tag("GRNS");
   const GrainStore& g = s.grains;
-  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass,
-                        &g.x_ref, &g.y_ref})
+  for (const auto* v :
+       {&g.x, &g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass, &g.x_ref, &g.y_ref})
     w.put_vector(*v);
   w.put_vector(g.id);
   w.put<std::int64_t>(s.rebuilds);
   for (const auto* v : {&s.volume, &s.ffx, &s.ffy, &s.ax, &s.ay}) w.put_vector(*v);
   w.tag("GRID");
-  for (const auto* f : {&s.gx, &s.gy, &s.medium.rho_s, &s.medium.ux, &s.medium.uy}) put_field(w, *f);
+  for (const auto* f : {&s.gx, &s.gy, &s.medium.rho_s, &s.medium.ux, &s.medium.uy})
+    put_field(w, *f);
   w.tag("GAS_");
   w.put<std::uint8_t>(s.has_gas ? 1 : 0);
   for (const auto* f : {&s.p, &s.phi, &s.kappa}) put_field(w, *f);
@@ -175,8 +185,8 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
   ByteReader r(payload, name);
   r.expect_tag("GRNS");
   GrainStore& g = s.grains;
-  for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass, &g.x_ref,
-                  &g.y_ref})
+  for (auto* v :
+       {&g.x, &g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass, &g.x_ref, &g.y_ref})
     *v = r.get_vector<double>();
   g.id = r.get_vector<std::uint32_t>();
   s.rebuilds = r.get<std::int64_t>();
@@ -191,8 +201,8 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
   s.counters.iterations = r.get<std::int64_t>(), s.counters.max_residual = r.get<double>();
   r.expect_tag("TIME");
   StepTimers& tm = s.timers;
-  for (double* v : {&tm.neighbors, &tm.contacts, &tm.deposit, &tm.gas, &tm.interpolation,
-                    &tm.integration})
+  for (double* v :
+       {&tm.neighbors, &tm.contacts, &tm.deposit, &tm.gas, &tm.interpolation, &tm.integration})
     *v = r.get<double>();
   s.t = r.get<double>(), s.steps = r.get<std::int64_t>();
   r.expect_tag("LOOP");
@@ -224,7 +234,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     if (!fs::is_directory(opt.out_dir))
       throw CheckpointError(opt.out_dir.string() + ": no such run folder to resume");
     if (!fs::exists(ck_path))
-      throw CheckpointError(opt.out_dir.string() + ": no checkpoint.bin to resume from (the run "
+      throw CheckpointError(opt.out_dir.string() +
+                            ": no checkpoint.bin to resume from (the run "
                             "stopped before its first checkpoint, or this is not a run folder)");
     ck = read_checkpoint(ck_path);
     if (ck.header.scene_hash != shash)
@@ -248,18 +259,21 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
 
   if (opt.resume) {
     if (ck.header.step > total_steps)
-      throw SceneError("run.end_time = " + fmt_t(scene.run.end_time) + " ends before the checkpoint (t = " +
-                       fmt_t(ck.header.time) + ", step " + std::to_string(ck.header.step) +
+      throw SceneError("run.end_time = " + fmt_t(scene.run.end_time) +
+                       " ends before the checkpoint (t = " + fmt_t(ck.header.time) + ", step " +
+                       std::to_string(ck.header.step) +
                        "): on --resume run.end_time may only grow");
     Simulation::State st;
     decode(ck.payload(), ck_path.string(), st, ls);
     try {
       sim.restore(st);
     } catch (const std::invalid_argument& e) {
-      throw CheckpointError(ck_path.string() + ": the checkpoint does not fit its scene: " + e.what());
+      throw CheckpointError(ck_path.string() +
+                            ": the checkpoint does not fit its scene: " + e.what());
     }
     if (sim.steps() != ck.header.step || sim.state_hash() != ck.header.state_hash)
-      throw CheckpointError(ck_path.string() + ": the restored state does not match the header "
+      throw CheckpointError(ck_path.string() +
+                            ": the restored state does not match the header "
                             "(step or state hash differs)");
     res.resumed_from_step = sim.steps();
     // Take over the folder: the scene (run.end_time may have grown) and the metrics rows up to
@@ -287,12 +301,14 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   const double tip_threshold = 0.5 * scene.grains.rho_s0;
 
   if (!opt.quiet) {
-    std::printf("aerofrac: %zu grains, dt = %.3g s (t_c = %.3g s, k = %.3g N/m), %d x %d gas grid\n",
-                info.grains, info.dt, info.contact_time, info.stiffness, info.nx, info.ny);
-    std::printf("aerofrac: packing: area fraction %.4f (rho_s %.4f), worst overlap %.2e d, "
-                "rho_s fluctuation %.3f (interior %.3f) on %.3g m cells\n",
-                info.packing.area_fraction, info.rho_s_mean, info.packing.worst_overlap_rel,
-                info.rho_s_fluctuation, info.rho_s_fluctuation_interior, info.dx);
+    std::printf(
+        "aerofrac: %zu grains, dt = %.3g s (t_c = %.3g s, k = %.3g N/m), %d x %d gas grid\n",
+        info.grains, info.dt, info.contact_time, info.stiffness, info.nx, info.ny);
+    std::printf(
+        "aerofrac: packing: area fraction %.4f (rho_s %.4f), worst overlap %.2e d, "
+        "rho_s fluctuation %.3f (interior %.3f) on %.3g m cells\n",
+        info.packing.area_fraction, info.rho_s_mean, info.packing.worst_overlap_rel,
+        info.rho_s_fluctuation, info.rho_s_fluctuation_interior, info.dx);
     if (opt.resume)
       std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
                   opt.out_dir.c_str(), sim.time(), sim.steps(), total_steps, ls.output_index);
@@ -325,10 +341,10 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     ls.metrics += fmt::format(
         "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
         "{:.6g},{:.6g},{},{:.3f}\n",
-        sim.time(), sim.steps(), gs.kinetic_energy(), gs.max_overlap_rel(),
-        gs.contacts_per_grain(), gm, sim.gas() ? sim.gas()->mass_in() : 0.0,
-        sim.gas() ? sim.gas()->mass_out() : 0.0, balance, p_max, p_mean, gc.substeps,
-        gc.iterations, gc.max_residual, ls.tip, kmean, gs.rebuilds(), wall_now());
+        sim.time(), sim.steps(), gs.kinetic_energy(), gs.max_overlap_rel(), gs.contacts_per_grain(),
+        gm, sim.gas() ? sim.gas()->mass_in() : 0.0, sim.gas() ? sim.gas()->mass_out() : 0.0,
+        balance, p_max, p_mean, gc.substeps, gc.iterations, gc.max_residual, ls.tip, kmean,
+        gs.rebuilds(), wall_now());
     write_file_atomic(opt.out_dir / "metrics.csv", ls.metrics);
     Field2D pn;
     if (sim.gas()) pn = sim.pressure_norm();
@@ -395,8 +411,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
                     std::to_string(sim.steps()) + "); ";
     if (have_checkpoint)
       m += "its last checkpoint (t = " + fmt_t(ck_time) + ", step " + std::to_string(ck_step) +
-           ") is intact in " + ck_path.string() + ": make room and continue with `aerofrac run --resume " +
-           opt.out_dir.string() + "`";
+           ") is intact in " + ck_path.string() +
+           ": make room and continue with `aerofrac run --resume " + opt.out_dir.string() + "`";
     else
       m += "no checkpoint had been written yet";
     return IoError(m);
@@ -425,7 +441,9 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   Simulation::State good_state;
   LoopState good_loop;
   long good_step = -1;
-  auto remember_good = [&] { good_state = sim.snapshot(), good_loop = ls, good_step = sim.steps(); };
+  auto remember_good = [&] {
+    good_state = sim.snapshot(), good_loop = ls, good_step = sim.steps();
+  };
   // `remember = false` at an output time: the good state is taken after the output, so that its
   // loop state says the output was made (a resume from it must not make it again).
   auto check_health = [&](bool remember = true) {
@@ -461,7 +479,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   const long nan_step = nan_env ? std::atol(nan_env) : -1;
   while (sim.steps() < total_steps) {
     sim.step();
-    if (sim.steps() == nan_step && sim.grains().store().size() > 0) sim.grains().store().vx[0] = NAN;
+    if (sim.steps() == nan_step && sim.grains().store().size() > 0)
+      sim.grains().store().vx[0] = NAN;
     if (sim.steps() >= ls.next_output) check_health(false), output_now(), remember_good();
     bool want = false;
     if (next_ck_step >= 0 && sim.steps() >= next_ck_step) {
@@ -475,11 +494,12 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     if (want && sim.steps() < total_steps) check_health(), guarded([&] { checkpoint(false); });
     if (sig && sim.steps() < total_steps) {
       if (tty) std::fprintf(stderr, "\n");
-      std::fprintf(stderr,
-                   "aerofrac: %s: stopped at t = %.6g s (step %ld of %ld); checkpoint written to %s; "
-                   "continue with `aerofrac run --resume %s`\n",
-                   signal_name(sig), sim.time(), sim.steps(), total_steps, ck_path.c_str(),
-                   opt.out_dir.c_str());
+      std::fprintf(
+          stderr,
+          "aerofrac: %s: stopped at t = %.6g s (step %ld of %ld); checkpoint written to %s; "
+          "continue with `aerofrac run --resume %s`\n",
+          signal_name(sig), sim.time(), sim.steps(), total_steps, ck_path.c_str(),
+          opt.out_dir.c_str());
       res.stop_signal = sig;
       res.steps = sim.steps();
       res.sim_time = sim.time();
@@ -492,8 +512,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       const double now = omp_get_wtime();
       if (now - last_progress > 0.5) {
         last_progress = now;
-        const double frac = static_cast<double>(sim.steps() - first_step) /
-                            std::max(1L, total_steps - first_step);
+        const double frac =
+            static_cast<double>(sim.steps() - first_step) / std::max(1L, total_steps - first_step);
         const double eta = (now - run_wall0) * (1.0 - frac) / std::max(frac, 1e-9);
         std::fprintf(stderr, "\r  t = %.4g s  step %ld/%ld  %5.1f%%  ETA %.0f s   ", sim.time(),
                      sim.steps(), total_steps,
@@ -530,7 +550,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       "  \"packing\": {{\"area_fraction\": {:.6f}, \"rho_s_mean\": {:.6f}, "
       "\"worst_overlap_rel\": {:.4g}, \"rho_s_fluctuation\": {:.4g}, "
       "\"rho_s_fluctuation_interior\": {:.4g}, \"iterations\": {}}},\n"
-      "  \"grid\": {{\"nx\": {}, \"ny\": {}, \"dx\": {:.9g}, \"dy\": {:.9g}, \"origin\": [0.0, 0.0]}},\n"
+      "  \"grid\": {{\"nx\": {}, \"ny\": {}, \"dx\": {:.9g}, \"dy\": {:.9g}, \"origin\": [0.0, "
+      "0.0]}},\n"
       "  \"timers_s\": {{\"neighbors\": {:.3f}, \"contacts\": {:.3f}, \"deposit\": {:.3f}, "
       "\"gas\": {:.3f}, \"interpolation\": {:.3f}, \"integration_and_plate_friction\": {:.3f}}},\n"
       "  \"sleeping_skipped_fraction\": {:.4g}\n}}\n",
@@ -541,7 +562,9 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       info.packing.iterations, info.nx, info.ny, info.dx, info.dy, tm.neighbors, tm.contacts,
       tm.deposit, tm.gas, tm.interpolation, tm.integration,
       // Of this session's grain-steps, the share whose contact force sleeping kept.
-      sim.grains().evaluated() > 0 ? static_cast<double>(sim.grains().skipped()) / sim.grains().evaluated() : 0.0);
+      sim.grains().evaluated() > 0
+          ? static_cast<double>(sim.grains().skipped()) / sim.grains().evaluated()
+          : 0.0);
   guarded([&] { write_file_atomic(opt.out_dir / "summary.json", js); });
   if (g_stop_signal) {
     // Stopped during the end's output: the run is complete; only the movies are left out.
@@ -552,10 +575,11 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   }
   if (frames && scene.render.movie) render::encode_movies(opt.out_dir, scene.render.movie_fps);
   if (!opt.quiet)
-    std::printf("aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "
-                "tip %.3g m -> %s\n",
-                res.steps, res.sim_time, wall, gsps, Hasher::to_hex(res.state_hash).c_str(), ls.tip,
-                opt.out_dir.c_str());
+    std::printf(
+        "aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "
+        "tip %.3g m -> %s\n",
+        res.steps, res.sim_time, wall, gsps, Hasher::to_hex(res.state_hash).c_str(), ls.tip,
+        opt.out_dir.c_str());
   return res;
 }
 

@@ -9,10 +9,10 @@ namespace af::app {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;          // 0 = OpenMP's default
-  bool dump_fields = false; // --dump-fields (or run.dump_fields)
-  bool progress = true;     // progress line on stderr when it is a terminal
-  bool quiet = false;       // no summary lines on stdout
+  int threads = 0;           // 0 = OpenMP's default
+  bool dump_fields = false;  // --dump-fields (or run.dump_fields)
+  bool progress = true;      // progress line on stderr when it is a terminal
+  bool quiet = false;        // no summary lines on stdout
   // Continue the run in out_dir from out_dir/checkpoint.bin (`run --resume RUN`). The scene
   // must be the one of out_dir/scene.toml; only the keys of resume_may_change() may differ.
   bool resume = false;
@@ -27,8 +27,8 @@ struct RunResult {
   double wall_s = 0.0;
   std::uint64_t state_hash = 0;
   double final_tip_y = 0.0;
-  int stop_signal = 0;           // SIGINT or SIGTERM when the run stopped on a signal, else 0
-  long resumed_from_step = -1;   // the checkpoint's step on --resume, else -1
+  int stop_signal = 0;          // SIGINT or SIGTERM when the run stopped on a signal, else 0
+  long resumed_from_step = -1;  // the checkpoint's step on --resume, else -1
 };
 
 // Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and

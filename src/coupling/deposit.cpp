@@ -44,7 +44,8 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
       }
       start_[ny] = acc;
     }
-    for (std::size_t i = lo; i < hi; ++i) members_[c[stencil_[i].j0]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = lo; i < hi; ++i)
+      members_[c[stencil_[i].j0]++] = static_cast<std::uint32_t>(i);
   }
   const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
   const bool vel = ux && uy;

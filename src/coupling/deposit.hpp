@@ -26,8 +26,14 @@ inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
   const int iy = static_cast<int>(fy + 1.0) - 1;
   const double tx = fx - ix, ty = fy - iy;
   auto clampi = [](int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
-  return {clampi(ix, grid.nx), clampi(ix + 1, grid.nx), clampi(iy, grid.ny), clampi(iy + 1, grid.ny),
-          1.0 - tx, tx, 1.0 - ty, ty};
+  return {clampi(ix, grid.nx),
+          clampi(ix + 1, grid.nx),
+          clampi(iy, grid.ny),
+          clampi(iy + 1, grid.ny),
+          1.0 - tx,
+          tx,
+          1.0 - ty,
+          ty};
 }
 
 // Deposits grain solid volume and momentum on the grid: rho_s = sum V w / (dx dy h) and

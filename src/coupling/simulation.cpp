@@ -89,8 +89,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   const auto law = SpringDashpot::from_restitution(info_.stiffness, cg.restitution);
   info_.zeta = SpringDashpot::zeta_from_restitution(cg.restitution);
   const double m_eff = 0.5 * m_min;
-  info_.contact_time =
-      contact_time(info_.stiffness, law.two_zeta_sqrt_k * std::sqrt(m_eff), m_eff);
+  info_.contact_time = contact_time(info_.stiffness, law.two_zeta_sqrt_k * std::sqrt(m_eff), m_eff);
   info_.dt = info_.contact_time / cg.steps_per_contact;
 
   GrainSystemDef gd;
@@ -134,11 +133,11 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
     bc.inlet_open = scene_.gas.inlet_open;
     bc.outlet_open = scene_.gas.outlet_open;
     if (scene_.gas.solver == "implicit")
-      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc,
-                                  scene_.gas.theta, scene_.gas.tolerance);
+      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc, scene_.gas.theta,
+                                  scene_.gas.tolerance);
     else
-      gas_ = make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc,
-                                  scene_.gas.safety);
+      gas_ =
+          make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc, scene_.gas.safety);
     gas_->set_medium(medium_.rho_s);
     gas_->gradient(gx_, gy_, 0.0);
     update_acceleration();
@@ -155,7 +154,9 @@ void Simulation::deposit_medium() {
                      scene_.cell.gap, medium_.rho_s, &medium_.ux, &medium_.uy);
 }
 
-void Simulation::refresh_medium() { deposit_medium(); }
+void Simulation::refresh_medium() {
+  deposit_medium();
+}
 
 // grad P / rho_s per cell, rho_s floored in the denominator (MODEL.md section 3), computed once
 // per gas update.

@@ -15,17 +15,17 @@ namespace af {
 // Numbers derived from the scene when the simulation is built, reported in summary.json.
 struct SimulationInfo {
   std::size_t grains = 0;
-  double stiffness = 0.0;        // N/m
-  double zeta = 0.0;             // damping ratio from the restitution
-  double contact_time = 0.0;     // s, lightest pair
-  double dt = 0.0;               // s, grain step
+  double stiffness = 0.0;     // N/m
+  double zeta = 0.0;          // damping ratio from the restitution
+  double contact_time = 0.0;  // s, lightest pair
+  double dt = 0.0;            // s, grain step
   PackingReport packing;
-  double rho_s_mean = 0.0;            // deposited on the gas-scale grid
-  double rho_s_fluctuation = 0.0;     // std / mean over grid cells (dx = 3 d)
+  double rho_s_mean = 0.0;                  // deposited on the gas-scale grid
+  double rho_s_fluctuation = 0.0;           // std / mean over grid cells (dx = 3 d)
   double rho_s_fluctuation_interior = 0.0;  // same, cells not touching a wall
-  int nx = 0, ny = 0;            // gas grid
-  double dx = 0.0, dy = 0.0;     // m
-  double grain_a = 0.0;          // m, <r^3>/<r^2>
+  int nx = 0, ny = 0;                       // gas grid
+  double dx = 0.0, dy = 0.0;                // m
+  double grain_a = 0.0;                     // m, <r^3>/<r^2>
 };
 
 // Wall-clock seconds spent in each part of the coupled step since the start.

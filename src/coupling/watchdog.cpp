@@ -62,9 +62,10 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
       for (int i = 0; i < p.nx; ++i) {
         const double v = p.data[static_cast<std::size_t>(j) * p.nx + i];
         if (!std::isfinite(v) || v <= 0.0) {
-          r.problem = "the gas pressure is " + (std::isfinite(v) ? num(v) + " Pa (not positive)"
-                                                                 : std::string("NaN or Inf")) +
-                      " in grid cell (" + std::to_string(i) + ", " + std::to_string(j) + ")";
+          r.problem =
+              "the gas pressure is " +
+              (std::isfinite(v) ? num(v) + " Pa (not positive)" : std::string("NaN or Inf")) +
+              " in grid cell (" + std::to_string(i) + ", " + std::to_string(j) + ")";
           return r;
         }
       }
@@ -77,8 +78,8 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
   if (sim.grains_move()) {
     const double ov = gs.max_overlap_rel();
     if (ov > lim_.max_overlap_rel) {
-      r.problem = "a contact overlaps by " + num(100.0 * ov) + "% of the grain diameter (the limit is " +
-                  num(100.0 * lim_.max_overlap_rel) +
+      r.problem = "a contact overlaps by " + num(100.0 * ov) +
+                  "% of the grain diameter (the limit is " + num(100.0 * lim_.max_overlap_rel) +
                   "%): the contacts are too soft for the load; raise grains.stiffness (0 = auto, "
                   "300 h max(P_I, 1e5 Pa))";
       return r;
@@ -86,11 +87,11 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     const double e = gs.kinetic_energy() + gs.elastic_energy();
     const double bound = energy_bound(sim);
     if (!(e <= bound)) {
-      r.problem = "the grains' kinetic + elastic energy (" + num(e) +
-                  " J) grew beyond what could feed it (" + num(bound) + " J = " +
-                  num(lim_.energy_factor) +
-                  " x (initial energy + the work the injected gas can do)): the grain step is unstable; "
-                  "raise grains.steps_per_contact";
+      r.problem =
+          "the grains' kinetic + elastic energy (" + num(e) +
+          " J) grew beyond what could feed it (" + num(bound) + " J = " + num(lim_.energy_factor) +
+          " x (initial energy + the work the injected gas can do)): the grain step is unstable; "
+          "raise grains.steps_per_contact";
       return r;
     }
   }

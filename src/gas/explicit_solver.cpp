@@ -13,8 +13,10 @@ namespace {
 class ExplicitSolver final : public PressureField {
  public:
   ExplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double safety)
-      : PressureField(nx, ny, dx, dy, p, bc), safety_(safety),
-        fx_(static_cast<std::size_t>(nx + 1) * ny), fy_(static_cast<std::size_t>(nx) * (ny + 1)) {}
+      : PressureField(nx, ny, dx, dy, p, bc),
+        safety_(safety),
+        fx_(static_cast<std::size_t>(nx + 1) * ny),
+        fy_(static_cast<std::size_t>(nx) * (ny + 1)) {}
 
   GasStepStats advance(const MediumFields& medium, double t, double dt) override {
     take_medium(medium.rho_s);
@@ -72,9 +74,10 @@ class ExplicitSolver final : public PressureField {
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = p_.index(i, j);
         const double* fxr = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
-        const double dq = (fxr[i] - fxr[i + 1]) / dx_ +
-                          (fy_[static_cast<std::size_t>(j) * nx + i] -
-                           fy_[static_cast<std::size_t>(j + 1) * nx + i]) / dy_;
+        const double dq =
+            (fxr[i] - fxr[i + 1]) / dx_ + (fy_[static_cast<std::size_t>(j) * nx + i] -
+                                           fy_[static_cast<std::size_t>(j + 1) * nx + i]) /
+                                              dy_;
         pw[c] = (phi[c] * pw[c] + h * dq) / phi[c];
       }
     }

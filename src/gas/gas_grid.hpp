@@ -7,16 +7,16 @@ namespace af {
 // What the gas needs from the porous medium, on the gas grid (cell-centred, row 0 at the
 // inlet): the solid fraction and the grid-averaged grain velocity. Filled by coupling/.
 struct MediumFields {
-  Field2D rho_s;  // 3D solid fraction
-  Field2D ux, uy; // m/s
+  Field2D rho_s;   // 3D solid fraction
+  Field2D ux, uy;  // m/s
 };
 
 // Boundary conditions (MODEL.md section 1): inlet y = 0 at P0 + P_I(t) with a linear ramp,
 // outlet y = L at P0, sides sealed. Either end can be sealed (closed-box checks).
 struct GasBoundary {
-  double p0 = 1.0e5;        // Pa
-  double p_injection = 0.0; // Pa, P_I above P0
-  double ramp_time = 0.0;   // s
+  double p0 = 1.0e5;         // Pa
+  double p_injection = 0.0;  // Pa, P_I above P0
+  double ramp_time = 0.0;    // s
   bool inlet_open = true;
   bool outlet_open = true;
 
@@ -27,11 +27,11 @@ struct GasBoundary {
 };
 
 struct GasParams {
-  double viscosity = 18e-3;   // Pa s
-  double grain_a = 70e-6;     // m, <r^3>/<r^2> for Carman-Kozeny
+  double viscosity = 18e-3;        // Pa s
+  double grain_a = 70e-6;          // m, <r^3>/<r^2> for Carman-Kozeny
   double kappa_cap = 1e-6 / 12.0;  // m^2
-  double gap = 1e-3;          // m, h (cell volume = dx dy h)
-  bool linear = false;        // linearised: face coefficient kappa P0 / mu instead of kappa P / mu
+  double gap = 1e-3;               // m, h (cell volume = dx dy h)
+  bool linear = false;  // linearised: face coefficient kappa P0 / mu instead of kappa P / mu
 };
 
 }  // namespace af

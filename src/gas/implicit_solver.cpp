@@ -23,7 +23,9 @@ class ImplicitSolver final : public PressureField {
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   ImplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double theta,
                  double tol)
-      : PressureField(nx, ny, dx, dy, p, bc), theta_(theta), tol_(tol),
+      : PressureField(nx, ny, dx, dy, p, bc),
+        theta_(theta),
+        tol_(tol),
         a_(static_cast<Eigen::Index>(nx) * ny, static_cast<Eigen::Index>(nx) * ny) {}
 
   GasStepStats advance(const MediumFields& m, double t, double dt) override {
@@ -89,7 +91,8 @@ class ImplicitSolver final : public PressureField {
     for (int i = 0; i < nx; ++i) {
       const std::size_t b = p_.index(i, 0), a = p_.index(i, ny - 1);
       in += d_in[i] * (theta_ * (p_in1 - x[b]) + (1 - theta_) * (p_in0 - p_.data[b])) / (0.5 * dy_);
-      out += d_out[i] * (theta_ * (x[a] - p_out) + (1 - theta_) * (p_.data[a] - p_out)) / (0.5 * dy_);
+      out +=
+          d_out[i] * (theta_ * (x[a] - p_out) + (1 - theta_) * (p_.data[a] - p_out)) / (0.5 * dy_);
     }
     mass_in_ += in * dx_ * par_.gap * dt;
     mass_out_ += out * dx_ * par_.gap * dt;
@@ -100,16 +103,17 @@ class ImplicitSolver final : public PressureField {
  private:
   double theta_, tol_;
   Matrix a_;
-  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
-                           Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+  Eigen::ConjugateGradient<
+      Matrix, Eigen::Lower | Eigen::Upper,
+      Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
       cg_;
 };
 
 }  // namespace
 
 std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
-                                                    GasParams params, GasBoundary bc,
-                                                    double theta, double tolerance) {
+                                                    GasParams params, GasBoundary bc, double theta,
+                                                    double tolerance) {
   return std::make_unique<ImplicitSolver>(nx, ny, dx, dy, params, bc, theta, tolerance);
 }
 

@@ -8,10 +8,16 @@
 
 namespace af {
 
-PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams params,
-                             GasBoundary bc)
-    : nx_(nx), ny_(ny), dx_(dx), dy_(dy), par_(params), bc_(bc),
-      p_(nx, ny, dx, dy, bc.p0), phi_(nx, ny, dx, dy, 1.0), kappa_(nx, ny, dx, dy, params.kappa_cap) {}
+PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc)
+    : nx_(nx),
+      ny_(ny),
+      dx_(dx),
+      dy_(dy),
+      par_(params),
+      bc_(bc),
+      p_(nx, ny, dx, dy, bc.p0),
+      phi_(nx, ny, dx, dy, 1.0),
+      kappa_(nx, ny, dx, dy, params.kappa_cap) {}
 
 void PressureField::set_medium(const Field2D& rho_s) {
   take_medium(rho_s);

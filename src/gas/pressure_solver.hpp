@@ -43,9 +43,9 @@ class PressureField {
   const Field2D& kappa() const { return kappa_; }
   const GasBoundary& boundary() const { return bc_; }
   const GasParams& params() const { return par_; }
-  double gas_mass() const;  // integral of phi P over the cell volume (Pa m^3)
-  double mass_in() const { return mass_in_; }   // through the inlet since the start (Pa m^3)
-  double mass_out() const { return mass_out_; } // through the outlet since the start
+  double gas_mass() const;                       // integral of phi P over the cell volume (Pa m^3)
+  double mass_in() const { return mass_in_; }    // through the inlet since the start (Pa m^3)
+  double mass_out() const { return mass_out_; }  // through the outlet since the start
   // Sets phi from rho_s without moving gas (the initial medium).
   void set_medium(const Field2D& rho_s);
   // grad P at cell centres from face values (boundary faces at their Dirichlet value, sealed
@@ -62,8 +62,8 @@ class PressureField {
  protected:
   // Updates phi and kappa from rho_s and converts the stored content to pressure.
   void take_medium(const Field2D& rho_s);
-  double face_d(std::size_t a, std::size_t b) const;  // D_f between two cells
-  double boundary_d(std::size_t a, double p_b) const; // D_f between a cell and a boundary value
+  double face_d(std::size_t a, std::size_t b) const;   // D_f between two cells
+  double boundary_d(std::size_t a, double p_b) const;  // D_f between a cell and a boundary value
 
   int nx_, ny_;
   double dx_, dy_;
@@ -77,7 +77,7 @@ std::unique_ptr<PressureField> make_explicit_solver(int nx, int ny, double dx, d
                                                     GasParams params, GasBoundary bc,
                                                     double safety);
 std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
-                                                    GasParams params, GasBoundary bc,
-                                                    double theta, double tolerance);
+                                                    GasParams params, GasBoundary bc, double theta,
+                                                    double tolerance);
 
 }  // namespace af

@@ -8,8 +8,8 @@
 
 namespace af {
 
-void CellList::build(const double* x, const double* y, std::size_t n, double width,
-                     double length, double min_cell) {
+void CellList::build(const double* x, const double* y, std::size_t n, double width, double length,
+                     double min_cell) {
   nx_ = std::max(1, static_cast<int>(std::floor(width / min_cell)));
   ny_ = std::max(1, static_cast<int>(std::floor(length / min_cell)));
   inv_w_ = nx_ / width;
@@ -36,8 +36,8 @@ int CellList::cell_of(double x, double y) const {
   return bin(y * inv_h_, ny_) * nx_ + bin(x * inv_w_, nx_);
 }
 
-void NeighborList::build(const CellList& cells, const double* x, const double* y,
-                         const double* r, std::size_t n, double skin) {
+void NeighborList::build(const CellList& cells, const double* x, const double* y, const double* r,
+                         std::size_t n, double skin) {
   offset.assign(n + 1, 0);
   const int cnx = cells.nx(), cny = cells.ny();
   const std::uint32_t* mem = cells.members().data();

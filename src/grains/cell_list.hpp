@@ -30,7 +30,7 @@ class CellList {
 struct NeighborList {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;
-  std::vector<double> damping;        // per entry: the pair's dashpot coefficient (N s/m)
+  std::vector<double> damping;  // per entry: the pair's dashpot coefficient (N s/m)
   // The same pairs once each (i < j), grouped by i in row order: pair p joins pair_i[p] and
   // pair_j[p]; grain i's are [half_offset[i], half_offset[i + 1]). slot[q]: the pair of entry q.
   std::vector<std::uint32_t> half_offset, pair_i, pair_j, slot;

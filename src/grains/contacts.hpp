@@ -29,9 +29,9 @@ struct PairScratch {
 // same elastic part: IEEE a - b = -(b - a), and every other operand is symmetric in i and j (the
 // squares, r_i + r_j, the pair's dashpot coefficient). That lets each pair be computed once.
 template <class Law>
-inline void pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri, double xj,
-                       double yj, double vxj, double vyj, double rj, double eta, double& fx, double& fy,
-                       double& fe) {
+inline void pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri,
+                       double xj, double yj, double vxj, double vyj, double rj, double eta,
+                       double& fx, double& fy, double& fe) {
   const double dx = xi - xj, dy = yi - yj;
   const double rs = ri + rj;
   const double d2 = dx * dx + dy * dy;
@@ -51,16 +51,19 @@ inline void pair_force(const Law& law, double xi, double yi, double vxi, double 
 
 // The pair pass over pairs [p0, p1) of the half list: every lane does the IEEE operations of
 // pair_force, a pair apart is masked to zero (no branch: about a third of a dense packing's
-// listed pairs do not touch, in no predictable order); returns the touching count if Count. Its own function with plain restrict pointers so that the
-// compiler vectorises it (gathers with -march=native); vector square roots and divisions are
-// correctly rounded too, so the result does not depend on the vector width.
+// listed pairs do not touch, in no predictable order); returns the touching count if Count. Its own
+// function with plain restrict pointers so that the compiler vectorises it (gathers with
+// -march=native); vector square roots and divisions are correctly rounded too, so the result does
+// not depend on the vector width.
 template <bool Count, class Law>
-[[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1, const std::uint32_t* __restrict pi,
-                                 const std::uint32_t* __restrict pj, const double* __restrict x,
-                                 const double* __restrict y, const double* __restrict vx,
-                                 const double* __restrict vy, const double* __restrict r,
-                                 const double* __restrict peta, const Law law, double* __restrict px,
-                                 double* __restrict py, double* __restrict pe) {
+[[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1,
+                                          const std::uint32_t* __restrict pi,
+                                          const std::uint32_t* __restrict pj,
+                                          const double* __restrict x, const double* __restrict y,
+                                          const double* __restrict vx, const double* __restrict vy,
+                                          const double* __restrict r, const double* __restrict peta,
+                                          const Law law, double* __restrict px,
+                                          double* __restrict py, double* __restrict pe) {
   // One pair; returns whether it touches.
   auto pair = [&](std::uint32_t p) {
     const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
@@ -103,13 +106,13 @@ template <bool Count, class Law>
 // the division that bound it are done half as often as with a plain full list. Grains go in
 // blocks small enough for the slots to stay in cache: a block first computes its own pairs,
 // then sums. A pair reaching back into another thread's share, or into a block that went the
-// own-side way (a loose block, see below), is computed from this side instead. Every grain writes only its own force and sums in its list order, so the result is
-// bitwise the same for any thread count, block size and vector width, and the same as summing
-// the full list directly.
-// `skip`, when given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
+// own-side way (a loose block, see below), is computed from this side instead. Every grain writes
+// only its own force and sums in its list order, so the result is bitwise the same for any thread
+// count, block size and vector width, and the same as summing the full list directly. `skip`, when
+// given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
 template <class Law>
-void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& pair, const Walls& walls,
-                            const Law& law, double body_fx, double body_fy,
+void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& pair,
+                            const Walls& walls, const Law& law, double body_fx, double body_fy,
                             const std::uint8_t* __restrict skip = nullptr) {
   const std::size_t n = g.size();
   const double* __restrict x = g.x.data();
@@ -177,8 +180,10 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       }
       used_block[b0] = dense;
       if (dense) {
-        touching = recount ? pair_pass<true>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe)
-                           : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
+        touching = recount ? pair_pass<true>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law,
+                                             px, py, pe)
+                           : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta,
+                                              law, px, py, pe);
         for (std::size_t i = b0; i < b1; ++i) {
           if (skip && skip[i]) continue;
           double sx = 0.0, sy = 0.0, se = 0.0;
@@ -190,7 +195,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
               sx += -px[k], sy += -py[k], se += pe[k];
             } else {  // j in another thread's share, or in a block that went the own-side way
               double ax, ay, ae;
-              pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
+              pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j],
+                         eta[q], ax, ay, ae);
               sx += ax, sy += ay, se += ae;
             }
           }
@@ -206,7 +212,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
             const double dx = xi - x[j], dy = yi - y[j], rs = ri + r[j];
             if (dx * dx + dy * dy >= rs * rs) continue;
             double ax, ay, ae;
-            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay, ae);
+            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay,
+                       ae);
             sx += ax, sy += ay, se += ae;
             touching += j > i;
           }
@@ -216,7 +223,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       // Skipped grains do not count their pairs in the own-side loop: the share then reads low,
       // which only picks the cheaper way for a block that is mostly asleep. A block that went
       // that way only because it slept keeps its recommendation.
-      if (recount && (dense || !dense_block[b0])) dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
+      if (recount && (dense || !dense_block[b0]))
+        dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
     }
   }
   pair.recount = false;

@@ -12,12 +12,12 @@ namespace af {
 // original index, so that hashes and outputs can be taken in a fixed order.
 struct GrainStore {
   // hot
-  std::vector<double> x, y;      // m, centre
-  std::vector<double> vx, vy;    // m/s
-  std::vector<double> fx, fy;    // N, contact + wall + body force of the current step
-  std::vector<double> f_el;      // N, sum of the magnitudes of the elastic contact forces
-  std::vector<double> radius;    // m
-  std::vector<double> mass;      // kg
+  std::vector<double> x, y;    // m, centre
+  std::vector<double> vx, vy;  // m/s
+  std::vector<double> fx, fy;  // N, contact + wall + body force of the current step
+  std::vector<double> f_el;    // N, sum of the magnitudes of the elastic contact forces
+  std::vector<double> radius;  // m
+  std::vector<double> mass;    // kg
   // cold
   std::vector<double> x_ref, y_ref;  // positions at the last neighbour-list build
   std::vector<std::uint32_t> id;     // original index

@@ -111,7 +111,8 @@ void GrainSystem::compute_forces() {
         continue;
       }
       bool all = true;
-      for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1] && all; ++q) all = quiet_[nl_.index[q]];
+      for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1] && all; ++q)
+        all = quiet_[nl_.index[q]];
       keep[i] = all;
       skipped += all;
     }
@@ -170,16 +171,16 @@ void for_each_overlap(const GrainStore& g, const NeighborList& nl, const Walls& 
 double GrainSystem::elastic_energy() const {
   double e = 0.0;
   const double k = law_k(def_.law);
-  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double) {
-    e += 0.5 * k * ov * ov;
-  });
+  for_each_overlap(g_, nl_, def_.walls,
+                   [&](std::size_t, long, double ov, double) { e += 0.5 * k * ov * ov; });
   return e;
 }
 
 double GrainSystem::max_overlap_rel() const {
   double worst = 0.0;
-  for_each_overlap(g_, nl_, def_.walls,
-                   [&](std::size_t, long, double ov, double d) { worst = std::max(worst, ov / d); });
+  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double d) {
+    worst = std::max(worst, ov / d);
+  });
   return worst;
 }
 

@@ -4,8 +4,8 @@
 #include <variant>
 
 #include "grains/cell_list.hpp"
-#include "grains/contacts.hpp"
 #include "grains/contact_law.hpp"
+#include "grains/contacts.hpp"
 #include "grains/grain_store.hpp"
 #include "grains/plate_friction.hpp"
 #include "grains/walls.hpp"
@@ -15,12 +15,12 @@ namespace af {
 struct GrainSystemDef {
   Walls walls;
   std::variant<SpringDashpot, HookeMassDamped> law;
-  double skin = 0.0;          // m, Verlet skin
-  bool friction = false;      // plate friction on
+  double skin = 0.0;      // m, Verlet skin
+  bool friction = false;  // plate friction on
   PlateFriction plate;
   double body_fx = 0.0, body_fy = 0.0;  // N per grain (benchmark scenes only)
   bool sort_on_rebuild = true;          // keep grains in cell order (cache locality)
-  bool sleeping = true;                 // reuse the contact force of grains whose inputs are unchanged
+  bool sleeping = true;  // reuse the contact force of grains whose inputs are unchanged
 };
 
 // The grains and everything the grain step needs: the store, the cell and neighbour lists, the
@@ -56,8 +56,8 @@ class GrainSystem {
 
   // Diagnostics (not in the hot path).
   double kinetic_energy() const;
-  double elastic_energy() const;   // 0.5 k delta^2 over grain pairs and wall contacts
-  double max_overlap_rel() const;  // worst overlap / pair's mean diameter
+  double elastic_energy() const;      // 0.5 k delta^2 over grain pairs and wall contacts
+  double max_overlap_rel() const;     // worst overlap / pair's mean diameter
   double contacts_per_grain() const;  // grain-grain contacts counted at both grains / N
   std::uint64_t state_hash() const;   // x, y, vx, vy of every grain, in id order
 
@@ -75,7 +75,7 @@ class GrainSystem {
   // the previous force evaluation (at rest before and after the last kick).
   std::vector<std::uint8_t> quiet_;
   std::vector<std::uint8_t> keep_;  // per step: the grains whose stored force is kept
-  bool forces_fresh_ = false;  // the stored forces belong to the current list and order
+  bool forces_fresh_ = false;       // the stored forces belong to the current list and order
   long long skipped_ = 0, evaluated_ = 0;
   bool valid_ = false;
   long rebuilds_ = 0;

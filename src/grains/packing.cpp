@@ -29,7 +29,8 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
   int sy = std::max(1, static_cast<int>(std::ceil(static_cast<double>(n) / sx)));
   std::vector<std::uint32_t> strata(static_cast<std::size_t>(sx) * sy);
   std::iota(strata.begin(), strata.end(), 0u);
-  for (std::size_t i = strata.size() - 1; i > 0; --i) std::swap(strata[i], strata[rng.below(i + 1)]);
+  for (std::size_t i = strata.size() - 1; i > 0; --i)
+    std::swap(strata[i], strata[rng.below(i + 1)]);
   const double cw = def.width / sx, ch = def.length / sy;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t s = strata[i];

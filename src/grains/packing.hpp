@@ -17,8 +17,8 @@ struct PackingDef {
 
 struct PackingReport {
   std::size_t grains = 0;
-  double area_fraction = 0.0;     // sum pi r^2 / (W L)
-  double worst_overlap_rel = 0.0; // / mean diameter
+  double area_fraction = 0.0;      // sum pi r^2 / (W L)
+  double worst_overlap_rel = 0.0;  // / mean diameter
   int iterations = 0;
 };
 

@@ -11,8 +11,8 @@ struct PlateFriction {
   double el_const = 0.0;       // sphere: gamma lambda / 2
   double weight_per_r2 = 0.0;  // gamma pi rho_m g h
 
-  static PlateFriction make(bool column, double gamma, double gamma_lambda, double rho_m,
-                            double g, double h) {
+  static PlateFriction make(bool column, double gamma, double gamma_lambda, double rho_m, double g,
+                            double h) {
     PlateFriction p;
     if (column)
       p.el_per_radius = gamma_lambda / h;

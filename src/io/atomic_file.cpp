@@ -40,12 +40,14 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     ::unlink(tmp.c_str());
     throw IoError(path.string() + ": rename failed: " + std::strerror(err));
   }
-  if (sync) fsync_directory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
+  if (sync)
+    fsync_directory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
 }
 
 void fsync_directory(const std::filesystem::path& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw IoError(dir.string() + ": cannot open the folder to sync it: " + std::strerror(errno));
+  if (fd < 0)
+    throw IoError(dir.string() + ": cannot open the folder to sync it: " + std::strerror(errno));
   if (::fsync(fd) != 0 && errno != EINVAL) {  // EINVAL: a file system without folder fsync
     const int err = errno;
     ::close(fd);
@@ -55,8 +57,8 @@ void fsync_directory(const std::filesystem::path& dir) {
 }
 
 std::string npy_bytes(const double* data, int ny, int nx) {
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
-                       std::to_string(ny) + ", " + std::to_string(nx) + "), }";
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(ny) +
+                       ", " + std::to_string(nx) + "), }";
   // Magic (6) + version (2) + header length (2) + header, padded with spaces to 64 bytes.
   const std::size_t total = 10 + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');
@@ -66,7 +68,8 @@ std::string npy_bytes(const double* data, int ny, int nx) {
   out.push_back(static_cast<char>(len & 0xff));
   out.push_back(static_cast<char>(len >> 8));
   out += header;
-  out.append(reinterpret_cast<const char*>(data), sizeof(double) * static_cast<std::size_t>(nx) * ny);
+  out.append(reinterpret_cast<const char*>(data),
+             sizeof(double) * static_cast<std::size_t>(nx) * ny);
   return out;
 }
 

@@ -17,7 +17,8 @@ class IoError : public std::runtime_error {
 // and the system's reason at the first failed write (disk full, no permission). With `sync`
 // the data is fsync'ed before the rename and the folder after it, so that the new file also
 // survives a power loss (checkpoints); without, only the rename's atomicity holds.
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, bool sync = false);
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
+                       bool sync = false);
 
 // fsync of a folder: makes a rename in it durable. Throws IoError.
 void fsync_directory(const std::filesystem::path& dir);

@@ -33,7 +33,9 @@ std::uint64_t fnv(std::string_view s) {
   return h.value();
 }
 
-std::string hex(std::uint64_t v) { return Hasher::to_hex(v); }
+std::string hex(std::uint64_t v) {
+  return Hasher::to_hex(v);
+}
 
 }  // namespace
 

@@ -39,7 +39,9 @@ class CheckpointError : public std::runtime_error {
 
 inline constexpr std::uint32_t kCheckpointVersion = 1;
 inline constexpr std::size_t kCheckpointHeaderSize = 88;
-inline constexpr char kCheckpointMagic[9] = "\x89" "AFCKPT\n";
+inline constexpr char kCheckpointMagic[9] =
+    "\x89"
+    "AFCKPT\n";
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

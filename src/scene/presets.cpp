@@ -13,7 +13,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& table() {
        {"grains.steps_per_contact=10", "gas.solver=\"implicit\"", "gas.update_interval=10",
         "grains.skin=0.4", "render.long_side_px=256"}},
       {"standard", {"grains.steps_per_contact=20", "gas.update_interval=5"}},
-      {"paper", {"grains.steps_per_contact=40", "gas.solver=\"explicit\"", "gas.update_interval=1"}},
+      {"paper",
+       {"grains.steps_per_contact=40", "gas.solver=\"explicit\"", "gas.update_interval=1"}},
   };
   return t;
 }

@@ -5,7 +5,9 @@
 
 namespace af {
 
-double mean_radius(const GrainsDef& g) { return 0.5 * g.diameter; }
+double mean_radius(const GrainsDef& g) {
+  return 0.5 * g.diameter;
+}
 
 double effective_stiffness(const SceneDef& s) {
   if (s.grains.stiffness > 0.0) return s.grains.stiffness;
@@ -22,8 +24,8 @@ double kappa_cap(const SceneDef& s) {
 }
 
 std::vector<SceneKey> scene_keys(SceneDef& d) {
-  auto num = [](std::string name, double* p, double lo, double hi, std::string unit, std::string doc,
-                bool lo_excl = false) {
+  auto num = [](std::string name, double* p, double lo, double hi, std::string unit,
+                std::string doc, bool lo_excl = false) {
     return SceneKey{std::move(name), p, lo, hi, lo_excl, {}, std::move(unit), std::move(doc)};
   };
   auto in = [](std::string name, int* p, double lo, double hi, std::string unit, std::string doc) {
@@ -47,7 +49,8 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("grains.density", &d.grains.density, 0, 1e5, "kg/m^3", "rho_m, grain material", true),
       num("grains.rho_s0", &d.grains.rho_s0, 0, kRhoSPackMax, "",
           "initial 3D solid fraction (2/3 of the area fraction); the random packing reaches 0.55 "
-          "(area fraction 0.825), below rho_s_max = 0.60", true),
+          "(area fraction 0.825), below rho_s_max = 0.60",
+          true),
       num("grains.stiffness", &d.grains.stiffness, 0, 1e9, "N/m",
           "contact stiffness k; 0 = 300 h max(P_I, 1e5 Pa)"),
       num("grains.restitution", &d.grains.restitution, 0, 1, "", "normal restitution e", true),
@@ -77,8 +80,8 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("gas.viscosity", &d.gas.viscosity, 0, 1e3, "Pa s", "mu", true),
       num("gas.dx", &d.gas.dx, 0, 1, "m", "grid spacing; 0 = 3 mean diameters"),
       num("gas.kappa_cap", &d.gas.kappa_cap, 0, 1, "m^2", "permeability cap; 0 = h^2/12"),
-      num("gas.rho_s_floor", &d.gas.rho_s_floor, 0, 1, "",
-          "rho_s clamp in F_f = -V grad P / rho_s", true),
+      num("gas.rho_s_floor", &d.gas.rho_s_floor, 0, 1, "", "rho_s clamp in F_f = -V grad P / rho_s",
+          true),
       pick("gas.solver", &d.gas.solver, {"explicit", "implicit"}, "pressure time stepping"),
       num("gas.theta", &d.gas.theta, 0.5, 1, "", "implicit theta (1 backward Euler, 0.5 CN)"),
       num("gas.tolerance", &d.gas.tolerance, 0, 1e-2, "", "implicit relative residual", true),

@@ -60,7 +60,8 @@ void assign(const SceneKey& k, const toml::node& node, const std::string& at) {
           if (auto i = node.as_integer()) v = static_cast<double>(i->get());
           if (auto f = node.as_floating_point()) v = f->get();
           if (!v) fail(at, k.name, "wrong type, expected a number", &k);
-          if (!in_range(k, *v)) fail(at, k.name, "value " + std::to_string(*v) + " out of range", &k);
+          if (!in_range(k, *v))
+            fail(at, k.name, "value " + std::to_string(*v) + " out of range", &k);
           *p = *v;
         } else if constexpr (std::is_same_v<T, int>) {
           auto i = node.as_integer();
@@ -134,17 +135,25 @@ int non_ascii_line(std::string_view s) {
     if (c >= 0x80) return line;
     switch (st) {
       case code:
-        if (c == '#') st = comment;
-        else if (s.substr(i, 3) == "\"\"\"") st = ml_basic, i += 2;
-        else if (s.substr(i, 3) == "'''") st = ml_literal, i += 2;
-        else if (c == '"') st = basic;
-        else if (c == '\'') st = literal;
+        if (c == '#')
+          st = comment;
+        else if (s.substr(i, 3) == "\"\"\"")
+          st = ml_basic, i += 2;
+        else if (s.substr(i, 3) == "'''")
+          st = ml_literal, i += 2;
+        else if (c == '"')
+          st = basic;
+        else if (c == '\'')
+          st = literal;
         break;
       case basic:
       case ml_basic:
-        if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n') ++i;
-        else if (st == basic && (c == '"' || c == '\n')) st = code;
-        else if (st == ml_basic && s.substr(i, 3) == "\"\"\"") st = code, i += 2;
+        if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n')
+          ++i;
+        else if (st == basic && (c == '"' || c == '\n'))
+          st = code;
+        else if (st == ml_basic && s.substr(i, 3) == "\"\"\"")
+          st = code, i += 2;
         break;
       case literal:
         if (c == '\'' || c == '\n') st = code;
@@ -198,16 +207,16 @@ void validate(const SceneDef& d, const Origins& o) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
   };
   if (d.cell.width < 2.0 * d_max || d.cell.length < 2.0 * d_max)
-    bad("cell.width", "the cell (" + std::to_string(d.cell.width) + " x " +
-                          std::to_string(d.cell.length) +
-                          " m) is too small for two of the largest grains (d_max = " +
-                          std::to_string(d_max) + " m)");
+    bad("cell.width",
+        "the cell (" + std::to_string(d.cell.width) + " x " + std::to_string(d.cell.length) +
+            " m) is too small for two of the largest grains (d_max = " + std::to_string(d_max) +
+            " m)");
   if (d.grains.diameter * (1.0 + d.grains.polydispersity) > d.cell.gap * 10.0)
     bad("grains.diameter", "grains must be smaller than ten plate gaps");
   const double dx = grid_spacing(d);
   if (d.gas.mode != "off" && (dx > 0.5 * d.cell.width || dx > 0.5 * d.cell.length))
-    bad("gas.dx", "the gas grid needs at least 2 cells across the cell (dx = " +
-                      std::to_string(dx) + " m)");
+    bad("gas.dx",
+        "the gas grid needs at least 2 cells across the cell (dx = " + std::to_string(dx) + " m)");
   if (d.gas.mode != "off" && dx < d.grains.diameter)
     bad("gas.dx", "must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
                       " m): the cloud-in-cell deposit needs several grains per cell");
@@ -219,12 +228,13 @@ void validate(const SceneDef& d, const Origins& o) {
     const double k_min = kStiffnessPerLoad * d.gas.injection_pressure * d.cell.gap;
     if (d.grains.stiffness < k_min * (1.0 - 1e-9)) {
       char buf[400];
-      std::snprintf(buf, sizeof buf,
-                    "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated overlap "
-                    "P_I h / k = %.3g of the diameter is above the limit 1/300 (transients reach "
-                    "~10x that); the limit is k >= 300 h P_I = %g N/m, or 0 (auto, 300 h max(P_I, 1e5 Pa))",
-                    d.grains.stiffness, d.gas.injection_pressure,
-                    d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);
+      std::snprintf(
+          buf, sizeof buf,
+          "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated overlap "
+          "P_I h / k = %.3g of the diameter is above the limit 1/300 (transients reach "
+          "~10x that); the limit is k >= 300 h P_I = %g N/m, or 0 (auto, 300 h max(P_I, 1e5 Pa))",
+          d.grains.stiffness, d.gas.injection_pressure,
+          d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);
       bad("grains.stiffness", buf);
     }
   }
@@ -322,9 +332,12 @@ std::string scene_keys_markdown() {
     std::visit(
         [&](auto* p) {
           using T = std::remove_pointer_t<decltype(p)>;
-          if constexpr (std::is_same_v<T, bool>) os << (*p ? "true" : "false");
-          else if constexpr (std::is_same_v<T, std::string>) os << '"' << *p << '"';
-          else os << *p;
+          if constexpr (std::is_same_v<T, bool>)
+            os << (*p ? "true" : "false");
+          else if constexpr (std::is_same_v<T, std::string>)
+            os << '"' << *p << '"';
+          else
+            os << *p;
         },
         k.target);
     os << " | " << k.unit << " | " << describe_allowed(k) << " | " << k.doc << " |\n";

@@ -16,26 +16,26 @@
 namespace af::extremes {
 
 struct Case {
-  double p_i = 2e5;      // Pa
-  double mu = 0.018;     // Pa s
+  double p_i = 2e5;   // Pa
+  double mu = 0.018;  // Pa s
   double rho_s0 = 0.42;
-  double k = 0.0;        // N/m, 0 = auto
-  double d = 140e-6;     // m
+  double k = 0.0;     // N/m, 0 = auto
+  double d = 140e-6;  // m
   std::string solver = "explicit";
-  double ramp = 0.0;     // s, gas.ramp_time; 0 = the full P_I at once, the harshest start
+  double ramp = 0.0;  // s, gas.ramp_time; 0 = the full P_I at once, the harshest start
 };
 
 struct Outcome {
   bool refused = false;
-  std::string refusal;        // the SceneError message
+  std::string refusal;  // the SceneError message
   long steps = 0;
   std::size_t grains = 0;
   double dt = 0.0;
   bool finite = true;
   bool inside = true;
-  double max_overlap = 0.0;   // worst over the run, / d
-  double balance = 0.0;       // worst |gas_mass - (m0 + in - out)| / m0
-  std::string watchdog;       // first watchdog problem, empty if none
+  double max_overlap = 0.0;  // worst over the run, / d
+  double balance = 0.0;      // worst |gas_mass - (m0 + in - out)| / m0
+  std::string watchdog;      // first watchdog problem, empty if none
   double wall_s = 0.0;
 };
 
@@ -47,12 +47,12 @@ inline std::vector<std::string> overrides(const Case& c) {
     std::snprintf(b, sizeof b, "%.9g", v);
     return std::string(b);
   };
-  return {"cell.width=" + s(cell), "cell.length=" + s(cell),
-          "grains.diameter=" + s(c.d), "grains.rho_s0=" + s(c.rho_s0),
+  return {"cell.width=" + s(cell),      "cell.length=" + s(cell),
+          "grains.diameter=" + s(c.d),  "grains.rho_s0=" + s(c.rho_s0),
           "grains.stiffness=" + s(c.k), "gas.injection_pressure=" + s(c.p_i),
-          "gas.viscosity=" + s(c.mu), "gas.solver=\"" + c.solver + "\"",
-          "gas.ramp_time=" + s(c.ramp),
-          "render.enabled=false", "render.movie=false"};
+          "gas.viscosity=" + s(c.mu),   "gas.solver=\"" + c.solver + "\"",
+          "gas.ramp_time=" + s(c.ramp), "render.enabled=false",
+          "render.movie=false"};
 }
 
 inline Outcome run_case(const Case& c, long steps = 400) {
@@ -110,8 +110,8 @@ inline Outcome run_case(const Case& c, long steps = 400) {
 
 inline std::string describe(const Case& c) {
   char b[200];
-  std::snprintf(b, sizeof b, "P_I=%.3g mu=%.3g rho_s0=%.3g k=%.3g d=%.3g %s", c.p_i, c.mu,
-                c.rho_s0, c.k, c.d, c.solver.c_str());
+  std::snprintf(b, sizeof b, "P_I=%.3g mu=%.3g rho_s0=%.3g k=%.3g d=%.3g %s", c.p_i, c.mu, c.rho_s0,
+                c.k, c.d, c.solver.c_str());
   return b;
 }
 

@@ -8,8 +8,8 @@
 namespace af::extremes {
 namespace {
 
-constexpr double kOverlapMax = 0.05;   // of the diameter
-constexpr double kBalanceMax = 1e-5;   // relative to the initial gas mass (implicit CG: ~1e-6)
+constexpr double kOverlapMax = 0.05;  // of the diameter
+constexpr double kBalanceMax = 1e-5;  // relative to the initial gas mass (implicit CG: ~1e-6)
 
 // The refusals a case may meet: the scene parser's stiffness check (the key and its limit), and
 // the packing builder for rho_s0 near the densest packing in a small cell (it names the key
@@ -69,8 +69,10 @@ TEST(Extremes, SolidFractionAboveThePackingIsRefused) {
   c.rho_s0 = 0.58;
   const Outcome o = run_case(c);
   ASSERT_TRUE(o.refused);
-  EXPECT_NE(o.refusal.find("key 'grains.rho_s0': value 0.580000 out of range; allowed: a number in (0, 0.55]"),
-            std::string::npos) << o.refusal;
+  EXPECT_NE(o.refusal.find(
+                "key 'grains.rho_s0': value 0.580000 out of range; allowed: a number in (0, 0.55]"),
+            std::string::npos)
+      << o.refusal;
 }
 
 TEST(Extremes, Stiffness) {
@@ -83,7 +85,8 @@ TEST(Extremes, Stiffness) {
       const Outcome o = run_case(c);
       EXPECT_TRUE(o.refused) << describe(c);
       EXPECT_NE(o.refusal.find("key 'grains.stiffness'"), std::string::npos) << o.refusal;
-      EXPECT_NE(o.refusal.find("the limit is k >= 300 h P_I = 60000 N/m"), std::string::npos) << o.refusal;
+      EXPECT_NE(o.refusal.find("the limit is k >= 300 h P_I = 60000 N/m"), std::string::npos)
+          << o.refusal;
     }
   }
 }

@@ -22,7 +22,10 @@ inline void af_fuzz_toml_assert(const char* expr, const char* file, int line) {
   static std::set<std::string> seen;
   std::lock_guard<std::mutex> lock(m);
   if (seen.insert(std::string(file) + ":" + std::to_string(line)).second)
-    std::fprintf(stderr, "fuzz: toml++ precondition failed at %s:%d: %s (continuing, as the release build does)\n",
-                 file, line, expr);
+    std::fprintf(
+        stderr,
+        "fuzz: toml++ precondition failed at %s:%d: %s (continuing, as the release build does)\n",
+        file, line, expr);
 }
-#define TOML_ASSERT(expr) ((expr) ? static_cast<void>(0) : af_fuzz_toml_assert(#expr, __FILE__, __LINE__))
+#define TOML_ASSERT(expr) \
+  ((expr) ? static_cast<void>(0) : af_fuzz_toml_assert(#expr, __FILE__, __LINE__))

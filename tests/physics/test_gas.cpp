@@ -21,8 +21,8 @@ MediumFields uniform_medium(int nx, int ny, double dx, double rho_s) {
   return m;
 }
 
-std::unique_ptr<PressureField> solver(const std::string& kind, int nx, int ny, double dx,
-                                      double mu, double p_i, bool linear, double theta = 1.0) {
+std::unique_ptr<PressureField> solver(const std::string& kind, int nx, int ny, double dx, double mu,
+                                      double p_i, bool linear, double theta = 1.0) {
   GasParams gp{mu, kA, kCap, kH, linear};
   GasBoundary bc{1e5, p_i, 0.0, true, true};
   auto s = kind == "implicit" ? make_implicit_solver(nx, ny, dx, dx, gp, bc, theta, 1e-12)
@@ -45,8 +45,10 @@ TEST(Gas, FrozenUniformPackingRelaxesToSteadySquareRootProfile) {
     double worst = 0;
     for (int j = 0; j < ny; ++j) {
       const double y = (j + 0.5) * dx;
-      const double exact = std::sqrt((p0 + pi) * (p0 + pi) - ((p0 + pi) * (p0 + pi) - p0 * p0) * y / L);
-      for (int i = 0; i < nx; ++i) worst = std::max(worst, std::abs(s->pressure()(i, j) - exact) / exact);
+      const double exact =
+          std::sqrt((p0 + pi) * (p0 + pi) - ((p0 + pi) * (p0 + pi) - p0 * p0) * y / L);
+      for (int i = 0; i < nx; ++i)
+        worst = std::max(worst, std::abs(s->pressure()(i, j) - exact) / exact);
     }
     EXPECT_LT(worst, 1e-3) << kind;
     std::printf("steady profile (%s): max relative error %.2e\n", kind.c_str(), worst);
@@ -68,7 +70,8 @@ double diffusion_error(int ny) {
     const double y = (j + 0.5) * dx;
     double u = 1.0 - y / L;
     for (int q = 1; q < 2000; ++q)
-      u -= 2.0 / (q * M_PI) * std::sin(q * M_PI * y / L) * std::exp(-D0 * q * q * M_PI * M_PI * t / (L * L));
+      u -= 2.0 / (q * M_PI) * std::sin(q * M_PI * y / L) *
+           std::exp(-D0 * q * q * M_PI * M_PI * t / (L * L));
     err += std::pow((s->pressure()(0, j) - p0) / dp - u, 2);
   }
   return std::sqrt(err / ny);
@@ -77,7 +80,8 @@ double diffusion_error(int ny) {
 TEST(Gas, LinearDiffusionMatchesFourierSeriesSecondOrder) {
   const double e1 = diffusion_error(20), e2 = diffusion_error(40), e3 = diffusion_error(80);
   const double o1 = std::log2(e1 / e2), o2 = std::log2(e2 / e3);
-  std::printf("diffusion: rms error %.3e %.3e %.3e on 20/40/80 cells, order %.2f %.2f\n", e1, e2, e3, o1, o2);
+  std::printf("diffusion: rms error %.3e %.3e %.3e on 20/40/80 cells, order %.2f %.2f\n", e1, e2,
+              e3, o1, o2);
   EXPECT_LT(e3, 2e-3);
   EXPECT_GT(o1, 1.7);
   EXPECT_GT(o2, 1.7);
@@ -98,7 +102,8 @@ TEST(Gas, ExplicitAndImplicitAgreeOnSharedCase) {
   double worst = 0;
   for (std::size_t c = 0; c < ex->pressure().size(); ++c)
     worst = std::max(worst, std::abs(ex->pressure().data[c] - im->pressure().data[c]) / 2e5);
-  std::printf("explicit vs implicit (theta 0.5, dt = 20 explicit limits): max |dP|/P_I = %.2e\n", worst);
+  std::printf("explicit vs implicit (theta 0.5, dt = 20 explicit limits): max |dP|/P_I = %.2e\n",
+              worst);
   EXPECT_LT(worst, 2e-3);
 }
 
@@ -161,7 +166,8 @@ TEST(Coupling, FluidForcesSumToBoundaryIntegralOfPressure) {
   for (int k = 0; k < 300; ++k) sim.step();  // a non-trivial field
   sim.compute_fluid_forces();
   double sx = 0, sy = 0;
-  for (std::size_t i = 0; i < sim.fluid_fx().size(); ++i) sx += sim.fluid_fx()[i], sy += sim.fluid_fy()[i];
+  for (std::size_t i = 0; i < sim.fluid_fx().size(); ++i)
+    sx += sim.fluid_fx()[i], sy += sim.fluid_fy()[i];
   // Minus the pressure-gradient force on the whole cell: h times the boundary integral of P n,
   // with the wall values the gradient uses (inlet and outlet Dirichlet, sealed sides the cell's).
   for (double r : sim.medium().rho_s.data) ASSERT_GT(r, sc.gas.rho_s_floor);

@@ -77,9 +77,11 @@ TEST(Contacts, HeadOnRestitutionAndContactTimeMatchAnalytic) {
   {
     const Collision c20 = collide(k, 0.5, 70e-6, 70e-6, m, m, 20.0);
     const Collision c40 = collide(k, 0.5, 70e-6, 70e-6, m, m, 40.0);
-    const double tc = contact_time(k, 2 * SpringDashpot::zeta_from_restitution(0.5) * std::sqrt(k * m / 2), m / 2);
-    std::printf("head-on e=0.5: n=20 e %.4f t_c err %.2f%%; n=40 e %.4f t_c err %.2f%%\n", c20.restitution,
-                100 * (c20.contact_time / tc - 1), c40.restitution, 100 * (c40.contact_time / tc - 1));
+    const double tc = contact_time(
+        k, 2 * SpringDashpot::zeta_from_restitution(0.5) * std::sqrt(k * m / 2), m / 2);
+    std::printf("head-on e=0.5: n=20 e %.4f t_c err %.2f%%; n=40 e %.4f t_c err %.2f%%\n",
+                c20.restitution, 100 * (c20.contact_time / tc - 1), c40.restitution,
+                100 * (c40.contact_time / tc - 1));
     EXPECT_LT(std::abs(c40.restitution - 0.5), std::abs(c20.restitution - 0.5));
   }
   for (double e : {0.5, 0.9}) {
@@ -141,10 +143,12 @@ TEST(CellList, ContactSetAndForcesEqualBruteForceOnRandomPolydisperseSets) {
     NeighborList nl;
     nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
     for (std::size_t i = 0; i < n; ++i) {
-      std::set<std::uint32_t> list(nl.index.begin() + nl.offset[i], nl.index.begin() + nl.offset[i + 1]);
+      std::set<std::uint32_t> list(nl.index.begin() + nl.offset[i],
+                                   nl.index.begin() + nl.offset[i + 1]);
       std::set<std::uint32_t> brute;
       for (std::size_t j = 0; j < n; ++j) {
-        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], c = g.radius[i] + g.radius[j] + skin;
+        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j],
+                     c = g.radius[i] + g.radius[j] + skin;
         if (j != i && dx * dx + dy * dy < c * c) brute.insert(static_cast<std::uint32_t>(j));
       }
       ASSERT_EQ(list, brute) << "grain " << i << " seed " << seed;
@@ -337,7 +341,8 @@ TEST(PlateFriction, SticksBelowFmaxThenAcceleratesByExcessForce) {
   const double dt = 1e-7;
   // Below F_max, along a diagonal: the grain stays exactly at rest.
   std::vector<double> fx = {0.6 * fmax}, fy = {0.6 * fmax};
-  for (int k = 0; k < 1000; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  for (int k = 0; k < 1000; ++k)
+    s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
   EXPECT_EQ(s.store().vx[0], 0.0);
   EXPECT_EQ(s.store().vy[0], 0.0);
   EXPECT_EQ(s.store().x[0], 0.005);
@@ -345,14 +350,16 @@ TEST(PlateFriction, SticksBelowFmaxThenAcceleratesByExcessForce) {
   const double f = 3.0 * fmax;
   fx = {f * 0.6}, fy = {f * 0.8};
   const int steps = 1000;
-  for (int k = 0; k < steps; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  for (int k = 0; k < steps; ++k)
+    s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
   const double v = std::hypot(s.store().vx[0], s.store().vy[0]);
   const double expect = (f - fmax) / m * dt * steps;
   EXPECT_NEAR(v, expect, 1e-9 * expect);
   EXPECT_NEAR(s.store().vy[0] / s.store().vx[0], 0.8 / 0.6, 1e-12);
   // Force removed: friction stops it and it stays stopped (no reversal).
   fx = {0.0}, fy = {0.0};
-  for (int k = 0; k < 3 * steps; ++k) s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
+  for (int k = 0; k < 3 * steps; ++k)
+    s.prepare(), s.compute_forces(), s.kick_drift(dt, fx.data(), fy.data());
   EXPECT_EQ(s.store().vx[0], 0.0);
   EXPECT_EQ(s.store().vy[0], 0.0);
 }
@@ -367,9 +374,10 @@ TEST(Packing, ReachesRhoS0HomogeneousWithSmallOverlap) {
   // About 7 grains per grid cell: Poisson positions would give 0.37; the stratified packing
   // gives about 0.054 on cells of 3 d.
   EXPECT_LT(info.rho_s_fluctuation_interior, 0.07);
-  std::printf("packing: %zu grains, rho_s %.5f, worst overlap %.2e d, fluctuation %.4f (interior %.4f)\n",
-              info.grains, info.rho_s_mean, info.packing.worst_overlap_rel, info.rho_s_fluctuation,
-              info.rho_s_fluctuation_interior);
+  std::printf(
+      "packing: %zu grains, rho_s %.5f, worst overlap %.2e d, fluctuation %.4f (interior %.4f)\n",
+      info.grains, info.rho_s_mean, info.packing.worst_overlap_rel, info.rho_s_fluctuation,
+      info.rho_s_fluctuation_interior);
   // Every grain inside the cell.
   for (std::size_t i = 0; i < info.grains; ++i) {
     const auto& g = sim.grains().store();

@@ -55,7 +55,8 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
 
   const std::string range = error_of("[grains]\nrho_s0 = 0.65\n");
   EXPECT_NE(range.find("bad.toml:2"), std::string::npos) << range;
-  EXPECT_NE(range.find("key 'grains.rho_s0': value 0.650000 out of range"), std::string::npos) << range;
+  EXPECT_NE(range.find("key 'grains.rho_s0': value 0.650000 out of range"), std::string::npos)
+      << range;
   EXPECT_NE(range.find("allowed: a number in (0, 0.55]"), std::string::npos) << range;
 
   const std::string negative = error_of("[gas]\nviscosity = -1\n");
@@ -64,28 +65,33 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
 
   const std::string choice = error_of("[gas]\nsolver = \"magic\"\n");
   EXPECT_NE(choice.find("value \"magic\" not allowed; allowed: one of \"explicit\" \"implicit\""),
-            std::string::npos) << choice;
+            std::string::npos)
+      << choice;
 
   const std::string small = error_of("[cell]\nwidth = 1e-4\n");
   EXPECT_NE(small.find("bad.toml:2: key 'cell.width': the cell"), std::string::npos) << small;
   EXPECT_NE(small.find("too small"), std::string::npos) << small;
 
   const std::string set_nan = error_of("", {"gas.p0=abc"});
-  EXPECT_NE(set_nan.find("--set gas.p0=abc: key 'gas.p0': 'abc' is not a valid value"), std::string::npos)
+  EXPECT_NE(set_nan.find("--set gas.p0=abc: key 'gas.p0': 'abc' is not a valid value"),
+            std::string::npos)
       << set_nan;
   const std::string set_unknown = error_of("", {"gas.nothing=1"});
   EXPECT_NE(set_unknown.find("unknown key 'gas.nothing'"), std::string::npos) << set_unknown;
 
   // Non-ASCII outside comments never reaches toml++ (undefined behaviour there, see the parser).
-  const std::string micro = error_of("[grains]\n# 140 \xc2\xb5m is fine in a comment\ndiameter = 1.4e-4\xc2\xb5\n");
-  EXPECT_NE(micro.find("bad.toml:3: non-ASCII character outside a comment"), std::string::npos) << micro;
+  const std::string micro =
+      error_of("[grains]\n# 140 \xc2\xb5m is fine in a comment\ndiameter = 1.4e-4\xc2\xb5\n");
+  EXPECT_NE(micro.find("bad.toml:3: non-ASCII character outside a comment"), std::string::npos)
+      << micro;
   EXPECT_EQ(error_of("[grains]\n# 140 \xc2\xb5m\ndiameter = 1.4e-4\n"), "");
 
   try {
     load_scene(std::filesystem::path("/nonexistent/scene.toml"), {});
     FAIL() << "a missing file must be refused";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: cannot open"),
+              std::string::npos);
   }
 }
 

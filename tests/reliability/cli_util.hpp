@@ -22,7 +22,9 @@
 namespace af::test {
 namespace fs = std::filesystem;
 
-inline std::string aerofrac_bin() { return AEROFRAC_BIN; }
+inline std::string aerofrac_bin() {
+  return AEROFRAC_BIN;
+}
 
 inline std::string read_file(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -101,12 +103,23 @@ inline Outcome run(const std::vector<std::string>& args, const fs::path& log) {
   return wait_for(spawn(args, log));
 }
 
-// `run` with the tiny coupled scene of these tests: 367 grains, 7 x 7 gas grid, outputs every 149 steps.
-inline std::vector<std::string> tiny(const std::string& end_time, std::vector<std::string> more = {}) {
-  std::vector<std::string> a = {"run", "--set", "cell.width=0.003", "--set", "cell.length=0.003",
-                                "--set", "run.output_interval=1e-5", "--set",
-                                "render.long_side_px=256", "--set", "render.movie=false",
-                                "--set", "run.end_time=" + end_time};
+// `run` with the tiny coupled scene of these tests: 367 grains, 7 x 7 gas grid, outputs every 149
+// steps.
+inline std::vector<std::string> tiny(const std::string& end_time,
+                                     std::vector<std::string> more = {}) {
+  std::vector<std::string> a = {"run",
+                                "--set",
+                                "cell.width=0.003",
+                                "--set",
+                                "cell.length=0.003",
+                                "--set",
+                                "run.output_interval=1e-5",
+                                "--set",
+                                "render.long_side_px=256",
+                                "--set",
+                                "render.movie=false",
+                                "--set",
+                                "run.end_time=" + end_time};
   a.insert(a.end(), more.begin(), more.end());
   return a;
 }

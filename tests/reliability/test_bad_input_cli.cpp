@@ -44,65 +44,122 @@ TEST_P(BadSceneCli, ExitsTwoWithItsMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadSceneCli,
     ::testing::Values(
-        BadScene{"malformed_toml", "[gas\n", {},
+        BadScene{"malformed_toml",
+                 "[gas\n",
+                 {},
                  "bad.toml:1: malformed TOML: Error while parsing table header"},
-        BadScene{"duplicate_key", "[cell]\nwidth = 0.01\nwidth = 0.02\n", {},
+        BadScene{"duplicate_key",
+                 "[cell]\nwidth = 0.01\nwidth = 0.02\n",
+                 {},
                  "bad.toml:3: malformed TOML: Error while parsing key-value pair: cannot redefine"},
-        BadScene{"unknown_key", "[gas]\nviscosty = 1\n", {},
+        BadScene{"unknown_key",
+                 "[gas]\nviscosty = 1\n",
+                 {},
                  "bad.toml:2: unknown key 'gas.viscosty' (see `aerofrac keys` for every key)"},
         BadScene{"unknown_section", "[solver]\nx = 1\n", {}, "unknown key 'solver.x'"},
-        BadScene{"not_a_section", "cell = 3\n", {},
+        BadScene{"not_a_section",
+                 "cell = 3\n",
+                 {},
                  "bad.toml:1: key 'cell': expected a section such as [cell]"},
-        BadScene{"wrong_type_number", "[cell]\nwidth = \"wide\"\n", {},
+        BadScene{"wrong_type_number",
+                 "[cell]\nwidth = \"wide\"\n",
+                 {},
                  "bad.toml:2: key 'cell.width': wrong type, expected a number"},
-        BadScene{"wrong_type_integer", "[gas]\nupdate_interval = 1.5\n", {},
+        BadScene{"wrong_type_integer",
+                 "[gas]\nupdate_interval = 1.5\n",
+                 {},
                  "key 'gas.update_interval': wrong type, expected an integer"},
-        BadScene{"wrong_type_bool", "[plates]\nfriction = 1\n", {},
+        BadScene{"wrong_type_bool",
+                 "[plates]\nfriction = 1\n",
+                 {},
                  "key 'plates.friction': wrong type, expected a boolean"},
-        BadScene{"wrong_type_string", "[grains]\nmode = true\n", {},
+        BadScene{"wrong_type_string",
+                 "[grains]\nmode = true\n",
+                 {},
                  "key 'grains.mode': wrong type, expected a string"},
-        BadScene{"wrong_type_seed", "[run]\nseed = 1.5\n", {},
+        BadScene{"wrong_type_seed",
+                 "[run]\nseed = 1.5\n",
+                 {},
                  "key 'run.seed': wrong type or negative; allowed: a non-negative integer"},
-        BadScene{"choice", "[gas]\nsolver = \"magic\"\n", {},
-                 "key 'gas.solver': value \"magic\" not allowed; allowed: one of \"explicit\" \"implicit\""},
-        BadScene{"zero_gap", "[cell]\ngap = 0\n", {},
-                 "bad.toml:2: key 'cell.gap': value 0.000000 out of range; allowed: a number in (0, 0.1] m"},
-        BadScene{"zero_viscosity", "[gas]\nviscosity = 0.0\n", {},
-                 "key 'gas.viscosity': value 0.000000 out of range; allowed: a number in (0, 1000] Pa s"},
-        BadScene{"negative_diameter", "[grains]\ndiameter = -1e-4\n", {},
+        BadScene{"choice",
+                 "[gas]\nsolver = \"magic\"\n",
+                 {},
+                 "key 'gas.solver': value \"magic\" not allowed; allowed: one of \"explicit\" "
+                 "\"implicit\""},
+        BadScene{"zero_gap",
+                 "[cell]\ngap = 0\n",
+                 {},
+                 "bad.toml:2: key 'cell.gap': value 0.000000 out of range; allowed: a number in "
+                 "(0, 0.1] m"},
+        BadScene{"zero_viscosity",
+                 "[gas]\nviscosity = 0.0\n",
+                 {},
+                 "key 'gas.viscosity': value 0.000000 out of range; allowed: a number in (0, 1000] "
+                 "Pa s"},
+        BadScene{"negative_diameter",
+                 "[grains]\ndiameter = -1e-4\n",
+                 {},
                  "key 'grains.diameter': value -0.000100 out of range"},
-        BadScene{"negative_pressure", "[gas]\ninjection_pressure = -5e4\n", {},
+        BadScene{"negative_pressure",
+                 "[gas]\ninjection_pressure = -5e4\n",
+                 {},
                  "key 'gas.injection_pressure': value -50000.000000 out of range"},
-        BadScene{"negative_end_time", "[run]\nend_time = -1\n", {},
-                 "key 'run.end_time': value -1.000000 out of range; allowed: a number in (0, 1000] s"},
-        BadScene{"negative_checkpoint_interval", "[run]\ncheckpoint_interval = -1\n", {},
+        BadScene{
+            "negative_end_time",
+            "[run]\nend_time = -1\n",
+            {},
+            "key 'run.end_time': value -1.000000 out of range; allowed: a number in (0, 1000] s"},
+        BadScene{"negative_checkpoint_interval",
+                 "[run]\ncheckpoint_interval = -1\n",
+                 {},
                  "key 'run.checkpoint_interval': value -1.000000 out of range"},
         BadScene{"nan", "[gas]\np0 = nan\n", {}, "key 'gas.p0': value nan out of range"},
-        BadScene{"rho_s0_at_rho_s_max", "[grains]\nrho_s0 = 0.6\n", {},
-                 "key 'grains.rho_s0': value 0.600000 out of range; allowed: a number in (0, 0.55]"},
-        BadScene{"rho_s0_above_rho_s_max", "[grains]\nrho_s0 = 0.7\n", {},
+        BadScene{
+            "rho_s0_at_rho_s_max",
+            "[grains]\nrho_s0 = 0.6\n",
+            {},
+            "key 'grains.rho_s0': value 0.600000 out of range; allowed: a number in (0, 0.55]"},
+        BadScene{"rho_s0_above_rho_s_max",
+                 "[grains]\nrho_s0 = 0.7\n",
+                 {},
                  "key 'grains.rho_s0': value 0.700000 out of range"},
-        BadScene{"rho_s0_above_packing_limit", "[grains]\nrho_s0 = 0.56\n", {},
-                 "key 'grains.rho_s0': value 0.560000 out of range; allowed: a number in (0, 0.55]"},
-        BadScene{"cell_too_small_for_a_grain", "[cell]\nwidth = 1e-4\n", {},
+        BadScene{
+            "rho_s0_above_packing_limit",
+            "[grains]\nrho_s0 = 0.56\n",
+            {},
+            "key 'grains.rho_s0': value 0.560000 out of range; allowed: a number in (0, 0.55]"},
+        BadScene{"cell_too_small_for_a_grain",
+                 "[cell]\nwidth = 1e-4\n",
+                 {},
                  "bad.toml:2: key 'cell.width': the cell (0.000100 x 0.020000 m) is too small for "
                  "two of the largest grains"},
-        BadScene{"too_many_grains", "[cell]\nwidth = 10\nlength = 10\n", {},
+        BadScene{"too_many_grains",
+                 "[cell]\nwidth = 10\nlength = 10\n",
+                 {},
                  "key 'cell.width': the scene would hold 4092555679 grains; at most 5e7 fit"},
-        BadScene{"grid_finer_than_a_grain", "[gas]\ndx = 1e-5\n", {},
+        BadScene{"grid_finer_than_a_grain",
+                 "[gas]\ndx = 1e-5\n",
+                 {},
                  "key 'gas.dx': must be at least one mean grain diameter"},
-        BadScene{"set_not_numeric", nullptr, {"gas.p0=abc"},
+        BadScene{"set_not_numeric",
+                 nullptr,
+                 {"gas.p0=abc"},
                  "--set gas.p0=abc: key 'gas.p0': 'abc' is not a valid value"},
-        BadScene{"set_not_numeric_time", nullptr, {"run.end_time=soon"},
+        BadScene{"set_not_numeric_time",
+                 nullptr,
+                 {"run.end_time=soon"},
                  "--set run.end_time=soon: key 'run.end_time': 'soon' is not a valid value"},
-        BadScene{"set_without_value", nullptr, {"gas.p0"},
-                 "--set gas.p0: expected key=value"},
-        BadScene{"set_unknown_key", nullptr, {"gas.nothing=1"},
+        BadScene{"set_without_value", nullptr, {"gas.p0"}, "--set gas.p0: expected key=value"},
+        BadScene{"set_unknown_key",
+                 nullptr,
+                 {"gas.nothing=1"},
                  "--set gas.nothing=1: unknown key 'gas.nothing'"},
-        BadScene{"set_out_of_range", nullptr, {"cell.gap=-1"},
+        BadScene{"set_out_of_range",
+                 nullptr,
+                 {"cell.gap=-1"},
                  "--set cell.gap=-1: key 'cell.gap': value -1.000000 out of range"},
-        BadScene{"missing_scene_file", "missing", {},
-                 "$TMP/missing.toml: cannot open the scene file"}),
+        BadScene{
+            "missing_scene_file", "missing", {}, "$TMP/missing.toml: cannot open the scene file"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // A tiny finished run to refuse things against.
@@ -152,13 +209,16 @@ TEST_F(ResumeRefusals, AnotherFormatVersion) {
   std::string bad = ck;
   bad[8] = 99, bad[9] = bad[10] = bad[11] = 0;
   write_file(run_dir / "checkpoint.bin", bad);
-  expect_refused(resume(), "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 1");
+  expect_refused(resume(),
+                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 1");
 }
 
 TEST_F(ResumeRefusals, AnotherScenesCheckpoint) {
   const fs::path other = tmp / "other";
-  ASSERT_EQ(run(cat(tiny("1.5e-5"), {"--set", "run.seed=2", "--out", other.string()}),
-                tmp / "o.log").code, 0);
+  ASSERT_EQ(
+      run(cat(tiny("1.5e-5"), {"--set", "run.seed=2", "--out", other.string()}), tmp / "o.log")
+          .code,
+      0);
   fs::copy_file(other / "checkpoint.bin", run_dir / "checkpoint.bin",
                 fs::copy_options::overwrite_existing);
   expect_refused(resume(), "checkpoint.bin: the checkpoint is of another scene than");
@@ -180,9 +240,10 @@ TEST_F(ResumeRefusals, CommandLinesThatWouldNotContinueTheSameRun) {
   write_file(tmp / "s.toml", "[run]\nend_time = 1\n");
   expect_refused(cat(resume(), {(tmp / "s.toml").string()}), "give no SCENE file");
   expect_refused(cat(resume(), {"--out", (tmp / "elsewhere").string()}), "give no --out");
-  expect_refused(cat(resume(), {"--set", "run.end_time=1e-5"}),
-                 "run.end_time = 1e-05 s ends before the checkpoint (t = 1.5025e-05 s, step 224): on --resume "
-                 "run.end_time may only grow");
+  expect_refused(
+      cat(resume(), {"--set", "run.end_time=1e-5"}),
+      "run.end_time = 1e-05 s ends before the checkpoint (t = 1.5025e-05 s, step 224): on --resume "
+      "run.end_time may only grow");
   expect_refused(cat(resume(), {"--set", "run.end_time=later"}), "'later' is not a valid value");
 }
 

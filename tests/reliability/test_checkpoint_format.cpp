@@ -72,11 +72,16 @@ TEST(CheckpointFormat, EveryFlippedByteIsRefused) {
       bad[i] = static_cast<char>(bad[i] ^ bit);
       const std::string e = error_of(bad);
       ASSERT_FALSE(e.empty()) << "byte " << i << " flipped was accepted";
-      if (i < 8) EXPECT_NE(e.find("not an aerofrac checkpoint"), std::string::npos) << e;
-      else if (i < 12) EXPECT_NE(e.find("checkpoint format version"), std::string::npos) << e;
-      else if (i < 16) EXPECT_NE(e.find("byte order"), std::string::npos) << e;
-      else if (i < kCheckpointHeaderSize) EXPECT_NE(e.find("header checksum"), std::string::npos) << e;
-      else EXPECT_NE(e.find("corrupt: payload checksum"), std::string::npos) << e;
+      if (i < 8)
+        EXPECT_NE(e.find("not an aerofrac checkpoint"), std::string::npos) << e;
+      else if (i < 12)
+        EXPECT_NE(e.find("checkpoint format version"), std::string::npos) << e;
+      else if (i < 16)
+        EXPECT_NE(e.find("byte order"), std::string::npos) << e;
+      else if (i < kCheckpointHeaderSize)
+        EXPECT_NE(e.find("header checksum"), std::string::npos) << e;
+      else
+        EXPECT_NE(e.find("corrupt: payload checksum"), std::string::npos) << e;
     }
   }
 }
@@ -86,16 +91,18 @@ TEST(CheckpointFormat, EveryTruncationIsRefused) {
   for (std::size_t n = 0; n < good.size(); ++n) {
     const std::string e = error_of(good.substr(0, n));
     ASSERT_FALSE(e.empty()) << n;
-    if (n < 8) EXPECT_NE(e.find("not an aerofrac checkpoint"), std::string::npos) << e;
-    else EXPECT_NE(e.find("truncated"), std::string::npos) << n << ": " << e;
+    if (n < 8)
+      EXPECT_NE(e.find("not an aerofrac checkpoint"), std::string::npos) << e;
+    else
+      EXPECT_NE(e.find("truncated"), std::string::npos) << n << ": " << e;
   }
   EXPECT_NE(error_of(good + "x").find("bytes after the end of the payload"), std::string::npos);
 }
 
 TEST(CheckpointFormat, ForeignFilesAreRefused) {
   for (const std::string& foreign :
-       {std::string(), std::string("[cell]\nwidth = 0.02\n"), std::string("\x89PNG\r\n\x1a\n....", 12),
-        std::string(200, '\0')})
+       {std::string(), std::string("[cell]\nwidth = 0.02\n"),
+        std::string("\x89PNG\r\n\x1a\n....", 12), std::string(200, '\0')})
     EXPECT_NE(error_of(foreign).find("ck.bin: not an aerofrac checkpoint"), std::string::npos);
 }
 
@@ -105,7 +112,8 @@ TEST(CheckpointFormat, AnotherFormatVersionIsRefused) {
   const std::string e = error_of(checkpoint_bytes(h, sample_payload()));
   EXPECT_NE(e.find("checkpoint format version " + std::to_string(kCheckpointVersion + 1) +
                    ", this aerofrac reads version " + std::to_string(kCheckpointVersion)),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
 }
 
 TEST(CheckpointFormat, ReaderChecksEveryBound) {
@@ -135,7 +143,8 @@ TEST(CheckpointFile, WriteReadAndMissing) {
     read_checkpoint(tmp / "none.bin");
     FAIL();
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("none.bin: cannot open the checkpoint"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("none.bin: cannot open the checkpoint"),
+              std::string::npos);
   }
   EXPECT_THROW(read_checkpoint(tmp.path), CheckpointError);  // a folder
 }
@@ -152,8 +161,10 @@ TEST(CheckpointFile, AFailedWriteLeavesThePreviousCheckpoint) {
     write_checkpoint(p, h, std::string(1 << 20, 'x'));
     FAIL() << "a write to a full disk must throw";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("checkpoint.bin.tmp: write failed: No space left on device"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("checkpoint.bin.tmp: write failed: No space left on device"),
+        std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(read_file(p), before);
   EXPECT_FALSE(fs::exists(fs::symlink_status(tmp / "checkpoint.bin.tmp")));

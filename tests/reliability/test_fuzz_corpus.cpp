@@ -30,7 +30,8 @@ void split(const std::string& in, std::string& text, std::vector<std::string>& s
 }
 
 TEST(FuzzCorpus, EveryInputLoadsOrIsASceneError) {
-  const std::filesystem::path dir = std::filesystem::path(AF_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+  const std::filesystem::path dir =
+      std::filesystem::path(AF_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
   ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   int n = 0, ok = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {

@@ -30,7 +30,9 @@ TEST(Resume, ARunToTResumedTo2TEqualsARunTo2T) {
   for (const std::string t : {"2e-5", "2.5e-5"}) {
     const fs::path part = tmp / ("part_" + t);
     ASSERT_EQ(run(cat(tiny(t), {"--dump-fields", "--threads", "2", "--out", part.string()}),
-                  tmp / "a.log").code, 0);
+                  tmp / "a.log")
+                  .code,
+              0);
     const CheckpointHeader h = header_of(part);
     EXPECT_TRUE(h.finished);
     EXPECT_EQ(std::to_string(h.step), summary_value(part, "steps"));
@@ -79,7 +81,8 @@ TEST(Resume, SigintAndSigtermCheckpointStopAndResumeBitwise) {
   EXPECT_EQ(a.code, 130) << a.out;
   EXPECT_NE(a.out.find("SIGINT: stopped at t = "), std::string::npos) << a.out;
   EXPECT_NE(a.out.find("continue with `aerofrac run --resume " + run_dir.string() + "`"),
-            std::string::npos) << a.out;
+            std::string::npos)
+      << a.out;
   CheckpointHeader h = header_of(run_dir);
   EXPECT_FALSE(h.finished);
   EXPECT_GT(h.step, 0);
@@ -99,8 +102,8 @@ TEST(Resume, SigintAndSigtermCheckpointStopAndResumeBitwise) {
   EXPECT_NE(b.out.find("SIGTERM: stopped at t = "), std::string::npos) << b.out;
   EXPECT_GT(header_of(run_dir).step, h.step);
 
-  const Outcome c = run({"run", "--resume", run_dir.string(), "--dump-fields", "--threads", "2"},
-                        tmp / "c.log");
+  const Outcome c =
+      run({"run", "--resume", run_dir.string(), "--dump-fields", "--threads", "2"}, tmp / "c.log");
   ASSERT_EQ(c.code, 0) << c.out;
   expect_same_run(tmp / "full", run_dir);
 }
@@ -122,12 +125,16 @@ TEST(DiskFull, AFailedFrameStopsTheRunWithItsLastCheckpointIntact) {
   const Outcome a = run(args, tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
   // (libpng reports the failed fwrite as "Write Error", without the system's reason.)
-  EXPECT_NE(a.out.find("aerofrac: output failed: " +
-                       (run_dir / "frames" / "density_00003.png.tmp").string() + ": PNG write failed"),
-            std::string::npos) << a.out;
-  EXPECT_NE(a.out.find("the run stopped at t = 2.99828e-05 s (step 447)"), std::string::npos) << a.out;
+  EXPECT_NE(
+      a.out.find("aerofrac: output failed: " +
+                 (run_dir / "frames" / "density_00003.png.tmp").string() + ": PNG write failed"),
+      std::string::npos)
+      << a.out;
+  EXPECT_NE(a.out.find("the run stopped at t = 2.99828e-05 s (step 447)"), std::string::npos)
+      << a.out;
   EXPECT_NE(a.out.find("its last checkpoint (t = "), std::string::npos) << a.out;
-  EXPECT_NE(a.out.find(") is intact in " + (run_dir / "checkpoint.bin").string()), std::string::npos)
+  EXPECT_NE(a.out.find(") is intact in " + (run_dir / "checkpoint.bin").string()),
+            std::string::npos)
       << a.out;
   // The last checkpoint is the one of output 2 (step 298), not later.
   const CheckpointHeader h = header_of(run_dir);
@@ -145,8 +152,8 @@ TEST(DiskFull, AFailedMetricsWriteOnResumeLeavesTheCheckpointAsItWas) {
   ASSERT_EQ(full_run(tmp, "run", "2e-5").code, 0);
   const std::string ck = read_file(run_dir / "checkpoint.bin");
   make_full(run_dir / "metrics.csv.tmp");
-  const Outcome a = run({"run", "--resume", run_dir.string(), "--set", "run.end_time=" + kEnd},
-                        tmp / "a.log");
+  const Outcome a =
+      run({"run", "--resume", run_dir.string(), "--set", "run.end_time=" + kEnd}, tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
   EXPECT_NE(a.out.find("metrics.csv.tmp: write failed: No space left on device"), std::string::npos)
       << a.out;
@@ -164,15 +171,16 @@ TEST(DiskFull, AFailedCheckpointWriteKeepsThePreviousCheckpoint) {
                         tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
   EXPECT_NE(a.out.find("checkpoint.bin.tmp: write failed: No space left on device"),
-            std::string::npos) << a.out;
+            std::string::npos)
+      << a.out;
   EXPECT_NE(a.out.find("its last checkpoint (t = "), std::string::npos) << a.out;
   EXPECT_EQ(read_file(run_dir / "checkpoint.bin"), ck);
   // And a run with no checkpoint yet says so.
   const fs::path fresh = tmp / "fresh";
   make_full(fresh / "checkpoint.bin.tmp");
-  const Outcome b = run(cat(tiny("2e-5"), {"--set", "run.checkpoint_interval=1e-5", "--out",
-                                            fresh.string()}),
-                        tmp / "b.log");
+  const Outcome b =
+      run(cat(tiny("2e-5"), {"--set", "run.checkpoint_interval=1e-5", "--out", fresh.string()}),
+          tmp / "b.log");
   EXPECT_EQ(b.code, 1) << b.out;
   EXPECT_NE(b.out.find("no checkpoint had been written yet"), std::string::npos) << b.out;
   EXPECT_FALSE(fs::exists(fresh / "checkpoint.bin"));
@@ -181,7 +189,8 @@ TEST(DiskFull, AFailedCheckpointWriteKeepsThePreviousCheckpoint) {
 TEST(DiskFull, AnUnwritableOutputFolderIsAClearError) {
   TempDir tmp;
   write_file(tmp / "file", "x");
-  const Outcome a = run(cat(tiny("2e-5"), {"--out", (tmp / "file" / "run").string()}), tmp / "a.log");
+  const Outcome a =
+      run(cat(tiny("2e-5"), {"--out", (tmp / "file" / "run").string()}), tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
   EXPECT_NE(a.out.find("cannot create the run folder"), std::string::npos) << a.out;
 }
@@ -193,7 +202,7 @@ TEST(Checkpoints, WallClockCheckpointsAreWrittenDuringTheRun) {
   // A checkpoint every 30 ms of wall time; the run fails at output 2 (step 298).
   make_full(run_dir / "frames" / "density_00002.png.tmp");
   const Outcome a = run(cat(tiny("2e-5"), {"--set", "run.checkpoint_wall_minutes=0.0005",
-                                            "--dump-fields", "--out", run_dir.string()}),
+                                           "--dump-fields", "--out", run_dir.string()}),
                         tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
   const CheckpointHeader h = header_of(run_dir);
@@ -225,13 +234,16 @@ TEST(Watchdog, AnUnstableRunStopsKeepingTheLastGoodStateWhichResumesToTheCleanRu
   EXPECT_NE(bad.out.find("unstable at t = "), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("(step 447)"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("NaN"), std::string::npos) << bad.out;
-  EXPECT_NE(bad.out.find("step 298) is kept in " + (tmp / "bad" / "checkpoint.bin").string()), std::string::npos)
+  EXPECT_NE(bad.out.find("step 298) is kept in " + (tmp / "bad" / "checkpoint.bin").string()),
+            std::string::npos)
       << bad.out;
   EXPECT_FALSE(fs::exists(tmp / "bad" / "summary.json"));
   const CheckpointHeader h = header_of(tmp / "bad");
   EXPECT_EQ(h.step, 298);
   EXPECT_FALSE(h.finished);
-  const Outcome r = run({"run", "--resume", (tmp / "bad").string(), "--dump-fields", "--threads", "2"}, tmp / "r.log");
+  const Outcome r =
+      run({"run", "--resume", (tmp / "bad").string(), "--dump-fields", "--threads", "2"},
+          tmp / "r.log");
   ASSERT_EQ(r.code, 0) << r.out;
   expect_same_run(tmp / "clean", tmp / "bad");
 }

@@ -20,7 +20,8 @@ SceneDef scene_of(const std::vector<std::string>& extra) {
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 bool same_bits(const Field2D& a, const Field2D& b) {
   return a.nx == b.nx && a.ny == b.ny && same_bits(a.data, b.data);
@@ -101,8 +102,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"explicit", {}},
                       Case{"implicit_every_3", {"gas.solver=implicit", "gas.update_interval=3"}},
                       Case{"linear_sealed", {"gas.mode=linear", "gas.outlet_open=false"}},
-                      Case{"gas_off", {"gas.mode=off"}},
-                      Case{"frozen", {"grains.mode=frozen"}},
+                      Case{"gas_off", {"gas.mode=off"}}, Case{"frozen", {"grains.mode=frozen"}},
                       Case{"no_friction", {"plates.friction=false", "gas.update_interval=4"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
