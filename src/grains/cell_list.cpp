@@ -103,7 +103,6 @@ void NeighborList::build_pairs() {
     for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q)
       if (index[q] > i) {
         pair_i[p] = static_cast<std::uint32_t>(i), pair_j[p] = index[q];
-        pair_damping[p] = damping.empty() ? 0.0 : damping[q];
         slot[q] = p++;
       }
   }

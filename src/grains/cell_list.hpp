@@ -30,17 +30,17 @@ class CellList {
 struct NeighborList {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;
-  std::vector<double> damping;  // per entry: the pair's dashpot coefficient (N s/m)
   // The same pairs once each (i < j), grouped by i in row order: pair p joins pair_i[p] and
   // pair_j[p]; grain i's are [half_offset[i], half_offset[i + 1]). slot[q]: the pair of entry q.
   std::vector<std::uint32_t> half_offset, pair_i, pair_j, slot;
-  std::vector<double> pair_damping;
+  std::vector<double> pair_damping;  // per pair: its dashpot coefficient (N s/m; set by the owner)
   std::vector<std::vector<std::uint32_t>> buffers_;  // build's per-thread scratch
 
   void build(const CellList& cells, const double* x, const double* y, const double* r,
              std::size_t n, double skin);
-  // Fills the half list from the full one (after `damping`); the list is symmetric (the cut-off
-  // test is), so every entry finds its pair. Count, scan, fill: the same for any thread count.
+  // Fills the half list from the full one (pair_damping is sized, not set); the list is symmetric
+  // (the cut-off test is), so every entry finds its pair. Count, scan, fill: the same for any
+  // thread count.
   void build_pairs();
   std::size_t pairs() const { return index.size(); }
 };

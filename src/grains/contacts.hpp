@@ -127,7 +127,6 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   const std::uint32_t* __restrict off = nl.offset.data();
   const std::uint32_t* __restrict idx = nl.index.data();
   const std::uint32_t* __restrict slot = nl.slot.data();
-  const double* __restrict eta = nl.damping.data();
   const std::uint32_t* __restrict hoff = nl.half_offset.data();
   const std::uint32_t* __restrict pi = nl.pair_i.data();
   const std::uint32_t* __restrict pj = nl.pair_j.data();
@@ -196,7 +195,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
             } else {  // j in another thread's share, or in a block that went the own-side way
               double ax, ay, ae;
               pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j],
-                         eta[q], ax, ay, ae);
+                         peta[slot[q]], ax, ay, ae);
               sx += ax, sy += ay, se += ae;
             }
           }
@@ -212,8 +211,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
             const double dx = xi - x[j], dy = yi - y[j], rs = ri + r[j];
             if (dx * dx + dy * dy >= rs * rs) continue;
             double ax, ay, ae;
-            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], eta[q], ax, ay,
-                       ae);
+            pair_force(law, xi, yi, vxi, vyi, ri, x[j], y[j], vx[j], vy[j], r[j], peta[slot[q]], ax,
+                       ay, ae);
             sx += ax, sy += ay, se += ae;
             touching += j > i;
           }

@@ -32,8 +32,8 @@ void GrainSystem::rebuild() {
     cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
   }
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
-  fill_damping();
   nl_.build_pairs();
+  fill_damping();
   pair_.recount = true;
   forces_fresh_ = false;
   max_move2_ = 0.0;
@@ -44,19 +44,19 @@ void GrainSystem::rebuild() {
   ++rebuilds_;
 }
 
-// The dashpot coefficient of every list entry: masses never change, so it is computed once per
-// build instead of a division and a square root per contact and step.
+// The dashpot coefficient of every pair: masses never change, so it is computed once per build
+// instead of a division and a square root per contact and step. Symmetric in i and j (IEEE
+// products and sums commute), so either grain of a pair may use it.
 void GrainSystem::fill_damping() {
-  const std::size_t n = g_.size();
-  nl_.damping.resize(nl_.index.size());
+  const std::size_t np = nl_.pair_i.size();
+  nl_.pair_damping.resize(np);
   std::visit(
       [&](const auto& law) {
 #pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < n; ++i)
-          for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1]; ++q) {
-            const double mi = g_.mass[i], mj = g_.mass[nl_.index[q]];
-            nl_.damping[q] = law.damping_coefficient(mi * mj / (mi + mj));
-          }
+        for (std::size_t p = 0; p < np; ++p) {
+          const double mi = g_.mass[nl_.pair_i[p]], mj = g_.mass[nl_.pair_j[p]];
+          nl_.pair_damping[p] = law.damping_coefficient(mi * mj / (mi + mj));
+        }
       },
       def_.law);
 }
@@ -68,8 +68,8 @@ void GrainSystem::restore_lists(long rebuild_count) {
   const double cell = 2.0 * r_max_ + def_.skin;
   cells_.build(g_.x_ref.data(), g_.y_ref.data(), n, def_.walls.width, def_.walls.length, cell);
   nl_.build(cells_, g_.x_ref.data(), g_.y_ref.data(), g_.radius.data(), n, def_.skin);
-  fill_damping();
   nl_.build_pairs();
+  fill_damping();
   pair_.recount = true;
   forces_fresh_ = false;
   max_move2_ = 0.0;

@@ -195,14 +195,13 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   NeighborList nl;
   nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
   const auto law = SpringDashpot::from_restitution(1e4, 0.5);
-  nl.damping.resize(nl.index.size());
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
-      const double mi = g.mass[i], mj = g.mass[nl.index[q]];
-      nl.damping[q] = law.damping_coefficient(mi * mj / (mi + mj));
-    }
   nl.build_pairs();
   ASSERT_EQ(nl.pair_i.size() * 2, nl.index.size());
+  auto eta = [&](std::size_t i, std::size_t j) {
+    return law.damping_coefficient(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]));
+  };
+  for (std::size_t p = 0; p < nl.pair_i.size(); ++p)
+    nl.pair_damping[p] = eta(nl.pair_j[p], nl.pair_i[p]);  // the other way round: symmetric
   const Walls walls{W, L};
   // The plain loop: i's own evaluation of every entry, in order.
   std::vector<double> ex(n), ey(n), ee(n);
@@ -217,7 +216,7 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
       ++touching;
       const double dist = std::sqrt(d2), inv = 1.0 / dist, nx = dx * inv, ny = dy * inv;
       const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
-      const double fe = law.elastic(rs - dist), f = fe - nl.damping[q] * vn;
+      const double fe = law.elastic(rs - dist), f = fe - eta(i, j) * vn;
       sx += f * nx, sy += f * ny, se += fe;
     }
     walls.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
