@@ -25,33 +25,35 @@ struct PairScratch {
 };
 
 // The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
-// part; zeros for a pair apart. Evaluated from j's side it gives exactly minus that force and the
-// same elastic part: IEEE a - b = -(b - a), and every other operand is symmetric in i and j (the
-// squares, r_i + r_j, the pair's dashpot coefficient). That lets each pair be computed once.
+// part, zeros for a pair apart; returns whether they touch. Branch-free, so that the pair pass
+// vectorises it (callers in scalar loops test the distance first). Evaluated from j's side it
+// gives exactly minus that force and the same elastic part: IEEE a - b = -(b - a), and every
+// other operand is symmetric in i and j (the squares, r_i + r_j, the pair's dashpot
+// coefficient). That lets each pair be computed once.
 template <class Law>
-inline void pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri,
+inline bool pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri,
                        double xj, double yj, double vxj, double vyj, double rj, double eta,
                        double& fx, double& fy, double& fe) {
   const double dx = xi - xj, dy = yi - yj;
   const double rs = ri + rj;
   const double d2 = dx * dx + dy * dy;
-  if (d2 >= rs * rs) {
-    fx = fy = fe = 0.0;
-    return;
-  }
+  const bool touch = d2 < rs * rs;
   const double dist = std::sqrt(d2);
   const double inv = 1.0 / dist;
   const double nx = dx * inv, ny = dy * inv;
   const double vn = (vxi - vxj) * nx + (vyi - vyj) * ny;
-  fe = law.elastic(rs - dist);
-  const double f = fe - eta * vn;
-  fx = f * nx;
-  fy = f * ny;
+  const double e = law.elastic(rs - dist);
+  const double f = e - eta * vn;
+  const double ax = f * nx, ay = f * ny;
+  fx = touch ? ax : 0.0;
+  fy = touch ? ay : 0.0;
+  fe = touch ? e : 0.0;
+  return touch;
 }
 
-// The pair pass over pairs [p0, p1) of the half list: every lane does the IEEE operations of
-// pair_force, a pair apart is masked to zero (no branch: about a third of a dense packing's
-// listed pairs do not touch, in no predictable order); returns the touching count if Count. Its own
+// The pair pass over pairs [p0, p1) of the half list: pair_force in every lane, a pair apart
+// masked to zero (no branch: about a third of a dense packing's listed pairs do not touch, in no
+// predictable order); returns the touching count if Count. Its own
 // function with plain restrict pointers so that the compiler vectorises it (gathers with
 // -march=native); vector square roots and divisions are correctly rounded too, so the result does
 // not depend on the vector width.
@@ -64,24 +66,10 @@ template <bool Count, class Law>
                                           const double* __restrict r, const double* __restrict peta,
                                           const Law law, double* __restrict px,
                                           double* __restrict py, double* __restrict pe) {
-  // One pair; returns whether it touches.
   auto pair = [&](std::uint32_t p) {
     const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double rs = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy;
-    const bool touch = d2 < rs * rs;
-    const double dist = std::sqrt(d2);
-    const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;
-    const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
-    const double fe = law.elastic(rs - dist);
-    const double f = fe - peta[p] * vn;
-    const double ax = f * nx, ay = f * ny;
-    px[p] = touch ? ax : 0.0;
-    py[p] = touch ? ay : 0.0;
-    pe[p] = touch ? fe : 0.0;
-    return touch;
+    return pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], peta[p],
+                      px[p], py[p], pe[p]);
   };
   std::uint32_t touching = 0;
   // Counting costs the vector loop a tenth: only when asked (the first pass after a list build).
