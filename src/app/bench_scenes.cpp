@@ -76,7 +76,6 @@ BenchScene read_lammps_dense(const std::string& path) {
       continue;
     }
     if (line.rfind("Velocities", 0) == 0) {
-      std::vector<long> order(ids.size());
       std::unordered_map<long, std::size_t> at;
       for (std::size_t i = 0; i < ids.size(); ++i) at[ids[i]] = i;
       for (long i = 0; i < n;) {

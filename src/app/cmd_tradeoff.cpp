@@ -296,6 +296,13 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
       seeds.push_back(a->seeds == 1 ? s0.run.seed : static_cast<std::uint64_t>(k));
     std::vector<Row> rows;
     std::vector<RunData> ref_runs;  // the reference of each seed
+    // The reference's ensemble means, made once with its rung: the bias of every rung is against
+    // them.
+    std::vector<double> ref_tip_mean, ref_prof_mean;
+    auto accumulate = [&](std::vector<double>& sum, const std::vector<double>& v) {
+      if (sum.empty()) sum.assign(v.size(), 0.0);
+      for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i) sum[i] += v[i] / seeds.size();
+    };
     for (const Rung& rung : ladder()) {
       if (!a->only.empty() && rung.name != "reference" &&
           std::find(a->only.begin(), a->only.end(), rung.name) == a->only.end())
@@ -304,7 +311,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
       r.rung = rung;
       bool failed = false;
       double e_tip = 0, e_p = 0, e_rho = 0;
-      std::vector<double> tip_mean, ref_tip_mean, prof_mean, ref_prof_mean;
+      std::vector<double> tip_mean, prof_mean;
       r.balance = 0;
       for (std::size_t si = 0; si < seeds.size() && !failed; ++si) {
         std::vector<std::string> sets = base;
@@ -352,14 +359,10 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
         compare(run, ref, et, ep, er, bal);
         e_tip += et / seeds.size(), e_p += ep / seeds.size(), e_rho += er / seeds.size();
         r.balance = std::max(r.balance, bal);
-        auto accumulate = [&](std::vector<double>& sum, const std::vector<double>& v) {
-          if (sum.empty()) sum.assign(v.size(), 0.0);
-          for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i)
-            sum[i] += v[i] / seeds.size();
-        };
-        accumulate(tip_mean, tip_on(run, ref)), accumulate(ref_tip_mean, ref.m.tip);
-        accumulate(prof_mean, profile_on(run, ref)),
-            accumulate(ref_prof_mean, profile_on(ref, ref));
+        accumulate(tip_mean, tip_on(run, ref));
+        accumulate(prof_mean, profile_on(run, ref));
+        if (rung.name == "reference")
+          accumulate(ref_tip_mean, ref.m.tip), accumulate(ref_prof_mean, profile_on(ref, ref));
       }
       if (failed) continue;
       r.wall /= seeds.size(), r.steps /= seeds.size();
