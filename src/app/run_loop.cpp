@@ -172,7 +172,7 @@ std::string encode(const Simulation::State& s, const LoopState& l) {
   const StepTimers& tm = s.timers;
   for (double v : {tm.neighbors, tm.contacts, tm.deposit, tm.gas, tm.interpolation, tm.integration})
     w.put(v);
-  w.put(s.t), w.put<std::int64_t>(s.steps);
+  w.put(s.t), w.put<std::int64_t>(s.steps), w.put<std::int64_t>(s.gas_until);
   w.tag("LOOP");
   w.put(l.output_index), w.put(l.next_output), w.put(l.last_output_step);
   w.put(l.tip), w.put(l.mass0), w.put(l.wall_s);
@@ -205,6 +205,7 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
        {&tm.neighbors, &tm.contacts, &tm.deposit, &tm.gas, &tm.interpolation, &tm.integration})
     *v = r.get<double>();
   s.t = r.get<double>(), s.steps = r.get<std::int64_t>();
+  s.gas_until = r.get<std::int64_t>();
   r.expect_tag("LOOP");
   l.output_index = r.get<std::int32_t>(), l.next_output = r.get<std::int64_t>();
   l.last_output_step = r.get<std::int64_t>();
@@ -478,6 +479,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   const char* nan_env = std::getenv("AEROFRAC_TEST_NAN_AT_STEP");
   const long nan_step = nan_env ? std::atol(nan_env) : -1;
   while (sim.steps() < total_steps) {
+    sim.set_gas_sync_step(std::min<long>(ls.next_output, total_steps));
     sim.step();
     if (sim.steps() == nan_step && sim.grains().store().size() > 0)
       sim.grains().store().vx[0] = NAN;

@@ -207,21 +207,24 @@ void Simulation::step() {
       for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = 2.0 / 3.0 * M_PI * r[i] * r[i] * h;
     }
   }
-  // 1-3. The gas, every n_gas grain steps: deposit, advance P over n_gas dt, grad P on the grid.
-  const int n_gas = scene_.gas.update_interval;
+  // 1-3. The gas, once per window of n_gas grain steps (shorter where an output or the end
+  // comes first): deposit, advance P over the window, grad P on the grid at its end.
   bool new_gradient = false;
-  if (gas_ && steps_ % n_gas == 0) {
+  if (gas_ && steps_ >= gas_until_) {
+    const long window =
+        std::max(1L, std::min<long>(scene_.gas.update_interval, gas_sync_ - steps_));
+    gas_until_ = steps_ + window;
     if (grains_move_) {
       Stopwatch sw{timers_.deposit};
       deposit_medium();
     }
     Stopwatch sw{timers_.gas};
-    const GasStepStats st = gas_->advance(medium_, t_, n_gas * dt);
+    const GasStepStats st = gas_->advance(medium_, t_, static_cast<double>(window) * dt);
     counters_.updates += 1;
     counters_.substeps += st.substeps;
     counters_.iterations += st.iterations;
     counters_.max_residual = std::max(counters_.max_residual, st.residual);
-    if (grains_move_) gas_->gradient(gx_, gy_, t_ + n_gas * dt);
+    if (grains_move_) gas_->gradient(gx_, gy_, t_ + static_cast<double>(window) * dt);
     new_gradient = true;
   }
   if (grains_move_) {
@@ -284,6 +287,7 @@ Simulation::State Simulation::snapshot() const {
   s.timers = timers_;
   s.t = t_;
   s.steps = steps_;
+  s.gas_until = gas_until_;
   return s;
 }
 
@@ -321,6 +325,8 @@ void Simulation::restore(const State& s) {
       bad("the fluid forces of the state have the wrong length");
   }
   if (s.steps < 0) bad("negative step count");
+  if (gas_ && (s.gas_until < s.steps || s.gas_until > s.steps + scene_.gas.update_interval))
+    bad("the gas window of the state does not fit its step and gas.update_interval");
 
   grains_.store() = g;
   grains_.restore_lists(s.rebuilds);
@@ -332,6 +338,7 @@ void Simulation::restore(const State& s) {
   timers_ = s.timers;
   t_ = s.t;
   steps_ = s.steps;
+  gas_until_ = s.gas_until;
 }
 
 }  // namespace af

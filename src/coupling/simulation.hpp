@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -43,6 +44,10 @@ class Simulation {
 
   // One grain step (or, with grains frozen, one gas step of the same dt).
   void step();
+  // The gas is advanced in windows of gas.update_interval grain steps, each at its first step;
+  // no window may reach past `step` (the next output or the end), so that at an output the gas
+  // is at the grains' time, never ahead of it. Default: no limit.
+  void set_gas_sync_step(long step) { gas_sync_ = step; }
 
   double time() const { return t_; }
   long steps() const { return steps_; }
@@ -105,6 +110,7 @@ class Simulation {
     StepTimers timers;
     double t = 0.0;
     long steps = 0;
+    long gas_until = 0;  // the step the current gas window ends at
   };
   State snapshot() const;
   // Throws std::invalid_argument when the state does not fit this simulation (another grain
@@ -130,6 +136,8 @@ class Simulation {
   GasCounters counters_;
   double t_ = 0.0;
   long steps_ = 0;
+  long gas_until_ = 0;                                // the current gas window ends at this step
+  long gas_sync_ = std::numeric_limits<long>::max();  // no window reaches past this step
 };
 
 }  // namespace af

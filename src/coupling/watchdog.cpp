@@ -1,5 +1,6 @@
 #include "coupling/watchdog.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,6 +19,8 @@ Watchdog::Watchdog(const Simulation& sim, WatchdogLimits limits) : lim_(limits) 
   const GrainSystem& gs = sim.grains();
   e0_ = gs.kinetic_energy() + gs.elastic_energy();
   mass_in0_ = sim.gas() ? sim.gas()->mass_in() : 0.0;
+  if (const PressureField* gas = sim.gas())
+    mass0_ = gas->gas_mass() - gas->mass_in() + gas->mass_out();
   const SceneDef& s = sim.scene();
   floor_ = 1e-9 * s.gas.p0 * s.cell.width * s.cell.length * s.cell.gap;
 }
@@ -72,6 +75,55 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     if (!std::isfinite(gas->gas_mass())) {
       r.problem = "the gas mass is NaN or Inf";
       return r;
+    }
+    // Bounds of the pressure: the inlet's range over the ramp (P0 to P0 + P_I) and the outlet,
+    // widened by the pores' compression where grains move (WatchdogLimits).
+    const double p0 = s.gas.p0, p_top = p0 + s.gas.injection_pressure;
+    double lo = std::min(p0, gas->boundary().inlet_pressure(sim.time())), hi = p_top;
+    if (sim.grains_move()) {
+      lo *= 1.0 - kRhoSMax, hi /= 1.0 - kRhoSMax;
+    } else {
+      lo -= lim_.pressure_slack * p_top, hi += lim_.pressure_slack * p_top;
+    }
+    for (int j = 0; j < p.ny; ++j)
+      for (int i = 0; i < p.nx; ++i) {
+        const double v = p.data[static_cast<std::size_t>(j) * p.nx + i];
+        if (v < lo || v > hi) {
+          r.problem = "the gas pressure is " + num(v) + " Pa in grid cell (" + std::to_string(i) +
+                      ", " + std::to_string(j) + "), outside the range the boundaries and the " +
+                      "packing allow (" + num(lo) + " to " + num(hi) +
+                      " Pa): the gas step overshoots; lower gas.update_interval, or use "
+                      "gas.theta = 1";
+          return r;
+        }
+      }
+    const double mass = gas->gas_mass(), in = gas->mass_in(), out = gas->mass_out();
+    const double err = std::abs(mass - (mass0_ + in - out));
+    const double scale = std::abs(mass) + std::abs(in) + std::abs(out);
+    double rel = lim_.mass_balance_floor;
+    if (s.gas.solver == "implicit")
+      rel += s.gas.tolerance * std::sqrt(static_cast<double>(p.size())) *
+             static_cast<double>(std::max(1L, sim.steps()));
+    if (!(err <= rel * scale)) {
+      r.problem = "the gas mass balance is off by " + num(err / scale) +
+                  " of the gas handled (mass + in + out; the limit is " + num(rel) +
+                  "): the gas solve lost or made gas; lower gas.tolerance";
+      return r;
+    }
+  }
+  {
+    const Field2D& rs = sim.medium().rho_s;
+    const double hi = kRhoSMax * (1.0 + lim_.rho_s_slack);
+    for (std::size_t c = 0; c < rs.data.size(); ++c) {
+      const double v = rs.data[c];
+      if (!(v >= 0.0 && v <= hi)) {
+        r.problem = "the solid fraction is " + num(v) + " in grid cell (" +
+                    std::to_string(c % rs.nx) + ", " + std::to_string(c / rs.nx) +
+                    "), outside [0, " + num(hi) + "] (rho_s_max " + num(kRhoSMax) + " + " +
+                    num(100.0 * lim_.rho_s_slack) +
+                    "%): grains are piling through each other; raise grains.stiffness";
+        return r;
+      }
     }
   }
   const GrainSystem& gs = sim.grains();

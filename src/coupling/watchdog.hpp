@@ -22,6 +22,23 @@ struct WatchdogLimits {
   // the outlet pressure, mass_in ln((P0 + P_I) / P0), plus P_I W L h (the pressure gradient's
   // force on the packing, at most about P_I W h, over the cell's length).
   double energy_factor = 2.0;
+  // Gas pressure. With the grains frozen, diffusion alone moves the gas and keeps P between its
+  // boundary values (a maximum principle both solvers keep): P within
+  // [min(P0, inlet), P0 + P_I] +- this fraction of P0 + P_I, rounding and solver tolerance
+  // only. A scheme that overshoots leaves it by far (Crank-Nicolson at 30x its limit: +67%).
+  double pressure_slack = 1e-6;
+  // With moving grains the pores also compress and expand the gas (P = q / phi with the gas
+  // content q held while phi changes): a slow gas (mu = 1 Pa s) was measured at 0.85 P0 where
+  // grains opened the packing. The bound is then the widest such change, phi between
+  // 1 - rho_s_max and 1: P within [min(P0, inlet) (1 - rho_s_max), (P0 + P_I) / (1 - rho_s_max)].
+  // Solid fraction on the gas grid: within [0, rho_s_max (1 + f)]. Hexagonal packing is 0.60;
+  // the overlaps of loaded contacts and the grid's averaging lift a cell a little above it.
+  double rho_s_slack = 0.10;
+  // Gas mass balance, |mass - (mass0 + in - out)| relative to mass + in + out: conservative
+  // fluxes keep it at rounding level with the explicit solver (1e-14 measured), below this
+  // floor; the implicit solver leaves each update's residual (gas.tolerance, relative), so its
+  // bound adds gas.tolerance x sqrt(cells) per step (a 3e6 Pa run reached 3e-8 in 245 steps).
+  double mass_balance_floor = 1e-9;
 };
 
 // What the check found; ok() when nothing is wrong.
@@ -36,8 +53,9 @@ class Watchdog {
   // or after restoring a checkpoint).
   explicit Watchdog(const Simulation& sim, WatchdogLimits limits = {});
 
-  // Checks NaN/Inf in grain positions, velocities and forces and in the gas pressure, pressure
-  // not positive, grain centres outside the cell, the overlap limit and the energy bound.
+  // Checks NaN/Inf in grain positions, velocities and forces and in the gas pressure, the
+  // pressure bounds, the solid fraction bounds, the gas mass balance, grain centres outside the
+  // cell, the overlap limit and the energy bound.
   HealthReport inspect(const Simulation& sim) const;
   // inspect(), throwing WatchdogError with the message "unstable at t = ..., step ...: <problem>".
   void check(const Simulation& sim) const;
@@ -50,6 +68,7 @@ class Watchdog {
   WatchdogLimits lim_;
   double e0_ = 0.0;        // J, kinetic + elastic at construction
   double mass_in0_ = 0.0;  // Pa m^3, gas mass in at construction
+  double mass0_ = 0.0;     // Pa m^3, gas mass balance at construction: mass - in + out
   double floor_ = 0.0;     // J, absolute slack: 1e-9 P0 W L h
 };
 

@@ -28,8 +28,33 @@ class ImplicitSolver final : public PressureField {
         tol_(tol),
         a_(static_cast<Eigen::Index>(nx) * ny, static_cast<Eigen::Index>(nx) * ny) {}
 
+  // Crank-Nicolson (theta < 1) is not L-stable: a step far beyond the diffusion time of a cell
+  // overshoots (a long gas step gave 5e5 Pa against a 3e5 Pa inlet). Its explicit half keeps
+  // every coefficient non-negative, and so the scheme free of new extrema, while
+  // (1 - theta) dt <= the explicit limit; the update is cut into that many theta steps. At
+  // theta = 1 (the default) this is one step, as before.
   GasStepStats advance(const MediumFields& m, double t, double dt) override {
     take_medium(m.rho_s);
+    long parts = 1;
+    if (theta_ < 1.0) {
+      const double limit = explicit_limit(m);
+      const double need = (1.0 - theta_) * dt / limit;
+      if (need > 1.0) parts = static_cast<long>(std::min(std::ceil(need), 1e7));
+    }
+    GasStepStats total;
+    for (long k = 0; k < parts; ++k) {
+      const double t0 = t + dt * static_cast<double>(k) / static_cast<double>(parts);
+      const double t1 = t + dt * static_cast<double>(k + 1) / static_cast<double>(parts);
+      const GasStepStats st = theta_step(m, t0, parts == 1 ? dt : t1 - t0);
+      total.substeps += st.substeps;
+      total.iterations += st.iterations;
+      total.residual = std::max(total.residual, st.residual);
+    }
+    return total;
+  }
+
+ private:
+  GasStepStats theta_step(const MediumFields& m, double t, double dt) {
     const int nx = nx_, ny = ny_;
     const std::size_t n = p_.size();
     const double p_in0 = bc_.inlet_pressure(t), p_in1 = bc_.inlet_pressure(t + dt);
@@ -100,7 +125,6 @@ class ImplicitSolver final : public PressureField {
     return {1, static_cast<int>(cg_.iterations()), cg_.error()};
   }
 
- private:
   double theta_, tol_;
   Matrix a_;
   Eigen::ConjugateGradient<

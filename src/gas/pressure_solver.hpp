@@ -12,7 +12,7 @@ namespace af {
 inline constexpr int kParallelCells = 16384;
 
 struct GasStepStats {
-  int substeps = 0;     // explicit sub-steps taken
+  int substeps = 0;     // sub-steps taken (explicit; implicit at theta < 1)
   int iterations = 0;   // implicit solver iterations
   double residual = 0;  // implicit relative residual reached
 };

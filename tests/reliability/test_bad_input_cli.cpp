@@ -210,7 +210,7 @@ TEST_F(ResumeRefusals, AnotherFormatVersion) {
   bad[8] = 99, bad[9] = bad[10] = bad[11] = 0;
   write_file(run_dir / "checkpoint.bin", bad);
   expect_refused(resume(),
-                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 1");
+                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 2");
 }
 
 TEST_F(ResumeRefusals, AnotherScenesCheckpoint) {
