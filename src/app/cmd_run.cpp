@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <new>
 #include <optional>
 
 #include "app/commands.hpp"
@@ -103,6 +104,14 @@ void register_run_command(CLI::App& app, int& exit_code) {
       exit_code = 2;
     } catch (const IoError& e) {
       std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
+      exit_code = 1;
+    } catch (const std::bad_alloc&) {
+      // The preflight's estimate passed, but the machine (or ulimit -v) gave no more later.
+      std::fprintf(stderr,
+                   "aerofrac: out of memory: the machine gave this run no more; a checkpoint "
+                   "written before (%s) is intact: free memory and continue with `aerofrac run "
+                   "--resume %s`\n",
+                   (opt.out_dir / "checkpoint.bin").c_str(), opt.out_dir.c_str());
       exit_code = 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "analysis/finger_analysis.hpp"
+#include "app/preflight.hpp"
 #include "core/hash.hpp"
 #include "core/parallel.hpp"
 #include "coupling/simulation.hpp"
@@ -225,6 +226,7 @@ bool resume_may_change(const std::string& key) {
 }
 
 RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
+  preflight(scene);  // memory and frame layout, before anything is written
   const std::string scene_text = resolved_scene_toml(scene);
   const fs::path ck_path = opt.out_dir / "checkpoint.bin";
   const std::uint64_t shash = scene_hash(scene);

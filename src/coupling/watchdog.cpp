@@ -113,15 +113,16 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
   }
   {
     const Field2D& rs = sim.medium().rho_s;
-    const double hi = kRhoSMax * (1.0 + lim_.rho_s_slack);
+    const double dr = s.grains.diameter / std::min(rs.dx, rs.dy);
+    const double hi = 2.0 / 3.0 * (1.0 + lim_.rho_s_noise * dr * dr);
     for (std::size_t c = 0; c < rs.data.size(); ++c) {
       const double v = rs.data[c];
       if (!(v >= 0.0 && v <= hi)) {
         r.problem = "the solid fraction is " + num(v) + " in grid cell (" +
                     std::to_string(c % rs.nx) + ", " + std::to_string(c / rs.nx) +
-                    "), outside [0, " + num(hi) + "] (rho_s_max " + num(kRhoSMax) + " + " +
-                    num(100.0 * lim_.rho_s_slack) +
-                    "%): grains are piling through each other; raise grains.stiffness";
+                    "), outside [0, " + num(hi) +
+                    "] (more solid than the cell holds, beyond the deposit's noise): grains are "
+                    "piling through each other; raise grains.stiffness";
         return r;
       }
     }

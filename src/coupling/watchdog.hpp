@@ -31,9 +31,10 @@ struct WatchdogLimits {
   // content q held while phi changes): a slow gas (mu = 1 Pa s) was measured at 0.85 P0 where
   // grains opened the packing. The bound is then the widest such change, phi between
   // 1 - rho_s_max and 1: P within [min(P0, inlet) (1 - rho_s_max), (P0 + P_I) / (1 - rho_s_max)].
-  // Solid fraction on the gas grid: within [0, rho_s_max (1 + f)]. Hexagonal packing is 0.60;
-  // the overlaps of loaded contacts and the grid's averaging lift a cell a little above it.
-  double rho_s_slack = 0.10;
+  // Solid fraction on the gas grid: at most 2/3 (an area fraction of one: the cell all solid)
+  // times 1 + f (d / dx)^2, the deposit's sampling noise: a cell averages about (dx / d)^2
+  // grains (measured: 0.661 at rho_s0 = 0.42 on a grid of dx = d, 0.47 at dx = 3 d).
+  double rho_s_noise = 0.5;
   // Gas mass balance, |mass - (mass0 + in - out)| relative to mass + in + out: conservative
   // fluxes keep it at rounding level with the explicit solver (1e-14 measured), below this
   // floor; the implicit solver leaves each update's residual (gas.tolerance, relative), so its

@@ -133,10 +133,11 @@ FrameLayout frame_layout(double width_m, double length_m, int long_side_px) {
     plot_w = px(plot_h * width_m / length_m);
   }
   if (plot_w < 8 || plot_h < 8)
-    throw std::invalid_argument("frame_layout: " + std::to_string(long_side_px) +
-                                " px on the long side is too small for this cell's frame: "
-                                "the axes, labels and colour bar need about 160 px (256 px or "
-                                "more reads well)");
+    throw std::invalid_argument(
+        "frame_layout: at " + std::to_string(long_side_px) + " px on the long side the plot of " +
+        "this cell would be " + std::to_string(plot_w) + " x " + std::to_string(plot_h) +
+        " px (at least 8 x 8 needed; the axes, labels and colour bar take about 160 px, and " +
+        "256 px or more reads well)");
   l.width = left + plot_w + right;
   l.height = top + plot_h + bottom;
   l.width += l.width % 2;

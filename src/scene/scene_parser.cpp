@@ -240,9 +240,18 @@ void validate(const SceneDef& d, const Origins& o) {
   }
   const double n_grains = (1.5 * d.grains.rho_s0) * d.cell.width * d.cell.length /
                           (M_PI * 0.25 * d.grains.diameter * d.grains.diameter);
-  if (n_grains > 5.0e7)
+  // Whether they fit in memory is the run's preflight to say (it knows the machine); here only
+  // what no machine can run: no grain at all (dt would follow from no contact), or more than
+  // the grain ids count.
+  if (n_grains < 1.0)
+    bad("grains.rho_s0", "the " + std::to_string(d.cell.width) + " x " +
+                             std::to_string(d.cell.length) +
+                             " m cell holds no grain at this solid "
+                             "fraction and diameter (expected " +
+                             std::to_string(n_grains) + ")");
+  if (n_grains > 4.0e9)
     bad("cell.width", "the scene would hold " + std::to_string(static_cast<long long>(n_grains)) +
-                          " grains; at most 5e7 fit in memory here");
+                          " grains; grain ids count to 4e9");
 }
 
 SceneDef finish(SceneDef def, Origins& origins, const std::vector<std::string>& overrides) {

@@ -1,5 +1,5 @@
 // The watchdog: a healthy run passes; NaN, a grain outside the cell, a deep overlap, energy
-// from nowhere, a pressure outside its bounds, a solid fraction above the densest packing and
+// from nowhere, a pressure outside its bounds, more solid in a cell than it holds and
 // a gas mass balance gone off are each caught with a message saying what broke. And the two
 // gas-step defects the bounds exposed (issue M items 6 and 7) stay fixed.
 #include <gtest/gtest.h>
@@ -141,15 +141,15 @@ TEST(Watchdog, CatchesGasMadeFromNothing) {
   EXPECT_NE(m.find("gas mass balance is off"), std::string::npos) << m;
 }
 
-TEST(Watchdog, CatchesASolidFractionAboveTheDensestPacking) {
+TEST(Watchdog, CatchesMoreSolidThanTheCellHolds) {
   Simulation sim(small_scene({"gas.mode=\"off\""}));
   Watchdog dog(sim);
   EXPECT_EQ(problem_after(sim, dog), "");
   Simulation::State s = sim.snapshot();
-  s.medium.rho_s.data[2] = 0.7;
+  s.medium.rho_s.data[2] = 0.75;
   sim.restore(s);
   const std::string m = problem_after(sim, dog);
-  EXPECT_NE(m.find("the solid fraction is 0.7 in grid cell (2, 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("the solid fraction is 0.75 in grid cell (2, 0)"), std::string::npos) << m;
 }
 
 // Issue M item 6: Crank-Nicolson over a gas step 30x its positivity limit reached 5e5 Pa with
