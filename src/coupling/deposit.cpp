@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "gas/pressure_solver.hpp"
+
 namespace af {
 
 void Depositor::deposit(const double* x, const double* y, const double* vx, const double* vy,
@@ -49,6 +51,7 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
   }
   const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
   const bool vel = ux && uy;
+  const bool smooth = !kernel_.identity();
 #pragma omp parallel
   {
     std::vector<double> v(nx), px(nx), py(nx);
@@ -75,12 +78,27 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = rho_s.index(i, j);
         rho_s.data[c] = v[i] * inv_cell;
-        if (vel) {
+        if (vel && smooth) {  // momentum densities, divided after the kernel
+          ux->data[c] = px[i] * inv_cell;
+          uy->data[c] = py[i] * inv_cell;
+        } else if (vel) {
           ux->data[c] = v[i] > 0.0 ? px[i] / v[i] : 0.0;
           uy->data[c] = v[i] > 0.0 ? py[i] / v[i] : 0.0;
         }
       }
     }
+  }
+  if (!smooth) return;
+  kernel_.apply(rho_s);
+  if (!vel) return;
+  kernel_.apply(*ux);
+  kernel_.apply(*uy);
+  const std::size_t cells = rho_s.data.size();
+#pragma omp parallel for schedule(static) if (cells >= kParallelCells)
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double r = rho_s.data[c];
+    ux->data[c] = r > 0.0 ? ux->data[c] / r : 0.0;
+    uy->data[c] = r > 0.0 ? uy->data[c] / r : 0.0;
   }
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // coupling/ joins grains/ and gas/; it may include core/, grains/, gas/ and scene/.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/field2d.hpp"
+#include "coupling/kernel_filter.hpp"
 
 namespace af {
 
@@ -42,13 +44,19 @@ inline CicStencil cic_stencil(double x, double y, const Field2D& grid) {
 // per-thread counts scanned row by row, so the same bins as a serial fill), and each
 // grid row sums, in that order, the grains of the two bins that reach it. One thread owns a row,
 // so no two threads write one cell and the sums do not depend on the thread count.
+//
+// With a kernel wider than the grid (KernelFilter), the volume and the momentum are deposited,
+// smoothed by the kernel, and only then divided: u = F(momentum) / F(volume).
 class Depositor {
  public:
   void deposit(const double* x, const double* y, const double* vx, const double* vy,
                const double* volume, std::size_t n, double gap, Field2D& rho_s, Field2D* ux,
                Field2D* uy);
+  void set_kernel(KernelFilter k) { kernel_ = std::move(k); }
+  const KernelFilter& kernel() const { return kernel_; }
 
  private:
+  KernelFilter kernel_;
   std::vector<std::uint32_t> start_, members_, counts_;
   std::vector<CicStencil> stencil_;
 };

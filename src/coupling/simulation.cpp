@@ -112,6 +112,9 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   medium_.rho_s = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
   medium_.ux = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
   medium_.uy = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
+  // The averaging kernel: W / dx cells of the grid as asked for (1 = cloud-in-cell alone).
+  info_.kernel_width = kernel_width(scene_);
+  depositor_.set_kernel(KernelFilter(info_.kernel_width / dx));
   grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
   volume_ = grains_.store().radius;
   for (auto& v : volume_) v = 2.0 / 3.0 * M_PI * v * v * h;
@@ -171,6 +174,10 @@ void Simulation::update_acceleration() {
     ax_[c] = gx_.data[c] * inv;
     ay_[c] = gy_.data[c] * inv;
   }
+  // The kernel's transpose is itself: smoothing grad P / rho_s with it before the cloud-in-cell
+  // interpolation makes grid to grain the exact transpose of the deposit.
+  depositor_.kernel().apply(ax_, rs.nx, rs.ny);
+  depositor_.kernel().apply(ay_, rs.nx, rs.ny);
 }
 
 // Grid to grain: F_f = -V grad P / rho_s interpolated with the deposit's own weights, so that

@@ -27,6 +27,7 @@ struct SimulationInfo {
   int nx = 0, ny = 0;                       // gas grid
   double dx = 0.0, dy = 0.0;                // m
   double grain_a = 0.0;                     // m, <r^3>/<r^2>
+  double kernel_width = 0.0;                // m, half-width W of the coupling's averaging
 };
 
 // Wall-clock seconds spent in each part of the coupled step since the start.

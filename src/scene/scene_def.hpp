@@ -44,8 +44,12 @@ struct GasDef {
   double injection_pressure = 2.0e5;  // Pa, P_I above P0 at the inlet (paper runs 0.5..3.0e5)
   double ramp_time = 1.0e-4;          // s, linear ramp of the inlet overpressure (choice)
   double viscosity = 18.0e-3;         // Pa s, mu (paper; air is 1.8e-5)
-  double dx = 0.0;                    // m, grid spacing; 0 = auto: 3 mean diameters (choice)
-  double kappa_cap = 0.0;             // m^2, permeability cap; 0 = auto: open gap h^2/12 (choice)
+  double dx = 0.0;                    // m, grid spacing; 0 = auto: the kernel width (choice)
+  // m, half-width W of the kernel that averages grains into rho_s and u and carries the fluid
+  // force back; 0 = auto: 3 mean diameters (choice). A physical averaging length, apart from
+  // the mesh: dx may go below it, and the fields converge as dx does.
+  double kernel_width = 0.0;
+  double kappa_cap = 0.0;    // m^2, permeability cap; 0 = auto: open gap h^2/12 (choice)
   double rho_s_floor = 0.1;  // rho_s clamp in the denominator of F_f = -V grad P / rho_s (choice)
   std::string solver = "explicit";  // explicit (forward Euler, sub-stepped) | implicit (theta)
   double theta = 1.0;               // implicit theta (1 = backward Euler, 0.5 = Crank-Nicolson)
@@ -91,7 +95,8 @@ inline SceneDef default_scene_def() {
 // Derived numbers every component agrees on.
 double mean_radius(const GrainsDef& g);
 double effective_stiffness(const SceneDef& s);  // k, resolving the auto default
-double grid_spacing(const SceneDef& s);         // gas dx, resolving the auto default
+double kernel_width(const SceneDef& s);         // W, resolving the auto default
+double grid_spacing(const SceneDef& s);         // gas dx, resolving the auto default (= W)
 double kappa_cap(const SceneDef& s);            // m^2, resolving the auto default
 constexpr double kRhoSMax = 0.60;               // hexagonal packing 0.907 x 2/3
 constexpr double kRhoSPackMax = 0.55;           // densest initial random packing we build

@@ -15,8 +15,12 @@ double effective_stiffness(const SceneDef& s) {
   return 300.0 * s.cell.gap * std::max(s.gas.injection_pressure, 1.0e5);
 }
 
+double kernel_width(const SceneDef& s) {
+  return s.gas.kernel_width > 0.0 ? s.gas.kernel_width : 3.0 * s.grains.diameter;
+}
+
 double grid_spacing(const SceneDef& s) {
-  return s.gas.dx > 0.0 ? s.gas.dx : 3.0 * s.grains.diameter;
+  return s.gas.dx > 0.0 ? s.gas.dx : kernel_width(s);
 }
 
 double kappa_cap(const SceneDef& s) {
@@ -78,7 +82,11 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           "P_I, inlet overpressure above P0"),
       num("gas.ramp_time", &d.gas.ramp_time, 0, 1e3, "s", "linear ramp of the inlet overpressure"),
       num("gas.viscosity", &d.gas.viscosity, 0, 1e3, "Pa s", "mu", true),
-      num("gas.dx", &d.gas.dx, 0, 1, "m", "grid spacing; 0 = 3 mean diameters"),
+      num("gas.dx", &d.gas.dx, 0, 1, "m",
+          "grid spacing; 0 = gas.kernel_width (at most that; W/2, W/3 refine the mesh alone)"),
+      num("gas.kernel_width", &d.gas.kernel_width, 0, 1, "m",
+          "half-width W of the grain-grid averaging kernel (rho_s, u, fluid force); "
+          "0 = 3 mean diameters"),
       num("gas.kappa_cap", &d.gas.kappa_cap, 0, 1, "m^2", "permeability cap; 0 = h^2/12"),
       num("gas.rho_s_floor", &d.gas.rho_s_floor, 0, 1, "", "rho_s clamp in F_f = -V grad P / rho_s",
           true),

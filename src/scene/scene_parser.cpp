@@ -217,9 +217,17 @@ void validate(const SceneDef& d, const Origins& o) {
   if (d.gas.mode != "off" && (dx > 0.5 * d.cell.width || dx > 0.5 * d.cell.length))
     bad("gas.dx",
         "the gas grid needs at least 2 cells across the cell (dx = " + std::to_string(dx) + " m)");
-  if (d.gas.mode != "off" && dx < d.grains.diameter)
-    bad("gas.dx", "must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
-                      " m): the cloud-in-cell deposit needs several grains per cell");
+  const double w = kernel_width(d);
+  if (d.gas.mode != "off" && w < d.grains.diameter * (1.0 - 1e-9))
+    bad(d.gas.kernel_width > 0.0 ? "gas.kernel_width" : "gas.dx",
+        "the averaging kernel (" + std::to_string(w) +
+            " m) must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
+            " m): rho_s and u are averages over several grains");
+  if (d.gas.mode != "off" && dx > w * (1.0 + 1e-9))
+    bad("gas.dx", "is " + std::to_string(dx) + " m, wider than gas.kernel_width (" +
+                      std::to_string(w) +
+                      " m): the grid's cloud-in-cell deposit already averages over dx; refine "
+                      "the grid below the kernel, or widen the kernel");
   // An explicit stiffness must carry the gas load: a grain column bears about P_I h d, so the
   // static overlap is about P_I h / k of d, and the impacts of grains the gas accelerated
   // multiply it by up to ~10 in loose packings (tests/extremes). Refuse when the static estimate
