@@ -1,6 +1,7 @@
 // `aerofrac movie` and `aerofrac montage`: the renderer's commands on finished runs.
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,7 +54,7 @@ void register_movie_command(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    exit_code = render::encode_movies(args->run, args->fps) ? 0 : 1;
+    exit_code = render::encode_movies_checked(args->run, args->fps, std::cerr).exit_code();
   });
 }
 

@@ -5,6 +5,7 @@
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "render/frame_series.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -93,8 +94,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
     opt.resume = resume;
     try {
       const RunResult r = run_scene(scene, opt);
-      // Stopped by a signal after writing a checkpoint: the shell's convention, 128 + signal.
-      exit_code = r.stop_signal ? 128 + r.stop_signal : 0;
+      // Stopped by a signal after writing a checkpoint, or while encoding the movies (which
+      // then are not written): the shell's convention, 128 + signal.
+      const int sig = r.stop_signal ? r.stop_signal : render::last_movie_stop_signal();
+      exit_code = sig ? 128 + sig : 0;
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;

@@ -238,6 +238,30 @@ std::vector<Rung> ladder() {
   };
 }
 
+// CLI11's PositiveNumber lets nan and inf through; a size or a time must be a real number > 0.
+CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v) || !(v > 0))
+          return "'" + clip_for_message(text) + "' is not allowed: a positive finite number";
+        return std::string();
+      },
+      "POSITIVE");
+}
+
+std::vector<std::string> rung_names() {
+  std::vector<std::string> names;
+  for (const Rung& r : ladder()) names.push_back(r.name);
+  return names;
+}
+
 std::string fmt_e(double v) {
   return std::isnan(v) ? "-" : fmt::format("{:.3g}", v);
 }
@@ -259,15 +283,18 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", a->sets, "Override a scene key for every setting")->take_all();
   cmd->add_option("--out", a->out,
                   "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png, runs/)");
-  cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)");
-  cmd->add_option("--end-time", a->end_time, "Simulated time, s");
+  cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)")
+      ->check(positive_finite());
+  cmd->add_option("--end-time", a->end_time, "Simulated time, s")->check(positive_finite());
   cmd->add_option("--threads", a->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
   cmd->add_option(
          "--seeds", a->seeds,
          "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "
          "columns need N >= 2")
       ->check(CLI::Range(1, 100));
-  cmd->add_option("--only", a->only, "Run only these settings (names from the table)")->take_all();
+  cmd->add_option("--only", a->only, "Run only these settings (names from the table)")
+      ->take_all()
+      ->check(CLI::IsMember(rung_names()));
   cmd->callback([a, &exit_code] {
     std::vector<std::string> base = a->sets;
     if (a->size > 0)
@@ -290,6 +317,13 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     }
     const int outputs = static_cast<int>(std::lround(s0.run.end_time / s0.run.output_interval)) + 1;
     const fs::path out = a->out;
+    std::error_code out_ec;
+    if (fs::exists(out, out_ec) && !fs::is_directory(out, out_ec)) {
+      std::fprintf(stderr, "aerofrac: --out %s: exists and is not a folder; give a folder\n",
+                   out.c_str());
+      exit_code = 2;
+      return;
+    }
     fs::create_directories(out / "runs");
     std::vector<std::uint64_t> seeds;
     for (int k = 1; k <= a->seeds; ++k)

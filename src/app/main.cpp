@@ -1,8 +1,13 @@
 // aerofrac: gas injected into a confined granular layer. The command line.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <new>
 
 #include "app/commands.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/scene_parser.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"aerofrac: aerofractures in a Hele-Shaw cell (grains + compressible gas)"};
@@ -15,11 +20,34 @@ int main(int argc, char** argv) {
   af::app::register_figures_command(app, exit_code);
   af::app::register_sweep_command(app, exit_code);
   af::app::register_tradeoff_command(app, exit_code);
+  // The callbacks run inside parse: whatever a command did not catch ends here, as a message and
+  // the exit code of its kind (2 bad input, 1 a failure), never in std::terminate.
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
+  } catch (const af::SceneError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 2;
+  } catch (const af::CheckpointError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 2;
+  } catch (const af::IoError& e) {
+    std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "aerofrac: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "aerofrac: stopped by an unknown error\n");
+    return 1;
   }
   return exit_code;
 }

@@ -81,13 +81,33 @@ class FrameSeries {
 std::filesystem::path frame_path(const std::filesystem::path& frames_dir, std::string_view kind,
                                  int output_index);
 
+// What encode_movies_checked did, and the exit code a command reports for it.
+struct MovieOutcome {
+  int movies = 0;          // movies written
+  int stop_signal = 0;     // SIGINT or SIGTERM that stopped the encoding, else 0
+  bool bad_input = false;  // frames (named in the message) or the frame rate refused
+  bool failed = false;     // ffmpeg missing or failed, or a movie could not be written
+  // 128 + the signal, 2 for bad frames, 1 for a failure or no movie at all, else 0: as `run`.
+  int exit_code() const;
+};
+
 // Encodes RUN/frames/{density,pressure}_*.png into RUN/density.mp4 and RUN/pressure.mp4 with
-// ffmpeg (H.264, yuv420p). Returns false and prints a clear message when ffmpeg is missing or
-// fails; never throws for that.
+// ffmpeg (H.264, yuv420p). Never throws for a missing ffmpeg, bad frames or a failed encoding:
+// the message goes to `log`.
 //
-// ffmpeg is looked up on PATH; each movie is written to NAME.mp4.tmp and renamed. An empty
-// series (no pressure frames in a run without gas) is skipped with a note; the result is true
-// when at least one movie was made and none failed. Messages go to `log`.
+// Each series is checked before ffmpeg sees it: names KIND_NNNNN.png numbered 0, 1, 2, ...
+// without gaps, each a readable PNG of the first one's size; otherwise nothing of that run is
+// encoded and the message names the file. ffmpeg is looked up on PATH; each movie is written to
+// NAME.mp4.tmp and renamed once ffmpeg exited 0 having encoded every frame. SIGINT or SIGTERM
+// while encoding stops ffmpeg, removes the temporary movie and returns (stop_signal set); a
+// previously installed handler of that signal (the run loop's) is called too. An empty series
+// (no pressure frames in a run without gas) is skipped with a note.
+MovieOutcome encode_movies_checked(const std::filesystem::path& run_dir, double fps,
+                                   std::ostream& log);
+// The stop_signal of the last encode_movies* call of this process, or 0: for a caller that only
+// gets encode_movies' bool (the run loop), so that its command can still exit 128 + the signal.
+int last_movie_stop_signal();
+// True when at least one movie was made and nothing failed.
 bool encode_movies(const std::filesystem::path& run_dir, double fps, std::ostream& log);
 bool encode_movies(const std::filesystem::path& run_dir, double fps);  // log = std::cerr
 

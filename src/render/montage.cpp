@@ -268,6 +268,13 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
     return fail("montage: kind must be density or pressure, not \"" + kind + "\"");
   if (runs.empty()) return fail("montage: no runs given");
   if (times.empty()) return fail("montage: no times given");
+  // write_png renames over the path: never over a folder or a device such as /dev/full.
+  std::error_code ec;
+  const auto st = fs::status(out_png, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    return fail("montage: " + out_png.string() +
+                " exists and is not a regular file (a folder or a device): give the path of "
+                "a .png file to write");
   try {
     // Step 1: one row per run, panels cropped from the frames nearest each time.
     std::vector<Row> rows;

@@ -1,18 +1,26 @@
 // Movies from the frame series: ffmpeg, run as a child process (never through a shell).
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/frame_series.hpp"
+#include "render/png_io.hpp"
 
 extern char** environ;
 
@@ -37,14 +45,95 @@ std::optional<fs::path> find_on_path(const std::string& name) {
   return std::nullopt;
 }
 
-int count_frames(const fs::path& frames, const std::string& kind) {
-  int n = 0;
+// Why the series KIND_*.png in `frames` cannot be encoded as it is, or "" when it can; `count`
+// gets its length. ffmpeg's glob takes every KIND_*.png and silently stops at (or skips) one it
+// cannot decode, so everything it would take is checked here first.
+std::string check_series(const fs::path& frames, const std::string& kind, int* count) {
+  std::map<long, fs::path> numbered;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(frames, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.starts_with(kind + "_") && name.ends_with(".png")) ++n;
+    if (!name.starts_with(kind + "_") || !name.ends_with(".png")) continue;
+    const std::string digits = name.substr(kind.size() + 1, name.size() - kind.size() - 5);
+    if (digits.size() < 5 || digits.size() > 9 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      return e.path().string() + ": not a frame name (" + kind + "_NNNNN.png)";
+    const auto [it, fresh] = numbered.emplace(std::stol(digits), e.path());
+    if (!fresh) return e.path().string() + ": the same frame number as " + it->second.string();
   }
-  return n;
+  if (ec) return frames.string() + ": cannot list the folder: " + ec.message();
+  *count = static_cast<int>(numbered.size());
+  long expected = 0;
+  int width = 0, height = 0;
+  fs::path first;
+  for (const auto& [number, path] : numbered) {
+    if (number != expected) {
+      char missing[32];
+      std::snprintf(missing, sizeof missing, "%s_%05ld.png", kind.c_str(), expected);
+      return path.string() + ": frame " + missing + " is missing before it (frames are numbered " +
+             "from 00000 without gaps)";
+    }
+    ++expected;
+    Image img;
+    std::string err;
+    if (!read_png(path, &img, nullptr, &err)) return err;
+    if (first.empty()) {
+      first = path, width = img.width, height = img.height;
+    } else if (img.width != width || img.height != height) {
+      return path.string() + ": " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+             " px, but " + first.string() + " is " + std::to_string(width) + " x " +
+             std::to_string(height) + " px (a movie's frames share one size)";
+    }
+  }
+  return "";
+}
+
+// The signal that stopped the encoding. The handler is installed only while ffmpeg runs.
+volatile std::sig_atomic_t g_movie_signal = 0;
+int g_last_stop_signal = 0;  // the last encoding's outcome, for last_movie_stop_signal()
+extern "C" void on_movie_signal(int sig) {
+  g_movie_signal = sig;
+}
+
+// SIGINT and SIGTERM set g_movie_signal for the life of the guard; signals ignored before (a
+// background job's SIGINT) stay ignored. On the way out, the previous handler (the run loop's,
+// which checkpoints on it) is given the signal too.
+class MovieSignalGuard {
+ public:
+  MovieSignalGuard() {
+    g_movie_signal = 0;
+    for (int i = 0; i < 2; ++i) {
+      ::sigaction(kSignals[i], nullptr, &old_[i]);
+      if (old_[i].sa_handler == SIG_IGN) continue;
+      struct sigaction sa {};
+      sa.sa_handler = on_movie_signal;
+      sigemptyset(&sa.sa_mask);
+      ::sigaction(kSignals[i], &sa, nullptr);
+    }
+  }
+  ~MovieSignalGuard() {
+    for (int i = 0; i < 2; ++i) {
+      ::sigaction(kSignals[i], &old_[i], nullptr);
+      const bool is_function = old_[i].sa_handler != SIG_DFL && old_[i].sa_handler != SIG_IGN &&
+                               !(old_[i].sa_flags & SA_SIGINFO);
+      if (g_movie_signal == kSignals[i] && is_function) old_[i].sa_handler(kSignals[i]);
+    }
+  }
+  MovieSignalGuard(const MovieSignalGuard&) = delete;
+  MovieSignalGuard& operator=(const MovieSignalGuard&) = delete;
+
+ private:
+  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
+  struct sigaction old_[2]{};
+};
+
+// The frame count of ffmpeg's last -progress block, or -1.
+long progress_frames(const fs::path& progress) {
+  std::ifstream f(progress);
+  long frames = -1;
+  for (std::string line; std::getline(f, line);)
+    if (line.starts_with("frame=")) frames = std::atol(line.c_str() + 6);
+  return frames;
 }
 
 // ffmpeg's glob pattern: the folder part literal, then KIND_*.png.
@@ -57,6 +146,8 @@ std::string glob_pattern(const fs::path& frames, const std::string& kind) {
   return out + "/" + kind + "_*.png";
 }
 
+// Runs exe and waits; a stop signal (g_movie_signal) stops the child with SIGTERM. Returns the
+// exit status, or -1 when it could not start or did not exit normally.
 int run(const fs::path& exe, const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -69,73 +160,139 @@ int run(const fs::path& exe, const std::vector<std::string>& args) {
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return -1;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
+  bool stopped = false;
+  // Polled rather than blocking in waitpid: a signal landing between a check of the flag and a
+  // blocking wait would otherwise go unnoticed until ffmpeg finished.
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) return -1;
+    if (g_movie_signal && !stopped) {
+      ::kill(pid, SIGTERM);
+      stopped = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+const char* signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
 }  // namespace
 
-bool encode_movies(const fs::path& run_dir, double fps, std::ostream& log) {
+int MovieOutcome::exit_code() const {
+  if (stop_signal) return 128 + stop_signal;
+  if (bad_input) return 2;
+  return failed || movies == 0 ? 1 : 0;
+}
+
+MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ostream& log) {
+  MovieOutcome result;
+  g_last_stop_signal = 0;
   if (!(fps > 0.0)) {
     log << "movie: the frame rate must be positive (got " << fps << ")\n";
-    return false;
+    result.bad_input = true;
+    return result;
   }
   const fs::path frames = run_dir / "frames";
   if (!fs::is_directory(frames)) {
     log << "movie: " << frames.string() << " does not exist: no frames to encode\n";
-    return false;
+    result.failed = true;
+    return result;
+  }
+  // Both series first: a bad frame in the second must not leave only the first movie new.
+  int counts[2] = {0, 0};
+  const std::string kinds[2] = {"density", "pressure"};
+  for (int i = 0; i < 2; ++i) {
+    const std::string why = check_series(frames, kinds[i], &counts[i]);
+    if (!why.empty()) {
+      log << "movie: " << why << "; no movie was encoded\n";
+      result.bad_input = true;
+      return result;
+    }
   }
   const auto ffmpeg = find_on_path("ffmpeg");
   if (!ffmpeg) {
     log << "movie: ffmpeg was not found on PATH, so no movie was made (Debian: apt-get install "
            "ffmpeg; then run `aerofrac movie "
         << run_dir.string() << "`)\n";
-    return false;
+    result.failed = true;
+    return result;
   }
 
-  int made = 0;
-  bool failed = false;
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", fps);
-  for (const std::string kind : {"density", "pressure"}) {
-    const int n = count_frames(frames, kind);
+  MovieSignalGuard guard;
+  for (int i = 0; i < 2 && !g_movie_signal; ++i) {
+    const std::string& kind = kinds[i];
+    const int n = counts[i];
     if (n == 0) {
       log << "movie: no " << kind << " frames in " << frames.string() << "; skipped\n";
       continue;
     }
     const fs::path out = run_dir / (kind + ".mp4");
-    fs::path tmp = out;
+    fs::path tmp = out, progress = out;
     tmp += ".tmp";
+    progress += ".progress";
     // H.264 in yuv420p plays everywhere; the frames' even sizes are what yuv420p needs.
     const std::vector<std::string> args = {
-        "ffmpeg",        "-hide_banner", "-loglevel",  "error",
-        "-nostdin",      "-y",           "-framerate", rate,
-        "-pattern_type", "glob",         "-i",         glob_pattern(frames, kind),
-        "-c:v",          "libx264",      "-preset",    "veryfast",
-        "-crf",          "18",           "-pix_fmt",   "yuv420p",
-        "-movflags",     "+faststart",   "-f",         "mp4",
-        tmp.string()};
+        "ffmpeg",     "-hide_banner", "-loglevel",
+        "error",      "-nostdin",     "-y",
+        "-framerate", rate,           "-pattern_type",
+        "glob",       "-i",           glob_pattern(frames, kind),
+        "-c:v",       "libx264",      "-preset",
+        "veryfast",   "-crf",         "18",
+        "-pix_fmt",   "yuv420p",      "-movflags",
+        "+faststart", "-progress",    "file:" + progress.string(),
+        "-f",         "mp4",          tmp.string()};
     const int rc = run(*ffmpeg, args);
+    const long encoded = progress_frames(progress);
     std::error_code ec;
-    if (rc != 0) {
+    fs::remove(progress, ec);
+    if (g_movie_signal) {
       fs::remove(tmp, ec);
-      log << "movie: ffmpeg failed (exit " << rc << ") on " << n << " " << kind << " frames; no "
-          << out.string() << "\n";
-      failed = true;
+      result.stop_signal = g_movie_signal;
+      log << "movie: stopped by " << signal_name(result.stop_signal) << " while encoding "
+          << out.string() << "; it was not written\n";
+      break;
+    }
+    const auto size = fs::file_size(tmp, ec);
+    if (rc != 0 || ec || size == 0 || encoded != n) {
+      fs::remove(tmp, ec);
+      log << "movie: ffmpeg ";
+      if (rc != 0)
+        log << "failed (exit " << rc << ")";
+      else if (encoded != n)
+        log << "encoded " << std::max(encoded, 0L) << " of the " << n << " frames";
+      else
+        log << "wrote no output";
+      log << " on " << frames.string() << "/" << kind << "_*.png; no " << out.string() << "\n";
+      result.failed = true;
       continue;
     }
     fs::rename(tmp, out, ec);
     if (ec) {
       log << "movie: cannot rename " << tmp.string() << ": " << ec.message() << "\n";
-      failed = true;
+      fs::remove(tmp, ec);
+      result.failed = true;
       continue;
     }
-    log << "movie: " << out.string() << " (" << n << " frames at " << rate << " fps)\n";
-    ++made;
+    log << "movie: " << out.string() << " (" << encoded << " frames at " << rate << " fps)\n";
+    ++result.movies;
   }
-  return made > 0 && !failed;
+  if (g_movie_signal && !result.stop_signal) result.stop_signal = g_movie_signal;
+  g_last_stop_signal = result.stop_signal;
+  return result;
+}
+
+int last_movie_stop_signal() {
+  return g_last_stop_signal;
+}
+
+bool encode_movies(const fs::path& run_dir, double fps, std::ostream& log) {
+  return encode_movies_checked(run_dir, fps, log).exit_code() == 0;
 }
 
 bool encode_movies(const fs::path& run_dir, double fps) {

@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -102,7 +103,10 @@ bool read_file(std::FILE* f, Image* pixels, PngText* text, PngErr* err) {
 bool read_impl(const std::filesystem::path& path, Image* img, PngText* text, std::string* error) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {
-    if (error) *error = path.string() + ": " + std::strerror(errno);
+    const int err = errno;
+    if (error)
+      *error =
+          path.string() + ": cannot open" + (err ? std::string(": ") + std::strerror(err) : "");
     return false;
   }
   if (text) text->clear();
@@ -132,18 +136,25 @@ void write_png(const std::filesystem::path& path, const Image& img, const PngTex
   }
   PngErr err;
   const bool ok = write_file(f, img, chunks.data(), static_cast<int>(chunks.size()), opt, &err);
+  errno = 0;
   const bool closed = std::fclose(f) == 0;
+  const int close_errno = errno;
   if (!ok || !closed) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(tmp.string() + ": PNG write failed: " +
-                             (ok ? std::string(std::strerror(errno)) : std::string(err.message)));
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    std::string why = ok ? "closing the file failed" : std::string(err.message);
+    if (ok && close_errno != 0) why += std::string(" (") + std::strerror(close_errno) + ")";
+    throw std::runtime_error(tmp.string() + ": PNG write failed: " + why);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path.string() + ": cannot rename from .tmp: " + ec.message());
+    // The reason first: removing the temporary file reuses nothing of ec.
+    const std::string why = ec.message();
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(path.string() + ": cannot rename " + tmp.filename().string() +
+                             " to it: " + why);
   }
 }
 

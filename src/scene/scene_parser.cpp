@@ -2,8 +2,15 @@
 
 #include <toml++/toml.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -61,7 +68,7 @@ void assign(const SceneKey& k, const toml::node& node, const std::string& at) {
           if (auto f = node.as_floating_point()) v = f->get();
           if (!v) fail(at, k.name, "wrong type, expected a number", &k);
           if (!in_range(k, *v))
-            fail(at, k.name, "value " + std::to_string(*v) + " out of range", &k);
+            fail(at, k.name, "value " + number_for_message(*v) + " out of range", &k);
           *p = *v;
         } else if constexpr (std::is_same_v<T, int>) {
           auto i = node.as_integer();
@@ -82,7 +89,7 @@ void assign(const SceneKey& k, const toml::node& node, const std::string& at) {
           if (!s) fail(at, k.name, "wrong type, expected a string", &k);
           bool ok = false;
           for (const auto& c : k.choices) ok = ok || c == s->get();
-          if (!ok) fail(at, k.name, "value \"" + s->get() + "\" not allowed", &k);
+          if (!ok) fail(at, k.name, "value \"" + clip_for_message(s->get()) + "\" not allowed", &k);
           *p = s->get();
         }
       },
@@ -102,14 +109,14 @@ void apply_table(SceneDef& def, const toml::table& root, const std::string& file
     const std::string sec(section.str());
     const auto* table = node.as_table();
     if (!table)
-      throw SceneError(where(file, node.source()) + ": key '" + sec +
+      throw SceneError(where(file, node.source()) + ": key '" + clip_for_message(sec) +
                        "': expected a section such as [cell], [grains], [plates], [gas], [run], "
                        "[render]");
     for (const auto& [name, value] : *table) {
       const std::string full = sec + "." + std::string(name.str());
       const SceneKey* k = find_key(keys, full);
       if (!k) {
-        throw SceneError(where(file, value.source()) + ": unknown key '" + full +
+        throw SceneError(where(file, value.source()) + ": unknown key '" + clip_for_message(full) +
                          "' (see `aerofrac keys` for every key)");
       }
       assign(*k, value, where(file, value.source()));
@@ -168,15 +175,34 @@ int non_ascii_line(std::string_view s) {
   return 0;
 }
 
+// The first byte of s that is a control character (a newline would cut a --set value short
+// where toml++ stops reading), or npos.
+std::size_t control_at(std::string_view s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return i;
+  }
+  return std::string_view::npos;
+}
+
 void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
   const auto eq = kv.find('=');
-  const std::string at = "--set " + kv;
+  const std::string at = "--set " + clip_for_message(kv);
   if (eq == std::string::npos || eq == 0)
     throw SceneError(at + ": expected key=value, e.g. --set gas.injection_pressure=1.5e5");
   const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  const std::string key_text = clip_for_message(key);
+  if (const auto c = control_at(key); c != std::string::npos)
+    throw SceneError("--set " + key_text + ": the key holds a control character (byte " +
+                     std::to_string(c + 1) + "); keys are printable ASCII such as gas.p0");
   auto keys = scene_keys(def);
   const SceneKey* k = find_key(keys, key);
-  if (!k) throw SceneError(at + ": unknown key '" + key + "' (see `aerofrac keys`)");
+  if (!k) throw SceneError(at + ": unknown key '" + key_text + "' (see `aerofrac keys`)");
+  if (const auto c = control_at(value); c != std::string::npos)
+    fail("--set " + key, key,
+         "the value holds a control character (byte " + std::to_string(c + 1) + " of the value: " +
+             clip_for_message(value) + "); a value is one line of printable ASCII",
+         k);
   for (char ch : kv)
     if (static_cast<unsigned char>(ch) >= 0x80)
       throw SceneError(at + ": non-ASCII character; scene values are ASCII");
@@ -185,7 +211,7 @@ void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
     t = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
     if (!std::holds_alternative<std::string*>(k->target))
-      fail(at, key, "'" + value + "' is not a valid value", k);
+      fail(at, key, "'" + clip_for_message(value) + "' is not a valid value", k);
     t = toml::table{{"v", value}};  // bare words are strings: --set gas.solver=implicit
   }
   if (std::holds_alternative<std::string*>(k->target) && !t["v"].is_string())
@@ -207,18 +233,19 @@ void validate(const SceneDef& d, const Origins& o) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
   };
   if (d.cell.width < 2.0 * d_max || d.cell.length < 2.0 * d_max)
-    bad("cell.width",
-        "the cell (" + std::to_string(d.cell.width) + " x " + std::to_string(d.cell.length) +
-            " m) is too small for two of the largest grains (d_max = " + std::to_string(d_max) +
-            " m)");
+    bad("cell.width", "the cell (" + number_for_message(d.cell.width) + " x " +
+                          number_for_message(d.cell.length) +
+                          " m) is too small for two of the largest grains (d_max = " +
+                          number_for_message(d_max) + " m)");
   if (d.grains.diameter * (1.0 + d.grains.polydispersity) > d.cell.gap * 10.0)
     bad("grains.diameter", "grains must be smaller than ten plate gaps");
   const double dx = grid_spacing(d);
   if (d.gas.mode != "off" && (dx > 0.5 * d.cell.width || dx > 0.5 * d.cell.length))
-    bad("gas.dx",
-        "the gas grid needs at least 2 cells across the cell (dx = " + std::to_string(dx) + " m)");
+    bad("gas.dx", "the gas grid needs at least 2 cells across the cell (dx = " +
+                      number_for_message(dx) + " m)");
   if (d.gas.mode != "off" && dx < d.grains.diameter)
-    bad("gas.dx", "must be at least one mean grain diameter (" + std::to_string(d.grains.diameter) +
+    bad("gas.dx", "must be at least one mean grain diameter (" +
+                      number_for_message(d.grains.diameter) +
                       " m): the cloud-in-cell deposit needs several grains per cell");
   // An explicit stiffness must carry the gas load: a grain column bears about P_I h d, so the
   // static overlap is about P_I h / k of d, and the impacts of grains the gas accelerated
@@ -253,6 +280,81 @@ SceneDef finish(SceneDef def, Origins& origins, const std::vector<std::string>& 
 
 }  // namespace
 
+std::string clip_for_message(std::string_view s, std::size_t max) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (out.size() >= max) return out + "...";
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c >= 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+std::string number_for_message(double v) {
+  // %.6g (0.0001, -50000, 1e+308), with more digits only when needed to read back as v.
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v || !std::isfinite(v)) break;
+  }
+  return buf;
+}
+
+std::string read_scene_file(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below as not a file.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    throw SceneError(name + ": cannot open the scene file: " + std::strerror(err));
+  }
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    throw SceneError(name + ": cannot read the scene file: " + std::strerror(err));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw SceneError(name + ": the scene must be a regular TOML file, this is " +
+                     std::string(what));
+  }
+  const auto too_big = [&] {
+    return SceneError(name + ": the scene file is larger than " +
+                      std::to_string(kMaxSceneFileBytes) + " bytes (1 MiB), the limit for a scene");
+  };
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxSceneFileBytes) throw too_big();
+  // The size is read again as the bytes come: a file that grows while it is read stops at the cap.
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      throw SceneError(name + ": cannot read the scene file: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > kMaxSceneFileBytes) throw too_big();
+  }
+  return text;
+}
+
 SceneDef load_scene_text(const std::string& text, const std::string& name,
                          const std::vector<std::string>& overrides) {
   SceneDef def = default_scene_def();
@@ -278,13 +380,7 @@ SceneDef load_scene(const std::optional<std::filesystem::path>& file,
     Origins origins;
     return finish(default_scene_def(), origins, overrides);
   }
-  std::FILE* f = std::fopen(file->c_str(), "rb");
-  if (!f) throw SceneError(file->string() + ": cannot open the scene file");
-  std::string text;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
-  std::fclose(f);
-  return load_scene_text(text, file->string(), overrides);
+  return load_scene_text(read_scene_file(*file), file->string(), overrides);
 }
 
 std::string resolved_scene_toml(const SceneDef& def_in) {

@@ -1,8 +1,10 @@
 #pragma once
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene_def.hpp"
@@ -19,6 +21,20 @@ class SceneError : public std::runtime_error {
 // each `--set key=value`, then validates the whole scene. Throws SceneError.
 SceneDef load_scene(const std::optional<std::filesystem::path>& file,
                     const std::vector<std::string>& overrides);
+
+// The text of a scene file. Refuses (SceneError naming the path) what is not a readable regular
+// file: a directory, a device such as /dev/zero, a FIFO (opened without blocking), a missing or
+// unreadable file, and files over kMaxSceneFileBytes.
+inline constexpr std::size_t kMaxSceneFileBytes = 1 << 20;
+std::string read_scene_file(const std::filesystem::path& file);
+
+// A user's text as an error message quotes it: control characters and other bytes outside
+// printable ASCII as \xNN, cut to `max` characters with "..." (a 5 MB --set value must not come
+// back whole).
+std::string clip_for_message(std::string_view s, std::size_t max = 80);
+
+// The shortest text that reads back as the same double ("1e+308", not 309 digits).
+std::string number_for_message(double v);
 
 // Parses TOML text as if it were the file `name` (tests, embedded scenes).
 SceneDef load_scene_text(const std::string& text, const std::string& name,

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,8 +59,10 @@ struct Proc {
   fs::path log;
 };
 
-// Starts aerofrac with `args`, stdout and stderr into `log`.
-inline Proc spawn(const std::vector<std::string>& args, const fs::path& log) {
+// Starts aerofrac with `args`, stdout and stderr into `log`. max_memory_bytes (if not 0) caps its
+// address space: a test of unbounded reading must not take the machine's memory with it.
+inline Proc spawn(const std::vector<std::string>& args, const fs::path& log,
+                  std::uint64_t max_memory_bytes = 0) {
   Proc p;
   p.log = log;
   std::vector<std::string> all = {aerofrac_bin()};
@@ -73,6 +76,10 @@ inline Proc spawn(const std::vector<std::string>& args, const fs::path& log) {
       ::close(fd);
     }
     ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    if (max_memory_bytes) {
+      const rlimit lim{max_memory_bytes, max_memory_bytes};
+      ::setrlimit(RLIMIT_AS, &lim);
+    }
     std::vector<char*> argv;
     for (auto& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -88,10 +95,7 @@ struct Outcome {
   std::string out;  // stdout + stderr
 };
 
-inline Outcome wait_for(const Proc& p) {
-  int status = 0;
-  while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
-  }
+inline Outcome outcome_of(const Proc& p, int status) {
   Outcome o;
   if (WIFEXITED(status)) o.code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
@@ -99,8 +103,35 @@ inline Outcome wait_for(const Proc& p) {
   return o;
 }
 
+inline Outcome wait_for(const Proc& p) {
+  int status = 0;
+  while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return outcome_of(p, status);
+}
+
 inline Outcome run(const std::vector<std::string>& args, const fs::path& log) {
   return wait_for(spawn(args, log));
+}
+
+// wait_for, but a process still running after timeout_s is killed (SIGKILL) and reported with
+// code -1, signal SIGKILL: a test of something that used to hang fails instead of hanging.
+inline Outcome wait_at_most(const Proc& p, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(p.pid, &status, WNOHANG);
+    if (r == p.pid) break;
+    if (r < 0 && errno != EINTR) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
+      ::kill(p.pid, SIGKILL);
+      while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return outcome_of(p, status);
 }
 
 // `run` with the tiny coupled scene of these tests: 367 grains, 7 x 7 gas grid, outputs every 149

@@ -1,6 +1,7 @@
-// The scene-parser fuzzer's corpus (tests/fuzz/corpus: seeds and every input the fuzzer found
-// interesting or crashing) as regression tests: each loads or is refused with a SceneError,
-// never a crash or another exception. ASan/UBSan builds check the memory safety too.
+// The fuzzers' corpora (tests/fuzz/corpus*: seeds and every input a fuzzer found interesting or
+// crashing) as regression tests: each input goes through its target's own check
+// (tests/fuzz/fuzz_checks.hpp), so a corpus input that ever crashed, threw the wrong exception or
+// broke a property fails here. ASan/UBSan builds check the memory safety too.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,55 +10,79 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_parser.hpp"
+#include "../fuzz/fuzz_checks.hpp"
 
 namespace af {
 namespace {
 
-// As the fuzz target reads its input: lines starting with "!" are --set overrides.
-void split(const std::string& in, std::string& text, std::vector<std::string>& sets) {
-  std::size_t at = 0;
-  while (at <= in.size()) {
-    std::size_t end = in.find('\n', at);
-    if (end == std::string::npos) end = in.size();
-    const std::string line = in.substr(at, end - at);
-    if (!line.empty() && line[0] == '!')
-      sets.push_back(line.substr(1));
-    else
-      text += line + (end < in.size() ? "\n" : "");
-    at = end + 1;
-  }
+namespace fs = std::filesystem;
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Every regular file of tests/fuzz/NAME.
+std::vector<fs::path> corpus(const std::string& name) {
+  const fs::path dir = fs::path(AF_SOURCE_DIR) / "tests" / "fuzz" / name;
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file()) files.push_back(e.path());
+  return files;
 }
 
 TEST(FuzzCorpus, EveryInputLoadsOrIsASceneError) {
-  const std::filesystem::path dir =
-      std::filesystem::path(AF_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
-  int n = 0, ok = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    std::ifstream f(e.path(), std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    ++n;
-    std::string text;
-    std::vector<std::string> sets;
-    split(ss.str(), text, sets);
+  const auto files = corpus("corpus");
+  int ok = 0;
+  for (const auto& f : files) {
+    const std::string in = bytes_of(f);
+    EXPECT_EQ(fuzz::check_scene_input(in), "") << f;
     try {
-      const SceneDef d = load_scene_text(text, e.path().filename().string(), sets);
-      // A scene that loads also survives its own round trip.
-      const std::string resolved = resolved_scene_toml(d);
-      EXPECT_EQ(resolved_scene_toml(load_scene_text(resolved, "resolved.toml")), resolved)
-          << e.path();
+      (void)load_scene_text(in, "x.toml");
       ++ok;
-    } catch (const SceneError& err) {
-      EXPECT_GT(std::string(err.what()).size(), 0u);
-    } catch (const std::exception& err) {
-      ADD_FAILURE() << e.path() << ": not a SceneError: " << err.what();
+    } catch (const SceneError&) {
     }
   }
-  EXPECT_GT(n, 100) << "the corpus is missing";
+  EXPECT_GT(files.size(), 100u) << "the corpus is missing";
   EXPECT_GT(ok, 0) << "no corpus input is a valid scene";
+}
+
+TEST(FuzzCorpus, EverySetInputLoadsOrIsAShortSceneError) {
+  const auto files = corpus("corpus_set");
+  int ok = 0;
+  for (const auto& f : files) {
+    const std::string in = bytes_of(f);
+    EXPECT_EQ(fuzz::check_set_input(in), "") << f;
+    try {
+      (void)load_scene(std::nullopt, {in});
+      ++ok;
+    } catch (const SceneError&) {
+    }
+  }
+  EXPECT_GE(files.size(), 10u) << "the --set corpus is missing";
+  EXPECT_GT(ok, 0) << "no --set corpus input is a valid override";
+}
+
+TEST(FuzzCorpus, EveryCheckpointInputIsReadOrRefused) {
+  const auto files = corpus("corpus_checkpoint");
+  int read = 0;
+  for (const auto& f : files) {
+    EXPECT_EQ(fuzz::check_checkpoint_input(bytes_of(f)), "") << f;
+    // The file itself through read_checkpoint, as `run --resume` opens it.
+    try {
+      (void)read_checkpoint(f);
+      ++read;
+    } catch (const CheckpointError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(f.string() + ": ", 0), 0u) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << f << ": not a CheckpointError: " << e.what();
+    }
+  }
+  EXPECT_GE(files.size(), 5u) << "the checkpoint corpus is missing";
+  EXPECT_GT(read, 0) << "no checkpoint corpus input is a valid checkpoint";
 }
 
 }  // namespace

@@ -58,5 +58,23 @@ TEST(Png, ErrorsAreReportedNotCrashes) {
   EXPECT_FALSE(read_png(dir / "junk.png", &back, nullptr, &err));
 }
 
+// The reason of a failed rename is the rename's, not that of the clean-up after it (which
+// succeeded, so the message used to end in "Success").
+TEST(Png, AFailedRenameSaysWhy) {
+  const auto dir = test::fresh_dir();
+  std::filesystem::create_directories(dir / "taken.png" / "inside");
+  try {
+    write_png(dir / "taken.png", Image(2, 2));
+    ADD_FAILURE() << "renamed over a folder that is not empty";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find("Success"), std::string::npos) << m;
+    EXPECT_NE(m.find((dir / "taken.png").string() + ": cannot rename taken.png.tmp to it: "),
+              std::string::npos)
+        << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "taken.png.tmp"));
+}
+
 }  // namespace
 }  // namespace af::render
