@@ -52,7 +52,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
-            throw SceneError("--set " + kv +
+            throw SceneError("--set " + clip_for_message(kv) +
                              ": with --resume only run.end_time, "
                              "run.checkpoint_interval and run.checkpoint_wall_minutes may change "
                              "(the rest of the scene is the run's own, " +

@@ -3,8 +3,11 @@
 // scene; compares each with the reference in Y_t(t), the pressure field and the solid fraction at
 // the output times, and the gas mass balance; writes tradeoff.csv, tradeoff.md and tradeoff.png.
 #include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -262,6 +265,22 @@ std::vector<std::string> rung_names() {
   return names;
 }
 
+// gnuplot tradeoff.gp in `dir`, with no shell between: --out is the user's text, and a quote in it
+// must not become a command. Returns gnuplot's exit status, -1 when it could not run.
+int run_gnuplot_in(const fs::path& dir) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (::chdir(dir.c_str()) == 0)
+      ::execl("/usr/bin/gnuplot", "gnuplot", "tradeoff.gp", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 std::string fmt_e(double v) {
   return std::isnan(v) ? "-" : fmt::format("{:.3g}", v);
 }
@@ -514,8 +533,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     write_file_atomic(out / "tradeoff.gp",
                       gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at));
     // Relative paths: `cd DIR && gnuplot tradeoff.gp` redraws it wherever the folder is copied.
-    const int rc =
-        std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
+    const int rc = run_gnuplot_in(out);
     if (rc != 0)
       std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n",
                    rc);

@@ -188,6 +188,22 @@ TEST(TradeoffOut, AFilesystemErrorIsAMessageNotAnAbort) {
   EXPECT_NE(o.out.find((out / "runs").string()), std::string::npos) << o.out;
 }
 
+// The plot is drawn by gnuplot in --out; the folder's name must reach it as a name, never through
+// a shell (it was `cd '--out' && gnuplot`).
+TEST(TradeoffOut, AQuoteInTheFolderNameIsNoCommand) {
+  TempDir tmp;
+  const fs::path out = tmp.path / ("a'; touch " + (tmp / "injected").string() + "; '");
+  const Outcome o = run_bounded({"tradeoff", "--out", out.string(), "--size", "0.003", "--end-time",
+                                 "2e-5", "--only", "n20", "--threads", "1"},
+                                tmp / "log");
+  EXPECT_EQ(o.code, 0) << o.out;
+  EXPECT_FALSE(fs::exists(tmp / "injected")) << "the folder name ran as a command";
+  EXPECT_TRUE(fs::exists(out / "tradeoff.csv")) << o.out;
+  if (fs::exists("/usr/bin/gnuplot")) {
+    EXPECT_TRUE(fs::exists(out / "tradeoff.png")) << o.out;
+  }
+}
+
 // ---- movie: frames checked before ffmpeg, ffmpeg's result checked, signals while encoding ----
 
 // A tiny rendered run (4 outputs, 256 px frames), made once and copied for each test.
