@@ -58,6 +58,8 @@ std::string check_series(const fs::path& frames, const std::string& kind, int* c
     if (digits.size() < 5 || digits.size() > 9 ||
         !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
       return e.path().string() + ": not a frame name (" + kind + "_NNNNN.png)";
+    // A FIFO under a frame's name would block the reader (and ffmpeg) for ever.
+    if (!e.is_regular_file(ec)) return e.path().string() + ": not a regular file";
     const auto [it, fresh] = numbered.emplace(std::stol(digits), e.path());
     if (!fresh) return e.path().string() + ": the same frame number as " + it->second.string();
   }

@@ -1,9 +1,13 @@
 // Input an adversarial user gave the command line (issue M): scene paths that are not scene
-// files, --set values with control characters or of megabytes, tradeoff options out of range.
-// Each is refused with exit 2 and a message naming what was wrong, within seconds, and nothing
-// is written; none reaches std::terminate.
+// files, --set values with control characters or of megabytes, tradeoff options out of range,
+// movie frames that do not make a movie and signals while encoding, a montage onto a folder. Each
+// is refused with a message naming what was wrong (exit 2 for bad input), within seconds, nothing
+// is written, and none reaches std::terminate.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+
+#include <csignal>
+#include <cstdlib>
 
 #include "cli_util.hpp"
 
@@ -262,6 +266,12 @@ TEST_F(MovieCli, AFrameOfAnotherSizeIsRefused) {
 TEST_F(MovieCli, AStrayFileInTheSeriesIsRefused) {
   write_file(frame("density_final.png"), "");
   expect_refused(frame("density_final.png").string() + ": not a frame name (density_NNNNN.png)");
+}
+
+TEST_F(MovieCli, AFifoAsAFrameIsRefusedNotWaitedFor) {
+  fs::remove(frame("density_00001.png"));
+  ASSERT_EQ(::mkfifo(frame("density_00001.png").c_str(), 0600), 0);
+  expect_refused(frame("density_00001.png").string() + ": not a regular file");
 }
 
 TEST_F(MovieCli, EncodesEveryFrameAndSaysHowMany) {
