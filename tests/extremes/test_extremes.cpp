@@ -70,7 +70,7 @@ TEST(Extremes, SolidFractionAboveThePackingIsRefused) {
   const Outcome o = run_case(c);
   ASSERT_TRUE(o.refused);
   EXPECT_NE(o.refusal.find(
-                "key 'grains.rho_s0': value 0.580000 out of range; allowed: a number in (0, 0.55]"),
+                "key 'grains.rho_s0': value 0.58 out of range; allowed: a number in (0, 0.55]"),
             std::string::npos)
       << o.refusal;
 }

@@ -55,8 +55,7 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
 
   const std::string range = error_of("[grains]\nrho_s0 = 0.65\n");
   EXPECT_NE(range.find("bad.toml:2"), std::string::npos) << range;
-  EXPECT_NE(range.find("key 'grains.rho_s0': value 0.650000 out of range"), std::string::npos)
-      << range;
+  EXPECT_NE(range.find("key 'grains.rho_s0': value 0.65 out of range"), std::string::npos) << range;
   EXPECT_NE(range.find("allowed: a number in (0, 0.55]"), std::string::npos) << range;
 
   const std::string negative = error_of("[gas]\nviscosity = -1\n");
@@ -93,6 +92,16 @@ TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: cannot open"),
               std::string::npos);
   }
+}
+
+// What an error message quotes of the user's text: one short line, however long or odd the text.
+TEST(Scene, MessagesQuoteUserTextShortAndPrintable) {
+  EXPECT_EQ(clip_for_message("1e-3\nfoo"), "1e-3\\x0afoo");
+  EXPECT_EQ(clip_for_message(std::string(5'000'000, 'x')), std::string(80, 'x') + "...");
+  EXPECT_EQ(number_for_message(1e308), "1e+308");
+  EXPECT_EQ(number_for_message(-5e4), "-50000");
+  EXPECT_EQ(number_for_message(1e-4), "0.0001");
+  EXPECT_EQ(number_for_message(0.1234567), "0.1234567");  // more digits when 6 do not read back
 }
 
 }  // namespace
