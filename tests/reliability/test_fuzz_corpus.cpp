@@ -34,34 +34,35 @@ std::vector<fs::path> corpus(const std::string& name) {
   return files;
 }
 
-TEST(FuzzCorpus, EveryInputLoadsOrIsASceneError) {
-  const auto files = corpus("corpus");
+// Expects `check` to find nothing in each of `files`; returns how many of them `loads` takes as a
+// valid scene (a corpus of refusals only would test one path).
+template <class Check, class Loads>
+int replay(const std::vector<fs::path>& files, Check check, Loads loads) {
   int ok = 0;
   for (const auto& f : files) {
     const std::string in = bytes_of(f);
-    EXPECT_EQ(fuzz::check_scene_input(in), "") << f;
+    EXPECT_EQ(check(in), "") << f;
     try {
-      (void)load_scene_text(in, "x.toml");
+      loads(in);
       ++ok;
     } catch (const SceneError&) {
     }
   }
+  return ok;
+}
+
+TEST(FuzzCorpus, EveryInputLoadsOrIsASceneError) {
+  const auto files = corpus("corpus");
+  const int ok = replay(files, fuzz::check_scene_input,
+                        [](const std::string& in) { (void)load_scene_text(in, "x.toml"); });
   EXPECT_GT(files.size(), 100u) << "the corpus is missing";
   EXPECT_GT(ok, 0) << "no corpus input is a valid scene";
 }
 
 TEST(FuzzCorpus, EverySetInputLoadsOrIsAShortSceneError) {
   const auto files = corpus("corpus_set");
-  int ok = 0;
-  for (const auto& f : files) {
-    const std::string in = bytes_of(f);
-    EXPECT_EQ(fuzz::check_set_input(in), "") << f;
-    try {
-      (void)load_scene(std::nullopt, {in});
-      ++ok;
-    } catch (const SceneError&) {
-    }
-  }
+  const int ok = replay(files, fuzz::check_set_input,
+                        [](const std::string& in) { (void)load_scene(std::nullopt, {in}); });
   EXPECT_GE(files.size(), 10u) << "the --set corpus is missing";
   EXPECT_GT(ok, 0) << "no --set corpus input is a valid override";
 }
