@@ -1,4 +1,5 @@
 // `aerofrac movie` and `aerofrac montage`: the renderer's commands on finished runs.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -31,7 +32,7 @@ bool parse_time(const std::string& text, double* seconds) {
     *seconds = v * 1e-3;
   else
     return false;
-  return v >= 0.0;
+  return std::isfinite(v) && v >= 0.0;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -193,8 +194,8 @@ int MovieOutcome::exit_code() const {
 MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ostream& log) {
   MovieOutcome result;
   g_last_stop_signal = 0;
-  if (!(fps > 0.0)) {
-    log << "movie: the frame rate must be positive (got " << fps << ")\n";
+  if (!(fps > 0.0) || !std::isfinite(fps)) {
+    log << "movie: --fps: the frame rate must be a positive finite number (got " << fps << ")\n";
     result.bad_input = true;
     return result;
   }

@@ -274,6 +274,21 @@ TEST_F(MovieCli, AFifoAsAFrameIsRefusedNotWaitedFor) {
   expect_refused(frame("density_00001.png").string() + ": not a regular file");
 }
 
+TEST_F(MovieCli, AFrameRateOrTimeThatIsNotFiniteIsRefused) {
+  for (const char* fps : {"inf", "nan"}) {
+    const Outcome o = run_bounded({"movie", run_dir.string(), "--fps", fps}, tmp / "log");
+    EXPECT_EQ(o.code, 2) << o.out;
+    EXPECT_NE(o.out.find("--fps"), std::string::npos) << o.out;
+    expect_no_movie();
+  }
+  const Outcome o = run_bounded(
+      {"montage", run_dir.string(), "--times", "inf", "--out", (tmp / "m.png").string()},
+      tmp / "log");
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("--times: \"inf\" is not a time"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(tmp / "m.png"));
+}
+
 TEST_F(MovieCli, EncodesEveryFrameAndSaysHowMany) {
   if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
   const Outcome o = run_bounded({"movie", run_dir.string()}, tmp / "log");
