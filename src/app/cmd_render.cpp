@@ -1,6 +1,8 @@
 // `aerofrac movie` and `aerofrac montage`: the renderer's commands on finished runs.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +32,7 @@ bool parse_time(const std::string& text, double* seconds) {
     *seconds = v * 1e-3;
   else
     return false;
-  return v >= 0.0;
+  return std::isfinite(v) && v >= 0.0;
 }
 
 }  // namespace
@@ -53,7 +55,7 @@ void register_movie_command(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    exit_code = render::encode_movies(args->run, args->fps) ? 0 : 1;
+    exit_code = render::encode_movies_checked(args->run, args->fps, std::cerr).exit_code();
   });
 }
 

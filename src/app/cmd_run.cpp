@@ -6,6 +6,7 @@
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "render/frame_series.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -52,7 +53,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
-            throw SceneError("--set " + kv +
+            throw SceneError("--set " + clip_for_message(kv) +
                              ": with --resume only run.end_time, "
                              "run.checkpoint_interval and run.checkpoint_wall_minutes may change "
                              "(the rest of the scene is the run's own, " +
@@ -94,8 +95,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
     opt.resume = resume;
     try {
       const RunResult r = run_scene(scene, opt);
-      // Stopped by a signal after writing a checkpoint: the shell's convention, 128 + signal.
-      exit_code = r.stop_signal ? 128 + r.stop_signal : 0;
+      // Stopped by a signal after writing a checkpoint, or while encoding the movies (which
+      // then are not written): the shell's convention, 128 + signal.
+      const int sig = r.stop_signal ? r.stop_signal : render::last_movie_stop_signal();
+      exit_code = sig ? 128 + sig : 0;
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;

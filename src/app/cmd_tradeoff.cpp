@@ -3,8 +3,11 @@
 // scene; compares each with the reference in Y_t(t), the pressure field and the solid fraction at
 // the output times, and the gas mass balance; writes tradeoff.csv, tradeoff.md and tradeoff.png.
 #include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -238,6 +241,46 @@ std::vector<Rung> ladder() {
   };
 }
 
+// CLI11's PositiveNumber lets nan and inf through; a size or a time must be a real number > 0.
+CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v) || !(v > 0))
+          return "'" + clip_for_message(text) + "' is not allowed: a positive finite number";
+        return std::string();
+      },
+      "POSITIVE");
+}
+
+std::vector<std::string> rung_names() {
+  std::vector<std::string> names;
+  for (const Rung& r : ladder()) names.push_back(r.name);
+  return names;
+}
+
+// gnuplot tradeoff.gp in `dir`, with no shell between: --out is the user's text, and a quote in it
+// must not become a command. Returns gnuplot's exit status, -1 when it could not run.
+int run_gnuplot_in(const fs::path& dir) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (::chdir(dir.c_str()) == 0)
+      ::execl("/usr/bin/gnuplot", "gnuplot", "tradeoff.gp", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 std::string fmt_e(double v) {
   return std::isnan(v) ? "-" : fmt::format("{:.3g}", v);
 }
@@ -259,15 +302,18 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", a->sets, "Override a scene key for every setting")->take_all();
   cmd->add_option("--out", a->out,
                   "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png, runs/)");
-  cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)");
-  cmd->add_option("--end-time", a->end_time, "Simulated time, s");
+  cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)")
+      ->check(positive_finite());
+  cmd->add_option("--end-time", a->end_time, "Simulated time, s")->check(positive_finite());
   cmd->add_option("--threads", a->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
   cmd->add_option(
          "--seeds", a->seeds,
          "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "
          "columns need N >= 2")
       ->check(CLI::Range(1, 100));
-  cmd->add_option("--only", a->only, "Run only these settings (names from the table)")->take_all();
+  cmd->add_option("--only", a->only, "Run only these settings (names from the table)")
+      ->take_all()
+      ->check(CLI::IsMember(rung_names()));
   cmd->callback([a, &exit_code] {
     std::vector<std::string> base = a->sets;
     if (a->size > 0)
@@ -290,6 +336,13 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     }
     const int outputs = static_cast<int>(std::lround(s0.run.end_time / s0.run.output_interval)) + 1;
     const fs::path out = a->out;
+    std::error_code out_ec;
+    if (fs::exists(out, out_ec) && !fs::is_directory(out, out_ec)) {
+      std::fprintf(stderr, "aerofrac: --out %s: exists and is not a folder; give a folder\n",
+                   out.c_str());
+      exit_code = 2;
+      return;
+    }
     fs::create_directories(out / "runs");
     std::vector<std::uint64_t> seeds;
     for (int k = 1; k <= a->seeds; ++k)
@@ -480,8 +533,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     write_file_atomic(out / "tradeoff.gp",
                       gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at));
     // Relative paths: `cd DIR && gnuplot tradeoff.gp` redraws it wherever the folder is copied.
-    const int rc =
-        std::system(("cd '" + out.string() + "' && /usr/bin/gnuplot tradeoff.gp").c_str());
+    const int rc = run_gnuplot_in(out);
     if (rc != 0)
       std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n",
                    rc);

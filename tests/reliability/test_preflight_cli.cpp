@@ -19,8 +19,7 @@ TEST(Preflight, ASceneWithoutGrainsIsRefused) {
   TempDir d;
   const Outcome o =
       run(cat(tiny("1e-4"), {"--set", "grains.rho_s0=1e-9", "--out", d / "run"}), d / "log");
-  expect_refused(o, d / "run",
-                 "key 'grains.rho_s0': the 0.003000 x 0.003000 m cell holds no grain");
+  expect_refused(o, d / "run", "key 'grains.rho_s0': the 0.003 x 0.003 m cell holds no grain");
 }
 
 TEST(Preflight, AGridLargerThanTheMachineIsRefusedWithItsSize) {
