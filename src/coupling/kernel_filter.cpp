@@ -37,25 +37,32 @@ void KernelFilter::apply(std::vector<double>& cells, int nx, int ny) const {
   const int r = static_cast<int>(taps_.size()) - 1;
   scratch_.resize(cells.size());
   const bool par = nx * ny >= kParallelCells;
-  // Along x into the scratch, then along y back into f. Each output sums k = -r..r in order.
+  const double* g = taps_.data();
+  // One output: taps k = -r..r in order over the inputs at(i + k). Away from the walls the
+  // index needs no mirror; the order of the sum is the same either way.
+  auto tap_sum = [g, r](auto&& at, int i, int n) {
+    double s = 0.0;
+    if (i >= r && i + r < n)
+      for (int k = -r; k <= r; ++k) s += g[k < 0 ? -k : k] * at(i + k);
+    else
+      for (int k = -r; k <= r; ++k) s += g[k < 0 ? -k : k] * at(mirror(i + k, n));
+    return s;
+  };
+  // Along x into the scratch, then along y back into the field.
 #pragma omp parallel for schedule(static) if (par)
   for (int j = 0; j < ny; ++j) {
     const double* in = cells.data() + static_cast<std::size_t>(j) * nx;
     double* out = scratch_.data() + static_cast<std::size_t>(j) * nx;
-    for (int i = 0; i < nx; ++i) {
-      double s = 0.0;
-      for (int k = -r; k <= r; ++k) s += taps_[k < 0 ? -k : k] * in[mirror(i + k, nx)];
-      out[i] = s;
-    }
+    auto at = [in](int i) { return in[i]; };
+    for (int i = 0; i < nx; ++i) out[i] = tap_sum(at, i, nx);
   }
+  const double* sc = scratch_.data();
 #pragma omp parallel for schedule(static) if (par)
   for (int j = 0; j < ny; ++j) {
     double* out = cells.data() + static_cast<std::size_t>(j) * nx;
     for (int i = 0; i < nx; ++i) {
-      double s = 0.0;
-      for (int k = -r; k <= r; ++k)
-        s += taps_[k < 0 ? -k : k] * scratch_[static_cast<std::size_t>(mirror(j + k, ny)) * nx + i];
-      out[i] = s;
+      auto at = [sc, i, nx](int jj) { return sc[static_cast<std::size_t>(jj) * nx + i]; };
+      out[i] = tap_sum(at, j, ny);
     }
   }
 }
