@@ -1,4 +1,4 @@
 # Finger tip, finger spectrum, the fit of beta and the line figures (figs. 4 to 6).
 add_library(af_analysis STATIC finger_analysis.cpp power_law_fit.cpp run_data.cpp figures.cpp)
-target_link_libraries(af_analysis PUBLIC af_core PRIVATE PkgConfig::FFTW3 tomlplusplus::tomlplusplus
+target_link_libraries(af_analysis PUBLIC af_core af_io PRIVATE PkgConfig::FFTW3 tomlplusplus::tomlplusplus
                       fmt::fmt)

@@ -13,6 +13,8 @@
 #include <ostream>
 #include <system_error>
 
+#include "io/atomic_file.hpp"
+
 namespace af::analysis {
 
 namespace fs = std::filesystem;
@@ -28,30 +30,11 @@ bool same_pressure(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
 }
 
-std::string temp_name(const fs::path& p) {
-  // The pid keeps two figure commands writing into one folder from sharing a temporary.
-  return p.string() + ".tmp." + std::to_string(::getpid());
-}
-
 bool write_atomic(const fs::path& path, const std::string& text, std::ostream& log) {
-  const fs::path tmp = temp_name(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      log << "aerofrac figures: cannot write " << tmp.string() << "\n";
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    log << "aerofrac figures: cannot rename " << tmp.string() << " to " << path.string() << ": "
-        << ec.message() << "\n";
-    fs::remove(tmp, ec);
+  try {
+    write_file_atomic(path, text);
+  } catch (const IoError& e) {
+    log << "aerofrac figures: cannot write: " << e.what() << "\n";
     return false;
   }
   return true;
@@ -256,13 +239,21 @@ namespace {
 bool run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& script,
                  const std::string& png, std::ostream& log) {
   const fs::path final_png = dir / png;
-  const std::string tmp = fs::path(temp_name(final_png)).filename().string();
+  const std::string tmp = temp_path(final_png).filename().string();
+  std::error_code ec;
+  const fs::path tmp_path = dir / tmp;
+  // gnuplot opens its output following links: only a fresh name, and only over a regular file.
+  try {
+    check_regular_target(final_png);
+    if (fs::is_symlink(tmp_path, ec) || fs::exists(tmp_path, ec)) fs::remove(tmp_path, ec);
+  } catch (const IoError& e) {
+    log << "aerofrac figures: " << e.what() << "\n";
+    return false;
+  }
   const std::string cmd = "cd " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) +
                           " -e " + shell_quote("outfile='" + tmp + "'") + " " + shell_quote(script);
   log.flush();
   int status = std::system(cmd.c_str());
-  std::error_code ec;
-  const fs::path tmp_path = dir / tmp;
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (status "
         << status << ")\n";

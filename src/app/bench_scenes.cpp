@@ -6,10 +6,12 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 #include "core/rng.hpp"
 #include "grains/packing.hpp"
+#include "io/atomic_file.hpp"
 
 namespace af::app {
 namespace {
@@ -170,12 +172,14 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
     }
     std::fill(st.vx.begin(), st.vx.end(), 0.0);
     std::fill(st.vy.begin(), st.vy.end(), 0.0);
-    if (std::FILE* f = std::fopen(cache.c_str(), "wb")) {
-      const std::size_t n = st.size();
-      std::fwrite(&n, sizeof n, 1, f);
-      for (auto* v : {&st.x, &st.y, &st.radius, &st.mass})
-        std::fwrite(v->data(), sizeof(double), n, f);
-      std::fclose(f);
+    // A fixed name in /tmp: written through the safe path, never through a planted link.
+    const std::size_t n = st.size();
+    std::string bytes(reinterpret_cast<const char*>(&n), sizeof n);
+    for (auto* v : {&st.x, &st.y, &st.radius, &st.mass})
+      bytes.append(reinterpret_cast<const char*>(v->data()), sizeof(double) * n);
+    try {
+      write_file_atomic(cache, bytes);
+    } catch (const IoError&) {  // only a cache: the next run settles the packing again
     }
   }
   return s;

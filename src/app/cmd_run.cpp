@@ -5,6 +5,7 @@
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -18,6 +19,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::string out;
     int threads = 0;
     bool dump_fields = false;
+    bool restart = false;
     std::string resume;
     std::string preset;
   };
@@ -32,6 +34,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--preset", args->preset,
                   "Speed/accuracy preset, applied after SCENE and before --set:\n" + preset_help())
       ->check(CLI::IsMember(preset_names()));
+  cmd->add_flag("--restart", args->restart,
+                "Start the run over in a folder whose checkpoint.bin is of an interrupted run or "
+                "cannot be read (it is removed); without it such a checkpoint is never "
+                "overwritten");
   cmd->add_option("--resume", args->resume,
                   "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
                   "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
@@ -48,6 +54,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
         if (!args->out.empty())
           throw SceneError("--resume " + args->resume +
                            " continues in its own folder: give no --out (" + args->out + ")");
+        if (args->restart)
+          throw SceneError("--resume " + args->resume +
+                           " with --restart: give one (--restart starts the run over)");
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
@@ -91,11 +100,15 @@ void register_run_command(CLI::App& app, int& exit_code) {
     opt.threads = args->threads;
     opt.dump_fields = args->dump_fields;
     opt.resume = resume;
+    opt.restart = args->restart;
     try {
       const RunResult r = run_scene(scene, opt);
       // Stopped by a signal after writing a checkpoint: the shell's convention, 128 + signal.
       exit_code = r.stop_signal ? 128 + r.stop_signal : 0;
     } catch (const SceneError& e) {
+      std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 2;
+    } catch (const RunFolderError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;
     } catch (const CheckpointError& e) {

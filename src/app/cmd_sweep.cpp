@@ -16,11 +16,15 @@
 //
 // Resuming. A run folder with summary.json whose scene.toml resolves to the scene the sweep would
 // run is finished and left alone. One without summary.json (the sweep was stopped during that
-// run) continues from its checkpoint.bin (run --resume); without a usable checkpoint it is
-// deleted and run again. A finished run whose end time the sweep has since raised continues from
-// its end checkpoint. A folder with another scene (the sweep file changed) is deleted and run
-// again. Each run is a child process (fork) calling run_scene, so one run's crash does not end
-// the sweep; SIGINT/SIGTERM to the sweep stop every running run at a checkpoint.
+// run) continues from its checkpoint.bin (run --resume); without a checkpoint its files are
+// removed and it is run again; with one that cannot be read the sweep refuses (exit 2) unless
+// --restart says to start it over. A finished run whose end time the sweep has since raised
+// continues from its end checkpoint. A folder with another scene (the sweep file changed) is
+// cleared and run again. Clearing removes only the files a run writes (is_run_file); a folder
+// holding anything else is refused up front. Each run folder is locked (RUN/.lock) by its run
+// from before it is cleared to the end. Each run is a child process (fork) calling run_scene, so
+// one run's crash does not end the sweep; SIGINT/SIGTERM to the sweep stop every running run at a
+// checkpoint.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
@@ -49,6 +53,7 @@
 #include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -306,6 +311,7 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out,
       r.scene_file = ref.path;
       try {
         r.scene = load_scene(ref.path, ov);
+        check_output_count(r.scene);
       } catch (const SceneError& e) {
         throw SweepError(ref.at + ": key 'scenes': scene " + ref.path.string() +
                          " with the sweep's overrides: " + e.what());
@@ -328,12 +334,13 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out,
 
 // What a run folder holds, against the run the sweep would make.
 enum class RunState {
-  fresh,     // no folder: run
-  finished,  // summary.json, the same scene: skip
-  resume,    // stopped (no summary.json) with a checkpoint of this scene: continue from it
-  extend,    // finished, the sweep's end time grew, a checkpoint at its end: continue from it
-  restart,   // stopped without a usable checkpoint: delete and run again
-  changed,   // another scene (the sweep file changed): delete and run again
+  fresh,       // no folder: run
+  finished,    // summary.json, the same scene: skip
+  resume,      // stopped (no summary.json) with a checkpoint of this scene: continue from it
+  extend,      // finished, the sweep's end time grew, a checkpoint at its end: continue from it
+  restart,     // stopped without a checkpoint: clear and run again
+  changed,     // another scene (the sweep file changed): clear and run again
+  unreadable,  // stopped, its checkpoint cannot be read: refused, or with --restart run again
 };
 
 // The resolved scene of a run folder, or nullopt when it has none or it no longer parses.
@@ -353,6 +360,14 @@ RunState inspect(const PlannedRun& r) {
   if (!fs::exists(r.dir, ec)) return RunState::fresh;
   const bool summary = fs::exists(r.dir / "summary.json", ec);
   const bool checkpoint = fs::exists(r.dir / "checkpoint.bin", ec);
+  auto readable = [&] {
+    try {
+      (void)read_checkpoint(r.dir / "checkpoint.bin");
+      return true;
+    } catch (const CheckpointError&) {
+      return false;
+    }
+  };
   const std::optional<SceneDef> done = folder_scene(r.dir);
   if (!done) return summary ? RunState::changed : RunState::restart;
   // Scenes are compared resolved, not as texts: a key added to aerofrac since the run keeps its
@@ -367,22 +382,25 @@ RunState inspect(const PlannedRun& r) {
   const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
   if (t_done == t_want) {
     if (summary) return RunState::finished;
-    return checkpoint ? RunState::resume : RunState::restart;
+    if (!checkpoint) return RunState::restart;
+    return readable() ? RunState::resume : RunState::unreadable;
   }
-  if (t_done < t_want && checkpoint) return summary ? RunState::extend : RunState::resume;
+  if (t_done < t_want && checkpoint) {
+    if (!readable()) return RunState::unreadable;
+    return summary ? RunState::extend : RunState::resume;
+  }
   return summary ? RunState::changed : RunState::restart;
 }
 
-// Only a folder the run loop could have made is deleted: its files and nothing else.
+// Only a folder the run loop could have made is cleared: is_run_file names every file in it.
 bool looks_like_run_folder(const fs::path& dir) {
-  static const std::set<std::string> known = {"scene.toml",   "metrics.csv",   "summary.json",
-                                              "frames",       "fields",        "density.mp4",
-                                              "pressure.mp4", "checkpoint.bin"};
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (known.count(n) || n.find(".tmp") != std::string::npos) continue;
-    return false;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != end(it);
+       it.increment(ec)) {
+    const std::string rel = fs::relative(it->path(), dir, ec).generic_string();
+    if ((rel == "frames" || rel == "fields") && it->is_directory(ec) && !it->is_symlink(ec))
+      continue;
+    if (!is_run_file(rel)) return false;
   }
   return !ec;
 }
@@ -399,6 +417,8 @@ const char* state_text(RunState s) {
       return "finished to an earlier end time: continued from its checkpoint";
     case RunState::restart:
       return "unfinished (no summary.json), no usable checkpoint: restarted";
+    case RunState::unreadable:
+      return "unfinished, its checkpoint cannot be read: restarted (--restart)";
     case RunState::changed:
       return "holds another scene (the sweep changed): run again";
   }
@@ -413,7 +433,7 @@ void say(const std::string& line) {
 // The child: run_scene into the run folder (continued from its checkpoint when `resume`),
 // stdout and stderr into the log. Exits 0, 1 (failed), 2 (refused) or 128 + signal (stopped by
 // the sweep, checkpoint written). Never returns.
-[[noreturn]] void child_run(const PlannedRun& r, const fs::path& log, int threads, bool resume,
+[[noreturn]] void child_run(const PlannedRun& r, const fs::path& log, int threads, RunState state,
                             pid_t parent) {
   // Its own process group: a terminal's Ctrl-C reaches the sweep only, which then sends each run
   // one SIGTERM (the run loop takes a second signal as "stop at once, no checkpoint").
@@ -427,7 +447,24 @@ void say(const std::string& line) {
     ::close(fd);
   }
   int rc = 0;
+  const bool resume = state == RunState::resume || state == RunState::extend;
+  const bool clear =
+      state == RunState::restart || state == RunState::changed || state == RunState::unreadable;
   try {
+    // The folder is cleared under the run's own lock (run_scene takes it again, shared), so that
+    // no other writer comes between the sweep's look at the folder and its run.
+    std::optional<RunFolderLock> lock;
+    if (clear || state == RunState::extend) lock.emplace(r.dir);
+    if (clear) {
+      const std::vector<std::string> left = remove_run_files(r.dir);
+      for (const std::string& f : left)
+        std::printf("aerofrac sweep: %s: left %s (not a file a run writes)\n", r.name.c_str(),
+                    f.c_str());
+    }
+    // The extended run writes summary.json again at its new end: until then it is unfinished.
+    std::error_code ec;
+    if (state == RunState::extend) fs::remove(r.dir / "summary.json", ec);
+    if (ec) throw IoError((r.dir / "summary.json").string() + ": cannot remove: " + ec.message());
     RunOptions opt;
     opt.out_dir = r.dir;
     opt.threads = threads;
@@ -436,22 +473,18 @@ void say(const std::string& line) {
     std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(), r.scene_file.c_str(),
                 threads, resume ? ", resuming from its checkpoint" : "");
     std::fflush(stdout);
-    RunResult res;
-    try {
-      res = run_scene(r.scene, opt);
-    } catch (const CheckpointError& e) {
-      if (!resume) throw;
-      std::printf("aerofrac sweep: cannot resume (%s): starting %s over\n", e.what(),
-                  r.name.c_str());
-      std::fflush(stdout);
-      std::error_code ec;
-      fs::remove_all(r.dir, ec);
-      opt.resume = false;
-      res = run_scene(r.scene, opt);
-    }
+    // A checkpoint that cannot be resumed is not started over here (nothing is deleted that
+    // the sweep did not look at): the run fails with the reason, exit 2.
+    const RunResult res = run_scene(r.scene, opt);
     if (res.stop_signal) rc = 128 + res.stop_signal;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    rc = 2;
+  } catch (const RunFolderError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    rc = 2;
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
     rc = 2;
   } catch (const IoError& e) {
     std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
@@ -511,6 +544,7 @@ struct SweepArgs {
   int threads = 0;
   bool dry_run = false;
   bool no_figures = false;
+  bool restart = false;
   std::string gnuplot = "gnuplot";
   std::string preset;
 };
@@ -539,13 +573,31 @@ int run_sweep(const SweepArgs& a) {
   const std::size_t n_seeds = std::max<std::size_t>(1, def.seeds.size());
   say(fmt::format(
       "{} runs into {} ({} scene{} x {} seed{}): {} finished, {} to resume, {} to "
-      "extend, {} to restart, {} changed, {} new; {} at a time, {} thread{} each",
+      "extend, {} to restart, {} changed, {} new, {} with an unreadable checkpoint; {} at a "
+      "time, {} thread{} each",
       runs.size(), out.string(), def.scenes.size(), def.scenes.size() == 1 ? "" : "s", n_seeds,
       n_seeds == 1 ? "" : "s", count[RunState::finished], count[RunState::resume],
       count[RunState::extend], count[RunState::restart], count[RunState::changed],
-      count[RunState::fresh], jobs, threads, threads == 1 ? "" : "s"));
+      count[RunState::fresh], count[RunState::unreadable], jobs, threads, threads == 1 ? "" : "s"));
   for (std::size_t i = 0; i < runs.size(); ++i)
-    if ((states[i] == RunState::restart || states[i] == RunState::changed) &&
+    if (states[i] == RunState::unreadable && !a.restart) {
+      std::string why;
+      try {
+        (void)read_checkpoint(runs[i].dir / "checkpoint.bin");
+      } catch (const CheckpointError& e) {
+        why = e.what();
+      }
+      std::fprintf(stderr,
+                   "aerofrac sweep: %s\naerofrac sweep: %s: this checkpoint cannot be read, and "
+                   "the sweep does not overwrite it: resume it with the aerofrac version that "
+                   "wrote it, move it away, or start the run over (the checkpoint is lost) with "
+                   "`aerofrac sweep ... --restart`\n",
+                   why.c_str(), runs[i].dir.c_str());
+      return 2;
+    }
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if ((states[i] == RunState::restart || states[i] == RunState::changed ||
+         states[i] == RunState::unreadable) &&
         !looks_like_run_folder(runs[i].dir)) {
       std::fprintf(stderr,
                    "aerofrac sweep: %s holds files a run does not write; not deleting it (move it "
@@ -612,16 +664,6 @@ int run_sweep(const SweepArgs& a) {
         const fs::path log = out / "logs" / (r.name + ".log");
         // A fresh log for a fresh run; a resumed run's log goes on.
         if (!resume) fs::remove(log, ec);
-        if (states[i] == RunState::restart || states[i] == RunState::changed)
-          fs::remove_all(r.dir, ec);
-        // The extended run writes summary.json again at its new end: until then it is unfinished.
-        if (states[i] == RunState::extend) fs::remove(r.dir / "summary.json", ec);
-        if (ec) {
-          std::fprintf(stderr, "aerofrac sweep: cannot clear %s: %s\n", r.dir.c_str(),
-                       ec.message().c_str());
-          ++failed;
-          continue;
-        }
         std::fflush(nullptr);
         const pid_t pid = ::fork();
         if (pid < 0) {
@@ -629,7 +671,7 @@ int run_sweep(const SweepArgs& a) {
           ++failed;
           continue;
         }
-        if (pid == 0) child_run(r, log, threads, resume, self);
+        if (pid == 0) child_run(r, log, threads, states[i], self);
         ::setpgid(pid, pid);  // also here, so that a signal sent right away finds the group
         running[pid] = {i, clock::now()};
         ++started;
@@ -742,6 +784,9 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember(preset_names()));
   cmd->add_flag("--dry-run", args->dry_run, "Validate and say what would be run; run nothing");
   cmd->add_flag("--no-figures", args->no_figures, "Do not make the figures at the end");
+  cmd->add_flag("--restart", args->restart,
+                "Start over the runs whose checkpoint.bin cannot be read (it is removed); "
+                "without it the sweep refuses them");
   cmd->add_option("--gnuplot", args->gnuplot,
                   "gnuplot program for the figures (empty: CSVs and scripts only)")
       ->capture_default_str();

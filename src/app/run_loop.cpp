@@ -4,6 +4,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +23,7 @@
 #include "coupling/watchdog.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -76,32 +79,60 @@ const char* signal_name(int sig) {
   return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal";
 }
 
-// A run folder may be reused only by the same scene: never overwrite another scene's results.
-void claim_run_dir(const fs::path& dir, const std::string& scene_text) {
-  const fs::path existing = dir / "scene.toml";
-  if (fs::exists(existing) && read_text(existing) != scene_text)
-    throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
-                     existing.string() + "); choose another --out folder");
-  // Starting over would overwrite an interrupted run's checkpoint at its first checkpoint.
-  const fs::path ck = dir / "checkpoint.bin";
-  if (fs::exists(ck)) {
-    try {
-      const LoadedCheckpoint c = read_checkpoint(ck);
-      if (!c.header.finished)
-        throw SceneError(dir.string() +
-                         ": this folder holds an interrupted run (checkpoint at t = " +
-                         fmt_t(c.header.time) + ", step " + std::to_string(c.header.step) +
-                         "): continue it with `aerofrac run --resume " + dir.string() +
-                         "`, or delete " + ck.string() + " to start it over");
-    } catch (const CheckpointError& e) {
-      std::fprintf(stderr,
-                   "aerofrac: note: ignoring an unusable checkpoint (%s); this run starts over\n",
-                   e.what());
-    }
+// aerofrac writes only into a folder that is new, empty or a run of the same scene, and never
+// over an interrupted or unreadable checkpoint without --restart. Checked once before the lock
+// (so that a refused folder gets no lock file either) and again under it, where it counts: no
+// other writer comes between the check and the writes.
+void check_run_dir(const fs::path& dir, const std::string& scene_text) {
+  switch (inspect_folder(dir, scene_text)) {
+    case FolderContent::other_scene:
+      throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
+                       (dir / "scene.toml").string() + "); choose another --out folder");
+    case FolderContent::not_a_run:
+      throw SceneError(dir.string() +
+                       ": this folder holds files but no aerofrac run (no scene.toml); aerofrac "
+                       "writes only into a new or empty folder or a run folder of the same "
+                       "scene: choose another --out folder");
+    case FolderContent::not_a_folder:
+      throw SceneError(dir.string() + ": exists and is not a folder; choose another --out folder");
+    default:
+      return;
   }
+}
+
+void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool restart,
+                   std::optional<RunFolderLock>& lock) {
+  check_run_dir(dir, scene_text);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw IoError(dir.string() + ": cannot create the run folder: " + ec.message());
+  lock.emplace(dir);
+  check_run_dir(dir, scene_text);
+  // Starting over would overwrite the folder's checkpoint at the first checkpoint.
+  const fs::path ck = dir / "checkpoint.bin";
+  if (!fs::exists(fs::symlink_status(ck, ec))) return;
+  const std::string again = "`aerofrac run ... --out " + dir.string() + " --restart`";
+  if (restart) {
+    if (::unlink(ck.c_str()) != 0)
+      throw IoError(ck.string() + ": cannot remove it to start over: " + std::strerror(errno));
+    std::fprintf(stderr, "aerofrac: --restart: removed %s; this run starts over\n", ck.c_str());
+    return;
+  }
+  LoadedCheckpoint c;
+  try {
+    c = read_checkpoint(ck);
+  } catch (const CheckpointError& e) {
+    throw SceneError(std::string(e.what()) +
+                     "\naerofrac: this checkpoint cannot be read, and aerofrac does not overwrite "
+                     "it: resume it with the aerofrac version that wrote it, or move it away, or "
+                     "start the run over (the checkpoint is lost) with " +
+                     again);
+  }
+  if (!c.header.finished)
+    throw SceneError(dir.string() + ": this folder holds an interrupted run (checkpoint at t = " +
+                     fmt_t(c.header.time) + ", step " + std::to_string(c.header.step) +
+                     "): continue it with `aerofrac run --resume " + dir.string() +
+                     "`, or start it over (the checkpoint is lost) with " + again);
 }
 
 const char* kMetricsHeader =
@@ -117,6 +148,8 @@ struct LoopState {
   double tip = 0.0;
   double mass0 = 0.0;
   double wall_s = 0.0;  // wall seconds of the run up to this state, all sessions
+  // --dump-fields of any session so far: a resume keeps writing the fields (format version 2).
+  bool dump_fields = false;
   std::string metrics = kMetricsHeader;
 };
 
@@ -176,6 +209,7 @@ std::string encode(const Simulation::State& s, const LoopState& l) {
   w.tag("LOOP");
   w.put(l.output_index), w.put(l.next_output), w.put(l.last_output_step);
   w.put(l.tip), w.put(l.mass0), w.put(l.wall_s);
+  w.put<std::uint8_t>(l.dump_fields ? 1 : 0);
   w.put_string(l.metrics);
   w.tag("END.");
   return std::move(w.bytes());
@@ -209,6 +243,7 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
   l.output_index = r.get<std::int32_t>(), l.next_output = r.get<std::int64_t>();
   l.last_output_step = r.get<std::int64_t>();
   l.tip = r.get<double>(), l.mass0 = r.get<double>(), l.wall_s = r.get<double>();
+  l.dump_fields = r.get<std::uint8_t>() != 0;
   l.metrics = r.get_string();
   r.expect_tag("END.");
   if (!r.at_end()) r.fail("bytes after the end marker");
@@ -223,16 +258,30 @@ bool resume_may_change(const std::string& key) {
          key == "run.checkpoint_wall_minutes";
 }
 
+void check_output_count(const SceneDef& scene) {
+  const double outputs = std::floor(scene.run.end_time / scene.run.output_interval) + 1.0;
+  if (outputs > kMaxOutputs)
+    throw SceneError(fmt::format(
+        "run.output_interval = {} s makes {:.0f} outputs to run.end_time = {} s, more than the "
+        "limit of {:.0f} (each writes a metrics row and frames): set run.output_interval to at "
+        "least {:.6g} s",
+        scene.run.output_interval, outputs, scene.run.end_time, kMaxOutputs,
+        scene.run.end_time / (kMaxOutputs - 1.0)));
+}
+
 RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
+  check_output_count(scene);
   const std::string scene_text = resolved_scene_toml(scene);
   const fs::path ck_path = opt.out_dir / "checkpoint.bin";
   const std::uint64_t shash = scene_hash(scene);
 
   // --resume: every check that can refuse the checkpoint comes before anything is written.
   LoadedCheckpoint ck;
+  std::optional<RunFolderLock> lock;  // held to the end of the run
   if (opt.resume) {
     if (!fs::is_directory(opt.out_dir))
       throw CheckpointError(opt.out_dir.string() + ": no such run folder to resume");
+    lock.emplace(opt.out_dir);
     if (!fs::exists(ck_path))
       throw CheckpointError(opt.out_dir.string() +
                             ": no checkpoint.bin to resume from (the run "
@@ -244,7 +293,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
                             Hasher::to_hex(ck.header.scene_hash) + ", the folder's scene " +
                             Hasher::to_hex(shash) + ")");
   } else {
-    claim_run_dir(opt.out_dir, scene_text);
+    claim_run_dir(opt.out_dir, scene_text, opt.restart, lock);
   }
 
   SignalGuard signals;
@@ -283,18 +332,22 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     write_file_atomic(opt.out_dir / "metrics.csv", ls.metrics);
   } else {
     write_file_atomic(opt.out_dir / "scene.toml", scene_text);
+    write_file_atomic(opt.out_dir / "metrics.csv", ls.metrics);
     ls.mass0 = sim.gas() ? sim.gas()->gas_mass() : 0.0;
   }
 
-  const bool dump = opt.dump_fields || scene.run.dump_fields;
-  if (dump) fs::create_directories(opt.out_dir / "fields");
+  // A resume keeps the fields of a run started with --dump-fields; --dump-fields on a resume
+  // turns them on from there.
+  const bool dump = opt.dump_fields || scene.run.dump_fields || ls.dump_fields;
+  ls.dump_fields = dump;
+  if (dump) ensure_directory(opt.out_dir / "fields");
   std::unique_ptr<render::FrameSeries> frames;
   if (scene.render.enabled) {
     render::RenderDef rd;
     rd.long_side_px = scene.render.long_side_px;
     rd.density_from_grid = scene.render.density_source == "grid";
     rd.threads = opt.threads > 0 ? opt.threads : max_threads();
-    fs::create_directories(opt.out_dir / "frames");
+    ensure_directory(opt.out_dir / "frames");
     frames = std::make_unique<render::FrameSeries>(rd, opt.out_dir / "frames");
   }
   analysis::FingerSpectrum spectrum(info.nx);
@@ -338,14 +391,17 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     ls.tip = region.tip_y;
     const int tip_rows = analysis::rows_to_tip(region);
     const double kmean = tip_rows > 0 ? spectrum.k_mean(rho, 0, tip_rows) : 0.0;
-    ls.metrics += fmt::format(
+    const std::string row = fmt::format(
         "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
         "{:.6g},{:.6g},{},{:.3f}\n",
         sim.time(), sim.steps(), gs.kinetic_energy(), gs.max_overlap_rel(), gs.contacts_per_grain(),
         gm, sim.gas() ? sim.gas()->mass_in() : 0.0, sim.gas() ? sim.gas()->mass_out() : 0.0,
         balance, p_max, p_mean, gc.substeps, gc.iterations, gc.max_residual, ls.tip, kmean,
         gs.rebuilds(), wall_now());
-    write_file_atomic(opt.out_dir / "metrics.csv", ls.metrics);
+    // One row appended, not the table rewritten: a crash can leave a torn last row, which a
+    // resume replaces with the checkpoint's rows.
+    append_file(opt.out_dir / "metrics.csv", row);
+    ls.metrics += row;
     Field2D pn;
     if (sim.gas()) pn = sim.pressure_norm();
     if (frames) {

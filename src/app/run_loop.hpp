@@ -16,6 +16,9 @@ struct RunOptions {
   // Continue the run in out_dir from out_dir/checkpoint.bin (`run --resume RUN`). The scene
   // must be the one of out_dir/scene.toml; only the keys of resume_may_change() may differ.
   bool resume = false;
+  // Start over in a folder whose checkpoint is interrupted or cannot be read (`run --restart`):
+  // without it such a checkpoint is never overwritten.
+  bool restart = false;
   // Moves every grain of the packing by up to this much (m) before the run (0: none); the
   // tradeoff's chaos-floor run. Not a scene key: it is no physics a user would choose.
   double perturb = 0.0;
@@ -34,10 +37,21 @@ struct RunResult {
 // Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and
 // checkpoint.bin (every run.checkpoint_interval simulated seconds, every
 // run.checkpoint_wall_minutes wall minutes, on SIGINT/SIGTERM and at the end).
-// Throws af::SceneError for a scene the run folder cannot take, af::CheckpointError for a
-// checkpoint that cannot be resumed (both: bad input, nothing written) and af::IoError on
-// failed writes (the message says where the last checkpoint is).
+// Throws af::SceneError for a scene the run folder cannot take (a folder that is not new, empty
+// or a run of this scene; an interrupted or unreadable checkpoint without opt.restart; too many
+// outputs), af::RunFolderError for a folder another process writes, af::CheckpointError for a
+// checkpoint that cannot be resumed (all: bad input, nothing written) and af::IoError on failed
+// writes (the message says where the last checkpoint is). The folder is locked (RUN/.lock) from
+// before the first check to the end.
 RunResult run_scene(const SceneDef& scene, const RunOptions& opt);
+
+// The most output times a run may have: each writes a metrics row and frames, and millions of
+// them (a tiny run.output_interval) fill a disk long before the run ends.
+inline constexpr double kMaxOutputs = 100000;
+
+// Throws af::SceneError naming run.output_interval, the count and the limit when the scene has
+// more than kMaxOutputs output times.
+void check_output_count(const SceneDef& scene);
 
 // The scene keys `run --resume` lets --set change: they do not change the physics or the
 // outputs up to the checkpoint.

@@ -76,8 +76,9 @@ CheckpointHeader parse_checkpoint(std::string_view b, const std::string& name) {
   h.version = get_at<std::uint32_t>(b, 8);
   if (h.version != kCheckpointVersion)
     throw bad("checkpoint format version " + std::to_string(h.version) +
-              ", this aerofrac reads version " + std::to_string(kCheckpointVersion) +
-              " only (written by another aerofrac version)");
+              ", this aerofrac reads version " + std::to_string(kCheckpointVersion) + " only (" +
+              (h.version < kCheckpointVersion ? "written by an older" : "written by a newer") +
+              " aerofrac: resume it with that version)");
   if (get_at<std::uint32_t>(b, 12) != kEndianMarker)
     throw bad("written on a machine of another byte order");
   if (get_at<std::uint64_t>(b, 80) != fnv(b.substr(0, kHeaderHashedBytes)))

@@ -37,7 +37,8 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: the run loop's state also records --dump-fields (a resume keeps writing the fields).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 inline constexpr std::size_t kCheckpointHeaderSize = 88;
 inline constexpr char kCheckpointMagic[9] =
     "\x89"

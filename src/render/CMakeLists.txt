@@ -31,5 +31,5 @@ add_library(af_render STATIC
   ${AF_SHADER_HEADER})
 target_include_directories(af_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(af_render
-  PUBLIC af_core
+  PUBLIC af_core af_io
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype tomlplusplus::tomlplusplus)

@@ -2,6 +2,8 @@
 
 #include <png.h>
 
+#include "io/atomic_file.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -23,8 +25,14 @@ void on_error(png_structp png, png_const_charp msg) {
 }
 void on_warning(png_structp, png_const_charp) {}
 
-bool write_file(std::FILE* f, const Image& img, png_text* chunks, int n_chunks,
-                const PngOptions& opt, PngErr* err) {
+void append_bytes(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
+}
+void flush_nothing(png_structp) {}
+
+// Encodes into `out`; the file is written by write_file_atomic, the one safe path for outputs.
+bool encode(std::string* out, const Image& img, png_text* chunks, int n_chunks,
+            const PngOptions& opt, PngErr* err) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, on_error, on_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -32,7 +40,7 @@ bool write_file(std::FILE* f, const Image& img, png_text* chunks, int n_chunks,
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_init_io(png, f);
+  png_set_write_fn(png, out, append_bytes, flush_nothing);
   png_set_compression_level(png, opt.zlib_level);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, opt.filter);
   png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
@@ -117,12 +125,6 @@ bool read_impl(const std::filesystem::path& path, Image* img, PngText* text, std
 
 void write_png(const std::filesystem::path& path, const Image& img, const PngText& text,
                const PngOptions& opt) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(tmp.string() + ": cannot create: " + std::strerror(errno));
-  // A large stdio buffer: libpng writes in zlib-sized pieces of 8 KiB otherwise.
-  std::setvbuf(f, nullptr, _IOFBF, 1 << 20);
   std::vector<png_text> chunks(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
     chunks[i].compression = PNG_TEXT_COMPRESSION_NONE;
@@ -130,21 +132,12 @@ void write_png(const std::filesystem::path& path, const Image& img, const PngTex
     chunks[i].text = const_cast<char*>(text[i].second.c_str());
     chunks[i].text_length = text[i].second.size();
   }
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(img.width) * img.height);
   PngErr err;
-  const bool ok = write_file(f, img, chunks.data(), static_cast<int>(chunks.size()), opt, &err);
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(tmp.string() + ": PNG write failed: " +
-                             (ok ? std::string(std::strerror(errno)) : std::string(err.message)));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path.string() + ": cannot rename from .tmp: " + ec.message());
-  }
+  if (!encode(&bytes, img, chunks.data(), static_cast<int>(chunks.size()), opt, &err))
+    throw std::runtime_error(path.string() + ": PNG encoding failed: " + err.message);
+  write_file_atomic(path, bytes);
 }
 
 bool read_png(const std::filesystem::path& path, Image* img, PngText* text, std::string* error) {

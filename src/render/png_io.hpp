@@ -22,8 +22,10 @@ struct PngOptions {
   int filter = 0x10;  // a libpng PNG_FILTER_* mask: SUB (0x10)
 };
 
-// Writes img to `path + ".tmp"` and renames it to path, so a killed run never leaves a
-// truncated PNG under the real name. Throws std::runtime_error naming the file on failure.
+// Encodes img and writes it with af::write_file_atomic (a temporary renamed to path, never
+// through a link, never over anything but a regular file), so a killed run never leaves a
+// truncated PNG under the real name. Throws std::runtime_error (af::IoError for the file)
+// naming the file on failure.
 void write_png(const std::filesystem::path& path, const Image& img, const PngText& text = {},
                const PngOptions& opt = {});
 

@@ -1,0 +1,63 @@
+#pragma once
+// io/ may include core/ only. The rules of a run folder: one writer at a time (an advisory lock),
+// written only when new, empty or a run of the same scene, and cleared of nothing but the files
+// a run writes.
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace af {
+
+// A run folder aerofrac refuses to use: in use by another process, or holding something that
+// is not a run of this scene. Bad input: exit code 2, nothing written.
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kLockFileName = ".lock";
+
+// An exclusive flock on DIR/.lock (the file holds the holder's pid), taken for as long as a
+// process writes DIR. The kernel drops the lock when the holder dies, so a lock file left by a
+// killed process (a dead pid in it) does not block. Taking it again in the process that holds
+// it succeeds (run_scene inside a sweep child that cleared the folder, or inside tradeoff); the
+// last release removes the lock file. Throws RunFolderError when another process holds it,
+// naming that pid; IoError when the lock file cannot be created. DIR must exist.
+class RunFolderLock {
+ public:
+  explicit RunFolderLock(const std::filesystem::path& dir);
+  ~RunFolderLock();
+  RunFolderLock(const RunFolderLock&) = delete;
+  RunFolderLock& operator=(const RunFolderLock&) = delete;
+
+  struct Held;  // the open, locked file; shared by the locks of one process on one folder
+
+ private:
+  std::shared_ptr<Held> held_;
+};
+
+// What an existing folder holds, against a run about to be written into it.
+enum class FolderContent {
+  absent,       // no such folder
+  empty,        // nothing, or only a lock file
+  same_scene,   // scene.toml with exactly this resolved scene
+  other_scene,  // scene.toml of another scene
+  not_a_run,    // files, but no scene.toml
+  not_a_folder,
+};
+FolderContent inspect_folder(const std::filesystem::path& dir, const std::string& scene_text);
+
+// Whether `rel` (a path relative to a run folder, '/'-separated) names a file the run loop
+// writes: scene.toml, metrics.csv, summary.json, checkpoint.bin, the lock, the movies,
+// frames/{density,pressure}_NNNNN.png, fields/{pressure,solid_fraction}_NNNNN.npy, and the
+// temporaries of all of these.
+bool is_run_file(const std::string& rel);
+
+// Removes the files is_run_file names from `dir` (and frames/, fields/ once empty); never
+// follows a link, never touches anything else. Returns what it left (relative paths), for the
+// caller to say. Throws IoError on a failed removal.
+std::vector<std::string> remove_run_files(const std::filesystem::path& dir);
+
+}  // namespace af
