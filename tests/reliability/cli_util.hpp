@@ -22,9 +22,23 @@
 namespace af::test {
 namespace fs = std::filesystem;
 
+// AEROFRAC_TEST_BIN runs the tests against another binary (to see a new test fail on the code
+// before its fix).
 inline std::string aerofrac_bin() {
-  return AEROFRAC_BIN;
+  const char* other = std::getenv("AEROFRAC_TEST_BIN");
+  return other && *other ? other : AEROFRAC_BIN;
 }
+
+// While alive, every write of aerofrac to a file whose name ends with `suffix` fails as on a
+// full disk (the AEROFRAC_TEST_FULL hook of io/atomic_file.cpp).
+struct DiskFull {
+  explicit DiskFull(const std::string& suffix) {
+    ::setenv("AEROFRAC_TEST_FULL", suffix.c_str(), 1);
+  }
+  ~DiskFull() { ::unsetenv("AEROFRAC_TEST_FULL"); }
+  DiskFull(const DiskFull&) = delete;
+  DiskFull& operator=(const DiskFull&) = delete;
+};
 
 inline std::string read_file(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_util.hpp"
+#include "io/checkpoint.hpp"
 
 namespace af::test {
 namespace {
@@ -210,7 +211,32 @@ TEST_F(ResumeRefusals, AnotherFormatVersion) {
   bad[8] = 99, bad[9] = bad[10] = bad[11] = 0;
   write_file(run_dir / "checkpoint.bin", bad);
   expect_refused(resume(),
-                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 1");
+                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 2");
+}
+
+// Issue M 5: a plain rerun into a folder whose checkpoint cannot be read (a newer format, a
+// truncated file) is refused, naming --restart, and the checkpoint is left as it is (it once
+// printed a note and overwrote it); with --restart the run starts over.
+TEST_F(ResumeRefusals, AnUnreadableCheckpointIsNotOverwrittenByARerunWithoutRestart) {
+  const auto rerun = cat(tiny("1.5e-5"), {"--out", run_dir.string()});
+  std::string newer = ck;
+  newer[8] = 99, newer[9] = newer[10] = newer[11] = 0;
+  for (const std::string& bad : {newer, ck.substr(0, ck.size() / 2)}) {
+    write_file(run_dir / "checkpoint.bin", bad);
+    expect_refused(rerun, "this checkpoint cannot be read, and aerofrac does not overwrite it");
+    expect_refused(rerun, "--restart`");
+    EXPECT_EQ(read_file(run_dir / "checkpoint.bin"), bad);
+  }
+  const Outcome o = run(cat(rerun, {"--restart"}), tmp / "restart.log");
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("--restart: removed " + (run_dir / "checkpoint.bin").string()),
+            std::string::npos)
+      << o.out;
+  // The same scene again: a readable checkpoint of the same end state.
+  EXPECT_EQ(parse_checkpoint(read_file(run_dir / "checkpoint.bin"), "new").state_hash,
+            parse_checkpoint(ck, "old").state_hash);
+  const Outcome both = run({"run", "--resume", run_dir.string(), "--restart"}, tmp / "both.log");
+  EXPECT_EQ(both.code, 2) << both.out;
 }
 
 TEST_F(ResumeRefusals, AnotherScenesCheckpoint) {

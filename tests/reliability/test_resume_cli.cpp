@@ -108,10 +108,11 @@ TEST(Resume, SigintAndSigtermCheckpointStopAndResumeBitwise) {
   expect_same_run(tmp / "full", run_dir);
 }
 
-// A file that fails to write as on a full disk: its temporary name is a link to /dev/full.
-void make_full(const fs::path& tmp_name) {
-  fs::create_directories(tmp_name.parent_path());
-  fs::create_symlink("/dev/full", tmp_name);
+// No temporary left behind in `dir` by a failed write.
+bool no_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return false;
+  return true;
 }
 
 TEST(DiskFull, AFailedFrameStopsTheRunWithItsLastCheckpointIntact) {
@@ -119,17 +120,19 @@ TEST(DiskFull, AFailedFrameStopsTheRunWithItsLastCheckpointIntact) {
   ASSERT_EQ(full_run(tmp, "full").code, 0);
   const fs::path run_dir = tmp / "run";
   // A checkpoint every output interval; the frame of output 3 cannot be written.
-  make_full(run_dir / "frames" / "density_00003.png.tmp");
   const auto args = cat(tiny(kEnd), {"--set", "run.checkpoint_interval=1e-5", "--dump-fields",
                                      "--threads", "2", "--out", run_dir.string()});
-  const Outcome a = run(args, tmp / "a.log");
+  Outcome a;
+  {
+    DiskFull full("density_00003.png");
+    a = run(args, tmp / "a.log");
+  }
   EXPECT_EQ(a.code, 1) << a.out;
-  // (libpng reports the failed fwrite as "Write Error", without the system's reason.)
-  EXPECT_NE(
-      a.out.find("aerofrac: output failed: " +
-                 (run_dir / "frames" / "density_00003.png.tmp").string() + ": PNG write failed"),
-      std::string::npos)
+  EXPECT_NE(a.out.find("aerofrac: output failed: " +
+                       (run_dir / "frames" / "density_00003.png.tmp.").string()),
+            std::string::npos)
       << a.out;
+  EXPECT_NE(a.out.find(": write failed: No space left on device"), std::string::npos) << a.out;
   EXPECT_NE(a.out.find("the run stopped at t = 2.99828e-05 s (step 447)"), std::string::npos)
       << a.out;
   EXPECT_NE(a.out.find("its last checkpoint (t = "), std::string::npos) << a.out;
@@ -140,7 +143,7 @@ TEST(DiskFull, AFailedFrameStopsTheRunWithItsLastCheckpointIntact) {
   const CheckpointHeader h = header_of(run_dir);
   EXPECT_EQ(h.step, 298);
   EXPECT_FALSE(h.finished);
-  EXPECT_FALSE(fs::exists(run_dir / "frames" / "density_00003.png.tmp"));  // the link is gone
+  EXPECT_TRUE(no_temporaries(run_dir / "frames"));
   const Outcome b = run({"run", "--resume", run_dir.string(), "--dump-fields"}, tmp / "b.log");
   ASSERT_EQ(b.code, 0) << b.out;
   expect_same_run(tmp / "full", run_dir);
@@ -151,12 +154,13 @@ TEST(DiskFull, AFailedMetricsWriteOnResumeLeavesTheCheckpointAsItWas) {
   const fs::path run_dir = tmp / "run";
   ASSERT_EQ(full_run(tmp, "run", "2e-5").code, 0);
   const std::string ck = read_file(run_dir / "checkpoint.bin");
-  make_full(run_dir / "metrics.csv.tmp");
+  DiskFull full("metrics.csv");
   const Outcome a =
       run({"run", "--resume", run_dir.string(), "--set", "run.end_time=" + kEnd}, tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
-  EXPECT_NE(a.out.find("metrics.csv.tmp: write failed: No space left on device"), std::string::npos)
-      << a.out;
+  EXPECT_NE(a.out.find("metrics.csv.tmp."), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find(": write failed: No space left on device"), std::string::npos) << a.out;
+  EXPECT_TRUE(no_temporaries(run_dir));
   EXPECT_EQ(read_file(run_dir / "checkpoint.bin"), ck);
 }
 
@@ -165,19 +169,17 @@ TEST(DiskFull, AFailedCheckpointWriteKeepsThePreviousCheckpoint) {
   const fs::path run_dir = tmp / "run";
   ASSERT_EQ(full_run(tmp, "run", "2e-5").code, 0);
   const std::string ck = read_file(run_dir / "checkpoint.bin");
-  make_full(run_dir / "checkpoint.bin.tmp");
+  DiskFull full("checkpoint.bin");
   const Outcome a = run({"run", "--resume", run_dir.string(), "--set", "run.end_time=" + kEnd,
                          "--set", "run.checkpoint_interval=1e-5"},
                         tmp / "a.log");
   EXPECT_EQ(a.code, 1) << a.out;
-  EXPECT_NE(a.out.find("checkpoint.bin.tmp: write failed: No space left on device"),
-            std::string::npos)
-      << a.out;
+  EXPECT_NE(a.out.find("checkpoint.bin.tmp."), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find(": write failed: No space left on device"), std::string::npos) << a.out;
   EXPECT_NE(a.out.find("its last checkpoint (t = "), std::string::npos) << a.out;
   EXPECT_EQ(read_file(run_dir / "checkpoint.bin"), ck);
   // And a run with no checkpoint yet says so.
   const fs::path fresh = tmp / "fresh";
-  make_full(fresh / "checkpoint.bin.tmp");
   const Outcome b =
       run(cat(tiny("2e-5"), {"--set", "run.checkpoint_interval=1e-5", "--out", fresh.string()}),
           tmp / "b.log");
@@ -200,10 +202,13 @@ TEST(Checkpoints, WallClockCheckpointsAreWrittenDuringTheRun) {
   const fs::path run_dir = tmp / "run";
   ASSERT_EQ(full_run(tmp, "full", "2e-5").code, 0);
   // A checkpoint every 30 ms of wall time; the run fails at output 2 (step 298).
-  make_full(run_dir / "frames" / "density_00002.png.tmp");
-  const Outcome a = run(cat(tiny("2e-5"), {"--set", "run.checkpoint_wall_minutes=0.0005",
-                                           "--dump-fields", "--out", run_dir.string()}),
-                        tmp / "a.log");
+  Outcome a;
+  {
+    DiskFull full("density_00002.png");
+    a = run(cat(tiny("2e-5"), {"--set", "run.checkpoint_wall_minutes=0.0005", "--dump-fields",
+                               "--out", run_dir.string()}),
+            tmp / "a.log");
+  }
   EXPECT_EQ(a.code, 1) << a.out;
   const CheckpointHeader h = header_of(run_dir);
   EXPECT_GT(h.step, 0);
