@@ -4,7 +4,8 @@
 # and started again skips the finished run (its files untouched), resumes the stopped one from
 # its checkpoint and runs the one never started, with the state hash of an uninterrupted run;
 # broken runs (no summary.json, with or without a checkpoint) are resumed or restarted; a changed
-# sweep file reruns, a longer end time extends; the figures are made.
+# sweep file reruns, a longer end time extends; an unreadable checkpoint needs --restart and a
+# user's file stops the clearing; the figures are made.
 # Usage: sweep_test.sh AEROFRAC
 set -u
 bin=$(realpath "$1")
@@ -120,6 +121,25 @@ check extend 0 "a-s1: finished to an earlier end time: continued from its checkp
 "$bin" run a.toml "${sets[@]}" --set run.end_time=4e-5 --out ref_a --threads 1 > /dev/null 2>&1
 [[ "$(hash_of sw/a-s1)" == "$(hash_of ref_a)" ]] && ok || no "extended a-s1 differs from a 4e-5 s run"
 [[ $(wc -l < sw/a-s1/metrics.csv) -eq $(wc -l < ref_a/metrics.csv) ]] && ok || no "extended a-s1 metrics rows"
+
+# ---- an unreadable checkpoint: refused without --restart; a user's file is never deleted ----
+# (the sweep once started such a run over with remove_all, the user's files in it included)
+printf 'scenes = ["a.toml"]\ncell = 0.003\nset = ["render.long_side_px=256", "render.movie=false"]\n' > s5.toml
+"$bin" sweep s5.toml --out sw5 --threads 1 --no-figures > /dev/null 2>&1
+a5_hash=$(hash_of sw5/a-s1)
+rm sw5/a-s1/summary.json
+head -c 100 sw5/a-s1/checkpoint.bin > ck5 && cp ck5 sw5/a-s1/checkpoint.bin
+echo mine > sw5/a-s1/frames/notes.txt
+check unreadable 2 "this checkpoint cannot be read, and the sweep does not overwrite it" \
+  "$bin" sweep s5.toml --out sw5 --threads 1 --no-figures
+check unreadable_user_file 2 "holds files a run does not write" \
+  "$bin" sweep s5.toml --out sw5 --threads 1 --no-figures --restart
+[[ -f sw5/a-s1/frames/notes.txt ]] && ok || no "a user's file in frames/ was deleted"
+cmp -s ck5 sw5/a-s1/checkpoint.bin && ok || no "the unreadable checkpoint was overwritten"
+rm sw5/a-s1/frames/notes.txt
+check restart 0 "a-s1: unfinished, its checkpoint cannot be read: restarted (--restart)" \
+  "$bin" sweep s5.toml --out sw5 --threads 1 --no-figures --restart
+[[ -n "$a5_hash" && "$(hash_of sw5/a-s1)" == "$a5_hash" ]] && ok || no "restarted a-s1 changed its state hash"
 
 # ---- --preset: applied to every run as on `run` (after the scene file, before the sweep's keys) ----
 check preset_changed 0 "a-s1: holds another scene (the sweep changed): run again" \
