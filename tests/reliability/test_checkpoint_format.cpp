@@ -154,20 +154,20 @@ TEST(CheckpointFile, AFailedWriteLeavesThePreviousCheckpoint) {
   const fs::path p = tmp / "checkpoint.bin";
   write_checkpoint(p, sample_header(), sample_payload());
   const std::string before = read_file(p);
-  fs::create_symlink("/dev/full", tmp / "checkpoint.bin.tmp");
   CheckpointHeader h = sample_header();
   h.step = 9999;
   try {
+    DiskFull full("checkpoint.bin");
     write_checkpoint(p, h, std::string(1 << 20, 'x'));
     FAIL() << "a write to a full disk must throw";
   } catch (const IoError& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("checkpoint.bin.tmp: write failed: No space left on device"),
-        std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(temp_path(p).string() +
+                                         ": write failed: No space left on device"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_EQ(read_file(p), before);
-  EXPECT_FALSE(fs::exists(fs::symlink_status(tmp / "checkpoint.bin.tmp")));
+  EXPECT_FALSE(fs::exists(fs::symlink_status(temp_path(p))));
   EXPECT_THROW(write_file_atomic(tmp / "no" / "such" / "folder.bin", "x"), IoError);
 }
 
