@@ -135,6 +135,26 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
                      "`, or start it over (the checkpoint is lost) with " + again);
 }
 
+// encode_movies lets ffmpeg write NAME.mp4.tmp (which follows links) and renames it over
+// NAME.mp4 (whatever that is). Under the folder's lock: no stale temporary to follow, and only a
+// regular file (or none) to replace; otherwise the movies are left out with a note.
+bool movie_targets_safe(const fs::path& dir) {
+  try {
+    for (const char* name : {"density.mp4", "pressure.mp4"}) {
+      check_regular_target(dir / name);
+      const fs::path tmp = dir / (std::string(name) + ".tmp");
+      std::error_code ec;
+      if (fs::exists(fs::symlink_status(tmp, ec)) && ::unlink(tmp.c_str()) != 0)
+        throw IoError(tmp.string() +
+                      ": cannot remove the stale temporary: " + std::strerror(errno));
+    }
+    return true;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "aerofrac: movies not encoded: %s\n", e.what());
+    return false;
+  }
+}
+
 const char* kMetricsHeader =
     "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
     "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,solver_residual,"
@@ -629,7 +649,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
                  signal_name(res.stop_signal), sim.time());
     return res;
   }
-  if (frames && scene.render.movie) render::encode_movies(opt.out_dir, scene.render.movie_fps);
+  if (frames && scene.render.movie && movie_targets_safe(opt.out_dir))
+    render::encode_movies(opt.out_dir, scene.render.movie_fps);
   if (!opt.quiet)
     std::printf(
         "aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "

@@ -296,3 +296,27 @@ TEST(Metrics, TooManyOutputsAreRefusedUpFront) {
 
 }  // namespace
 }  // namespace af::test
+
+namespace af::test {
+namespace {
+
+// The movies: ffmpeg writes NAME.mp4.tmp following links; the run removes a stale one first, so
+// a planted link is not written through.
+TEST(SafeWrites, MoviesAreNotWrittenThroughAPlantedTemporary) {
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
+  TempDir tmp;
+  const fs::path dir = tmp / "run";
+  const auto args =
+      cat(tiny(kEnd), {"--set", "render.movie=true", "--threads", "1", "--out", dir.string()});
+  ASSERT_EQ(run(args, tmp / "a.log").code, 0);
+  write_file(tmp / "outside", "keep");
+  fs::remove(dir / "density.mp4");
+  fs::create_symlink(tmp / "outside", dir / "density.mp4.tmp");
+  const Outcome o = run(args, tmp / "b.log");
+  EXPECT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(read_file(tmp / "outside"), "keep");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / "density.mp4"))) << o.out;
+}
+
+}  // namespace
+}  // namespace af::test
