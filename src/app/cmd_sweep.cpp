@@ -38,6 +38,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -440,11 +441,15 @@ void say(const std::string& line) {
   ::setpgid(0, 0);
   ::prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (::getppid() != parent) ::_exit(1);
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  // Never through a link: a planted logs/NAME.log must not send the run's output elsewhere.
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd >= 0) {
     ::dup2(fd, 1);
     ::dup2(fd, 2);
     ::close(fd);
+  } else {
+    std::fprintf(stderr, "aerofrac sweep: %s: cannot open the log (%s); the run's output follows\n",
+                 log.c_str(), std::strerror(errno));
   }
   int rc = 0;
   const bool resume = state == RunState::resume || state == RunState::extend;
