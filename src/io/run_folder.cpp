@@ -21,6 +21,7 @@ struct RunFolderLock::Held {
   fs::path file;
   int fd = -1;
   std::pair<dev_t, ino_t> key;
+  pid_t owner = 0;  // a forked child inherits the registry and the fd, not the lock's ownership
   ~Held();
 };
 
@@ -46,8 +47,9 @@ std::string read_pid(int fd) {
 
 RunFolderLock::Held::~Held() {
   // Unlinked while still locked: a process that opened the old file finds it gone once it gets
-  // the lock (the inode check below) and starts again on a new one.
-  ::unlink(file.c_str());
+  // the lock (the inode check below) and starts again on a new one. A forked child closes its
+  // copy only: the file is its parent's.
+  if (owner == ::getpid()) ::unlink(file.c_str());
   ::close(fd);
   std::lock_guard<std::mutex> g(g_mutex);
   auto it = held_locks().find(key);
@@ -59,9 +61,17 @@ RunFolderLock::RunFolderLock(const fs::path& dir) {
   if (::stat(dir.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
     throw IoError(dir.string() + ": not a folder, cannot lock it");
   const std::pair<dev_t, ino_t> key{ds.st_dev, ds.st_ino};
+  // Declared before the guard: if it is the last reference, Held's destructor (which takes the
+  // mutex) runs after the guard is gone.
+  std::shared_ptr<Held> existing;
   std::lock_guard<std::mutex> g(g_mutex);
-  if (auto it = held_locks().find(key); it != held_locks().end())
-    if ((held_ = it->second.lock())) return;
+  if (auto it = held_locks().find(key); it != held_locks().end()) {
+    existing = it->second.lock();
+    if (existing && existing->owner == ::getpid()) {
+      held_ = existing;
+      return;
+    }
+  }
   const fs::path file = dir / kLockFileName;
   for (int attempt = 0; attempt < 100; ++attempt) {
     const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
@@ -97,7 +107,7 @@ RunFolderLock::RunFolderLock(const fs::path& dir) {
       throw IoError(file.string() + ": cannot write the lock file: " + std::strerror(err));
     }
     held_ = std::make_shared<Held>();
-    held_->file = file, held_->fd = fd, held_->key = key;
+    held_->file = file, held_->fd = fd, held_->key = key, held_->owner = ::getpid();
     held_locks()[key] = held_;
     return;
   }

@@ -320,3 +320,44 @@ TEST(SafeWrites, MoviesAreNotWrittenThroughAPlantedTemporary) {
 
 }  // namespace
 }  // namespace af::test
+
+namespace af::test {
+namespace {
+
+// In one process the lock is shared (a sweep child clears the folder, then run_scene takes it
+// again); another process is refused while it is held; the last release removes the file.
+TEST(RunFolderLock, SharedWithinAProcessExclusiveAgainstOthers) {
+  TempDir tmp;
+  auto other_process_gets_it = [&] {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      try {
+        RunFolderLock l(tmp.path);
+        ::_exit(0);
+      } catch (const RunFolderError& e) {
+        const bool named =
+            std::string(e.what()).find("(pid " + std::to_string(::getppid())) != std::string::npos;
+        ::_exit(named ? 3 : 4);
+      } catch (...) {
+        ::_exit(5);
+      }
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  {
+    RunFolderLock a(tmp.path);
+    {
+      RunFolderLock b(tmp.path);
+      EXPECT_EQ(other_process_gets_it(), 3);  // refused, naming this process
+    }
+    EXPECT_TRUE(fs::exists(tmp / ".lock"));  // a is still held
+    EXPECT_EQ(other_process_gets_it(), 3);
+  }
+  EXPECT_FALSE(fs::exists(tmp / ".lock"));
+  EXPECT_EQ(other_process_gets_it(), 0);
+}
+
+}  // namespace
+}  // namespace af::test
