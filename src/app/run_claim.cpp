@@ -1,0 +1,100 @@
+#include "app/run_claim.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::app {
+namespace fs = std::filesystem;
+namespace {
+
+std::string fmt_t(double t) {
+  return fmt::format("{:.6g} s", t);
+}
+
+// aerofrac writes only into a folder that is new, empty or a run of the same scene, and never
+// over an interrupted or unreadable checkpoint without --restart. Checked once before the lock
+// (so that a refused folder gets no lock file either) and again under it, where it counts: no
+// other writer comes between the check and the writes.
+void check_run_dir(const fs::path& dir, const std::string& scene_text) {
+  switch (inspect_folder(dir, scene_text)) {
+    case FolderContent::other_scene:
+      throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
+                       (dir / "scene.toml").string() + "); choose another --out folder");
+    case FolderContent::not_a_run:
+      throw SceneError(dir.string() +
+                       ": this folder holds files but no aerofrac run (no scene.toml); aerofrac "
+                       "writes only into a new or empty folder or a run folder of the same "
+                       "scene: choose another --out folder");
+    case FolderContent::not_a_folder:
+      throw SceneError(dir.string() + ": exists and is not a folder; choose another --out folder");
+    default:
+      return;
+  }
+}
+
+}  // namespace
+
+void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool restart,
+                   std::optional<RunFolderLock>& lock) {
+  check_run_dir(dir, scene_text);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir.string() + ": cannot create the run folder: " + ec.message());
+  lock.emplace(dir);
+  check_run_dir(dir, scene_text);
+  // Starting over would overwrite the folder's checkpoint at the first checkpoint.
+  const fs::path ck = dir / "checkpoint.bin";
+  if (!fs::exists(fs::symlink_status(ck, ec))) return;
+  const std::string again = "`aerofrac run ... --out " + dir.string() + " --restart`";
+  if (restart) {
+    if (::unlink(ck.c_str()) != 0)
+      throw IoError(ck.string() + ": cannot remove it to start over: " + std::strerror(errno));
+    std::fprintf(stderr, "aerofrac: --restart: removed %s; this run starts over\n", ck.c_str());
+    return;
+  }
+  LoadedCheckpoint c;
+  try {
+    c = read_checkpoint(ck);
+  } catch (const CheckpointError& e) {
+    throw SceneError(std::string(e.what()) +
+                     "\naerofrac: this checkpoint cannot be read, and aerofrac does not overwrite "
+                     "it: resume it with the aerofrac version that wrote it, or move it away, or "
+                     "start the run over (the checkpoint is lost) with " +
+                     again);
+  }
+  if (!c.header.finished)
+    throw SceneError(dir.string() + ": this folder holds an interrupted run (checkpoint at t = " +
+                     fmt_t(c.header.time) + ", step " + std::to_string(c.header.step) +
+                     "): continue it with `aerofrac run --resume " + dir.string() +
+                     "`, or start it over (the checkpoint is lost) with " + again);
+}
+
+// encode_movies lets ffmpeg write NAME.mp4.tmp (which follows links) and renames it over
+// NAME.mp4 (whatever that is). Under the folder's lock: no stale temporary to follow, and only a
+// regular file (or none) to replace; otherwise the movies are left out with a note.
+bool movie_targets_safe(const fs::path& dir) {
+  try {
+    for (const char* name : {"density.mp4", "pressure.mp4"}) {
+      check_regular_target(dir / name);
+      const fs::path tmp = dir / (std::string(name) + ".tmp");
+      std::error_code ec;
+      if (fs::exists(fs::symlink_status(tmp, ec)) && ::unlink(tmp.c_str()) != 0)
+        throw IoError(tmp.string() +
+                      ": cannot remove the stale temporary: " + std::strerror(errno));
+    }
+    return true;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "aerofrac: movies not encoded: %s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace af::app

@@ -1,0 +1,24 @@
+#pragma once
+// The run folder's claim by the run loop: the folder rules of io/run_folder.hpp applied with
+// the run's messages (SceneError: bad input, exit 2), under the folder's lock.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "io/run_folder.hpp"
+
+namespace af::app {
+
+// Takes `dir` for a new run of the scene `scene_text`: creates it when missing, locks it into
+// `lock`, and refuses (SceneError, nothing written) a folder that is not new, empty or a run of
+// this scene, and one whose checkpoint is of an interrupted run or cannot be read unless
+// `restart` (which removes that checkpoint). RunFolderError when another process holds the lock,
+// IoError when the folder cannot be created.
+void claim_run_dir(const std::filesystem::path& dir, const std::string& scene_text, bool restart,
+                   std::optional<RunFolderLock>& lock);
+
+// Before encode_movies into `dir` (under its lock): false, with a note, when a movie target is
+// not a regular file; removes stale movie temporaries.
+bool movie_targets_safe(const std::filesystem::path& dir);
+
+}  // namespace af::app
