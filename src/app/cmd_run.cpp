@@ -6,6 +6,7 @@
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
@@ -20,6 +21,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::string out;
     int threads = 0;
     bool dump_fields = false;
+    bool restart = false;
     std::string resume;
     std::string preset;
   };
@@ -34,6 +36,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--preset", args->preset,
                   "Speed/accuracy preset, applied after SCENE and before --set:\n" + preset_help())
       ->check(CLI::IsMember(preset_names()));
+  cmd->add_flag("--restart", args->restart,
+                "Start the run over in a folder whose checkpoint.bin is of an interrupted run or "
+                "cannot be read (it is removed); without it such a checkpoint is never "
+                "overwritten");
   cmd->add_option("--resume", args->resume,
                   "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
                   "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
@@ -50,6 +56,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
         if (!args->out.empty())
           throw SceneError("--resume " + args->resume +
                            " continues in its own folder: give no --out (" + args->out + ")");
+        if (args->restart)
+          throw SceneError("--resume " + args->resume +
+                           " with --restart: give one (--restart starts the run over)");
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
@@ -93,6 +102,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     opt.threads = args->threads;
     opt.dump_fields = args->dump_fields;
     opt.resume = resume;
+    opt.restart = args->restart;
     try {
       const RunResult r = run_scene(scene, opt);
       // Stopped by a signal after writing a checkpoint, or while encoding the movies (which
@@ -100,6 +110,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
       const int sig = r.stop_signal ? r.stop_signal : render::last_movie_stop_signal();
       exit_code = sig ? 128 + sig : 0;
     } catch (const SceneError& e) {
+      std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 2;
+    } catch (const RunFolderError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;
     } catch (const CheckpointError& e) {

@@ -60,20 +60,23 @@ TEST(Png, ErrorsAreReportedNotCrashes) {
 
 // The reason of a failed rename is the rename's, not that of the clean-up after it (which
 // succeeded, so the message used to end in "Success").
-TEST(Png, AFailedRenameSaysWhy) {
+// A target that is not a regular file is refused before anything is written, saying what is
+// in the way (it once said "...: Success" after a rename over a folder had failed).
+TEST(Png, AFolderInTheWayIsRefusedSayingWhy) {
   const auto dir = test::fresh_dir();
   std::filesystem::create_directories(dir / "taken.png" / "inside");
   try {
     write_png(dir / "taken.png", Image(2, 2));
-    ADD_FAILURE() << "renamed over a folder that is not empty";
+    ADD_FAILURE() << "wrote over a folder";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.find("Success"), std::string::npos) << m;
-    EXPECT_NE(m.find((dir / "taken.png").string() + ": cannot rename taken.png.tmp to it: "),
-              std::string::npos)
+    EXPECT_NE(m.find((dir / "taken.png").string() + ": exists and is a folder"), std::string::npos)
         << m;
   }
-  EXPECT_FALSE(std::filesystem::exists(dir / "taken.png.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "taken.png" / "inside"));
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find("taken.png.tmp"), std::string::npos) << e.path();
 }
 
 }  // namespace
