@@ -54,6 +54,7 @@ TipRegion inlet_region(const Field2D& f, double threshold, TipEdge edge) {
   const int j = r.j_max;
   if (edge == TipEdge::cell_edge || j == f.ny - 1) {
     r.tip_y = (j + 1) * f.dy;
+    r.in = std::move(seen);
     return r;
   }
   // Every region cell of row j has its upper neighbour at or above the threshold (else the fill
@@ -70,7 +71,38 @@ TipRegion inlet_region(const Field2D& f, double threshold, TipEdge edge) {
     best = std::max(best, frac);
   }
   r.tip_y = (j + 0.5 + best) * f.dy;
+  r.in = std::move(seen);
   return r;
+}
+
+FingerRows finger_rows(const TipRegion& region, int nx, double dx, int j_begin, int j_end) {
+  FingerRows out;
+  if (region.in.empty() || nx <= 0) return out;
+  const int ny = static_cast<int>(region.in.size() / static_cast<std::size_t>(nx));
+  j_begin = std::max(j_begin, 0), j_end = std::min(j_end, ny);
+  long runs = 0, cells = 0;
+  for (int j = j_begin; j < j_end; ++j) {
+    const std::uint8_t* row = region.in.data() + static_cast<std::size_t>(j) * nx;
+    long row_runs = 0;
+    for (int i = 0; i < nx; ++i) {
+      if (!row[i]) continue;
+      ++cells;
+      if (i == 0 || !row[i - 1]) ++row_runs;
+    }
+    if (row_runs > 0) ++out.rows, runs += row_runs;
+  }
+  if (out.rows == 0) return out;
+  out.count = static_cast<double>(runs) / out.rows;
+  out.width = static_cast<double>(cells) * dx / static_cast<double>(runs);
+  return out;
+}
+
+FingerRows finger_rows_outer_half(const TipRegion& region, const Field2D& field) {
+  if (region.j_max < 0) return {};
+  const double y0 = 0.5 * region.tip_y, y1 = 0.9 * region.tip_y;
+  const int j0 = static_cast<int>(std::floor(y0 / field.dy));
+  const int j1 = std::max(j0 + 1, static_cast<int>(std::ceil(y1 / field.dy)));
+  return finger_rows(region, field.nx, field.dx, j0, j1);
 }
 
 double tip_position(const Field2D& solid_fraction, double threshold, TipEdge edge) {

@@ -1,7 +1,9 @@
 #pragma once
 // analysis/ may include core/ and its own headers only.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "core/field2d.hpp"
 
@@ -20,10 +22,25 @@ enum class TipEdge {
 
 // The low-density region connected to the inlet and how far it reaches.
 struct TipRegion {
-  int j_max = -1;         // farthest row of the region; -1 when the region is empty
-  std::size_t cells = 0;  // number of cells in the region
-  double tip_y = 0.0;     // m, Y_t
+  int j_max = -1;                // farthest row of the region; -1 when the region is empty
+  std::size_t cells = 0;         // number of cells in the region
+  double tip_y = 0.0;            // m, Y_t
+  std::vector<std::uint8_t> in;  // per cell (row-major, as the field): 1 inside the region
 };
+
+// The fingers of the region where they cross a band of rows: on each row j in [j_begin, j_end),
+// the runs of region cells along x are the fingers it crosses; `count` is their mean number per
+// row and `width` their mean width (m: region cells x dx / runs, over the rows that cross any).
+// A spectral <k> mixes finger spacing with finger width; these keep the two apart.
+struct FingerRows {
+  double count = 0.0;  // fingers per row
+  double width = 0.0;  // m
+  int rows = 0;        // rows of the band that cross the region
+};
+FingerRows finger_rows(const TipRegion& region, int nx, double dx, int j_begin, int j_end);
+// The band the run's metrics use: the outer half of the region short of its tip, rows from
+// Y_t / 2 to 0.9 Y_t, where the fingers are and the open gap at the inlet is not.
+FingerRows finger_rows_outer_half(const TipRegion& region, const Field2D& field);
 
 // Flood fill (4-connected, iterative) from every cell of the inlet row j = 0 with
 // solid_fraction < threshold, over cells with solid_fraction < threshold. NaN cells never count.

@@ -83,7 +83,7 @@ const char* signal_name(int sig) {
 const char* kMetricsHeader =
     "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
     "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,solver_residual,"
-    "tip_y,k_mean,rebuilds,wall_s\n";
+    "tip_y,k_mean,finger_count,finger_width,rebuilds,wall_s\n";
 
 // What the run loop itself carries from step to step (besides the simulation).
 struct LoopState {
@@ -95,6 +95,8 @@ struct LoopState {
   double wall_s = 0.0;  // wall seconds of the run up to this state, all sessions
   // --dump-fields of any session so far: a resume keeps writing the fields (format version 2).
   bool dump_fields = false;
+  // run.stop_after_tip_stall: Y_t when it last grew by more than a grain diameter, and when.
+  double stall_tip = 0.0, stall_since = 0.0;
   std::string metrics = kMetricsHeader;
 };
 
@@ -105,6 +107,7 @@ std::uint64_t scene_hash(const SceneDef& s) {
   d.run.end_time = 1.0;
   d.run.checkpoint_interval = 0.0;
   d.run.checkpoint_wall_minutes = 0.0;
+  d.run.stop_after_tip_stall = 0.0;
   const std::string text = resolved_scene_toml(d);
   Hasher h;
   h.add_bytes(text.data(), text.size());
@@ -155,6 +158,7 @@ std::string encode(const Simulation::State& s, const LoopState& l) {
   w.put(l.output_index), w.put(l.next_output), w.put(l.last_output_step);
   w.put(l.tip), w.put(l.mass0), w.put(l.wall_s);
   w.put<std::uint8_t>(l.dump_fields ? 1 : 0);
+  w.put(l.stall_tip), w.put(l.stall_since);
   w.put_string(l.metrics);
   w.tag("END.");
   return std::move(w.bytes());
@@ -190,6 +194,7 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
   l.last_output_step = r.get<std::int64_t>();
   l.tip = r.get<double>(), l.mass0 = r.get<double>(), l.wall_s = r.get<double>();
   l.dump_fields = r.get<std::uint8_t>() != 0;
+  l.stall_tip = r.get<double>(), l.stall_since = r.get<double>();
   l.metrics = r.get_string();
   r.expect_tag("END.");
   if (!r.at_end()) r.fail("bytes after the end marker");
@@ -201,7 +206,7 @@ void decode(std::string_view payload, const std::string& name, Simulation::State
 
 bool resume_may_change(const std::string& key) {
   return key == "run.end_time" || key == "run.checkpoint_interval" ||
-         key == "run.checkpoint_wall_minutes";
+         key == "run.checkpoint_wall_minutes" || key == "run.stop_after_tip_stall";
 }
 
 void check_output_count(const SceneDef& scene) {
@@ -336,15 +341,18 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     Field2D rho = sim.medium().rho_s;
     const analysis::TipRegion region = analysis::inlet_region(rho, tip_threshold);
     ls.tip = region.tip_y;
+    if (ls.tip > ls.stall_tip + scene.grains.diameter)
+      ls.stall_tip = ls.tip, ls.stall_since = sim.time();
     const int tip_rows = analysis::rows_to_tip(region);
     const double kmean = tip_rows > 0 ? spectrum.k_mean(rho, 0, tip_rows) : 0.0;
+    const analysis::FingerRows fingers = analysis::finger_rows_outer_half(region, rho);
     const std::string row = fmt::format(
         "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
-        "{:.6g},{:.6g},{},{:.3f}\n",
+        "{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
         sim.time(), sim.steps(), gs.kinetic_energy(), gs.max_overlap_rel(), gs.contacts_per_grain(),
         gm, sim.gas() ? sim.gas()->mass_in() : 0.0, sim.gas() ? sim.gas()->mass_out() : 0.0,
         balance, p_max, p_mean, gc.substeps, gc.iterations, gc.max_residual, ls.tip, kmean,
-        gs.rebuilds(), wall_now());
+        fingers.count, fingers.width, gs.rebuilds(), wall_now());
     // One row appended, not the table rewritten: a crash can leave a torn last row, which a
     // resume replaces with the checkpoint's rows.
     append_file(opt.out_dir / "metrics.csv", row);
@@ -480,12 +488,24 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   // puts a NaN into one grain's velocity after step N, a run gone unstable on demand.
   const char* nan_env = std::getenv("AEROFRAC_TEST_NAN_AT_STEP");
   const long nan_step = nan_env ? std::atol(nan_env) : -1;
-  while (sim.steps() < total_steps) {
+  // run.stop_after_tip_stall: the run ends at the output where Y_t has not grown by more than a
+  // mean grain diameter for that long (the fingers have stopped); run.end_time stays a ceiling.
+  // Checked at outputs, where Y_t is measured; a resumed run that had stalled ends at once.
+  const double stall = scene.run.stop_after_tip_stall;
+  auto tip_stalled = [&] {
+    // Half a step of slack: output times sit on whole steps, within dt / 2 of the asked time.
+    return stall > 0.0 && sim.time() - ls.stall_since >= stall - 0.5 * info.dt;
+  };
+  bool stalled = tip_stalled();
+  while (!stalled && sim.steps() < total_steps) {
     sim.set_gas_sync_step(std::min<long>(ls.next_output, total_steps));
     sim.step();
     if (sim.steps() == nan_step && sim.grains().store().size() > 0)
       sim.grains().store().vx[0] = NAN;
-    if (sim.steps() >= ls.next_output) check_health(false), output_now(), remember_good();
+    if (sim.steps() >= ls.next_output) {
+      check_health(false), output_now(), remember_good();
+      if ((stalled = tip_stalled())) break;
+    }
     bool want = false;
     if (next_ck_step >= 0 && sim.steps() >= next_ck_step) {
       want = true;
@@ -540,6 +560,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   res.wall_s = wall;
   res.state_hash = sim.state_hash();
   res.final_tip_y = ls.tip;
+  res.stop_reason = stalled ? "tip_stall" : "end_time";
   const StepTimers& tm = sim.timers();
   const long session_steps = res.steps - first_step;
   const double gsps = sim.grains_move() && run_wall > 0.0
@@ -551,6 +572,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       "  \"state_hash\": \"{}\",\n  \"gas_hash\": \"{}\",\n  \"grains\": {},\n  \"dt\": {:.6g},\n"
       "  \"contact_time\": {:.6g},\n  \"stiffness\": {:.6g},\n  \"final_tip_y\": {:.6g},\n"
       "  \"resumed_from_step\": {},\n  \"wall_s_earlier_sessions\": {:.3f},\n"
+      "  \"stop\": {{\"reason\": \"{}\", \"time_s\": {:.9g}, \"tip_last_grew_at_s\": {:.9g}}},\n"
+      "  \"kernel_width\": {:.9g},\n"
       "  \"packing\": {{\"area_fraction\": {:.6f}, \"rho_s_mean\": {:.6f}, "
       "\"worst_overlap_rel\": {:.4g}, \"rho_s_fluctuation\": {:.4g}, "
       "\"rho_s_fluctuation_interior\": {:.4g}, \"iterations\": {}}},\n"
@@ -561,7 +584,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
       "  \"sleeping_skipped_fraction\": {:.4g}\n}}\n",
       res.steps, res.sim_time, wall, run_wall, gsps, max_threads(), Hasher::to_hex(res.state_hash),
       Hasher::to_hex(sim.gas_hash()), info.grains, info.dt, info.contact_time, info.stiffness,
-      ls.tip, res.resumed_from_step, wall_before, info.packing.area_fraction, info.rho_s_mean,
+      ls.tip, res.resumed_from_step, wall_before, res.stop_reason, res.sim_time, ls.stall_since,
+      info.kernel_width, info.packing.area_fraction, info.rho_s_mean,
       info.packing.worst_overlap_rel, info.rho_s_fluctuation, info.rho_s_fluctuation_interior,
       info.packing.iterations, info.nx, info.ny, info.dx, info.dy, tm.neighbors, tm.contacts,
       tm.deposit, tm.gas, tm.interpolation, tm.integration,

@@ -32,6 +32,9 @@ struct RunResult {
   double final_tip_y = 0.0;
   int stop_signal = 0;          // SIGINT or SIGTERM when the run stopped on a signal, else 0
   long resumed_from_step = -1;  // the checkpoint's step on --resume, else -1
+  // Why a completed run ended: "end_time" (run.end_time reached) or "tip_stall"
+  // (run.stop_after_tip_stall); empty when it stopped on a signal.
+  std::string stop_reason;
 };
 
 // Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and

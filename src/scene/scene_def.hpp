@@ -67,6 +67,9 @@ struct RunDef {
   bool dump_fields = false;          // write fields/*.npy at each output time
   double checkpoint_interval = 0.0;  // s, simulated time between checkpoints; 0 = none
   double checkpoint_wall_minutes = 10.0;  // min, wall-clock time between checkpoints; 0 = none
+  // s, end the run once the finger tip Y_t has not grown by more than a mean grain diameter for
+  // this long (checked at outputs); run.end_time stays the ceiling; 0 = off
+  double stop_after_tip_stall = 0.0;
 };
 
 struct RenderSceneDef {

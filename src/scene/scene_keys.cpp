@@ -108,6 +108,9 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           "written every run.checkpoint_wall_minutes, on SIGINT/SIGTERM and at the end)"),
       num("run.checkpoint_wall_minutes", &d.run.checkpoint_wall_minutes, 0, 1e6, "min",
           "wall-clock minutes between checkpoints; 0 = none"),
+      num("run.stop_after_tip_stall", &d.run.stop_after_tip_stall, 0, 1e3, "s",
+          "end the run once Y_t has not grown by more than a mean grain diameter for this long "
+          "(checked at outputs; run.end_time stays the ceiling); 0 = off"),
 
       flag("render.enabled", &d.render.enabled, "write density and pressure frames"),
       in("render.long_side_px", &d.render.long_side_px, 256, 8192, "px", "frame long side"),

@@ -234,5 +234,45 @@ TEST(FingerSpectrum, NyquistStripesCountOnce) {
   EXPECT_NEAR(spec.k_mean(f, 0, 4), std::numbers::pi / kDx, 1e-9 / kDx);
 }
 
+// ---- fingers across a band of rows ----
+
+// Three fingers of 2, 3 and 4 cells from an open gap at the inlet, and a pore that is not
+// connected to the inlet: the outer half of the region crosses the three fingers only.
+TEST(FingerRows, CountsTheFingersAndTheirMeanWidthOutsideTheInletGap) {
+  Field2D f = packing(40, 60);
+  open_box(f, 0, 40, 0, 5);     // the open gap at the inlet
+  open_box(f, 5, 7, 5, 30);     // 2 cells wide, to row 29
+  open_box(f, 15, 18, 5, 30);   // 3 cells
+  open_box(f, 28, 32, 5, 30);   // 4 cells
+  open_box(f, 36, 38, 18, 24);  // a pore: not connected
+  const TipRegion r = inlet_region(f, kThreshold, TipEdge::cell_edge);
+  ASSERT_EQ(r.j_max, 29);
+  const FingerRows band = finger_rows_outer_half(r, f);
+  EXPECT_EQ(band.count, 3.0);
+  EXPECT_NEAR(band.width, 3.0 * kDx, 1e-15);
+  EXPECT_GT(band.rows, 5);
+  // The inlet gap alone: one finger the width of the cell.
+  const FingerRows gap = finger_rows(r, f.nx, f.dx, 0, 5);
+  EXPECT_EQ(gap.count, 1.0);
+  EXPECT_NEAR(gap.width, 40 * kDx, 1e-15);
+  // No region: nothing.
+  const FingerRows none = finger_rows_outer_half(inlet_region(packing(10, 10), kThreshold), f);
+  EXPECT_EQ(none.rows, 0);
+  EXPECT_EQ(none.count, 0.0);
+}
+
+// A finger that branches in two halfway counts as one below the branch and two above it.
+TEST(FingerRows, ABranchCountsAsTwoFingersBeyondIt) {
+  Field2D f = packing(30, 40);
+  open_box(f, 10, 14, 0, 20);
+  open_box(f, 6, 18, 20, 21);
+  open_box(f, 6, 8, 20, 36);
+  open_box(f, 16, 18, 20, 36);
+  const TipRegion r = inlet_region(f, kThreshold, TipEdge::cell_edge);
+  EXPECT_EQ(finger_rows(r, f.nx, f.dx, 5, 15).count, 1.0);
+  EXPECT_EQ(finger_rows(r, f.nx, f.dx, 25, 35).count, 2.0);
+  EXPECT_NEAR(finger_rows(r, f.nx, f.dx, 25, 35).width, 2 * kDx, 1e-15);
+}
+
 }  // namespace
 }  // namespace af::analysis

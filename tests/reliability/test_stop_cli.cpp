@@ -1,0 +1,55 @@
+// run.stop_after_tip_stall (issue H item 2): a run ends at the output where the finger tip has
+// not grown by more than a grain diameter for that long, says so in summary.json, and a resume
+// honours it (the stall is part of the checkpoint's state).
+#include "cli_util.hpp"
+
+namespace af::test {
+namespace {
+
+// Frozen grains: Y_t stays 0, so the run stalls after stop_after_tip_stall of simulated time.
+std::vector<std::string> frozen(const std::string& stall, const fs::path& out) {
+  return tiny("1e-4", {"--set", "grains.mode=\"frozen\"", "--set", "render.enabled=false", "--set",
+                       "run.stop_after_tip_stall=" + stall, "--out", out.string()});
+}
+
+TEST(TipStall, ARunWithoutGrowthEndsAtTheFirstOutputPastTheStall) {
+  TempDir d;
+  const Outcome o = run(frozen("3e-5", d / "run"), d / "log");
+  ASSERT_EQ(o.code, 0) << o.out;
+  // Outputs every 1e-5 s: the stall is reached at the fourth row (t = 3e-5 s of 1e-4).
+  EXPECT_EQ(metrics_rows(d / "run").size(), 4u + 1u);
+  const std::string stop = read_file(d / "run" / "summary.json");
+  EXPECT_NE(stop.find("\"stop\": {\"reason\": \"tip_stall\""), std::string::npos) << stop;
+  EXPECT_NEAR(std::stod(summary_value(d / "run", "sim_time_s")), 3e-5, 1e-7);
+
+  // Off: the same scene runs to run.end_time.
+  const Outcome full = run(frozen("0", d / "full"), d / "log2");
+  ASSERT_EQ(full.code, 0) << full.out;
+  EXPECT_EQ(metrics_rows(d / "full").size(), 11u + 1u);
+  EXPECT_NE(read_file(d / "full" / "summary.json").find("\"reason\": \"end_time\""),
+            std::string::npos);
+}
+
+TEST(TipStall, AResumeOfAStalledRunEndsAtOnceAndTheStallSurvivesAnInterruption) {
+  TempDir d;
+  ASSERT_EQ(run(frozen("3e-5", d / "run"), d / "log").code, 0);
+  const auto rows = metrics_rows(d / "run");
+  const std::string hash = summary_value(d / "run", "state_hash");
+  // A longer ceiling does not restart a run whose fingers have stopped.
+  const Outcome r =
+      run({"run", "--resume", (d / "run").string(), "--set", "run.end_time=2e-4"}, d / "log2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(metrics_rows(d / "run"), rows);
+  EXPECT_EQ(summary_value(d / "run", "state_hash"), hash);
+  // Turning the stall off on resume lets it go on to the ceiling.
+  const Outcome off = run({"run", "--resume", (d / "run").string(), "--set",
+                           "run.stop_after_tip_stall=0", "--set", "run.end_time=6e-5"},
+                          d / "log3");
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_EQ(metrics_rows(d / "run").size(), 7u + 1u);
+  EXPECT_NE(read_file(d / "run" / "summary.json").find("\"reason\": \"end_time\""),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace af::test
