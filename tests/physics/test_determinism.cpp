@@ -40,6 +40,16 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
   }
 }
 
+// A kernel wider than the grid (gas.dx = W/3), on a grid large enough (143 x 143 cells) for the
+// filter's and the deposit's parallel loops to run.
+TEST(Determinism, KernelOnAFineGridAt124Threads) {
+  SceneDef sc;
+  sc.cell.width = sc.cell.length = 0.02;
+  sc.gas.dx = 1.4e-4;
+  sc.render.enabled = false;
+  expect_same_at_1_2_4(sc, 150);
+}
+
 }  // namespace
 }  // namespace af
 
