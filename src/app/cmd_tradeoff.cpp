@@ -236,6 +236,20 @@ std::vector<Rung> ladder() {
       {"grains_x2",
        "n = 20, grains 2x the diameter (1/4 as many; dx = 3 d follows)",
        {"grains.steps_per_contact=20", "grains.diameter=DIAM2"}},
+      // The mesh and the averaging kernel (issue I). A grid coarser than the kernel is refused
+      // (the cloud-in-cell deposit alone averages over dx), so the mesh rungs only refine.
+      {"dx_half",
+       "n = 20, gas grid dx = W/2 at the same kernel W = 3 d",
+       {"grains.steps_per_contact=20", "gas.dx=W/2"}},
+      {"dx_third",
+       "n = 20, gas grid dx = W/3 at the same kernel W = 3 d",
+       {"grains.steps_per_contact=20", "gas.dx=W/3"}},
+      {"kernel_2d",
+       "n = 20, kernel W = 2 d (and dx = W)",
+       {"grains.steps_per_contact=20", "gas.kernel_width=2d"}},
+      {"kernel_5d",
+       "n = 20, kernel W = 5 d (and dx = W)",
+       {"grains.steps_per_contact=20", "gas.kernel_width=5d"}},
       {"preset_preview", "the preview preset", {"PRESET=preview"}},
       {"preset_standard", "the standard preset", {"PRESET=standard"}},
   };
@@ -380,6 +394,12 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
           }
           if (kv == "grains.diameter=DIAM2")
             kv = fmt::format("grains.diameter={:.9g}", 2 * s0.grains.diameter);
+          // Grid and kernel in units of the base scene's kernel width W and grain diameter d.
+          const double w0 = kernel_width(s0), d0 = s0.grains.diameter;
+          if (kv == "gas.dx=W/2") kv = fmt::format("gas.dx={:.9g}", w0 / 2);
+          if (kv == "gas.dx=W/3") kv = fmt::format("gas.dx={:.9g}", w0 / 3);
+          if (kv == "gas.kernel_width=2d") kv = fmt::format("gas.kernel_width={:.9g}", 2 * d0);
+          if (kv == "gas.kernel_width=5d") kv = fmt::format("gas.kernel_width={:.9g}", 5 * d0);
           sets.push_back(kv);
         }
         if (a->seeds > 1) sets.push_back(fmt::format("run.seed={}", seeds[si]));
