@@ -53,6 +53,9 @@ class Depositor {
                const double* volume, std::size_t n, double gap, Field2D& rho_s, Field2D* ux,
                Field2D* uy);
   void set_kernel(KernelFilter k) { kernel_ = std::move(k); }
+  // The cloud-in-cell stencil of each grain at the last deposit's positions (the grid to grain
+  // interpolation of the same step reuses them: the same weights, computed once).
+  const std::vector<CicStencil>& stencils() const { return stencil_; }
   const KernelFilter& kernel() const { return kernel_; }
 
  private:

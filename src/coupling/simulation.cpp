@@ -183,13 +183,15 @@ void Simulation::update_acceleration() {
 // Grid to grain: F_f = -V grad P / rho_s interpolated with the deposit's own weights, so that
 // the total force on the grains is minus the total pressure-gradient force on the gas. Each
 // grain writes only its own force.
-void Simulation::fluid_forces() {
+void Simulation::fluid_forces(bool deposited_here) {
   const auto& g = grains_.store();
   const std::size_t n = g.size();
   const Field2D& rs = medium_.rho_s;
+  // Deposited at these positions this step: its stencils are this step's (the same bits).
+  const CicStencil* kept = deposited_here ? depositor_.stencils().data() : nullptr;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const CicStencil s = cic_stencil(g.x[i], g.y[i], rs);
+    const CicStencil s = kept ? kept[i] : cic_stencil(g.x[i], g.y[i], rs);
     const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
     const double w11 = s.wx1 * s.wy1;
     const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
@@ -239,7 +241,7 @@ void Simulation::step() {
     if (gas_) {
       Stopwatch sw{timers_.interpolation};
       if (new_gradient) update_acceleration();
-      fluid_forces();
+      fluid_forces(new_gradient);
     }
     // 4. Contacts and the elastic stress that sets the plate friction.
     {
