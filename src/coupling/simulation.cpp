@@ -42,7 +42,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   grains_move_ = cg.mode == "moving";
 
   // Grains: packing, masses, solid volumes. A disk of radius a stands for a column of grains
-  // spanning the gap: V = (2/3) pi a^2 h, m = rho_m V (MODEL.md section 2).
+  // spanning the gap: V = (2/3) pi a^2 h, m = rho_m V (docs/model.md section 2).
   GrainStore g;
   PackingDef pd;
   pd.width = scene_.cell.width;
@@ -161,8 +161,8 @@ void Simulation::refresh_medium() {
   deposit_medium();
 }
 
-// grad P / rho_s per cell, rho_s floored in the denominator (MODEL.md section 3), computed once
-// per gas update.
+// grad P / rho_s per cell, rho_s floored in the denominator (docs/model.md section 4), computed
+// once per gas update.
 void Simulation::update_acceleration() {
   const Field2D& rs = medium_.rho_s;
   const double floor = scene_.gas.rho_s_floor;

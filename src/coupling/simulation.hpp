@@ -35,7 +35,7 @@ struct StepTimers {
   double neighbors = 0, contacts = 0, deposit = 0, gas = 0, interpolation = 0, integration = 0;
 };
 
-// The coupled grain-gas step of MODEL.md section 4. Only the physics the scene asks for is
+// The coupled grain-gas step of docs/model.md section 5. Only the physics the scene asks for is
 // built: with gas off there is no grid, with grains frozen there is no grain step.
 class Simulation {
  public:

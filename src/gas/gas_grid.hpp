@@ -11,7 +11,7 @@ struct MediumFields {
   Field2D ux, uy;  // m/s
 };
 
-// Boundary conditions (MODEL.md section 1): inlet y = 0 at P0 + P_I(t) with a linear ramp,
+// Boundary conditions (docs/model.md section 1): inlet y = 0 at P0 + P_I(t) with a linear ramp,
 // outlet y = L at P0, sides sealed. Either end can be sealed (closed-box checks).
 struct GasBoundary {
   double p0 = 1.0e5;         // Pa

@@ -7,7 +7,7 @@
 namespace af {
 
 // Every field is a scene key `section.name`, SI units. A default marked (choice) is ours, not
-// the paper's (MODEL.md marks the same ones). The parser only overrides these values.
+// the paper's (docs/model.md marks the same ones). The parser only overrides these values.
 struct CellDef {
   double width = 0.02;   // m, W, across the cell (x). Paper: ~0.07 (choice: 0.02 for a 2 min run)
   double length = 0.02;  // m, L, inlet (y = 0) to outlet (y = L). Paper: ~0.07 (choice)

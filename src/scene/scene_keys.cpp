@@ -11,7 +11,8 @@ double mean_radius(const GrainsDef& g) {
 
 double effective_stiffness(const SceneDef& s) {
   if (s.grains.stiffness > 0.0) return s.grains.stiffness;
-  // (choice) k follows the injection pressure so that overlaps stay near 2% of d (MODEL.md 2).
+  // (choice) k follows the injection pressure so that overlaps stay near 2% of d (docs/model.md
+  // section 2).
   return 300.0 * s.cell.gap * std::max(s.gas.injection_pressure, 1.0e5);
 }
 

@@ -1,4 +1,4 @@
-// The pressure field against known answers (MODEL.md section 6).
+// The pressure field against known answers (docs/model.md section 7).
 #include <gtest/gtest.h>
 
 #include <cmath>
