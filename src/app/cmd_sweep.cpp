@@ -370,7 +370,10 @@ RunState inspect(const PlannedRun& r) {
     }
   };
   const std::optional<SceneDef> done = folder_scene(r.dir);
-  if (!done) return summary ? RunState::changed : RunState::restart;
+  // A scene this aerofrac cannot read (written by a newer one, say) with a checkpoint beside it:
+  // the checkpoint is not ours to clear without --restart.
+  if (!done)
+    return checkpoint ? RunState::unreadable : summary ? RunState::changed : RunState::restart;
   // Scenes are compared resolved, not as texts: a key added to aerofrac since the run keeps its
   // default in both, and the comments may change. The keys a resume may change (run.end_time,
   // the checkpoint intervals) do not change the physics up to the run's end.
@@ -378,9 +381,15 @@ RunState inspect(const PlannedRun& r) {
   same.run.end_time = r.scene.run.end_time;
   same.run.checkpoint_interval = r.scene.run.checkpoint_interval;
   same.run.checkpoint_wall_minutes = r.scene.run.checkpoint_wall_minutes;
+  same.run.stop_after_tip_stall = r.scene.run.stop_after_tip_stall;
   if (resolved_scene_toml(same) != r.scene_text)
     return summary ? RunState::changed : RunState::restart;
   const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
+  // Another stall rule on a finished run: go on from its end checkpoint under the new rule (a
+  // run still stalled ends at once; one the rule stopped early goes on).
+  const bool stall_changed = done->run.stop_after_tip_stall != r.scene.run.stop_after_tip_stall;
+  if (t_done == t_want && summary && stall_changed && checkpoint)
+    return readable() ? RunState::extend : RunState::unreadable;
   if (t_done == t_want) {
     if (summary) return RunState::finished;
     if (!checkpoint) return RunState::restart;
@@ -415,7 +424,8 @@ const char* state_text(RunState s) {
     case RunState::resume:
       return "unfinished (no summary.json), with a checkpoint: resumed";
     case RunState::extend:
-      return "finished to an earlier end time: continued from its checkpoint";
+      return "finished to an earlier end time or under another tip-stall rule: continued from "
+             "its checkpoint";
     case RunState::restart:
       return "unfinished (no summary.json), no usable checkpoint: restarted";
     case RunState::unreadable:

@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
 #include "scene/scene_parser.hpp"
 
 int main(int argc, char** argv) {
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "aerofrac: %s\n", e.what());
     return 2;
   } catch (const af::CheckpointError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 2;
+  } catch (const af::RunFolderError& e) {  // a folder another process holds
     std::fprintf(stderr, "aerofrac: %s\n", e.what());
     return 2;
   } catch (const af::IoError& e) {

@@ -13,11 +13,12 @@
 
 namespace af::app {
 namespace fs = std::filesystem;
-namespace {
 
 std::string fmt_t(double t) {
   return fmt::format("{:.6g} s", t);
 }
+
+namespace {
 
 // aerofrac writes only into a folder that is new, empty or a run of the same scene, and never
 // over an interrupted or unreadable checkpoint without --restart. Checked once before the lock
@@ -50,15 +51,26 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
   if (ec) throw IoError(dir.string() + ": cannot create the run folder: " + ec.message());
   lock.emplace(dir);
   check_run_dir(dir, scene_text);
+  // A run that starts (again) here: the previous run's summary.json and movies said it had
+  // finished; they go before the first write, so that an interrupted rerun does not look
+  // finished to `sweep`.
+  auto forget_finished = [&] {
+    for (const char* name : {"summary.json", "density.mp4", "pressure.mp4"}) {
+      const fs::path f = dir / name;
+      if (fs::is_regular_file(fs::symlink_status(f, ec)) && ::unlink(f.c_str()) != 0)
+        throw IoError(f.string() +
+                      ": cannot remove the previous run's file: " + std::strerror(errno));
+    }
+  };
   // Starting over would overwrite the folder's checkpoint at the first checkpoint.
   const fs::path ck = dir / "checkpoint.bin";
-  if (!fs::exists(fs::symlink_status(ck, ec))) return;
+  if (!fs::exists(fs::symlink_status(ck, ec))) return forget_finished();
   const std::string again = "`aerofrac run ... --out " + dir.string() + " --restart`";
   if (restart) {
     if (::unlink(ck.c_str()) != 0)
       throw IoError(ck.string() + ": cannot remove it to start over: " + std::strerror(errno));
     std::fprintf(stderr, "aerofrac: --restart: removed %s; this run starts over\n", ck.c_str());
-    return;
+    return forget_finished();
   }
   LoadedCheckpoint c;
   try {
@@ -75,6 +87,7 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
                      fmt_t(c.header.time) + ", step " + std::to_string(c.header.step) +
                      "): continue it with `aerofrac run --resume " + dir.string() +
                      "`, or start it over (the checkpoint is lost) with " + again);
+  forget_finished();
 }
 
 // encode_movies lets ffmpeg write NAME.mp4.tmp (which follows links) and renames it over
@@ -84,11 +97,14 @@ bool movie_targets_safe(const fs::path& dir) {
   try {
     for (const char* name : {"density.mp4", "pressure.mp4"}) {
       check_regular_target(dir / name);
-      const fs::path tmp = dir / (std::string(name) + ".tmp");
-      std::error_code ec;
-      if (fs::exists(fs::symlink_status(tmp, ec)) && ::unlink(tmp.c_str()) != 0)
-        throw IoError(tmp.string() +
-                      ": cannot remove the stale temporary: " + std::strerror(errno));
+      // ffmpeg opens both its output and its -progress file following links.
+      for (const char* tail : {".tmp", ".progress"}) {
+        const fs::path tmp = dir / (std::string(name) + tail);
+        std::error_code ec;
+        if (fs::exists(fs::symlink_status(tmp, ec)) && ::unlink(tmp.c_str()) != 0)
+          throw IoError(tmp.string() +
+                        ": cannot remove the stale temporary: " + std::strerror(errno));
+      }
     }
     return true;
   } catch (const IoError& e) {

@@ -21,4 +21,7 @@ void claim_run_dir(const std::filesystem::path& dir, const std::string& scene_te
 // not a regular file; removes stale movie temporaries.
 bool movie_targets_safe(const std::filesystem::path& dir);
 
+// A simulated time in messages: "0.0015 s".
+std::string fmt_t(double t);
+
 }  // namespace af::app

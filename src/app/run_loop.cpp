@@ -39,10 +39,6 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
-std::string fmt_t(double t) {
-  return fmt::format("{:.6g} s", t);
-}
-
 // ---- signals: the handler only sets a flag; the loop checkpoints at the end of the step ----
 
 volatile std::sig_atomic_t g_stop_signal = 0;
@@ -496,9 +492,14 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     // Half a step of slack: output times sit on whole steps, within dt / 2 of the asked time.
     return stall > 0.0 && sim.time() - ls.stall_since >= stall - 0.5 * info.dt;
   };
-  bool stalled = tip_stalled();
+  // Only at an output: a checkpoint between outputs (a signal) must go on to the next one, as
+  // the uninterrupted run does.
+  bool stalled = ls.last_output_step == sim.steps() && tip_stalled();
   while (!stalled && sim.steps() < total_steps) {
-    sim.set_gas_sync_step(std::min<long>(ls.next_output, total_steps));
+    // Gas windows end at outputs, not at the end: an end off the output grid with
+    // gas.update_interval > 1 leaves the gas up to that many steps ahead in its last row, so that
+    // extending run.end_time continues bit for bit as a longer run would.
+    sim.set_gas_sync_step(ls.next_output);
     sim.step();
     if (sim.steps() == nan_step && sim.grains().store().size() > 0)
       sim.grains().store().vx[0] = NAN;

@@ -231,6 +231,7 @@ void Simulation::step() {
     const GasStepStats st = gas_->advance(medium_, t_, static_cast<double>(window) * dt);
     counters_.updates += 1;
     counters_.substeps += st.substeps;
+    gas_solves_ += st.substeps;
     counters_.iterations += st.iterations;
     counters_.max_residual = std::max(counters_.max_residual, st.residual);
     if (grains_move_) gas_->gradient(gx_, gy_, t_ + static_cast<double>(window) * dt);

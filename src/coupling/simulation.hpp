@@ -46,7 +46,7 @@ class Simulation {
   // One grain step (or, with grains frozen, one gas step of the same dt).
   void step();
   // The gas is advanced in windows of gas.update_interval grain steps, each at its first step;
-  // no window may reach past `step` (the next output or the end), so that at an output the gas
+  // no window may reach past `step` (the run loop's next output), so that at an output the gas
   // is at the grains' time, never ahead of it. Default: no limit.
   void set_gas_sync_step(long step) { gas_sync_ = step; }
 
@@ -82,6 +82,9 @@ class Simulation {
     double max_residual = 0.0;
   };
   GasCounters take_gas_counters();
+  // Gas solver (sub-)steps since this object was built: not state, a diagnostic for the
+  // watchdog's mass-balance bound (each implicit solve leaves its tolerance's residual).
+  long gas_solves() const { return gas_solves_; }
 
   std::uint64_t state_hash() const { return grains_.state_hash(); }
   std::uint64_t gas_hash() const;
@@ -135,6 +138,7 @@ class Simulation {
   std::vector<double> ax_, ay_;  // grad P / rho_s per cell
   std::vector<double> volume_, ffx_, ffy_;
   GasCounters counters_;
+  long gas_solves_ = 0;
   double t_ = 0.0;
   long steps_ = 0;
   long gas_until_ = 0;                                // the current gas window ends at this step

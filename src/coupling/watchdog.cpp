@@ -21,7 +21,10 @@ Watchdog::Watchdog(const Simulation& sim, WatchdogLimits limits) : lim_(limits) 
   mass_in0_ = sim.gas() ? sim.gas()->mass_in() : 0.0;
   if (const PressureField* gas = sim.gas())
     mass0_ = gas->gas_mass() - gas->mass_in() + gas->mass_out();
+  solves0_ = sim.gas_solves();
   const SceneDef& s = sim.scene();
+  const double dr = s.grains.diameter / sim.info().kernel_width;
+  rho_s_hi_ = 2.0 / 3.0 * (1.0 + lim_.rho_s_noise * dr * dr);
   floor_ = 1e-9 * s.gas.p0 * s.cell.width * s.cell.length * s.cell.gap;
 }
 
@@ -81,7 +84,8 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     const double p0 = s.gas.p0, p_top = p0 + s.gas.injection_pressure;
     double lo = std::min(p0, gas->boundary().inlet_pressure(sim.time())), hi = p_top;
     if (sim.grains_move()) {
-      lo *= 1.0 - kRhoSMax, hi /= 1.0 - kRhoSMax;
+      const double phi_min = std::max(0.05, 1.0 - rho_s_hi_);
+      lo *= phi_min, hi /= phi_min;
     } else {
       lo -= lim_.pressure_slack * p_top, hi += lim_.pressure_slack * p_top;
     }
@@ -103,7 +107,7 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     double rel = lim_.mass_balance_floor;
     if (s.gas.solver == "implicit")
       rel += s.gas.tolerance * std::sqrt(static_cast<double>(p.size())) *
-             static_cast<double>(std::max(1L, sim.steps()));
+             static_cast<double>(std::max(1L, sim.gas_solves() - solves0_));
     if (!(err <= rel * scale)) {
       r.problem = "the gas mass balance is off by " + num(err / scale) +
                   " of the gas handled (mass + in + out; the limit is " + num(rel) +
@@ -113,8 +117,7 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
   }
   {
     const Field2D& rs = sim.medium().rho_s;
-    const double dr = s.grains.diameter / std::min(rs.dx, rs.dy);
-    const double hi = 2.0 / 3.0 * (1.0 + lim_.rho_s_noise * dr * dr);
+    const double hi = rho_s_hi_;
     for (std::size_t c = 0; c < rs.data.size(); ++c) {
       const double v = rs.data[c];
       if (!(v >= 0.0 && v <= hi)) {

@@ -29,16 +29,18 @@ struct WatchdogLimits {
   double pressure_slack = 1e-6;
   // With moving grains the pores also compress and expand the gas (P = q / phi with the gas
   // content q held while phi changes): a slow gas (mu = 1 Pa s) was measured at 0.85 P0 where
-  // grains opened the packing. The bound is then the widest such change, phi between
-  // 1 - rho_s_max and 1: P within [min(P0, inlet) (1 - rho_s_max), (P0 + P_I) / (1 - rho_s_max)].
+  // grains opened the packing. The bound is then the widest such change, phi between phi_min
+  // and 1: P within [min(P0, inlet) phi_min, (P0 + P_I) / phi_min], phi_min = 1 - the solid
+  // fraction bound below (at least 0.05, the gas solver's own floor).
   // Solid fraction on the gas grid: at most 2/3 (an area fraction of one: the cell all solid)
-  // times 1 + f (d / dx)^2, the deposit's sampling noise: a cell averages about (dx / d)^2
-  // grains (measured: 0.661 at rho_s0 = 0.42 on a grid of dx = d, 0.47 at dx = 3 d).
+  // times 1 + f (d / W)^2, the averaging's sampling noise: a kernel of half-width W averages
+  // about (W / d)^2 grains (measured with W = dx: 0.661 at rho_s0 = 0.42 for W = d, 0.47 for
+  // W = 3 d; a finer grid at the same W sees the same noise).
   double rho_s_noise = 0.5;
   // Gas mass balance, |mass - (mass0 + in - out)| relative to mass + in + out: conservative
   // fluxes keep it at rounding level with the explicit solver (1e-14 measured), below this
   // floor; the implicit solver leaves each update's residual (gas.tolerance, relative), so its
-  // bound adds gas.tolerance x sqrt(cells) per step (a 3e6 Pa run reached 3e-8 in 245 steps).
+  // bound adds gas.tolerance x sqrt(cells) per solve (a 3e6 Pa run reached 3e-8 in 245).
   double mass_balance_floor = 1e-9;
 };
 
@@ -70,6 +72,8 @@ class Watchdog {
   double e0_ = 0.0;        // J, kinetic + elastic at construction
   double mass_in0_ = 0.0;  // Pa m^3, gas mass in at construction
   double mass0_ = 0.0;     // Pa m^3, gas mass balance at construction: mass - in + out
+  long solves0_ = 0;       // the simulation's gas solves at construction
+  double rho_s_hi_ = 1.0;  // the solid fraction bound (see WatchdogLimits)
   double floor_ = 0.0;     // J, absolute slack: 1e-9 P0 W L h
 };
 

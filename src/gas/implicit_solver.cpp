@@ -2,6 +2,8 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "gas/pressure_solver.hpp"
@@ -37,9 +39,18 @@ class ImplicitSolver final : public PressureField {
     take_medium(m.rho_s);
     long parts = 1;
     if (theta_ < 1.0) {
+      // explicit_limit is the smaller of the diffusive and advective limits, cell by cell; the
+      // advective part is far below the diffusive one at grain speeds.
       const double limit = explicit_limit(m);
       const double need = (1.0 - theta_) * dt / limit;
-      if (need > 1.0) parts = static_cast<long>(std::min(std::ceil(need), 1e7));
+      constexpr double kMaxParts = 1e6;
+      if (need > kMaxParts)
+        throw std::runtime_error(
+            "gas.theta = " + std::to_string(theta_) + " would need " + std::to_string(need) +
+            " Crank-Nicolson steps for one gas update of " + std::to_string(dt) +
+            " s to stay within the pressure bounds (at most 1e6); use gas.theta = 1 or a "
+            "shorter gas.update_interval");
+      if (need > 1.0) parts = static_cast<long>(std::ceil(need));
     }
     GasStepStats total;
     for (long k = 0; k < parts; ++k) {

@@ -39,7 +39,9 @@ class CheckpointError : public std::runtime_error {
 
 // 2: the run loop's state also records --dump-fields (a resume keeps writing the fields) and the
 //    simulation the step its gas window ends at.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: the run loop's state also records run.stop_after_tip_stall's reference (Y_t at its last
+//    growth, and when).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 inline constexpr std::size_t kCheckpointHeaderSize = 88;
 inline constexpr char kCheckpointMagic[9] =
     "\x89"

@@ -49,7 +49,12 @@ RunFolderLock::Held::~Held() {
   // Unlinked while still locked: a process that opened the old file finds it gone once it gets
   // the lock (the inode check below) and starts again on a new one. A forked child closes its
   // copy only: the file is its parent's.
-  if (owner == ::getpid()) ::unlink(file.c_str());
+  // Only our own file: one deleted by hand and made anew by the next holder is not ours.
+  struct stat mine {
+  }, there{};
+  if (owner == ::getpid() && ::fstat(fd, &mine) == 0 && ::lstat(file.c_str(), &there) == 0 &&
+      mine.st_dev == there.st_dev && mine.st_ino == there.st_ino)
+    ::unlink(file.c_str());
   ::close(fd);
   std::lock_guard<std::mutex> g(g_mutex);
   auto it = held_locks().find(key);
@@ -146,7 +151,7 @@ bool is_run_file(const std::string& rel) {
       R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|\.lock|density\.mp4|)"
       R"(pressure\.mp4|frames/(density|pressure)_[0-9]+\.png|)"
       R"(fields/(pressure|solid_fraction)_[0-9]+\.npy))"
-      R"((\.tmp(\.[0-9]+)?)?)");
+      R"((\.tmp(\.[0-9]+)?|\.progress)?)");
   return std::regex_match(rel, re);
 }
 

@@ -115,7 +115,7 @@ TEST(Watchdog, CatchesAPressureBelowP0WithFrozenGrains) {
 }
 
 // Moving grains compress and expand the pores: a pressure 20% above the inlet is within the
-// packing's bound (1 / (1 - 0.6) of it), 3x the inlet is not.
+// packing's bound (1 / phi_min = 3.4 of it at W = 3 d), 4x the inlet is not.
 TEST(Watchdog, PressureBoundWithMovingGrainsAllowsThePoresCompression) {
   Simulation sim(small_scene());
   Watchdog dog(sim);
@@ -125,7 +125,7 @@ TEST(Watchdog, PressureBoundWithMovingGrainsAllowsThePoresCompression) {
   sim.gas()->pressure().data[4] = 1.2 * top;
   // (the mass balance then fails instead; the pressure bound itself must not)
   EXPECT_EQ(problem_after(sim, dog).find("gas pressure"), std::string::npos);
-  sim.gas()->pressure().data[4] = 3.0 * top;
+  sim.gas()->pressure().data[4] = 4.0 * top;
   EXPECT_NE(problem_after(sim, dog).find("gas pressure is"), std::string::npos);
   sim.gas()->pressure().data[4] = keep;
   EXPECT_EQ(problem_after(sim, dog), "");
@@ -135,7 +135,8 @@ TEST(Watchdog, CatchesGasMadeFromNothing) {
   Simulation sim(small_scene({"grains.mode=\"frozen\""}));
   Watchdog dog(sim);
   for (int i = 0; i < 10; ++i) sim.step();
-  // One part in a million more gas in one cell, well inside the pressure bounds.
+  // One part in ten thousand more gas in one cell, well inside the pressure bounds (the
+  // balance's bound is 1e-9 of the gas handled).
   sim.gas()->pressure().data[10] *= 1.0 + 1e-4;
   const std::string m = problem_after(sim, dog);
   EXPECT_NE(m.find("gas mass balance is off"), std::string::npos) << m;

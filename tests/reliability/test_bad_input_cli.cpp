@@ -214,7 +214,7 @@ TEST_F(ResumeRefusals, AnotherFormatVersion) {
   bad[8] = 99, bad[9] = bad[10] = bad[11] = 0;
   write_file(run_dir / "checkpoint.bin", bad);
   expect_refused(resume(),
-                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 2");
+                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 3");
 }
 
 // Issue M 5: a plain rerun into a folder whose checkpoint cannot be read (a newer format, a

@@ -115,6 +115,23 @@ TEST(RunFolderRules, AFolderHoldingNoRunIsRefusedAndLeftAsItWas) {
   EXPECT_TRUE(fs::exists(tmp / "stale" / "summary.json"));
 }
 
+// A rerun into the folder of a finished run of the same scene takes it over: the old run's
+// summary.json (what `sweep` reads as "finished") goes before the first write, so that a rerun
+// killed half-way does not pass for finished.
+TEST(RunFolderRules, ARerunKilledHalfWayDoesNotLookFinished) {
+  TempDir tmp;
+  const auto args = tiny("3e-4", {"--out", (tmp / "run").string(), "--threads", "1"});
+  ASSERT_EQ(run(args, tmp / "a.log").code, 0);
+  ASSERT_TRUE(fs::exists(tmp / "run" / "summary.json"));
+  const Proc p = spawn(args, tmp / "b.log");
+  // Its first rows are the rerun's: the claim is behind it.
+  for (int i = 0; i < 2000 && fs::exists(tmp / "run" / "summary.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(p.pid, SIGKILL);
+  wait_for(p);
+  EXPECT_FALSE(fs::exists(tmp / "run" / "summary.json"));
+}
+
 // ---- 2: outputs are regular files, created without following links ----
 
 TEST(SafeWrites, ATargetThatIsNotARegularFileIsRefusedAndKept) {

@@ -51,5 +51,24 @@ TEST(TipStall, AResumeOfAStalledRunEndsAtOnceAndTheStallSurvivesAnInterruption) 
             std::string::npos);
 }
 
+// A checkpoint between outputs (here the end of a shorter run, 3.6e-5 s, past the stall time
+// 3.5e-5 s) must not end the resumed run at once: the stall is decided at outputs, and the
+// uninterrupted run decides it at 4e-5 s.
+TEST(TipStall, AResumeFromBetweenOutputsStopsWhereTheUninterruptedRunStops) {
+  TempDir d;
+  auto frozen_to = [&](const std::string& end, const fs::path& out) {
+    return cat(frozen("3.5e-5", out), {"--set", "run.end_time=" + end});
+  };
+  ASSERT_EQ(run(frozen_to("1e-4", d / "whole"), d / "log").code, 0);
+  ASSERT_EQ(run(frozen_to("3.6e-5", d / "parts"), d / "log2").code, 0);
+  const Outcome r =
+      run({"run", "--resume", (d / "parts").string(), "--set", "run.end_time=1e-4"}, d / "log3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(std::stod(summary_value(d / "whole", "sim_time_s")), 4e-5, 1e-7);
+  EXPECT_EQ(summary_value(d / "parts", "sim_time_s"), summary_value(d / "whole", "sim_time_s"));
+  EXPECT_EQ(metrics_rows(d / "parts"), metrics_rows(d / "whole"));
+  EXPECT_EQ(summary_value(d / "parts", "state_hash"), summary_value(d / "whole", "state_hash"));
+}
+
 }  // namespace
 }  // namespace af::test

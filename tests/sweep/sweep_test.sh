@@ -116,11 +116,22 @@ touch sw/a-s1/notes.txt
 check stray 2 "holds files a run does not write" "$bin" sweep s2.toml --out sw --dry-run
 rm sw/a-s1/notes.txt
 printf 'scenes = ["a.toml"]\ncell = 0.003\nend_time = 4e-5\nset = ["render.long_side_px=256", "render.movie=false"]\n' > s3.toml
-check extend 0 "a-s1: finished to an earlier end time: continued from its checkpoint" \
+check extend 0 "a-s1: finished to an earlier end time or under another tip-stall rule: continued" \
   "$bin" sweep s3.toml --out sw --threads 1 --no-figures
 "$bin" run a.toml "${sets[@]}" --set run.end_time=4e-5 --out ref_a --threads 1 > /dev/null 2>&1
 [[ "$(hash_of sw/a-s1)" == "$(hash_of ref_a)" ]] && ok || no "extended a-s1 differs from a 4e-5 s run"
 [[ $(wc -l < sw/a-s1/metrics.csv) -eq $(wc -l < ref_a/metrics.csv) ]] && ok || no "extended a-s1 metrics rows"
+# Another run.stop_after_tip_stall (a key a resume may change) continues a finished run from its
+# end instead of running it again; a scene.toml this aerofrac cannot read, with a checkpoint
+# beside it, is refused like an unreadable checkpoint (it was cleared, the checkpoint with it).
+sed 's/set = \["render/set = ["run.stop_after_tip_stall=1", "render/' s3.toml > s6.toml
+check stall_changed 0 "a-s1: finished to an earlier end time or under another tip-stall rule" \
+  "$bin" sweep s6.toml --out sw --dry-run
+cp -r sw/a-s1 sw_newer && printf '[future]\nkey = 1\n' >> sw_newer/scene.toml
+mkdir -p swn && mv sw_newer swn/a-s1 && rm swn/a-s1/summary.json
+check unknown_scene 2 "this checkpoint cannot be read, and the sweep does not overwrite it" \
+  "$bin" sweep s3.toml --out swn --dry-run
+[[ -f swn/a-s1/checkpoint.bin ]] && ok || no "the checkpoint beside an unreadable scene was removed"
 
 # ---- an unreadable checkpoint: refused without --restart; a user's file is never deleted ----
 # (the sweep once started such a run over with remove_all, the user's files in it included)
