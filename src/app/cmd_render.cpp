@@ -4,10 +4,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
+#include "io/atomic_file.hpp"
+#include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "render/montage.hpp"
 
@@ -53,6 +56,20 @@ void register_movie_command(CLI::App& app, int& exit_code) {
       std::fprintf(stderr, "aerofrac: %s has no frames/ folder (was the run rendered?)\n",
                    args->run.c_str());
       exit_code = 2;
+      return;
+    }
+    // One writer at a time: a movie into a folder a run is writing (its frames still coming,
+    // its movies about to be encoded) is refused, naming the run's pid.
+    std::optional<RunFolderLock> lock;
+    try {
+      lock.emplace(args->run);
+    } catch (const RunFolderError& e) {
+      std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 2;
+      return;
+    } catch (const IoError& e) {
+      std::fprintf(stderr, "aerofrac: %s\n", e.what());
+      exit_code = 1;
       return;
     }
     exit_code = render::encode_movies_checked(args->run, args->fps, std::cerr).exit_code();

@@ -109,6 +109,15 @@ void register_run_command(CLI::App& app, int& exit_code) {
       // then are not written): the shell's convention, 128 + signal.
       const int sig = r.stop_signal ? r.stop_signal : render::last_movie_stop_signal();
       exit_code = sig ? 128 + sig : 0;
+      if (!sig && r.movie_failed) {
+        // Not 0: a run asked for movies and has none. Not a failed run either: say so.
+        std::fprintf(stderr,
+                     "aerofrac: the run itself is complete (%s: summary.json, metrics.csv, frames, "
+                     "checkpoint.bin); only its movies failed (see above): once the cause is "
+                     "fixed, encode them with `aerofrac movie %s --fps %g`\n",
+                     opt.out_dir.c_str(), opt.out_dir.c_str(), scene.render.movie_fps);
+        exit_code = 1;
+      }
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;

@@ -150,11 +150,17 @@ SweepDef parse_sweep(const fs::path& file) {
   SweepDef def;
   def.file = file;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw SweepError(file.string() + ": cannot open the sweep file");
+  // The scene files' rules: a readable regular file (a folder, a device, a FIFO are refused
+  // without blocking) of at most 1 MiB.
+  std::string text;
+  try {
+    text = read_scene_file(file, "sweep");
+  } catch (const SceneError& e) {
+    throw SweepError(e.what());
+  }
   toml::table root;
   try {
-    root = toml::parse(read_text(file), file.string());
+    root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw SweepError(file.string() + ":" + std::to_string(e.source().begin.line) +
                      ": malformed TOML: " + std::string(e.description()));
@@ -350,7 +356,8 @@ std::optional<SceneDef> folder_scene(const fs::path& dir) {
   const fs::path p = dir / "scene.toml";
   if (!fs::exists(p, ec)) return std::nullopt;
   try {
-    return load_scene_text(read_text(p), p.string());
+    // Not read_text: a FIFO planted as scene.toml must not hang the sweep.
+    return load_scene_text(read_scene_file(p), p.string());
   } catch (const SceneError&) {
     return std::nullopt;
   }
@@ -391,19 +398,6 @@ RunState inspect(const PlannedRun& r) {
     return summary ? RunState::extend : RunState::resume;
   }
   return summary ? RunState::changed : RunState::restart;
-}
-
-// Only a folder the run loop could have made is cleared: is_run_file names every file in it.
-bool looks_like_run_folder(const fs::path& dir) {
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != end(it);
-       it.increment(ec)) {
-    const std::string rel = fs::relative(it->path(), dir, ec).generic_string();
-    if ((rel == "frames" || rel == "fields") && it->is_directory(ec) && !it->is_symlink(ec))
-      continue;
-    if (!is_run_file(rel)) return false;
-  }
-  return !ec;
 }
 
 const char* state_text(RunState s) {
@@ -482,6 +476,13 @@ void say(const std::string& line) {
     // the sweep did not look at): the run fails with the reason, exit 2.
     const RunResult res = run_scene(r.scene, opt);
     if (res.stop_signal) rc = 128 + res.stop_signal;
+    if (!rc && res.movie_failed) {
+      std::fprintf(stderr,
+                   "aerofrac: the run itself is complete; only its movies failed (see above): "
+                   "encode them with `aerofrac movie %s --fps %g`\n",
+                   r.dir.c_str(), r.scene.render.movie_fps);
+      rc = 1;
+    }
   } catch (const SceneError& e) {
     std::fprintf(stderr, "aerofrac: %s\n", e.what());
     rc = 2;
@@ -600,16 +601,25 @@ int run_sweep(const SweepArgs& a) {
                    why.c_str(), runs[i].dir.c_str());
       return 2;
     }
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    if ((states[i] == RunState::restart || states[i] == RunState::changed ||
-         states[i] == RunState::unreadable) &&
-        !looks_like_run_folder(runs[i].dir)) {
+  // Only a folder the run loop could have made is cleared: is_run_file names every file in it.
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (states[i] != RunState::restart && states[i] != RunState::changed &&
+        states[i] != RunState::unreadable)
+      continue;
+    std::vector<std::string> foreign;
+    try {
+      foreign = foreign_files(runs[i].dir);
+    } catch (const IoError& e) {
+      foreign = {e.what()};
+    }
+    if (!foreign.empty()) {
       std::fprintf(stderr,
-                   "aerofrac sweep: %s holds files a run does not write; not deleting it (move it "
-                   "away or choose another --out)\n",
-                   runs[i].dir.c_str());
+                   "aerofrac sweep: %s holds files a run does not write (%s); not deleting it "
+                   "(move it away or choose another --out)\n",
+                   runs[i].dir.c_str(), foreign.front().c_str());
       return 2;
     }
+  }
   if (a.dry_run) {
     for (std::size_t i = 0; i < runs.size(); ++i)
       say(fmt::format("{}: {} ({})", runs[i].name, state_text(states[i]),

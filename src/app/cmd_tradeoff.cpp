@@ -14,11 +14,13 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_folder.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -347,6 +349,47 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
     std::vector<std::uint64_t> seeds;
     for (int k = 1; k <= a->seeds; ++k)
       seeds.push_back(a->seeds == 1 ? s0.run.seed : static_cast<std::uint64_t>(k));
+    auto wanted = [&](const Rung& rung) {
+      return a->only.empty() || rung.name == "reference" ||
+             std::find(a->only.begin(), a->only.end(), rung.name) != a->only.end();
+    };
+    auto run_name_of = [&](const Rung& rung, std::size_t si) {
+      return a->seeds > 1 ? fmt::format("{}-s{}", rung.name, seeds[si]) : rung.name;
+    };
+    // Every run folder is locked for the whole tradeoff (one writer at a time) and is rerun
+    // after removing only the files a run writes: a folder holding anything else is refused up
+    // front (exit 2), before anything runs or is removed.
+    std::vector<std::unique_ptr<RunFolderLock>> locks;
+    try {
+      for (const Rung& rung : ladder()) {
+        if (!wanted(rung)) continue;
+        for (std::size_t si = 0; si < seeds.size(); ++si) {
+          const fs::path dir = out / "runs" / run_name_of(rung, si);
+          std::error_code ec;
+          const bool existed = fs::exists(fs::symlink_status(dir, ec));
+          if (existed && !fs::is_directory(fs::symlink_status(dir, ec)))
+            throw RunFolderError(dir.string() +
+                                 ": exists and is not a folder (or is a link); aerofrac "
+                                 "deletes nothing it did not write: move it away or choose "
+                                 "another --out");
+          fs::create_directories(dir);
+          locks.push_back(std::make_unique<RunFolderLock>(dir));
+          const std::vector<std::string> foreign = foreign_files(dir);
+          if (!foreign.empty())
+            throw RunFolderError(dir.string() + ": holds " + (dir / foreign.front()).string() +
+                                 (foreign.size() > 1
+                                      ? fmt::format(" and {} more", foreign.size() - 1)
+                                      : std::string()) +
+                                 ", not a file a run writes; aerofrac deletes nothing it did "
+                                 "not write: move it away or choose another --out");
+        }
+      }
+    } catch (const RunFolderError& e) {
+      std::fprintf(stderr, "aerofrac tradeoff: %s\n", e.what());
+      exit_code = 2;
+      return;
+    }
+    bool any_failed = false;
     std::vector<Row> rows;
     std::vector<RunData> ref_runs;  // the reference of each seed
     // The reference's ensemble means, made once with its rung: the bias of every rung is against
@@ -357,9 +400,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
       for (std::size_t i = 0; i < v.size() && i < sum.size(); ++i) sum[i] += v[i] / seeds.size();
     };
     for (const Rung& rung : ladder()) {
-      if (!a->only.empty() && rung.name != "reference" &&
-          std::find(a->only.begin(), a->only.end(), rung.name) == a->only.end())
-        continue;
+      if (!wanted(rung)) continue;
       Row r;
       r.rung = rung;
       bool failed = false;
@@ -383,12 +424,13 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
           sets.push_back(kv);
         }
         if (a->seeds > 1) sets.push_back(fmt::format("run.seed={}", seeds[si]));
-        const std::string run_name =
-            a->seeds > 1 ? fmt::format("{}-s{}", rung.name, seeds[si]) : rung.name;
+        const std::string run_name = run_name_of(rung, si);
         const fs::path dir = out / "runs" / run_name;
-        std::error_code ec;
-        fs::remove_all(dir, ec);
         try {
+          // Under the lock taken above (run_scene shares it): only the files a run writes go.
+          for (const std::string& f : remove_run_files(dir))
+            std::printf("aerofrac tradeoff: %s: left %s (not a file a run writes)\n",
+                        run_name.c_str(), f.c_str());
           const SceneDef sc = load_scene(file, sets);
           RunOptions opt;
           opt.out_dir = dir, opt.threads = a->threads, opt.dump_fields = true, opt.progress = false,
@@ -417,7 +459,12 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
         if (rung.name == "reference")
           accumulate(ref_tip_mean, ref.m.tip), accumulate(ref_prof_mean, profile_on(ref, ref));
       }
-      if (failed) continue;
+      if (failed) {
+        any_failed = true;
+        // Without the reference of every seed there is nothing to compare against.
+        if (rung.name == "reference") break;
+        continue;
+      }
       r.wall /= seeds.size(), r.steps /= seeds.size();
       r.e_tip = e_tip, r.e_p = e_p, r.e_rho = e_rho;
       r.b_tip = rel_l2(tip_mean, ref_tip_mean);
@@ -538,7 +585,8 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
       std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n",
                    rc);
     std::fputs(md.c_str(), stdout);
-    exit_code = rows.empty() ? 1 : 0;
+    // A setting that failed is missing from the table: said above, and the exit code says it.
+    exit_code = rows.empty() || any_failed ? 1 : 0;
   });
 }
 

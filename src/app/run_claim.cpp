@@ -50,6 +50,7 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
   if (ec) throw IoError(dir.string() + ": cannot create the run folder: " + ec.message());
   lock.emplace(dir);
   check_run_dir(dir, scene_text);
+  clear_stale_temporaries(dir);
   // Starting over would overwrite the folder's checkpoint at the first checkpoint.
   const fs::path ck = dir / "checkpoint.bin";
   if (!fs::exists(fs::symlink_status(ck, ec))) return;
@@ -77,24 +78,13 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
                      "`, or start it over (the checkpoint is lost) with " + again);
 }
 
-// encode_movies lets ffmpeg write NAME.mp4.tmp (which follows links) and renames it over
-// NAME.mp4 (whatever that is). Under the folder's lock: no stale temporary to follow, and only a
-// regular file (or none) to replace; otherwise the movies are left out with a note.
-bool movie_targets_safe(const fs::path& dir) {
-  try {
-    for (const char* name : {"density.mp4", "pressure.mp4"}) {
-      check_regular_target(dir / name);
-      const fs::path tmp = dir / (std::string(name) + ".tmp");
-      std::error_code ec;
-      if (fs::exists(fs::symlink_status(tmp, ec)) && ::unlink(tmp.c_str()) != 0)
-        throw IoError(tmp.string() +
-                      ": cannot remove the stale temporary: " + std::strerror(errno));
-    }
-    return true;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "aerofrac: movies not encoded: %s\n", e.what());
-    return false;
-  }
+void clear_stale_temporaries(const fs::path& dir) {
+  const std::vector<std::string> removed = remove_stale_temporaries(dir);
+  if (removed.empty()) return;
+  std::fprintf(stderr,
+               "aerofrac: removed %zu temporary file%s of an interrupted writer of %s (%s%s)\n",
+               removed.size(), removed.size() == 1 ? "" : "s", dir.c_str(), removed.front().c_str(),
+               removed.size() > 1 ? ", ..." : "");
 }
 
 }  // namespace af::app

@@ -17,8 +17,8 @@ namespace af::app {
 void claim_run_dir(const std::filesystem::path& dir, const std::string& scene_text, bool restart,
                    std::optional<RunFolderLock>& lock);
 
-// Before encode_movies into `dir` (under its lock): false, with a note, when a movie target is
-// not a regular file; removes stale movie temporaries.
-bool movie_targets_safe(const std::filesystem::path& dir);
+// Under the folder's lock: removes the temporaries a killed writer left (NAME.tmp.<pid>), with a
+// note naming them. IoError when one cannot be removed.
+void clear_stale_temporaries(const std::filesystem::path& dir);
 
 }  // namespace af::app

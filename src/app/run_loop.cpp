@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -229,6 +230,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     if (!fs::is_directory(opt.out_dir))
       throw CheckpointError(opt.out_dir.string() + ": no such run folder to resume");
     lock.emplace(opt.out_dir);
+    clear_stale_temporaries(opt.out_dir);
     if (!fs::exists(ck_path))
       throw CheckpointError(opt.out_dir.string() +
                             ": no checkpoint.bin to resume from (the run "
@@ -577,8 +579,13 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
                  signal_name(res.stop_signal), sim.time());
     return res;
   }
-  if (frames && scene.render.movie && movie_targets_safe(opt.out_dir))
-    render::encode_movies(opt.out_dir, scene.render.movie_fps);
+  // A movie that fails (bad frames, a target that is not a regular file, ffmpeg) is said by
+  // encode_movies_checked; the run is complete, and its command reports the movie's failure.
+  if (frames && scene.render.movie) {
+    const render::MovieOutcome m =
+        render::encode_movies_checked(opt.out_dir, scene.render.movie_fps, std::cerr);
+    res.movie_failed = !m.stop_signal && m.exit_code() != 0;
+  }
   if (!opt.quiet)
     std::printf(
         "aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "

@@ -32,6 +32,9 @@ struct RunResult {
   double final_tip_y = 0.0;
   int stop_signal = 0;          // SIGINT or SIGTERM when the run stopped on a signal, else 0
   long resumed_from_step = -1;  // the checkpoint's step on --resume, else -1
+  // The run is complete but its movies (render.movie) failed, with a message on stderr; not set
+  // when a signal stopped the encoding (then render::last_movie_stop_signal() says which).
+  bool movie_failed = false;
 };
 
 // Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and

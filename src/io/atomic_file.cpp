@@ -11,15 +11,6 @@
 namespace af {
 namespace {
 
-std::string kind_of(mode_t m) {
-  if (S_ISLNK(m)) return "a symbolic link";
-  if (S_ISDIR(m)) return "a folder";
-  if (S_ISCHR(m) || S_ISBLK(m)) return "a device";
-  if (S_ISFIFO(m)) return "a FIFO";
-  if (S_ISSOCK(m)) return "a socket";
-  return "not a regular file";
-}
-
 // Test hook of the disk-full tests (tests/reliability): AEROFRAC_TEST_FULL=SUFFIX makes every
 // write to a file whose name ends with SUFFIX fail as on a full disk. A link to /dev/full did
 // this before; links are no longer followed.
@@ -66,6 +57,16 @@ int create_temp(const std::filesystem::path& tmp) {
 
 }  // namespace
 
+std::string file_kind_of(unsigned mode) {
+  const mode_t m = static_cast<mode_t>(mode);
+  if (S_ISLNK(m)) return "a symbolic link";
+  if (S_ISDIR(m)) return "a folder";
+  if (S_ISCHR(m) || S_ISBLK(m)) return "a device";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
 std::filesystem::path temp_path(const std::filesystem::path& path) {
   return path.string() + ".tmp." + std::to_string(::getpid());
 }
@@ -77,7 +78,7 @@ void check_regular_target(const std::filesystem::path& path) {
     throw IoError(path.string() + ": cannot inspect: " + std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode))
-    throw IoError(path.string() + ": exists and is " + kind_of(st.st_mode) +
+    throw IoError(path.string() + ": exists and is " + file_kind_of(st.st_mode) +
                   "; aerofrac writes only regular files and does not replace it: remove it or "
                   "choose another name");
 }
@@ -86,7 +87,7 @@ void ensure_directory(const std::filesystem::path& dir) {
   struct stat st {};
   if (::lstat(dir.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) return;
-    throw IoError(dir.string() + ": exists and is " + kind_of(st.st_mode) +
+    throw IoError(dir.string() + ": exists and is " + file_kind_of(st.st_mode) +
                   ", not a folder; aerofrac does not write through it: remove it or choose "
                   "another folder");
   }

@@ -37,6 +37,10 @@ void check_regular_target(const std::filesystem::path& path);
 // symlink or not a folder, so that a planted link cannot redirect a run's frames. Throws IoError.
 void ensure_directory(const std::filesystem::path& dir);
 
+// What a file of st_mode `mode` that is not a regular file is, for messages: "a symbolic link",
+// "a folder", "a device", "a FIFO", "a socket".
+std::string file_kind_of(unsigned mode);
+
 // The temporary name write_file_atomic uses for `path` in this process.
 std::filesystem::path temp_path(const std::filesystem::path& path);
 

@@ -107,15 +107,27 @@ CheckpointHeader parse_checkpoint(std::string_view b, const std::string& name) {
 
 LoadedCheckpoint read_checkpoint(const std::filesystem::path& path) {
   LoadedCheckpoint out;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below); O_NOFOLLOW: a
+  // checkpoint is a regular file aerofrac wrote, never a link (a resume could not replace it).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
+    if (err == ELOOP)
+      throw CheckpointError(path.string() +
+                            ": is a symbolic link, not a regular file; aerofrac reads only the "
+                            "checkpoint file it wrote");
     throw CheckpointError(path.string() + ": cannot open the checkpoint: " + std::strerror(err));
   }
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
     ::close(fd);
-    throw CheckpointError(path.string() + ": not a regular file");
+    throw CheckpointError(path.string() + ": cannot inspect the checkpoint: " + std::strerror(err));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw CheckpointError(path.string() + ": is " + file_kind_of(st.st_mode) +
+                          ", not a regular file; aerofrac reads only the checkpoint file it wrote");
   }
   out.bytes.resize(static_cast<std::size_t>(st.st_size));
   std::size_t done = 0;

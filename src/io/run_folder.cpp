@@ -136,8 +136,13 @@ FolderContent inspect_folder(const fs::path& dir, const std::string& scene_text)
     }
     return text == scene_text ? FolderContent::same_scene : FolderContent::other_scene;
   }
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename() != kLockFileName) return FolderContent::not_a_run;
+  // A stale lock or temporary of a killed writer (its first file, scene.toml.tmp.<pid>, may be
+  // all there is) does not make the folder someone else's.
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name != kLockFileName && !(is_run_temporary(name) && !e.is_directory(ec)))
+      return FolderContent::not_a_run;
+  }
   return FolderContent::empty;
 }
 
@@ -150,7 +155,40 @@ bool is_run_file(const std::string& rel) {
   return std::regex_match(rel, re);
 }
 
-std::vector<std::string> remove_run_files(const fs::path& dir) {
+bool is_run_temporary(const std::string& rel) {
+  static const std::regex re(R"(.*\.tmp(\.[0-9]+)?)");
+  return is_run_file(rel) && std::regex_match(rel, re);
+}
+
+std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  auto remove_in = [&](const fs::path& folder, const std::string& prefix) {
+    std::vector<std::pair<fs::path, std::string>> doomed;
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+      const std::string rel = prefix + e.path().filename().string();
+      // A link is unlinked itself, never followed; a folder by such a name is not ours.
+      if (is_run_temporary(rel) && (e.is_symlink(ec) || !e.is_directory(ec)))
+        doomed.emplace_back(e.path(), rel);
+    }
+    if (ec) throw IoError(folder.string() + ": cannot list: " + ec.message());
+    for (const auto& [p, rel] : doomed) {
+      if (::unlink(p.c_str()) != 0 && errno != ENOENT)
+        throw IoError(p.string() + ": cannot remove the stale temporary: " + std::strerror(errno));
+      removed.push_back(rel);
+    }
+  };
+  for (const char* sub : {"frames", "fields"})
+    if (fs::is_directory(fs::symlink_status(dir / sub, ec)))
+      remove_in(dir / sub, std::string(sub) + "/");
+  remove_in(dir, "");
+  return removed;
+}
+
+namespace {
+
+// What remove_run_files would leave in `dir` (relative paths), and with `remove` removes the rest.
+std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
   std::vector<std::string> left;
   std::error_code ec;
   auto remove_in = [&](const fs::path& folder, const std::string& prefix) {
@@ -168,6 +206,7 @@ std::vector<std::string> remove_run_files(const fs::path& dir) {
         left.push_back(rel);
     }
     if (ec) throw IoError(folder.string() + ": cannot list: " + ec.message());
+    if (!remove) return;
     for (const fs::path& p : doomed)
       if (::unlink(p.c_str()) != 0 && errno != ENOENT)
         throw IoError(p.string() + ": cannot remove: " + std::strerror(errno));
@@ -176,10 +215,20 @@ std::vector<std::string> remove_run_files(const fs::path& dir) {
     const fs::path p = dir / sub;
     if (!fs::is_directory(fs::symlink_status(p, ec))) continue;
     remove_in(p, std::string(sub) + "/");
-    ::rmdir(p.c_str());  // fails, as it should, when something was left in it
+    if (remove) ::rmdir(p.c_str());  // fails, as it should, when something was left in it
   }
   remove_in(dir, "");
   return left;
+}
+
+}  // namespace
+
+std::vector<std::string> remove_run_files(const fs::path& dir) {
+  return sort_run_files(dir, true);
+}
+
+std::vector<std::string> foreign_files(const fs::path& dir) {
+  return sort_run_files(dir, false);
 }
 
 }  // namespace af

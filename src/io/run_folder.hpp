@@ -41,7 +41,7 @@ class RunFolderLock {
 // What an existing folder holds, against a run about to be written into it.
 enum class FolderContent {
   absent,       // no such folder
-  empty,        // nothing, or only a lock file
+  empty,        // nothing, or only a lock file and temporaries (is_run_temporary) of a killed run
   same_scene,   // scene.toml with exactly this resolved scene
   other_scene,  // scene.toml of another scene
   not_a_run,    // files, but no scene.toml
@@ -55,9 +55,22 @@ FolderContent inspect_folder(const std::filesystem::path& dir, const std::string
 // temporaries of all of these.
 bool is_run_file(const std::string& rel);
 
+// Whether `rel` is the temporary of a run file (NAME.tmp.<pid>, or the movies' NAME.mp4.tmp).
+bool is_run_temporary(const std::string& rel);
+
+// Removes the temporaries (is_run_temporary) in `dir`, frames/ and fields/: a writer killed in
+// the middle of a write leaves its NAME.tmp.<pid>. Only for the holder of the folder's lock (no
+// other writer's temporary can be in flight). Never follows a link. Returns what it removed;
+// throws IoError on a failed removal.
+std::vector<std::string> remove_stale_temporaries(const std::filesystem::path& dir);
+
 // Removes the files is_run_file names from `dir` (and frames/, fields/ once empty); never
 // follows a link, never touches anything else. Returns what it left (relative paths), for the
 // caller to say. Throws IoError on a failed removal.
 std::vector<std::string> remove_run_files(const std::filesystem::path& dir);
+
+// What remove_run_files(dir) would leave, without removing anything: empty when `dir` holds
+// nothing but a run's files (a folder a command may clear). Throws IoError when it cannot list.
+std::vector<std::string> foreign_files(const std::filesystem::path& dir);
 
 }  // namespace af

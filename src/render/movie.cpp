@@ -2,6 +2,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -20,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "render/frame_series.hpp"
 #include "render/png_io.hpp"
 
@@ -87,6 +90,32 @@ std::string check_series(const fs::path& frames, const std::string& kind, int* c
              " px, but " + first.string() + " is " + std::to_string(width) + " x " +
              std::to_string(height) + " px (a movie's frames share one size)";
     }
+  }
+  return "";
+}
+
+// Why the movie `out` (RUN/KIND.mp4) cannot be encoded, or "" when it can. ffmpeg opens its
+// output (out.tmp) and its -progress file (out.progress) following links, and the temporary is
+// renamed over `out`: so `out` must be a regular file or absent, and a stale temporary or
+// progress file (a link, a FIFO, a file of an interrupted encoding) is removed here, never
+// written through. A folder by either name is refused.
+std::string prepare_target(const fs::path& out) {
+  try {
+    check_regular_target(out);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  for (const char* suffix : {".tmp", ".progress"}) {
+    const fs::path p = out.string() + suffix;
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) {
+      if (errno == ENOENT) continue;
+      return p.string() + ": cannot inspect: " + std::strerror(errno);
+    }
+    if (S_ISDIR(st.st_mode))
+      return p.string() + ": exists and is a folder, where the movie's temporary goes: remove it";
+    if (::unlink(p.c_str()) != 0)
+      return p.string() + ": cannot remove the stale temporary: " + std::strerror(errno);
   }
   return "";
 }
@@ -216,6 +245,16 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
       return result;
     }
   }
+  // Both targets before ffmpeg runs, for the same reason.
+  for (int i = 0; i < 2; ++i) {
+    if (counts[i] == 0) continue;
+    const std::string why = prepare_target(run_dir / (kinds[i] + ".mp4"));
+    if (!why.empty()) {
+      log << "movie: " << why << "; no movie was encoded\n";
+      result.bad_input = true;
+      return result;
+    }
+  }
   const auto ffmpeg = find_on_path("ffmpeg");
   if (!ffmpeg) {
     log << "movie: ffmpeg was not found on PATH, so no movie was made (Debian: apt-get install "
@@ -272,6 +311,15 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
       else
         log << "wrote no output";
       log << " on " << frames.string() << "/" << kind << "_*.png; no " << out.string() << "\n";
+      result.failed = true;
+      continue;
+    }
+    // Checked again: `out` may have been replaced while ffmpeg ran.
+    try {
+      check_regular_target(out);
+    } catch (const IoError& e) {
+      log << "movie: " << e.what() << "\n";
+      fs::remove(tmp, ec);
       result.failed = true;
       continue;
     }

@@ -327,13 +327,16 @@ std::string number_for_message(double v) {
   return buf;
 }
 
-std::string read_scene_file(const std::filesystem::path& file) {
+std::string read_scene_file(const std::filesystem::path& file, std::string_view kind) {
   const std::string name = file.string();
+  const std::string k(kind);
+  // "the scene must be ...", "the sweep file must be ...".
+  const std::string subject = k == "scene" ? "the scene" : "the " + k + " file";
   // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below as not a file.
   const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
-    throw SceneError(name + ": cannot open the scene file: " + std::strerror(err));
+    throw SceneError(name + ": cannot open the " + k + " file: " + std::strerror(err));
   }
   struct FdCloser {
     int fd;
@@ -342,7 +345,7 @@ std::string read_scene_file(const std::filesystem::path& file) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int err = errno;
-    throw SceneError(name + ": cannot read the scene file: " + std::strerror(err));
+    throw SceneError(name + ": cannot read the " + k + " file: " + std::strerror(err));
   }
   if (!S_ISREG(st.st_mode)) {
     const char* what = S_ISDIR(st.st_mode)    ? "a directory"
@@ -351,12 +354,13 @@ std::string read_scene_file(const std::filesystem::path& file) {
                        : S_ISBLK(st.st_mode)  ? "a block device"
                        : S_ISSOCK(st.st_mode) ? "a socket"
                                               : "not a regular file";
-    throw SceneError(name + ": the scene must be a regular TOML file, this is " +
+    throw SceneError(name + ": " + subject + " must be a regular TOML file, this is " +
                      std::string(what));
   }
   const auto too_big = [&] {
-    return SceneError(name + ": the scene file is larger than " +
-                      std::to_string(kMaxSceneFileBytes) + " bytes (1 MiB), the limit for a scene");
+    return SceneError(name + ": the " + k + " file is larger than " +
+                      std::to_string(kMaxSceneFileBytes) + " bytes (1 MiB), the limit for a " + k +
+                      " file");
   };
   if (static_cast<std::uint64_t>(st.st_size) > kMaxSceneFileBytes) throw too_big();
   // The size is read again as the bytes come: a file that grows while it is read stops at the cap.
@@ -367,7 +371,7 @@ std::string read_scene_file(const std::filesystem::path& file) {
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
       const int err = errno;
-      throw SceneError(name + ": cannot read the scene file: " + std::strerror(err));
+      throw SceneError(name + ": cannot read the " + k + " file: " + std::strerror(err));
     }
     if (n == 0) break;
     text.append(buf, static_cast<std::size_t>(n));

@@ -24,9 +24,10 @@ SceneDef load_scene(const std::optional<std::filesystem::path>& file,
 
 // The text of a scene file. Refuses (SceneError naming the path) what is not a readable regular
 // file: a directory, a device such as /dev/zero, a FIFO (opened without blocking), a missing or
-// unreadable file, and files over kMaxSceneFileBytes.
+// unreadable file, and files over kMaxSceneFileBytes. `kind` names the file in the messages
+// ("scene", "sweep"): the sweep file is read by the same rules.
 inline constexpr std::size_t kMaxSceneFileBytes = 1 << 20;
-std::string read_scene_file(const std::filesystem::path& file);
+std::string read_scene_file(const std::filesystem::path& file, std::string_view kind = "scene");
 
 // A user's text as an error message quotes it: control characters and other bytes outside
 // printable ASCII as \xNN, cut to `max` characters with "..." (a 5 MB --set value must not come

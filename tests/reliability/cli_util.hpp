@@ -173,6 +173,29 @@ inline std::vector<std::string> cat(std::vector<std::string> a, const std::vecto
   return a;
 }
 
+// A tiny rendered run (4 outputs, 256 px frames, no movie), made once per test suite and copied
+// into run_dir for each test.
+class RenderedRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    made_ = new TempDir;
+    const Outcome o = run(cat(tiny("3e-5"), {"--out", (made_->path / "run").string()}),
+                          made_->path / "setup.log");
+    ASSERT_EQ(o.code, 0) << o.out;
+  }
+  static void TearDownTestSuite() {
+    delete made_;
+    made_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(made_ && fs::exists(made_->path / "run" / "frames" / "density_00003.png"));
+    fs::copy(made_->path / "run", run_dir, fs::copy_options::recursive);
+  }
+  inline static TempDir* made_ = nullptr;
+  TempDir tmp;
+  fs::path run_dir = tmp / "run";
+};
+
 // Every file below `dir` (relative path) with a hash of its bytes; symlinks by their target.
 inline std::map<std::string, std::string> folder_snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;

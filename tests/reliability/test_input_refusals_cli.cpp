@@ -210,23 +210,9 @@ TEST(TradeoffOut, AQuoteInTheFolderNameIsNoCommand) {
 
 // ---- movie: frames checked before ffmpeg, ffmpeg's result checked, signals while encoding ----
 
-// A tiny rendered run (4 outputs, 256 px frames), made once and copied for each test.
-class MovieCli : public ::testing::Test {
+// The movie command on a copy of a tiny rendered run.
+class MovieCli : public RenderedRunTest {
  protected:
-  static void SetUpTestSuite() {
-    made_ = new TempDir;
-    const Outcome o = run(cat(tiny("3e-5"), {"--out", (made_->path / "run").string()}),
-                          made_->path / "setup.log");
-    ASSERT_EQ(o.code, 0) << o.out;
-  }
-  static void TearDownTestSuite() {
-    delete made_;
-    made_ = nullptr;
-  }
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(made_->path / "run" / "frames" / "density_00003.png"));
-    fs::copy(made_->path / "run", run_dir, fs::copy_options::recursive);
-  }
   // `aerofrac movie RUN` refused with exit 2, `message`, and no movie or temporary movie.
   void expect_refused(const std::string& message) {
     const Outcome o = run_bounded({"movie", run_dir.string()}, tmp / "log");
@@ -239,11 +225,7 @@ class MovieCli : public ::testing::Test {
       EXPECT_FALSE(fs::exists(run_dir / f)) << f;
   }
   fs::path frame(const std::string& name) { return run_dir / "frames" / name; }
-  static TempDir* made_;
-  TempDir tmp;
-  fs::path run_dir = tmp / "run";
 };
-TempDir* MovieCli::made_ = nullptr;
 
 TEST_F(MovieCli, AZeroByteFrameIsRefusedNamingIt) {
   write_file(frame("density_00002.png"), "");
