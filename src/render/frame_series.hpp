@@ -97,7 +97,9 @@ struct MovieOutcome {
 //
 // Each series is checked before ffmpeg sees it: names KIND_NNNNN.png numbered 0, 1, 2, ...
 // without gaps, each a readable PNG of the first one's size; otherwise nothing of that run is
-// encoded and the message names the file. ffmpeg is looked up on PATH; each movie is written to
+// encoded and the message names the file. Then both targets: a NAME.mp4 that exists and is not a
+// regular file is refused (bad_input), a stale NAME.mp4.tmp or NAME.mp4.progress (which ffmpeg
+// would open following links) is removed. ffmpeg is looked up on PATH; each movie is written to
 // NAME.mp4.tmp and renamed once ffmpeg exited 0 having encoded every frame. SIGINT or SIGTERM
 // while encoding stops ffmpeg, removes the temporary movie and returns (stop_signal set); a
 // previously installed handler of that signal (the run loop's) is called too. An empty series

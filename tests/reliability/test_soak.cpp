@@ -17,10 +17,11 @@
 namespace af::test {
 namespace {
 
-// 0.15 ms of the tiny scene: 2236 steps (2-3 s on a free core), 16 outputs (every 149 steps),
-// a checkpoint every 75 steps. The 30 interruptions take the run most of the way, some past its
-// end (then into the resume of a finished run).
-const std::string kEnd = "1.5e-4";
+// 0.12 ms of the tiny scene: 1789 steps (about 2 s on a free core), 13 outputs (every 149
+// steps, the last at the end), a checkpoint every 75 steps. The 30 interruptions take the run
+// most of the way, often past its end (then into its end checkpoint, end output, summary, and
+// resumes of the finished run).
+const std::string kEnd = "1.2e-4";
 const std::vector<std::string> kMore = {"--set", "run.checkpoint_interval=5e-6"};
 constexpr int kInterruptions = 30;
 
@@ -155,7 +156,7 @@ TEST(Soak, ThirtyRandomKillsAndResumesEndAsTheUninterruptedRun) {
   ASSERT_EQ(end.code, 0) << end.out;
   expect_same_run(ref, run_dir);
   EXPECT_EQ(read_file(ref / "scene.toml"), read_file(run_dir / "scene.toml"));
-  EXPECT_EQ(metrics_rows(run_dir).size(), 17u);  // header + 16 outputs
+  EXPECT_EQ(metrics_rows(run_dir).size(), 14u);  // header + 13 outputs
   EXPECT_EQ(leftovers(run_dir), std::vector<std::string>{});
   const double total = seconds_since(t_start);
   std::printf(
