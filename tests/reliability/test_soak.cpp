@@ -145,6 +145,8 @@ TEST(Soak, ThirtyRandomKillsAndResumesEndAsTheUninterruptedRun) {
     const long step_after = checkpoint_step(run_dir);
     EXPECT_GE(step_after, last_step) << "the checkpoint went back: " << what;
     last_step = std::max(last_step, step_after);
+    // AF_SOAK_VERBOSE=1: one line per interruption (what, when, the checkpoint step before and
+    // after, how long it took), for a soak that fails or runs long.
     if (std::getenv("AF_SOAK_VERBOSE"))
       std::printf("segment %2d: %s %s delay %.3f s, step %ld -> %ld, %.2f s\n", i,
                   sig == SIGKILL ? "KILL" : "TERM", anywhere ? "anywhere" : "progress", delay,
