@@ -35,6 +35,9 @@ struct RunResult {
   // Why a completed run ended: "end_time" (run.end_time reached) or "tip_stall"
   // (run.stop_after_tip_stall); empty when it stopped on a signal.
   std::string stop_reason;
+  // The run is complete but its movies (render.movie) failed, with a message on stderr; not set
+  // when a signal stopped the encoding (then render::last_movie_stop_signal() says which).
+  bool movie_failed = false;
 };
 
 // Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and
