@@ -1,20 +1,138 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "app/bench_scenes.hpp"
 #include "app/commands.hpp"
+#include "app/run_loop.hpp"
 #include "core/parallel.hpp"
 #include "coupling/simulation.hpp"
 #include "gas/pressure_solver.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::app {
+namespace {
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A value of a run folder's summary.json by its key (the run loop writes each key once); a
+// quoted value is returned without its quotes.
+std::string summary_value(const std::filesystem::path& file, const std::string& key) {
+  const std::string text = read_text(file);
+  const std::string pat = "\"" + key + "\": ";
+  const std::size_t at = text.find(pat);
+  if (at == std::string::npos)
+    throw std::runtime_error(file.string() + ": no \"" + key + "\" in the summary");
+  std::size_t from = at + pat.size();
+  if (text[from] == '"') return text.substr(from + 1, text.find('"', from + 1) - from - 1);
+  return text.substr(from, text.find_first_of(",}\n", from) - from);
+}
+
+double summary_number(const std::filesystem::path& file, const std::string& key) {
+  return std::strtod(summary_value(file, key).c_str(), nullptr);
+}
+
+// The rebuild counter of a metrics.csv's last row (the column before wall_s, cumulative).
+long last_rebuilds(const std::filesystem::path& file) {
+  std::stringstream in(read_text(file));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const std::size_t b = last.rfind(',');
+  const std::size_t a = b == std::string::npos ? b : last.rfind(',', b - 1);
+  return a == std::string::npos ? -1 : std::atol(last.c_str() + a + 1);
+}
+
+constexpr const char* kTimerKeys[] = {
+    "neighbors", "contacts", "deposit", "gas", "interpolation", "integration_and_plate_friction"};
+
+// The late phase of the paper run, reproducibly: the run itself is made once up to the start
+// time into `cache` (its checkpoint.bin, several minutes), and every timing resumes a copy of it
+// through the run loop's own --resume machinery, so the state is bitwise the one a longer run
+// has there. The split is the difference of the cumulative step timers the run loop writes
+// into summary.json before and after.
+int bench_late(const std::vector<std::string>& user_sets, const std::string& scene_file,
+               const std::filesystem::path& cache, double start, long steps, int threads) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> sets;
+  if (scene_file.empty())
+    sets = {"cell.width=0.07",          "cell.length=0.07",     "gas.injection_pressure=2e5",
+            "run.output_interval=1e-3", "render.enabled=false", "render.movie=false"};
+  sets.insert(sets.end(), user_sets.begin(), user_sets.end());
+  auto scene_until = [&](double end) {
+    std::vector<std::string> s = sets;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "run.end_time=%.17g", end);
+    s.emplace_back(buf);
+    return load_scene(scene_file.empty() ? std::nullopt : std::optional<fs::path>(scene_file), s);
+  };
+  RunOptions opt;
+  opt.threads = threads;
+  opt.progress = false;
+  opt.quiet = true;
+  if (!fs::exists(cache / "checkpoint.bin")) {
+    std::fprintf(stderr,
+                 "aerofrac: bench coupled --late: making the checkpoint at t = %g s in %s "
+                 "(once; minutes)\n",
+                 start, cache.string().c_str());
+    fs::create_directories(cache.parent_path().empty() ? fs::path(".") : cache.parent_path());
+    opt.out_dir = cache;
+    run_scene(scene_until(start), opt);
+  }
+  const fs::path base = cache / "summary.json";
+  const double dt = summary_number(base, "dt");
+  const long ck_steps = std::lround(summary_number(base, "steps"));
+  // A copy: --resume takes over its folder (its checkpoint and summary move on).
+  const fs::path work = cache.string() + ".work";
+  fs::remove_all(work);
+  fs::create_directories(work);
+  for (const char* f : {"checkpoint.bin", "scene.toml", "metrics.csv", "summary.json"})
+    fs::copy_file(cache / f, work / f);
+  opt.out_dir = work;
+  opt.resume = true;
+  const RunResult res = run_scene(scene_until((static_cast<double>(ck_steps + steps)) * dt), opt);
+  const fs::path after = work / "summary.json";
+  const long n = res.steps - res.resumed_from_step;
+  double total = 0.0;
+  std::string split;
+  for (const char* k : kTimerKeys) {
+    const double ms = 1e3 * (summary_number(after, k) - summary_number(base, k)) / n;
+    total += ms;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "\"%s\": %.3f, ", k, ms);
+    split += buf;
+  }
+  const double grains = summary_number(after, "grains");
+  std::printf(
+      "{\"bench\": \"coupled-late\", \"from\": \"%s\", \"t0\": %.6g, \"steps\": %ld, "
+      "\"grains\": %.0f, \"threads\": %d, \"ms_per_step\": {%s\"total\": %.3f}, "
+      "\"session_wall_ms_per_step\": %.3f, \"grain_steps_per_s\": %.4g, \"rebuilds\": %ld, "
+      "\"state_hash\": \"%s\"}\n",
+      cache.string().c_str(), ck_steps * dt, n, grains, max_threads(), split.c_str(), total,
+      1e3 * summary_number(after, "step_wall_s") / n, grains * 1e3 / total,
+      last_rebuilds(work / "metrics.csv") - last_rebuilds(cache / "metrics.csv"),
+      summary_value(after, "state_hash").c_str());
+  fs::remove_all(work);
+  return 0;
+}
+
+}  // namespace
 
 void register_bench_command(CLI::App& app, int& exit_code) {
   auto* bench = app.add_subcommand("bench", "Benchmarks (timing only; see bench/RESULTS.md)");
@@ -178,14 +296,39 @@ void register_bench_command(CLI::App& app, int& exit_code) {
     std::vector<std::string> sets;
     long steps = 200;
     int threads = 0;
+    bool late = false;
+    std::string cache = "build/late-cache/PI200kPa_2ms";
+    double late_start = 2e-3;
   };
   auto ca = std::make_shared<CoupledArgs>();
   coupled->add_option("scene", ca->scene, "Scene (default configs/paper/PI200kPa.toml's numbers)");
   coupled->add_option("--set", ca->sets, "Override a scene key")->take_all();
   coupled->add_option("--steps", ca->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
   coupled->add_option("--threads", ca->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  coupled->add_flag("--late", ca->late,
+                    "Time the late phase: resume the run's checkpoint at --late-start (made once "
+                    "into --cache, minutes) for --steps steps");
+  coupled->add_option("--cache", ca->cache, "Folder of the cached late-phase run (--late)");
+  coupled->add_option("--late-start", ca->late_start, "Simulated time of the cached checkpoint (s)")
+      ->check(CLI::PositiveNumber);
   coupled->callback([ca, &exit_code] {
     set_threads(ca->threads);
+    if (ca->late) {
+      try {
+        exit_code =
+            bench_late(ca->sets, ca->scene, ca->cache, ca->late_start, ca->steps, ca->threads);
+      } catch (const SceneError& e) {
+        std::fprintf(stderr, "aerofrac: %s\n", e.what());
+        exit_code = 2;
+      } catch (const CheckpointError& e) {  // e.g. a cache of another scene: bad input
+        std::fprintf(stderr, "aerofrac: bench coupled --late: %s\n", e.what());
+        exit_code = 2;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "aerofrac: bench coupled --late: %s\n", e.what());
+        exit_code = 1;
+      }
+      return;
+    }
     SceneDef sc;
     try {
       std::vector<std::string> sets = {"cell.width=0.07", "cell.length=0.07",

@@ -14,19 +14,64 @@ void CellList::build(const double* x, const double* y, std::size_t n, double wid
   ny_ = std::max(1, static_cast<int>(std::floor(length / min_cell)));
   inv_w_ = nx_ / width;
   inv_h_ = ny_ / length;
-  const int nc = nx_ * ny_;
-  start_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  const std::size_t nc = static_cast<std::size_t>(nx_) * ny_;
+  start_.resize(nc + 1);
   cell_.resize(n);
-  // Count.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) cell_[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
-  for (std::size_t i = 0; i < n; ++i) ++start_[cell_[i] + 1];
-  // Scan.
-  for (int c = 0; c < nc; ++c) start_[c + 1] += start_[c];
-  // Fill, serially in grain order: members of a cell come out sorted by index.
   members_.resize(n);
-  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) members_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
+  // Count, scan and fill in parallel, each thread over its contiguous share of grains with its
+  // own counts per cell. A cell lists thread 0's grains first, then thread 1's, each share in
+  // grain order: increasing index, exactly the serial fill's order, for any thread count.
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+#pragma omp single
+    count_.assign(nt * nc, 0);  // implicit barrier: every thread sees the zeroed counts
+    std::uint32_t* cnt = count_.data() + t * nc;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t c = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
+      cell_[i] = c;
+      ++cnt[c];
+    }
+#pragma omp barrier
+    // Scan in two sweeps over contiguous ranges of cells: each thread totals its cells (all
+    // threads' counts), one serial scan of nt totals, then each thread turns its cells' counts
+    // into fill positions (thread t's grains of cell c start after threads 0..t-1's).
+    const std::size_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
+    std::uint32_t sum = 0;
+    for (std::size_t c = c0; c < c1; ++c)
+      for (std::size_t s = 0; s < nt; ++s) sum += count_[s * nc + c];
+#pragma omp single
+    chunk_.assign(nt + 1, 0);
+    chunk_[t + 1] = sum;
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t s = 0; s < nt; ++s) chunk_[s + 1] += chunk_[s];
+    std::uint32_t at = chunk_[t];
+    for (std::size_t c = c0; c < c1; ++c) {
+      start_[c] = at;
+      for (std::size_t s = 0; s < nt; ++s) {
+        const std::uint32_t k = count_[s * nc + c];
+        count_[s * nc + c] = at;
+        at += k;
+      }
+    }
+    if (t + 1 == nt) start_[nc] = at;
+#pragma omp barrier
+    for (std::size_t i = lo; i < hi; ++i) members_[cnt[cell_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+}
+
+void CellList::renumber_sorted(const std::uint32_t* perm) {
+  const std::size_t n = cell_.size();
+  scratch_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch_[i] = cell_[perm[i]];
+    members_[i] = static_cast<std::uint32_t>(i);
+  }
+  cell_.swap(scratch_);
 }
 
 int CellList::cell_of(double x, double y) const {
@@ -38,13 +83,15 @@ int CellList::cell_of(double x, double y) const {
 
 void NeighborList::build(const CellList& cells, const double* x, const double* y, const double* r,
                          std::size_t n, double skin) {
-  offset.assign(n + 1, 0);
+  offset.resize(n + 1);
+  half_offset.resize(n + 1);
+  offset[0] = 0, half_offset[0] = 0;
   const int cnx = cells.nx(), cny = cells.ny();
   const std::uint32_t* mem = cells.members().data();
   // The three cells of a row of the 3 x 3 stencil are consecutive cells, so their members are
   // one range: three loops instead of nine, visiting the same grains in the same order.
   auto visit = [&](std::size_t i, auto&& emit) {
-    const int c = cells.cell_of(x[i], y[i]);
+    const int c = static_cast<int>(cells.cell(i));  // binned from these positions
     const int ci = c % cnx, cj = c / cnx;
     const int i0 = ci > 0 ? ci - 1 : 0, i1 = ci + 1 < cnx ? ci + 1 : cnx - 1;
     const double xi = x[i], yi = y[i], ri = r[i];
@@ -72,8 +119,13 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
     buf.clear();
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t before = buf.size();
-      visit(i, [&](std::uint32_t k) { buf.push_back(k); });
+      std::uint32_t above = 0;  // the half list's count, while the row is at hand
+      visit(i, [&](std::uint32_t k) {
+        buf.push_back(k);
+        above += k > i;
+      });
       offset[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+      half_offset[i + 1] = above;
     }
 #pragma omp barrier
 #pragma omp single
@@ -87,13 +139,7 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
 
 void NeighborList::build_pairs() {
   const std::size_t n = offset.empty() ? 0 : offset.size() - 1;
-  half_offset.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q) c += index[q] > i;
-    half_offset[i + 1] = c;
-  }
+  // half_offset holds each row's count of entries j > i, from build().
   for (std::size_t i = 0; i < n; ++i) half_offset[i + 1] += half_offset[i];
   const std::size_t np = half_offset[n];
   pair_i.resize(np), pair_j.resize(np), pair_damping.resize(np), slot.resize(index.size());

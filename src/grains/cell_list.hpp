@@ -4,8 +4,8 @@
 
 namespace af {
 
-// Uniform bins over [0, width] x [0, length], built by count, exclusive scan and a serial fill
-// in grain order, so that each cell lists its grains in increasing index: the order never
+// Uniform bins over [0, width] x [0, length], built by count, exclusive scan and fill with
+// per-thread counts, so that each cell lists its grains in increasing index: the order never
 // depends on the thread count (Cabana's count/scan/permute, without its atomics).
 class CellList {
  public:
@@ -14,6 +14,12 @@ class CellList {
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   int cell_of(double x, double y) const;
+  // After the grains were reordered as members() lists them (new grain i = old members()[i],
+  // passed as perm): the list build() would make of the new order, without binning again.
+  // Each cell's grains are then consecutive, so members() is the identity.
+  void renumber_sorted(const std::uint32_t* perm);
+  // The cell of grain i at the last build.
+  std::uint32_t cell(std::size_t i) const { return cell_[i]; }
   // Grains of cell c are members()[start(c) .. start(c + 1)).
   const std::vector<std::uint32_t>& members() const { return members_; }
   std::uint32_t start(int c) const { return start_[c]; }
@@ -22,6 +28,7 @@ class CellList {
   int nx_ = 0, ny_ = 0;
   double inv_w_ = 0, inv_h_ = 0;
   std::vector<std::uint32_t> start_, members_, cell_;
+  std::vector<std::uint32_t> count_, chunk_, scratch_;  // build's scratch
 };
 
 // Full neighbour list in CSR form: every grain lists every grain j != i with
@@ -38,9 +45,9 @@ struct NeighborList {
 
   void build(const CellList& cells, const double* x, const double* y, const double* r,
              std::size_t n, double skin);
-  // Fills the half list from the full one (pair_damping is sized, not set); the list is symmetric
-  // (the cut-off test is), so every entry finds its pair. Count, scan, fill: the same for any
-  // thread count.
+  // Fills the half list from the full one (once after each build(), which counts its rows)
+  // (pair_damping is sized, not set); the list is symmetric (the cut-off test is), so every entry
+  // finds its pair. Count, scan, fill: the same for any thread count.
   void build_pairs();
   std::size_t pairs() const { return index.size(); }
 };

@@ -24,6 +24,16 @@ struct PairScratch {
   std::vector<std::uint8_t> used;  // per block: 1 when this evaluation took the pair pass
 };
 
+// Sleeping, decided inside the contact loop (grain_system.cpp says why it is exact): grain i
+// keeps its stored force when it and every grain of its list are quiet. Done block by block
+// just before the block's sums, the list rows are read while they are in cache anyway.
+struct SleepTest {
+  const std::uint8_t* quiet = nullptr;  // per grain, from the last kick
+  std::uint8_t* keep = nullptr;         // per grain, written: 1 = stored force kept
+  long long skipped = 0;                // out: grains kept this evaluation
+  std::vector<long long> per_thread;    // scratch, summed in thread order
+};
+
 // The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
 // part, zeros for a pair apart; returns whether they touch. Branch-free, so that the pair pass
 // vectorises it (callers in scalar loops test the distance first). Evaluated from j's side it
@@ -97,11 +107,12 @@ template <bool Count, class Law>
 // own-side way (a loose block, see below), is computed from this side instead. Every grain writes
 // only its own force and sums in its list order, so the result is bitwise the same for any thread
 // count, block size and vector width, and the same as summing the full list directly. `skip`, when
-// given, marks the grains whose stored force is kept (sleeping, grain_system.cpp).
+// given, marks the grains whose stored force is kept (sleeping, grain_system.cpp); `sleep`, when
+// given instead, has the loop decide that itself, block by block (SleepTest).
 template <class Law>
 void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& pair,
                             const Walls& walls, const Law& law, double body_fx, double body_fy,
-                            const std::uint8_t* __restrict skip = nullptr) {
+                            const std::uint8_t* skip = nullptr, SleepTest* sleep = nullptr) {
   const std::size_t n = g.size();
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
@@ -131,13 +142,26 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   std::uint8_t* __restrict used_block = pair.used.data();
   const bool recount = pair.recount;
   constexpr std::size_t kBlock = 512;  // a power of two
+  if (sleep) sleep->per_thread.assign(static_cast<std::size_t>(omp_get_max_threads()), 0);
 #pragma omp parallel
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    long long kept = 0;
+    const std::uint8_t* skipped = sleep ? sleep->keep : skip;  // keep aliases it: no restrict
     for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {
       const std::size_t b1 = std::min(hi, b0 + kBlock);
+      if (sleep) {
+        const std::uint8_t* quiet = sleep->quiet;
+        std::uint8_t* keep = sleep->keep;
+        for (std::size_t i = b0; i < b1; ++i) {
+          bool all = quiet[i];
+          for (std::uint32_t q = off[i]; q < off[i + 1] && all; ++q) all = quiet[idx[q]];
+          keep[i] = all;
+          kept += all;
+        }
+      }
       // Where few listed pairs touch (a loose packing), the pair pass would compute and store
       // mostly zeros: such blocks test each entry from its own side and skip the pairs apart.
       // Both ways give the same bits; the choice follows the touching share measured after the
@@ -160,9 +184,9 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       // The pair pass computes every pair of the block, asleep or not: a block mostly asleep
       // goes the own-side way, which skips the sleeping grains whole.
       bool dense = dense_block[b0];
-      if (dense && skip) {
+      if (dense && skipped) {
         std::size_t asleep = 0;
-        for (std::size_t i = b0; i < b1; ++i) asleep += skip[i];
+        for (std::size_t i = b0; i < b1; ++i) asleep += skipped[i];
         dense = 2 * asleep < b1 - b0;
       }
       used_block[b0] = dense;
@@ -172,7 +196,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
                            : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta,
                                               law, px, py, pe);
         for (std::size_t i = b0; i < b1; ++i) {
-          if (skip && skip[i]) continue;
+          if (skipped && skipped[i]) continue;
           double sx = 0.0, sy = 0.0, se = 0.0;
           for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
             const std::uint32_t j = idx[q], k = slot[q];
@@ -191,7 +215,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
         }
       } else {
         for (std::size_t i = b0; i < b1; ++i) {
-          if (skip && skip[i]) continue;
+          if (skipped && skipped[i]) continue;
           const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i];
           double sx = 0.0, sy = 0.0, se = 0.0;
           for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
@@ -213,6 +237,11 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       if (recount && (dense || !dense_block[b0]))
         dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
     }
+    if (sleep) sleep->per_thread[t] = kept;
+  }
+  if (sleep) {
+    sleep->skipped = 0;
+    for (long long k : sleep->per_thread) sleep->skipped += k;
   }
   pair.recount = false;
 }

@@ -21,25 +21,33 @@ void GrainSystem::rebuild() {
   cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
   if (def_.sort_on_rebuild) {
     // Reorder the grains by cell (the cell list's fill order): neighbours sit close in memory.
-    const auto& perm = cells_.members();
-    auto permute = [&](auto& v) {
-      auto tmp = v;
+    // One pass gathers every array into its scratch twin (swapped in after), and x_ref, y_ref
+    // are the new positions; the cell list of the new order follows without binning again.
+    const std::uint32_t* perm = cells_.members().data();
+    GrainStore& s = sort_scratch_;
+    for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.radius, &s.mass}) v->resize(n);
+    s.id.resize(n);
+    g_.x_ref.resize(n), g_.y_ref.resize(n);
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) v[i] = tmp[perm[i]];
-    };
-    permute(g_.x), permute(g_.y), permute(g_.vx), permute(g_.vy);
-    permute(g_.radius), permute(g_.mass), permute(g_.id);
-    cells_.build(g_.x.data(), g_.y.data(), n, def_.walls.width, def_.walls.length, cell);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t k = perm[i];
+      s.x[i] = g_.x[k], s.y[i] = g_.y[k], s.vx[i] = g_.vx[k], s.vy[i] = g_.vy[k];
+      s.radius[i] = g_.radius[k], s.mass[i] = g_.mass[k], s.id[i] = g_.id[k];
+      g_.x_ref[i] = g_.x[k], g_.y_ref[i] = g_.y[k];
+    }
+    g_.x.swap(s.x), g_.y.swap(s.y), g_.vx.swap(s.vx), g_.vy.swap(s.vy);
+    g_.radius.swap(s.radius), g_.mass.swap(s.mass), g_.id.swap(s.id);
+    cells_.renumber_sorted(perm);
+  } else {
+    g_.x_ref = g_.x;
+    g_.y_ref = g_.y;
   }
   nl_.build(cells_, g_.x.data(), g_.y.data(), g_.radius.data(), n, def_.skin);
   nl_.build_pairs();
   fill_damping();
   pair_.recount = true;
-  forces_fresh_ = false;
   max_move2_ = 0.0;
   forces_fresh_ = false;  // new list order: every force is summed again
-  g_.x_ref = g_.x;
-  g_.y_ref = g_.y;
   valid_ = true;
   ++rebuilds_;
 }
@@ -98,33 +106,22 @@ void GrainSystem::prepare() {
 // decision still runs every step in the kick, with the new fluid force: a sleeping grain wakes
 // as soon as its total force beats F_max or a neighbour moves.
 void GrainSystem::compute_forces() {
-  const std::uint8_t* skip = nullptr;
   const std::size_t n = g_.size();
+  SleepTest* sleep = nullptr;
   if (def_.sleeping && forces_fresh_ && quiet_.size() == n) {
-    keep_.resize(n);  // every entry is written below; kept across steps to avoid an allocation
-    std::uint8_t* keep = keep_.data();
-    long long skipped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : skipped)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!quiet_[i]) {
-        keep[i] = 0;
-        continue;
-      }
-      bool all = true;
-      for (std::uint32_t q = nl_.offset[i]; q < nl_.offset[i + 1] && all; ++q)
-        all = quiet_[nl_.index[q]];
-      keep[i] = all;
-      skipped += all;
-    }
-    skipped_ += skipped;
-    skip = keep;
+    keep_.resize(n);  // every entry is written in the loop; kept across steps (no allocation)
+    sleep_.quiet = quiet_.data();
+    sleep_.keep = keep_.data();
+    sleep = &sleep_;
   }
   evaluated_ += static_cast<long long>(n);
   std::visit(
       [&](const auto& law) {
-        compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy, skip);
+        compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy, nullptr,
+                               sleep);
       },
       def_.law);
+  if (sleep) skipped_ += sleep->skipped;
   forces_fresh_ = true;
 }
 

@@ -68,14 +68,16 @@ class GrainSystem {
   GrainStore g_;
   CellList cells_;
   NeighborList nl_;
-  PairScratch pair_;  // per-entry pair forces of the pair-once loop (contacts.hpp)
+  GrainStore sort_scratch_;  // rebuild's gather target, swapped with the store's arrays
+  PairScratch pair_;         // per-entry pair forces of the pair-once loop (contacts.hpp)
   double r_max_ = 0.0;
   double max_move2_ = 0.0;
   // Sleeping: quiet_[i] = 1 when grain i's position and velocity are bitwise what they were at
   // the previous force evaluation (at rest before and after the last kick).
   std::vector<std::uint8_t> quiet_;
   std::vector<std::uint8_t> keep_;  // per step: the grains whose stored force is kept
-  bool forces_fresh_ = false;       // the stored forces belong to the current list and order
+  SleepTest sleep_;
+  bool forces_fresh_ = false;  // the stored forces belong to the current list and order
   long long skipped_ = 0, evaluated_ = 0;
   bool valid_ = false;
   long rebuilds_ = 0;

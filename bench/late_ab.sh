@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The late phase of the paper run (issue H), side by side: each binary resumes a copy of the
+# same cached checkpoint (`aerofrac bench coupled --late` makes it once into CACHE, or any run
+# folder with a checkpoint.bin) for STEPS steps, at 1 and 2 threads, the binaries alternating
+# within every repeat; the split is the difference of summary.json's cumulative step timers.
+# Works with any aerofrac binary that has `run --resume`, so an old build can be the baseline.
+# Prints one JSON line per run (with the resumed run's state_hash), then the medians.
+# Usage: bench/late_ab.sh CACHE STEPS REPEATS BIN_A [BIN_B ...]
+set -euo pipefail
+cache=$(realpath "$1"); steps=$2; reps=$3; shift 3
+bins=(); for b in "$@"; do bins+=("$(realpath "$b")"); done
+work=$(mktemp -d); log=$(mktemp)
+trap 'rm -rf "$work" "$log"' EXIT
+read -r dt ck <<< "$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(repr(s["dt"]), s["steps"])' "$cache/summary.json")"
+end=$(python3 -c "print(repr(($ck + $steps) * $dt))")
+for r in $(seq "$reps"); do
+  for t in 1 2; do
+    for k in "${!bins[@]}"; do
+      rm -rf "$work/run"; cp -r "$cache" "$work/run"
+      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$end" --threads "$t" > /dev/null
+      python3 - "$cache/summary.json" "$work/run/summary.json" "$k" "$t" "$(uptime | sed 's/.*average: //')" <<'PY' | tee -a "$log"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+n = b["steps"] - a["steps"]
+split = {k: 1e3 * (b["timers_s"][k] - a["timers_s"][k]) / n for k in a["timers_s"]}
+split["total"] = sum(split.values())
+print(json.dumps({"bin": int(sys.argv[3]), "threads": int(sys.argv[4]), "steps": n,
+                  "ms_per_step": {k: round(v, 3) for k, v in split.items()},
+                  "state_hash": b["state_hash"], "load": sys.argv[5]}))
+PY
+    done
+  done
+done
+python3 - "$log" "${bins[@]}" <<'PY'
+import json, statistics, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+bins = sys.argv[2:]
+keys = list(rows[0]["ms_per_step"])
+print(f"\nmedians of ms per step over the repeats ({len(rows) // (2 * len(bins))} each):")
+print("| binary | threads | " + " | ".join(keys) + " |")
+print("|---|---|" + "---|" * len(keys))
+for k, b in enumerate(bins):
+    for t in (1, 2):
+        sel = [r for r in rows if r["bin"] == k and r["threads"] == t]
+        med = {key: statistics.median(r["ms_per_step"][key] for r in sel) for key in keys}
+        print(f"| {k}: {b} | {t} | " + " | ".join(f"{med[key]:.2f}" for key in keys) + " |")
+        print(f"  state hashes: {sorted(set(r['state_hash'] for r in sel))}")
+for k, b in enumerate(bins):
+    m = lambda t: statistics.median(r["ms_per_step"]["total"] for r in rows if r["bin"] == k and r["threads"] == t)
+    print(f"{k}: 2-thread speed-up {m(1) / m(2):.2f}")
+PY
