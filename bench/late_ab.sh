@@ -2,7 +2,8 @@
 # The late phase of the paper run (issue H), side by side: each binary resumes a copy of the
 # same cached checkpoint (`aerofrac bench coupled --late` makes it once into CACHE, or any run
 # folder with a checkpoint.bin) for STEPS steps, at 1 and 2 threads, the binaries alternating
-# within every repeat; the split is the difference of summary.json's cumulative step timers.
+# within every repeat; the split is the difference of summary.json's cumulative step timers
+# between a first resume of 2 steps (list rebuild and warm-up) and a second one of STEPS more.
 # Works with any aerofrac binary that has `run --resume`, so an old build can be the baseline.
 # Prints one JSON line per run (with the resumed run's state_hash), then the medians.
 # Usage: bench/late_ab.sh CACHE STEPS REPEATS BIN_A [BIN_B ...]
@@ -11,14 +12,19 @@ cache=$(realpath "$1"); steps=$2; reps=$3; shift 3
 bins=(); for b in "$@"; do bins+=("$(realpath "$b")"); done
 work=$(mktemp -d); log=$(mktemp)
 trap 'rm -rf "$work" "$log"' EXIT
-read -r dt ck <<< "$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(repr(s["dt"]), s["steps"])' "$cache/summary.json")"
-end=$(python3 -c "print(repr(($ck + $steps) * $dt))")
+# The checkpoint header: step (int64 at byte 48) and time (float64 at 56).
+read -r ck t0 <<< "$(python3 -c 'import struct,sys; print(*struct.unpack_from("<qd", open(sys.argv[1], "rb").read(88), 48))' "$cache/checkpoint.bin")"
+dt=$(python3 -c "print(repr($t0 / $ck))")
+warm=$(python3 -c "print(repr(($ck + 2) * $dt))")
+end=$(python3 -c "print(repr(($ck + 2 + $steps) * $dt))")
 for r in $(seq "$reps"); do
   for t in 1 2; do
     for k in "${!bins[@]}"; do
       rm -rf "$work/run"; cp -r "$cache" "$work/run"
+      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$warm" --threads "$t" > /dev/null
+      cp "$work/run/summary.json" "$work/warm.json"
       "${bins[$k]}" run --resume "$work/run" --set run.end_time="$end" --threads "$t" > /dev/null
-      python3 - "$cache/summary.json" "$work/run/summary.json" "$k" "$t" "$(uptime | sed 's/.*average: //')" <<'PY' | tee -a "$log"
+      python3 - "$work/warm.json" "$work/run/summary.json" "$k" "$t" "$(uptime | sed 's/.*average: //')" <<'PY' | tee -a "$log"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 n = b["steps"] - a["steps"]
