@@ -63,10 +63,10 @@ constexpr const char* kTimerKeys[] = {
     "neighbors", "contacts", "deposit", "gas", "interpolation", "integration_and_plate_friction"};
 
 // The late phase of the paper run, reproducibly: the run itself is made once up to the start
-// time into `cache` (its checkpoint.bin, several minutes), and every timing resumes a copy of it
-// through the run loop's own --resume machinery, so the state is bitwise the one a longer run
-// has there. The split is the difference of the cumulative step timers the run loop writes
-// into summary.json before and after.
+// time into `cache` (its checkpoint.bin, several minutes; an interrupted making is continued),
+// and every timing resumes a copy of it through the run loop's own --resume machinery, so the
+// state is bitwise the one a longer run has there. The split is the difference of the
+// cumulative step timers the run loop writes into summary.json before and after.
 int bench_late(const std::vector<std::string>& user_sets, const std::string& scene_file,
                const std::filesystem::path& cache, double start, long steps, int threads) {
   namespace fs = std::filesystem;
@@ -86,27 +86,38 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
   opt.threads = threads;
   opt.progress = false;
   opt.quiet = true;
+  opt.out_dir = cache;
   if (!fs::exists(cache / "checkpoint.bin")) {
     std::fprintf(stderr,
                  "aerofrac: bench coupled --late: making the checkpoint at t = %g s in %s "
                  "(once; minutes)\n",
                  start, cache.string().c_str());
     fs::create_directories(cache.parent_path().empty() ? fs::path(".") : cache.parent_path());
-    opt.out_dir = cache;
+    run_scene(scene_until(start), opt);
+  } else if (read_checkpoint(cache / "checkpoint.bin").header.time < start * (1.0 - 1e-9)) {
+    // An interrupted making of the cache: continue it (bit for bit) up to the start.
+    std::fprintf(stderr, "aerofrac: bench coupled --late: continuing %s up to t = %g s\n",
+                 cache.string().c_str(), start);
+    opt.resume = true;
     run_scene(scene_until(start), opt);
   }
-  const fs::path base = cache / "summary.json";
-  const double dt = summary_number(base, "dt");
-  const long ck_steps = std::lround(summary_number(base, "steps"));
-  // A copy: --resume takes over its folder (its checkpoint and summary move on).
+  const CheckpointHeader head = read_checkpoint(cache / "checkpoint.bin").header;
+  const double dt = head.time / static_cast<double>(head.step);
+  // A copy: --resume takes over its folder. First 2 steps (the list restore and a warm-up),
+  // whose summary is the base of the difference, then the timed steps.
   const fs::path work = cache.string() + ".work";
   fs::remove_all(work);
   fs::create_directories(work);
-  for (const char* f : {"checkpoint.bin", "scene.toml", "metrics.csv", "summary.json"})
+  for (const char* f : {"checkpoint.bin", "scene.toml", "metrics.csv"})
     fs::copy_file(cache / f, work / f);
   opt.out_dir = work;
   opt.resume = true;
-  const RunResult res = run_scene(scene_until((static_cast<double>(ck_steps + steps)) * dt), opt);
+  run_scene(scene_until(static_cast<double>(head.step + 2) * dt), opt);
+  const fs::path base = cache.string() + ".base.json";
+  fs::copy_file(work / "summary.json", base, fs::copy_options::overwrite_existing);
+  const long rebuilds0 = last_rebuilds(work / "metrics.csv");
+  const RunResult res =
+      run_scene(scene_until(static_cast<double>(head.step + 2 + steps) * dt), opt);
   const fs::path after = work / "summary.json";
   const long n = res.steps - res.resumed_from_step;
   double total = 0.0;
@@ -124,11 +135,11 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
       "\"grains\": %.0f, \"threads\": %d, \"ms_per_step\": {%s\"total\": %.3f}, "
       "\"session_wall_ms_per_step\": %.3f, \"grain_steps_per_s\": %.4g, \"rebuilds\": %ld, "
       "\"state_hash\": \"%s\"}\n",
-      cache.string().c_str(), ck_steps * dt, n, grains, max_threads(), split.c_str(), total,
+      cache.string().c_str(), head.time, n, grains, max_threads(), split.c_str(), total,
       1e3 * summary_number(after, "step_wall_s") / n, grains * 1e3 / total,
-      last_rebuilds(work / "metrics.csv") - last_rebuilds(cache / "metrics.csv"),
-      summary_value(after, "state_hash").c_str());
+      last_rebuilds(work / "metrics.csv") - rebuilds0, summary_value(after, "state_hash").c_str());
   fs::remove_all(work);
+  fs::remove(base);
   return 0;
 }
 
