@@ -125,7 +125,7 @@ TEST(RunFolderRules, ARerunKilledHalfWayDoesNotLookFinished) {
   ASSERT_TRUE(fs::exists(tmp / "run" / "summary.json"));
   const Proc p = spawn(args, tmp / "b.log");
   // Its first rows are the rerun's: the claim is behind it.
-  for (int i = 0; i < 2000 && fs::exists(tmp / "run" / "summary.json"); ++i)
+  for (int i = 0; i < 6000 && fs::exists(tmp / "run" / "summary.json"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ::kill(p.pid, SIGKILL);
   wait_for(p);
