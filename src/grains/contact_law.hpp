@@ -37,7 +37,7 @@ struct HookeMassDamped {
   double damping(double vn, double m_eff) const { return -damping_coefficient(m_eff) * vn; }
 };
 
-// Contact time of a damped linear pair (MODEL.md section 4 and 6).
+// Contact time of a damped linear pair (docs/model.md sections 2 and 7).
 inline double contact_time(double k, double eta, double m_eff) {
   const double w2 = k / m_eff - (eta / (2.0 * m_eff)) * (eta / (2.0 * m_eff));
   return M_PI / std::sqrt(w2);

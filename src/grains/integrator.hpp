@@ -21,11 +21,10 @@ namespace af {
 // and for a moving grain it is "friction would reverse v within the step". Otherwise friction
 // takes dt F_max/m off |v*| along -v*/|v*|: at rest that is F_a = -F_max F_o/|F_o|, and while
 // moving it is F_a = -F_max v/|v| with the direction taken at the end of the step (implicit),
-// which cannot overshoot. MODEL.md's rule, discretised; the difference is O(dt).
-// Returns the largest squared displacement since the last neighbour-list build, measured here
-// where the positions are written anyway.
-// `quiet`, when given, receives 1 for each grain at rest before and after this kick (it did not
-// move and kept v = 0), for sleeping.
+// which cannot overshoot. The rule of docs/model.md section 2, discretised; the difference is
+// O(dt). Returns the largest squared displacement since the last neighbour-list build, measured
+// here where the positions are written anyway. `quiet`, when given, receives 1 for each grain at
+// rest before and after this kick (it did not move and kept v = 0), for sleeping.
 template <bool Friction>
 double kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
                   const double* __restrict ext_fy, const PlateFriction& pf,

@@ -2,7 +2,7 @@
 
 namespace af {
 
-// Janssen + Coulomb friction with the plates (MODEL.md section 2):
+// Janssen + Coulomb friction with the plates (docs/model.md section 2):
 //   F_max = gamma S_a (2 lambda P_par + rho_m g h),  S_a = pi a^2,
 // with P_par = sum|F_I| / (2 pi a h) (column) or sum|F_I| / (4 pi a^2) (sphere). Both make
 // F_max = c_el(a) sum|F_I| + c_w a^2, precomputed here so the kick does two multiplies.
