@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Times aerofrac's grain benchmark and LAMMPS (Debian's `lammps`) on the same scene, side by
-# side in one run: ../shared/peers/lammps/ at 200,000 grains, loose and dense, 1 and 2 threads
+# side in one run: bench/lammps/ at 200,000 grains, loose and dense, 1 and 2 threads
 # (LAMMPS: 1 and 2 MPI ranks; Debian's build has no OPENMP package), interleaved, REPEATS times;
 # the dense runs of both codes start from the same state (the peer's in.dense_prep data file,
 # read by `aerofrac bench grains --data`). Each repeat also times the gas stencil against a
@@ -8,7 +8,7 @@
 # Usage: bench/side_by_side.sh AEROFRAC [STEPS] [REPEATS]
 set -euo pipefail
 bin=$(realpath "$1"); steps=${2:-2000}; reps=${3:-5}
-peer=$(cd "$(dirname "$0")/../../shared/peers/lammps" 2>/dev/null && pwd || echo /work/shared/peers/lammps)
+peer=$(cd "$(dirname "$0")/lammps" && pwd)
 work=${BENCH_WORK:-/tmp/aerofrac-lammps}; mkdir -p "$work"; cd "$work"; cp "$peer"/in.* .
 [[ -f dense_0.07.data ]] || mpirun --allow-run-as-root -np 2 lmp -in in.dense_prep -var L 0.07 -var phid 0.87 > prep.log
 lammps_rate() { # ranks, extra args...

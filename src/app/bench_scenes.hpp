@@ -5,7 +5,7 @@
 
 namespace af::app {
 
-// The grain-only benchmark scene of ../shared/peers/lammps/ (in.disks2d), with its numbers:
+// The grain-only benchmark scene of bench/lammps/ (in.disks2d), with its numbers:
 // polydisperse disks (140 um +- 10%), areal density 0.35 kg/m^2, Hooke contacts k = 1e3 N/m with
 // mass-scaled damping gamma_n = 1.4e5 1/s on pairs and walls, a body force 5e-7 N toward x = 0,
 // dt = 1.5e-7 s, skin 0.2 d. "loose": a hexagonal lattice at area fraction 0.63 with random
