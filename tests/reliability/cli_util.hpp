@@ -20,6 +20,12 @@
 
 #include "core/hash.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kUnderAsan = true;
+#else
+inline constexpr bool kUnderAsan = false;
+#endif
+
 namespace af::test {
 namespace fs = std::filesystem;
 
@@ -90,7 +96,9 @@ inline Proc spawn(const std::vector<std::string>& args, const fs::path& log,
       ::close(fd);
     }
     ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-    if (max_memory_bytes) {
+    // Not under AddressSanitizer: its shadow memory alone maps terabytes of address space, and
+    // the binary under test is built with it too (the timeouts still catch a runaway read).
+    if (max_memory_bytes && !kUnderAsan) {
       const rlimit lim{max_memory_bytes, max_memory_bytes};
       ::setrlimit(RLIMIT_AS, &lim);
     }

@@ -38,6 +38,7 @@ TEST(Preflight, AGridLargerThanTheMachineIsRefusedWithItsSize) {
 }
 
 TEST(Preflight, AnAddressSpaceLimitBelowTheRunsNeedIsRefused) {
+  if (kUnderAsan) GTEST_SKIP() << "AddressSanitizer's shadow memory needs more than any such limit";
   TempDir d;
   std::string cmd = "ulimit -v 250000 && exec " + aerofrac_bin();
   for (const auto& a : tiny("1e-4", {"--out", (d / "run").string()})) cmd += " '" + a + "'";
