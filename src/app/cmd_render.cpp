@@ -90,8 +90,11 @@ void register_montage_command(CLI::App& app, int& exit_code) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("runs", args->runs, "Run folders")->required();
-  cmd->add_option("--times", args->times, "Times, comma-separated, in s or with ms: 5ms,10ms")
-      ->required()
+  cmd->add_option("--times", args->times,
+                  "Times, comma-separated, in s or with ms: 5ms,10ms; each panel shows the frame "
+                  "nearest its time (refused with no frame within half an output interval) and "
+                  "is labelled with that frame's time. Default: five frames evenly spread up to "
+                  "the end of the shortest run")
       ->delimiter(',');
   cmd->add_option("--out", args->out, "Output PNG")->required();
   cmd->add_option("--kind", args->kind, "density or pressure (default density)")

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -112,30 +113,72 @@ struct Row {
   std::vector<Panel> panels;
 };
 
-Row load_row(const fs::path& run, const std::vector<double>& times, const std::string& kind) {
-  Row row;
-  row.run = run;
+// A run's frames: output index and time, in index order, and its output interval.
+struct FrameTimes {
+  std::vector<std::pair<int, double>> frames;
+  double interval = 0.0;  // s; run.output_interval of the scene, else the frames' median spacing
+};
+
+// The frame shown for time t: the nearest, if it lies within half an output interval (the
+// frames are the output grid: anything farther is a time the run has no picture of). Past the
+// last frame, and before the first, is refused with what the run does have.
+const std::pair<int, double>& frame_for(const FrameTimes& ft, double t, const fs::path& run) {
+  const auto& c = ft.frames;
+  const auto best = std::min_element(c.begin(), c.end(), [t](const auto& a, const auto& b) {
+    return std::abs(a.second - t) < std::abs(b.second - t);
+  });
+  // A single frame has no spacing: it must be the time asked for (to rounding).
+  const double tol = ft.interval > 0.0 ? 0.5 * ft.interval * (1.0 + 1e-9) : 1e-9 * std::abs(t);
+  if (std::abs(best->second - t) <= tol) return *best;
+  const std::string have = "its frames run from " + time_text(c.front().second) + " to " +
+                           time_text(c.back().second) + " every " +
+                           time_text(ft.interval).substr(4);
+  if (t > c.back().second)
+    throw Failure{run.string() + ": " + time_text(t) + " is past the end of the run (" + have +
+                  "; times are in seconds: 5 ms is 0.005)"};
+  if (t < c.front().second)
+    throw Failure{run.string() + ": " + time_text(t) + " is before the run's first frame (" + have +
+                  ")"};
+  throw Failure{run.string() + ": no frame within half an output interval of " + time_text(t) +
+                " (the nearest is at " + time_text(best->second) + "; " + have + ")"};
+}
+
+FrameTimes frame_times(const fs::path& run, const std::string& kind, double interval) {
+  FrameTimes ft;
   const auto indices = frame_indices(run, kind);
   if (indices.empty())
     throw Failure{(run / "frames").string() + ": no " + kind + "_NNNNN.png frames"};
-
   // Times of the frames: the run's metrics table, else what each frame records.
   std::map<int, double> t_of = metrics_times(run);
-  std::vector<std::pair<int, double>> candidates;
   for (int k : indices) {
     if (auto it = t_of.find(k); it != t_of.end()) {
-      candidates.emplace_back(k, it->second);
+      ft.frames.emplace_back(k, it->second);
     } else {
       PngText text;
       std::string err;
       const fs::path f = frame_path(run / "frames", kind, k);
       if (!read_png_text(f, &text, &err)) throw Failure{err};
-      candidates.emplace_back(k, number(text, "aerofrac:time_s", f));
+      ft.frames.emplace_back(k, number(text, "aerofrac:time_s", f));
     }
   }
+  ft.interval = interval;
+  if (!(ft.interval > 0.0) && ft.frames.size() > 1) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < ft.frames.size(); ++i)
+      gaps.push_back(ft.frames[i].second - ft.frames[i - 1].second);
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    ft.interval = gaps[gaps.size() / 2];
+  }
+  return ft;
+}
 
-  // P_I: the scene first (the authority), else the frames' own record.
+Row load_row(const fs::path& run, const std::vector<double>& times, const std::string& kind) {
+  Row row;
+  row.run = run;
+
+  // P_I and the output interval: the scene first (the authority), else the frames' own record.
   bool have_pi = false;
+  double interval = 0.0;
   const fs::path scene = run / "scene.toml";
   if (fs::exists(scene)) {
     try {
@@ -144,20 +187,24 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
         row.injection_pressure = *v;
         have_pi = true;
       }
+      interval = tbl.at_path("run.output_interval").value_or(0.0);
     } catch (const toml::parse_error& e) {
       throw Failure{scene.string() + ": " + std::string(e.description())};
     }
   }
+  const FrameTimes ft = frame_times(run, kind, interval);
 
+  std::map<int, double> shown;  // frame index -> the first time that chose it
   for (double t : times) {
-    const auto best =
-        std::min_element(candidates.begin(), candidates.end(), [t](const auto& a, const auto& b) {
-          return std::abs(a.second - t) < std::abs(b.second - t);
-        });
-    if (std::abs(best->second - t) > 0.02 * std::abs(t) + 1e-12)
+    const auto& [index, t_frame] = frame_for(ft, t, run);
+    if (auto [it, fresh] = shown.emplace(index, t); !fresh)
+      throw Failure{run.string() + ": " + time_text(it->second) + " and " + time_text(t) +
+                    " would both show the frame at " + time_text(t_frame) +
+                    "; give times one output interval apart or more"};
+    if (std::abs(t_frame - t) > 1e-3 * ft.interval)
       std::cerr << "montage: " << run.string() << ": no frame at " << time_text(t)
-                << "; using the nearest, " << time_text(best->second) << "\n";
-    const fs::path f = frame_path(run / "frames", kind, best->first);
+                << "; showing the nearest, " << time_text(t_frame) << ", labelled so\n";
+    const fs::path f = frame_path(run / "frames", kind, index);
     Image frame;
     PngText text;
     std::string err;
@@ -175,9 +222,27 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
       row.injection_pressure = number(text, "aerofrac:injection_pressure_pa", f);
       have_pi = true;
     }
-    row.panels.push_back({crop(frame, r), best->second});
+    row.panels.push_back({crop(frame, r), t_frame});
   }
   return row;
+}
+
+// Five columns on the output grid: frames of the first run evenly spread by index, up to the
+// last frame every run has.
+std::vector<double> default_times(const std::vector<fs::path>& runs, const std::string& kind) {
+  double t_end = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<int, double>> first;
+  for (const auto& run : runs) {
+    FrameTimes ft = frame_times(run, kind, 0.0);
+    t_end = std::min(t_end, ft.frames.back().second);
+    if (first.empty()) first = std::move(ft.frames);
+  }
+  while (first.size() > 1 && first.back().second > t_end) first.pop_back();
+  std::vector<double> out;
+  const std::size_t n = first.size() - 1,
+                    cols = std::min<std::size_t>(5, std::max<std::size_t>(n, 1));
+  for (std::size_t c = 1; c <= cols; ++c) out.push_back(first[n * c / cols].second);
+  return out;
 }
 
 bool same(double a, double b) {
@@ -224,13 +289,30 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   const int height = top + grid_h + axis_out + px(f) + 2 * st.gap_px + text_line + margin;
   Image canvas(width + width % 2, height + height % 2, k_white);
 
-  const std::vector<std::string> headings = time_texts(times);
+  // Every label is the time of the frame shown, not the time asked for. A column is headed by
+  // its top row's frame; a panel whose run has its frame at another time (another output
+  // grid) carries its own label in its top left corner.
+  std::vector<double> shown;
+  for (const Panel& p : rows[0].panels) shown.push_back(p.time_s);
+  const std::vector<std::string> headings = time_texts(shown);
   for (int r = 0; r < n_rows; ++r) {
     const int y = top + r * (ph + space);
+    std::vector<double> own;
+    for (const Panel& p : rows[r].panels) own.push_back(p.time_s);
+    const std::vector<std::string> own_text = time_texts(own);
     for (int c = 0; c < n_cols; ++c) {
       const Rect p{left + c * (pw + space), y, pw, ph};
       rects->push_back(p);
       blit(canvas, resample_area(rows[r].panels[c].plot, pw, ph), p.x, p.y);
+      if (own_text[c] != headings[c] || own[c] != shown[c]) {
+        const int pad = st.gap_px;
+        const int tw = font.advance(own_text[c], st.font_px) + 2 * pad;
+        const Rect box{p.x + st.line_px, p.y + st.line_px, std::min(tw, pw - 2 * st.line_px),
+                       px(1.3 * st.font_px)};
+        fill_rect(canvas, box, k_white);
+        font.draw(canvas, own_text[c], st.font_px, box.x + pad, box.y + box.h / 2, HAlign::left,
+                  VAlign::centre);
+      }
       frame_rect(canvas, p, st.line_px, k_black);
       if (r == 0)
         font.draw(canvas, headings[c], st.label_px, p.x + pw / 2, top - st.line_px - st.gap_px,
@@ -259,7 +341,7 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
 
 bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& times,
                   const std::string& kind, const fs::path& out_png, std::string* error,
-                  const MontageDef& def) {
+                  const MontageDef& def, std::vector<double>* shown) {
   auto fail = [error](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -267,7 +349,7 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
   if (kind != "density" && kind != "pressure")
     return fail("montage: kind must be density or pressure, not \"" + kind + "\"");
   if (runs.empty()) return fail("montage: no runs given");
-  if (times.empty()) return fail("montage: no times given");
+  std::vector<double> columns = times;
   // write_png renames over the path: never over a folder or a device such as /dev/full.
   std::error_code ec;
   const auto st = fs::status(out_png, ec);
@@ -278,7 +360,8 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
   try {
     // Step 1: one row per run, panels cropped from the frames nearest each time.
     std::vector<Row> rows;
-    for (const auto& run : runs) rows.push_back(load_row(run, times, kind));
+    if (columns.empty()) columns = default_times(runs, kind);
+    for (const auto& run : runs) rows.push_back(load_row(run, columns, kind));
     for (const auto& r : rows)
       if (!same(r.width_m, rows[0].width_m) || !same(r.length_m, rows[0].length_m))
         return fail("montage: " + r.run.string() + " has a different cell size from " +
@@ -296,8 +379,8 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
     // Step 3: compose and write.
     Font font;
     std::vector<Rect> rects;
-    const Image canvas = compose(rows, times, kind == "pressure" ? Scale::pressure : Scale::density,
-                                 def, font, &rects);
+    const Image canvas = compose(
+        rows, columns, kind == "pressure" ? Scale::pressure : Scale::density, def, font, &rects);
     // The panels' places, row-major from the top left, for tests and for anyone post-editing.
     std::ostringstream panels, order;
     for (std::size_t i = 0; i < rects.size(); ++i) {
@@ -311,6 +394,10 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
                {"aerofrac:kind", "montage-" + kind},
                {"aerofrac:panels", panels.str()},
                {"aerofrac:rows", order.str()}});
+    if (shown) {
+      shown->clear();
+      for (const Panel& p : rows[0].panels) shown->push_back(p.time_s);
+    }
   } catch (const Failure& e) {
     return fail("montage: " + e.message);
   } catch (const std::exception& e) {

@@ -23,28 +23,40 @@ struct PathGuard {
   ~PathGuard() { setenv("PATH", saved.c_str(), 1); }
 };
 
-// A run folder with `n` outputs: uniform pressure value(k) at output k, t = k ms.
-void make_run(const std::filesystem::path& run, double pi, int n, double (*value)(int),
-              bool with_metrics = true, int px = 240) {
+// A run folder with one output at each time t[k] (s): uniform pressure value(k) at output k.
+// interval > 0 writes run.output_interval into its scene.
+void make_run_at(const std::filesystem::path& run, double pi, const std::vector<double>& t,
+                 double (*value)(int), bool with_metrics = true, int px = 240,
+                 double interval = 0.0) {
   std::filesystem::create_directories(run);
-  std::ofstream(run / "scene.toml") << "[gas]\ninjection_pressure = " << pi << "\n";
+  std::ofstream scene(run / "scene.toml");
+  scene << "[gas]\ninjection_pressure = " << pi << "\n";
+  if (interval > 0.0) scene << "[run]\noutput_interval = " << interval << "\n";
   if (with_metrics) {
     std::ofstream m(run / "metrics.csv");
     m << "step,t,y_tip\n";
-    for (int k = 0; k < n; ++k) m << k * 100 << "," << k * 1e-3 << ",0\n";
+    for (std::size_t k = 0; k < t.size(); ++k) m << k * 100 << "," << t[k] << ",0\n";
   }
   FrameSeries fs({.long_side_px = px}, run / "frames");
-  for (int k = 0; k < n; ++k) {
-    Field2D f(4, 4, 0.0025, 0.0025, value(k));
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    Field2D f(4, 4, 0.0025, 0.0025, value(static_cast<int>(k)));
     std::vector<double> x{0.005}, y{0.005}, r{0.001};
     FrameInput in;
     in.width_m = in.length_m = 0.01;
-    in.time_s = k * 1e-3;
+    in.time_s = t[k];
     in.injection_pressure = pi;
     in.grains = {x, y, r};
     in.pressure_norm = &f;
-    fs.write(k, in);
+    fs.write(static_cast<int>(k), in);
   }
+}
+
+// A run folder with `n` outputs at t = k ms.
+void make_run(const std::filesystem::path& run, double pi, int n, double (*value)(int),
+              bool with_metrics = true, int px = 240) {
+  std::vector<double> t;
+  for (int k = 0; k < n; ++k) t.push_back(k * 1e-3);
+  make_run_at(run, pi, t, value, with_metrics, px);
 }
 
 std::vector<Rect> panels_of(const PngText& text) {
@@ -139,7 +151,6 @@ TEST(Montage, BadInputsGiveMessages) {
   EXPECT_NE(err.find("nope"), std::string::npos) << err;
   EXPECT_FALSE(make_montage({dir / "a"}, {0.0}, "velocity", dir / "x.png", &err));
   EXPECT_NE(err.find("density or pressure"), std::string::npos) << err;
-  EXPECT_FALSE(make_montage({dir / "a"}, {}, "density", dir / "x.png", &err));
   // Different cell sizes cannot share axes.
   {
     FrameSeries fs({.long_side_px = 200}, dir / "c" / "frames");
@@ -152,6 +163,80 @@ TEST(Montage, BadInputsGiveMessages) {
   EXPECT_FALSE(make_montage({dir / "a", dir / "c"}, {0.0}, "density", dir / "x.png", &err));
   EXPECT_NE(err.find("cell size"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+// The montage time rule (issue J): a panel shows the frame nearest its time only within half
+// an output interval, and every label is the time of the frame shown.
+double flat(int) {
+  return 0.5;
+}
+
+TEST(MontageTimes, LabelsTheFrameShownNotTheTimeAsked) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "a", 1e5, 4, flat);  // frames at 0, 1, 2, 3 ms
+  std::string err;
+  std::vector<double> shown;
+  ASSERT_TRUE(
+      make_montage({dir / "a"}, {0.9e-3, 2.4e-3}, "pressure", dir / "m.png", &err, {}, &shown))
+      << err;
+  ASSERT_EQ(shown.size(), 2u);
+  EXPECT_DOUBLE_EQ(shown[0], 1e-3);
+  EXPECT_DOUBLE_EQ(shown[1], 2e-3);
+}
+
+TEST(MontageTimes, RefusesTimesWithNoFrame) {
+  const auto dir = test::fresh_dir();
+  // Outputs every ms, but the frames of 3 and 4 ms are missing.
+  make_run_at(dir / "g", 1e5, {0.0, 1e-3, 2e-3, 5e-3}, flat, true, 240, 1e-3);
+  std::string err;
+  // The issue's case: 0.5 read as seconds is past the end, said so, not the last frame quietly.
+  EXPECT_FALSE(make_montage({dir / "g"}, {0.5}, "pressure", dir / "x.png", &err));
+  EXPECT_NE(err.find("past the end"), std::string::npos) << err;
+  EXPECT_NE(err.find("5 ms is 0.005"), std::string::npos) << err;
+  EXPECT_FALSE(make_montage({dir / "g"}, {3.5e-3}, "pressure", dir / "x.png", &err));
+  EXPECT_NE(err.find("no frame within half an output interval of t = 3.50 ms"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("nearest is at t = 2.00 ms"), std::string::npos) << err;
+  // Just inside half an interval of the last frame is still that frame.
+  std::vector<double> shown;
+  EXPECT_TRUE(make_montage({dir / "g"}, {5.49e-3}, "pressure", dir / "y.png", &err, {}, &shown))
+      << err;
+  EXPECT_EQ(shown, std::vector<double>{5e-3});
+  // Two times that would show one frame under two labels.
+  EXPECT_FALSE(make_montage({dir / "g"}, {1e-3, 1.3e-3}, "pressure", dir / "x.png", &err));
+  EXPECT_NE(err.find("would both show the frame at t = 1.00 ms"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(MontageTimes, DefaultTimesLieOnTheOutputGrid) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "long", 2e5, 11, flat);  // 0 .. 10 ms
+  make_run(dir / "short", 1e5, 6, flat);  // 0 .. 5 ms
+  std::string err;
+  std::vector<double> shown;
+  ASSERT_TRUE(make_montage({dir / "long"}, {}, "pressure", dir / "a.png", &err, {}, &shown)) << err;
+  EXPECT_EQ(shown, (std::vector<double>{2e-3, 4e-3, 6e-3, 8e-3, 10e-3}));
+  // Up to the end of the shortest run, on the first run's grid.
+  ASSERT_TRUE(
+      make_montage({dir / "long", dir / "short"}, {}, "pressure", dir / "b.png", &err, {}, &shown))
+      << err;
+  EXPECT_EQ(shown, (std::vector<double>{1e-3, 2e-3, 3e-3, 4e-3, 5e-3}));
+}
+
+TEST(MontageTimes, APanelOnAnotherGridCarriesItsOwnLabel) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "a", 2e5, 3, flat);                                  // 0, 1, 2 ms
+  make_run_at(dir / "b", 1e5, {0.3e-3, 1.3e-3, 2.3e-3}, flat, true);  // 0.3 ms later
+  std::string err;
+  ASSERT_TRUE(make_montage({dir / "a", dir / "b"}, {1e-3}, "pressure", dir / "m.png", &err)) << err;
+  PngText text;
+  const Image img = test::load(dir / "m.png", &text);
+  const auto p = panels_of(text);
+  ASSERT_EQ(p.size(), 2u);
+  // Row a (higher P_I, top) is headed by the column; row b has its own white label box.
+  const Rgb field = viridis(0.5);
+  EXPECT_LE(colour_diff(img.pixel(p[0].x + 3, p[0].y + 3), field), 3);
+  EXPECT_EQ(img.pixel(p[1].x + 3, p[1].y + 3), k_white);
 }
 
 }  // namespace
