@@ -1,2 +1,3 @@
-add_library(af_io STATIC atomic_file.cpp checkpoint.cpp run_folder.cpp)
+add_library(af_io STATIC atomic_file.cpp checkpoint.cpp grain_dump.cpp lammps_writer.cpp run_folder.cpp
+            vtk_writer.cpp)
 target_link_libraries(af_io PUBLIC af_core)

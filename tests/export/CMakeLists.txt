@@ -1,0 +1,13 @@
+# Grain dumps and the export formats, read by the real readers (VTK's Python, LAMMPS).
+add_executable(export_tests test_export_formats.cpp)
+target_link_libraries(export_tests PRIVATE af_io GTest::gtest_main)
+# Debian's python3-vtk9 installs into the system Python, which a user's PATH may hide.
+if(EXISTS /usr/bin/python3)
+  set(AF_PYTHON /usr/bin/python3)
+else()
+  set(AF_PYTHON python3)
+endif()
+target_compile_definitions(export_tests PRIVATE AF_EXPORT_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                AF_PYTHON="${AF_PYTHON}")
+include(GoogleTest)
+gtest_discover_tests(export_tests TEST_PREFIX "export." DISCOVERY_TIMEOUT 60)
