@@ -13,6 +13,7 @@
 #include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "render/montage.hpp"
+#include "scene/scene_parser.hpp"
 
 namespace af::app {
 namespace {
@@ -45,11 +46,13 @@ void register_movie_command(CLI::App& app, int& exit_code) {
       "movie", "Encode RUN/frames into RUN/density.mp4 and RUN/pressure.mp4 (ffmpeg, H.264)");
   struct Args {
     std::string run;
-    double fps = 25.0;
+    double fps = 0.0;  // 0: the run's render.movie_fps
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("run", args->run, "Run folder (holds frames/)")->required();
-  cmd->add_option("--fps", args->fps, "Frames per second of the movie (default 25)")
+  cmd->add_option("--fps", args->fps,
+                  "Frames per second of the movie (default: the run's render.movie_fps, from "
+                  "RUN/scene.toml; 20 without one)")
       ->check(CLI::PositiveNumber);
   cmd->callback([args, &exit_code] {
     if (!fs::is_directory(fs::path(args->run) / "frames")) {
@@ -72,7 +75,13 @@ void register_movie_command(CLI::App& app, int& exit_code) {
       exit_code = 1;
       return;
     }
-    exit_code = render::encode_movies_checked(args->run, args->fps, std::cerr).exit_code();
+    double fps = args->fps;
+    if (fps == 0.0) {
+      fps = default_scene_def().render.movie_fps;
+      const fs::path scene = fs::path(args->run) / "scene.toml";
+      if (fs::exists(scene)) fps = load_scene(scene, {}).render.movie_fps;  // keyed errors, exit 2
+    }
+    exit_code = render::encode_movies_checked(args->run, fps, std::cerr).exit_code();
   });
 }
 

@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <new>
+#include <string>
 
 #include "app/commands.hpp"
+#include "core/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
@@ -13,6 +15,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"aerofrac: aerofractures in a Hele-Shaw cell (grains + compressible gas)"};
   app.require_subcommand(1);
+  const std::string version = std::string("aerofrac ") + af::version() + " (" + af::commit() +
+                              ")\nbuilt with " + af::build_flags();
+  app.set_version_flag("--version", version,
+                       "Print the version, commit and build flags, then exit");
   int exit_code = 0;
   af::app::register_run_command(app, exit_code);
   af::app::register_bench_command(app, exit_code);

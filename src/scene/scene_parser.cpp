@@ -1,6 +1,7 @@
 #include "scene/scene_parser.hpp"
 
 #include <toml++/toml.h>
+#include <charconv>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -408,8 +409,23 @@ SceneDef load_scene(const std::optional<std::filesystem::path>& file,
   return load_scene_text(read_scene_file(*file), file->string(), overrides);
 }
 
-std::string resolved_scene_toml(const SceneDef& def_in) {
+// The shortest text that reads back to the same double (6e-3, not 0.0060000000000000001),
+// always with a decimal point or exponent so that TOML reads a float.
+static std::string toml_double(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
+  const bool readable = style == SceneText::readable;
   SceneDef def = def_in;
+  const std::map<std::string, double> auto_values = {{"grains.stiffness", effective_stiffness(def)},
+                                                     {"gas.kernel_width", kernel_width(def)},
+                                                     {"gas.dx", grid_spacing(def)},
+                                                     {"gas.kappa_cap", kappa_cap(def)}};
   std::ostringstream os;
   os << "# aerofrac resolved scene: every key with the value this run used\n";
   std::string section;
@@ -425,11 +441,15 @@ std::string resolved_scene_toml(const SceneDef& def_in) {
         [&](auto* p) {
           using T = std::remove_pointer_t<decltype(p)>;
           if constexpr (std::is_same_v<T, double>) {
-            char buf[64];
-            std::snprintf(buf, sizeof buf, "%.17g", *p);
-            std::string s = buf;
-            if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-            os << s;
+            if (readable) {
+              os << toml_double(*p);
+            } else {
+              char buf[64];
+              std::snprintf(buf, sizeof buf, "%.17g", *p);
+              std::string s = buf;
+              if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+              os << s;
+            }
           } else if constexpr (std::is_same_v<T, bool>) {
             os << (*p ? "true" : "false");
           } else if constexpr (std::is_same_v<T, std::string>) {
@@ -439,7 +459,13 @@ std::string resolved_scene_toml(const SceneDef& def_in) {
           }
         },
         k.target);
-    os << "  # " << (k.unit.empty() ? "" : k.unit + ", ") << k.doc << "\n";
+    os << "  # " << (k.unit.empty() ? "" : k.unit + ", ") << k.doc;
+    // A key left at 0 = auto says what the run used, so the file tells the whole story.
+    const auto used = auto_values.find(k.name);
+    const auto* const* value = std::get_if<double*>(&k.target);
+    if (readable && used != auto_values.end() && value && **value == 0.0)
+      os << "; this run used " << toml_double(used->second);
+    os << "\n";
   }
   return os.str();
 }

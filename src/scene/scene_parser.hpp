@@ -41,8 +41,13 @@ std::string number_for_message(double v);
 SceneDef load_scene_text(const std::string& text, const std::string& name,
                          const std::vector<std::string>& overrides = {});
 
-// Every key with its value, as TOML; load_scene_text of it gives the same SceneDef.
-std::string resolved_scene_toml(const SceneDef& def);
+// Every key with its value, as TOML; load_scene_text of it gives the same SceneDef (either
+// style). canonical: every double as %.17g; checkpoints hash this text to recognise their scene,
+// so it must never change (a change would refuse every older run's resume). readable: what a
+// run writes as RUN/scene.toml for people: the shortest text of each double (6e-3, not
+// 0.0060000000000000001), and a key left at 0 = auto says the value the run used.
+enum class SceneText { canonical, readable };
+std::string resolved_scene_toml(const SceneDef& def, SceneText style = SceneText::canonical);
 
 // The keys, their defaults, units and documentation, as a Markdown table.
 std::string scene_keys_markdown();

@@ -12,6 +12,11 @@ check() { # name, expected exit code, expected message fragment, command...
     echo "FAIL $name: exit $rc (want $want), output: $out"; fail=$((fail + 1))
   else pass=$((pass + 1)); fi
 }
+# --version names the version, the commit and the flags that change results.
+check version 0 "-ffp-contract=off" "$bin" --version
+ver=$("$bin" --version 2>&1)
+[[ $ver =~ ^aerofrac\ [0-9]+\.[0-9]+\.[0-9]+\ \(([0-9a-f]{7,}|unknown) ]] ||
+  { echo "FAIL version: '$ver'"; fail=$((fail + 1)); }
 printf '[gas\n' > "$tmp/malformed.toml"
 printf '[gas]\nviscosty = 1\n' > "$tmp/unknown.toml"
 printf '[grains]\nrho_s0 = 0.6\n' > "$tmp/range.toml"
@@ -31,13 +36,21 @@ done
 # A tiny coupled run with frames: the run-folder contract.
 check tiny 0 "state_hash" "$bin" run --set cell.width=0.003 --set cell.length=0.003 \
   --set run.end_time=2e-5 --set run.output_interval=1e-5 --set render.long_side_px=256 \
-  --set render.movie=false --dump-fields --out "$tmp/tiny" --threads 2
+  --set render.movie=false --set render.movie_fps=10 --dump-fields --out "$tmp/tiny" --threads 2
 for f in scene.toml metrics.csv summary.json frames/density_00002.png frames/pressure_00002.png \
          fields/pressure_00002.npy fields/solid_fraction_00002.npy; do
   [[ -s "$tmp/tiny/$f" ]] || { echo "FAIL tiny: missing $f"; fail=$((fail + 1)); }
 done
 rows=$(($(wc -l < "$tmp/tiny/metrics.csv") - 1))
 [[ $rows -eq 3 ]] || { echo "FAIL tiny: $rows metrics rows, want 3"; fail=$((fail + 1)); }
+# `aerofrac movie` encodes at the run's render.movie_fps unless told otherwise.
+if command -v ffprobe > /dev/null; then
+  fps() { ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 "$1"; }
+  check movie 0 "" "$bin" movie "$tmp/tiny"
+  [[ $(fps "$tmp/tiny/density.mp4") == "10/1" ]] || { echo "FAIL movie fps: $(fps "$tmp/tiny/density.mp4")"; fail=$((fail + 1)); }
+  check movie-fps 0 "" "$bin" movie "$tmp/tiny" --fps 5
+  [[ $(fps "$tmp/tiny/pressure.mp4") == "5/1" ]] || { echo "FAIL movie --fps: $(fps "$tmp/tiny/pressure.mp4")"; fail=$((fail + 1)); }
+fi
 # Another scene into the same folder is refused.
 check other 2 "different scene" "$bin" run --set cell.width=0.004 --set cell.length=0.003 \
   --set run.end_time=1e-5 --out "$tmp/tiny"

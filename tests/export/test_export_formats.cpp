@@ -176,14 +176,15 @@ TEST(Export, LammpsReadsOurDataFileAndDump) {
   const GrainFrame f0 = make_frame(0), f1 = make_frame(1);
   write_file_atomic(d / "grains.data", lammps_data_file(f0));
   write_file_atomic(d / "grains.dump", lammps_dump_block(f0) + lammps_dump_block(f1));
-  std::ofstream(d / "in.check") << "units si\ndimension 2\nboundary f f p\natom_style sphere\natom_modify map array\n"
-                                   "read_data grains.data\n"
-                                   "variable n equal count(all)\n"
-                                   "variable x equal x[18]\nvariable y equal y[18]\n"
-                                   "variable m equal mass[18]\nvariable v equal vx[18]\n"
-                                   "print \"CHECK n ${n} x ${x} y ${y} m ${m} vx ${v}\"\n"
-                                   "read_dump grains.dump 2000 x y vx vy box yes\n"
-                                   "print \"AFTER n ${n} x ${x} y ${y} vx ${v}\"\n";
+  std::ofstream(d / "in.check")
+      << "units si\ndimension 2\nboundary f f p\natom_style sphere\natom_modify map array\n"
+         "read_data grains.data\n"
+         "variable n equal count(all)\n"
+         "variable x equal x[18]\nvariable y equal y[18]\n"
+         "variable m equal mass[18]\nvariable v equal vx[18]\n"
+         "print \"CHECK n ${n} x ${x} y ${y} m ${m} vx ${v}\"\n"
+         "read_dump grains.dump 2000 x y vx vy box yes\n"
+         "print \"AFTER n ${n} x ${x} y ${y} vx ${v}\"\n";
   std::string out;
   const int rc =
       run("cd " + d.string() + " && lmp -in in.check -log none -echo none -nocite", &out);

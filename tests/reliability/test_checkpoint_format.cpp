@@ -7,6 +7,7 @@
 #include "cli_util.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "scene/scene_parser.hpp"
 
 namespace af::test {
 namespace {
@@ -169,6 +170,35 @@ TEST(CheckpointFile, AFailedWriteLeavesThePreviousCheckpoint) {
   EXPECT_EQ(read_file(p), before);
   EXPECT_FALSE(fs::exists(fs::symlink_status(temp_path(p))));
   EXPECT_THROW(write_file_atomic(tmp / "no" / "such" / "folder.bin", "x"), IoError);
+}
+
+// Checkpoints recognise their scene by a hash of the canonical scene text: if that text changed,
+// every run made before could no longer be resumed. Pinned: the default scene's canonical text.
+// A change of this value means the canonical format changed (don't) or a key was added or a
+// default changed (then older checkpoints of the default scene are refused, which must be said
+// in the release notes).
+TEST(SceneText, CanonicalTextOfTheDefaultSceneIsPinned) {
+  const std::string text = resolved_scene_toml(default_scene_def());
+  Hasher h;
+  h.add_bytes(text.data(), text.size());
+  EXPECT_EQ(h.hex(), "28c6f5253f5eaeb8") << text;
+}
+
+TEST(SceneText, ReadableTextReadsBackToTheSameScene) {
+  const SceneDef d = load_scene_text(
+      "[cell]\nwidth = 0.006\nlength = 0.0070000000000000001\n[run]\nend_time = 1e-4\n"
+      "output_interval = 3.3333333333333335e-05\n",
+      "t.toml");
+  const std::string readable = resolved_scene_toml(d, SceneText::readable);
+  EXPECT_NE(readable.find("width = 0.006  #"), std::string::npos) << readable;
+  EXPECT_NE(readable.find("length = 0.007  #"), std::string::npos) << readable;
+  EXPECT_NE(readable.find("output_interval = 3.3333333333333335e-05"), std::string::npos);
+  // The auto keys say what was used: k = 300 h max(P_I, 1e5 Pa) at the default 2e5 Pa.
+  EXPECT_NE(readable.find("stiffness = 0.0  #"), std::string::npos) << readable;
+  EXPECT_NE(readable.find("this run used 60000.0"), std::string::npos) << readable;
+  const SceneDef back = load_scene_text(readable, "scene.toml");
+  EXPECT_EQ(resolved_scene_toml(back), resolved_scene_toml(d));
+  EXPECT_EQ(resolved_scene_toml(d).find("; this run used"), std::string::npos);
 }
 
 }  // namespace

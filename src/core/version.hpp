@@ -1,0 +1,12 @@
+#pragma once
+// What built this binary, for `aerofrac --version` and every run's summary.json: results of
+// the implicit gas depend on -march (the vector width changes Eigen's sums), so a result is
+// reproducible only with the same commit and flags.
+
+namespace af {
+
+const char* version();      // the project's version, "0.1.0"
+const char* commit();       // git describe of the source tree ("...-dirty" with local changes)
+const char* build_flags();  // compiler, build type, the flags that change results
+
+}  // namespace af
