@@ -228,7 +228,7 @@ std::string origin_of(const Origins& o, const std::string& key) {
 
 // Checks that involve several keys; single-key ranges were checked on assignment.
 void validate(const SceneDef& d, const Origins& o) {
-  constexpr double kStiffnessPerLoad = 300.0;  // k >= 300 h P_I (tests/extremes)
+  constexpr double kStiffnessPerLoadMin = 100.0;  // k >= 100 h P_I (tests/extremes)
   const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
   auto bad = [&](const std::string& key, const std::string& what) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
@@ -262,19 +262,22 @@ void validate(const SceneDef& d, const Origins& o) {
                       "the grid below the kernel, or widen the kernel");
   // An explicit stiffness must carry the gas load: a grain column bears about P_I h d, so the
   // static overlap is about P_I h / k of d, and the impacts of grains the gas accelerated
-  // multiply it by up to ~10 in loose packings (tests/extremes). Refuse when the static estimate
-  // exceeds 1/300 of d (transients then stay under ~3-4%): k >= 300 h P_I, the auto rule's own.
+  // multiply it by about 8 (a fixed 3e4 N/m saw transient overlaps of 5% at 2e5 Pa and 8% at
+  // 3e5 Pa, where the static estimate is 0.7% and 1%). The linear contact model of rigid grains
+  // holds while overlaps stay a few percent of d; refuse where the static estimate exceeds 1%
+  // (transients ~8-10%): k >= 100 h P_I. Between that and the automatic rule (300 h P_I) the
+  // scene runs with a warning (scene_warnings).
   if (d.grains.stiffness > 0.0 && d.gas.mode != "off" && d.grains.mode == "moving") {
-    const double k_min = kStiffnessPerLoad * d.gas.injection_pressure * d.cell.gap;
+    const double k_min = kStiffnessPerLoadMin * d.gas.injection_pressure * d.cell.gap;
     if (d.grains.stiffness < k_min * (1.0 - 1e-9)) {
       char buf[400];
-      std::snprintf(
-          buf, sizeof buf,
-          "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated overlap "
-          "P_I h / k = %.3g of the diameter is above the limit 1/300 (transients reach "
-          "~10x that); the limit is k >= 300 h P_I = %g N/m, or 0 (auto, 300 h max(P_I, 1e5 Pa))",
-          d.grains.stiffness, d.gas.injection_pressure,
-          d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);
+      std::snprintf(buf, sizeof buf,
+                    "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated static "
+                    "overlap P_I h / k = %.3g of the diameter is above the contact model's limit "
+                    "1%% (transients reach ~8x that); the limit is k >= 100 h P_I = %g N/m, or 0 "
+                    "(auto, 300 h max(P_I, 1e5 Pa))",
+                    d.grains.stiffness, d.gas.injection_pressure,
+                    d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);
       bad("grains.stiffness", buf);
     }
   }
@@ -407,6 +410,24 @@ SceneDef load_scene(const std::optional<std::filesystem::path>& file,
     return finish(default_scene_def(), origins, overrides);
   }
   return load_scene_text(read_scene_file(*file), file->string(), overrides);
+}
+
+std::vector<std::string> scene_warnings(const SceneDef& d) {
+  std::vector<std::string> out;
+  if (d.grains.stiffness > 0.0 && d.gas.mode != "off" && d.grains.mode == "moving") {
+    const double k_auto = 300.0 * d.gas.injection_pressure * d.cell.gap;
+    if (d.grains.stiffness < k_auto * (1.0 - 1e-9)) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "grains.stiffness = %g N/m is below the automatic rule 300 h P_I = %g N/m: "
+                    "the static overlap estimate is %.2g%% of d (auto: 0.33%%) and transients "
+                    "reach ~8x that; the watchdog reports the worst overlap at every output",
+                    d.grains.stiffness, k_auto,
+                    100.0 * d.gas.injection_pressure * d.cell.gap / d.grains.stiffness);
+      out.push_back(buf);
+    }
+  }
+  return out;
 }
 
 // The shortest text that reads back to the same double (6e-3, not 0.0060000000000000001),

@@ -41,6 +41,10 @@ std::string number_for_message(double v);
 SceneDef load_scene_text(const std::string& text, const std::string& name,
                          const std::vector<std::string>& overrides = {});
 
+// What a valid scene does that a user should know before trusting its results (a stiffness
+// below the automatic rule): one sentence each, naming the key; empty for most scenes.
+std::vector<std::string> scene_warnings(const SceneDef& def);
+
 // Every key with its value, as TOML; load_scene_text of it gives the same SceneDef (either
 // style). canonical: every double as %.17g; checkpoints hash this text to recognise their scene,
 // so it must never change (a change would refuse every older run's resume). readable: what a
