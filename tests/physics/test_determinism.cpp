@@ -1,25 +1,63 @@
-// The same scene gives bitwise the same state at 1, 2 and 4 threads.
+// The same scene gives bitwise the same state at 1, 2 and 4 threads, and that state is the
+// pinned one.
+//
+// Golden hashes (the way Box2D and LAMMPS pin theirs): kGolden* are the state and gas hashes
+// of each scene after its steps (a scene without gas has the hash of nothing,
+// 0xcbf29ce484222325, FNV-1a's offset basis). A changed value means the physics changed:
+// every state hash must stay bitwise unless a change of the physics is intended, and then the
+// commit says so. To regenerate after such a change, run
+//   build/release/tests/physics/physics_tests --gtest_filter='Determinism.*'
+// copy the printed "golden" lines here, and check them in the portable build too
+//   cmake --preset portable && cmake --build --preset portable -j2 --target physics_tests
+//   build/portable/tests/physics/physics_tests --gtest_filter='Determinism.*'
+// since only values that hold in both builds are pinned. Grain and explicit-gas results are
+// bitwise equal in the release (-march=native) and the portable build (ARCHITECTURE.md,
+// "Determinism"); implicit-gas ones are not (measured: the implicit scene below hashes to
+// {0x14f0f00b060c0b05, 0x691dd119ce14817d} native on AVX-512, {0xd69c4dec1768dd4e,
+// 0x39360bac433a3198} portable), so that scene is only compared across thread counts.
 #include <gtest/gtest.h>
 #include <omp.h>
+
+#include <cinttypes>
+#include <cstdio>
 
 #include "coupling/simulation.hpp"
 
 namespace af {
 namespace {
 
-std::pair<std::uint64_t, std::uint64_t> run_at(const SceneDef& sc, int threads, int steps) {
+struct Hashes {
+  std::uint64_t state = 0, gas = 0;
+  bool operator==(const Hashes&) const = default;
+};
+
+void PrintTo(const Hashes& h, std::ostream* os) {
+  char b[64];
+  std::snprintf(b, sizeof b, "{0x%016" PRIx64 ", 0x%016" PRIx64 "}", h.state, h.gas);
+  *os << b;
+}
+
+Hashes run_at(const SceneDef& sc, int threads, int steps) {
   omp_set_num_threads(threads);
   Simulation sim(sc);
   for (int k = 0; k < steps; ++k) sim.step();
   return {sim.state_hash(), sim.gas_hash()};
 }
 
-void expect_same_at_1_2_4(const SceneDef& sc, int steps) {
-  const auto h1 = run_at(sc, 1, steps), h2 = run_at(sc, 2, steps), h4 = run_at(sc, 4, steps);
-  EXPECT_EQ(h1, h2);
-  EXPECT_EQ(h1, h4);
+// The hashes at 1 thread, after checking that 2 and 4 threads give the same.
+Hashes same_at_1_2_4(const char* name, const SceneDef& sc, int steps) {
+  const Hashes h1 = run_at(sc, 1, steps), h2 = run_at(sc, 2, steps), h4 = run_at(sc, 4, steps);
+  EXPECT_EQ(h1, h2) << name;
+  EXPECT_EQ(h1, h4) << name;
   omp_set_num_threads(2);
+  std::printf("golden %s: {0x%016" PRIx64 ", 0x%016" PRIx64 "}\n", name, h1.state, h1.gas);
+  return h1;
 }
+
+// Pinned values; see the comment at the top before changing one.
+constexpr Hashes kGoldenGrainsOnly{0x8a57ebfc690774d5, 0xcbf29ce484222325};
+constexpr Hashes kGoldenCoupledExplicit{0x6229577738f98b97, 0xb7686902ec51f877};
+constexpr Hashes kGoldenFineGridKernel{0xccec363d6759be76, 0xe80959d81bf7d074};
 
 TEST(Determinism, GrainsOnlyAt124Threads) {
   SceneDef sc;
@@ -27,7 +65,7 @@ TEST(Determinism, GrainsOnlyAt124Threads) {
   sc.gas.mode = "off";
   sc.grains.initial_speed = 0.3;
   sc.render.enabled = false;
-  expect_same_at_1_2_4(sc, 600);
+  EXPECT_EQ(same_at_1_2_4("grains only", sc, 600), kGoldenGrainsOnly);
 }
 
 TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
@@ -36,7 +74,10 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
     sc.cell.width = sc.cell.length = 6e-3;
     sc.gas.solver = solver;
     sc.render.enabled = false;
-    expect_same_at_1_2_4(sc, 800);
+    const Hashes h = same_at_1_2_4(solver.c_str(), sc, 800);
+    if (solver == "explicit") {
+      EXPECT_EQ(h, kGoldenCoupledExplicit);
+    }
   }
 }
 
@@ -47,7 +88,7 @@ TEST(Determinism, KernelOnAFineGridAt124Threads) {
   sc.cell.width = sc.cell.length = 0.02;
   sc.gas.dx = 1.4e-4;
   sc.render.enabled = false;
-  expect_same_at_1_2_4(sc, 150);
+  EXPECT_EQ(same_at_1_2_4("fine-grid kernel", sc, 150), kGoldenFineGridKernel);
 }
 
 }  // namespace
