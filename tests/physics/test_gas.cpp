@@ -2,11 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "coupling/simulation.hpp"
 #include "gas/permeability.hpp"
 #include "gas/pressure_solver.hpp"
 #include "scene/scene_def.hpp"
+#include "scene/scene_parser.hpp"
 
 namespace af {
 namespace {
@@ -31,60 +35,167 @@ std::unique_ptr<PressureField> solver(const std::string& kind, int nx, int ny, d
   return s;
 }
 
-// P^2 linear in y: exact for this face average (D_f (P_a - P_b) = kappa/(2 mu) (P_a^2 - P_b^2)).
-TEST(Gas, FrozenUniformPackingRelaxesToSteadySquareRootProfile) {
-  const int nx = 8, ny = 48;
-  const double dx = 4.2e-4, L = ny * dx, p0 = 1e5, pi = 2e5;
-  for (std::string kind : {"explicit", "implicit"}) {
-    auto s = solver(kind, nx, ny, dx, 18e-3, pi, false);
-    const MediumFields m = uniform_medium(nx, ny, dx, 0.42);
-    const double D = carman_kozeny(0.42, kA, kCap) * (p0 + pi) / (0.58 * 18e-3);
-    const double t_end = 3.0 * L * L / D;
-    const int n = kind == "implicit" ? 200 : 40;
-    for (int k = 0; k < n; ++k) s->advance(m, k * t_end / n, t_end / n);
+// ---- the verification scenes of configs/verify/, loaded from their files ----
+
+SceneDef verify_scene(const std::string& name, const std::vector<std::string>& sets = {}) {
+  return load_scene(
+      std::filesystem::path(AEROFRAC_SOURCE_DIR) / "configs" / "verify" / (name + ".toml"), sets);
+}
+
+// The scene's gas (its grid refined `refine` times, its solver, boundaries and parameters) on a
+// uniform packing at its rho_s0: the medium the known answers of docs/model.md section 7 are
+// exact for. `info` is the scene's Simulation (its grid and its grains' a = <r^3>/<r^2>).
+// `columns` > 0 replaces the grid's columns (the answers do not depend on x).
+struct UniformCase {
+  std::unique_ptr<PressureField> gas;
+  MediumFields medium;
+};
+UniformCase uniform_case(const SceneDef& sc, const SimulationInfo& info, int refine = 1,
+                         int columns = 0) {
+  const int nx = columns > 0 ? columns : info.nx * refine, ny = info.ny * refine;
+  const double dx = info.dx / refine, dy = info.dy / refine;
+  GasParams gp{sc.gas.viscosity, info.grain_a, kappa_cap(sc), sc.cell.gap, sc.gas.mode == "linear"};
+  GasBoundary bc{sc.gas.p0, sc.gas.injection_pressure, sc.gas.ramp_time, sc.gas.inlet_open,
+                 sc.gas.outlet_open};
+  UniformCase u;
+  u.gas = sc.gas.solver == "implicit"
+              ? make_implicit_solver(nx, ny, dx, dy, gp, bc, sc.gas.theta, sc.gas.tolerance)
+              : make_explicit_solver(nx, ny, dx, dy, gp, bc, sc.gas.safety);
+  u.medium.rho_s = Field2D(nx, ny, dx, dy, sc.grains.rho_s0);
+  u.medium.ux = Field2D(nx, ny, dx, dy);
+  u.medium.uy = Field2D(nx, ny, dx, dy);
+  u.gas->set_medium(u.medium.rho_s);
+  return u;
+}
+
+// Advances to the scene's end time in steps of its output interval (the explicit solver
+// sub-steps each under its limit).
+void run_to_end(const SceneDef& sc, UniformCase& u) {
+  const int n = static_cast<int>(std::lround(sc.run.end_time / sc.run.output_interval));
+  for (int k = 0; k < n; ++k)
+    u.gas->advance(u.medium, k * sc.run.output_interval, sc.run.output_interval);
+}
+
+// steady_profile.toml: P^2 linear in y, exact for this face average
+// (D_f (P_a - P_b) = kappa/(2 mu) (P_a^2 - P_b^2)) on a uniform packing, by both solvers.
+TEST(VerifyScenes, SteadyProfileUniformPackingIsTheSquareRootProfile) {
+  for (std::string kind : {"implicit", "explicit"}) {
+    const SceneDef sc = verify_scene("steady_profile", {"gas.solver=\"" + kind + "\""});
+    ASSERT_EQ(sc.grains.mode, "frozen");
+    ASSERT_EQ(sc.gas.ramp_time, 0.0);
+    UniformCase u = uniform_case(sc, Simulation(sc).info());
+    run_to_end(sc, u);
+    const Field2D& p = u.gas->pressure();
+    const double pin = sc.gas.p0 + sc.gas.injection_pressure, p0 = sc.gas.p0;
     double worst = 0;
-    for (int j = 0; j < ny; ++j) {
-      const double y = (j + 0.5) * dx;
-      const double exact =
-          std::sqrt((p0 + pi) * (p0 + pi) - ((p0 + pi) * (p0 + pi) - p0 * p0) * y / L);
-      for (int i = 0; i < nx; ++i)
-        worst = std::max(worst, std::abs(s->pressure()(i, j) - exact) / exact);
+    for (int j = 0; j < p.ny; ++j) {
+      const double y = (j + 0.5) * p.dy;
+      const double exact = std::sqrt(pin * pin - (pin * pin - p0 * p0) * y / sc.cell.length);
+      for (int i = 0; i < p.nx; ++i) worst = std::max(worst, std::abs(p(i, j) - exact) / exact);
     }
-    EXPECT_LT(worst, 1e-3) << kind;
-    std::printf("steady profile (%s): max relative error %.2e\n", kind.c_str(), worst);
+    std::printf("steady profile (%s, %d x %d): max relative error %.2e\n", kind.c_str(), p.nx, p.ny,
+                worst);
+    // The implicit solver stops at the scene's CG tolerance (1e-10: 1.5e-8 in P, measured).
+    EXPECT_LT(worst, kind == "explicit" ? 1e-12 : 1e-7) << kind;
   }
 }
 
-// Linear diffusion from a small step at the inlet against the Fourier series of the finite cell.
-double diffusion_error(int ny) {
-  const double L = 0.01, dx = L / ny, p0 = 1e5, dp = 1e3, mu = 18e-3;
-  auto s = solver("explicit", 2, ny, dx, mu, dp, true);
-  const MediumFields m = uniform_medium(2, ny, dx, 0.42);
-  const double D0 = carman_kozeny(0.42, kA, kCap) * p0 / (0.58 * mu);
-  const double t = 0.05 * L * L / D0;
-  // Fixed small steps, well under the limit, so that the time error is negligible.
-  const int n = 4000;
-  for (int k = 0; k < n; ++k) s->advance(m, k * t / n, t / n);
+// steady_profile.toml as it is, on its own frozen packing: at the steady state the gas that
+// enters leaves (inflow = outflow over the last output interval), whatever the packing, and
+// P^2 is linear in y up to the packing's fluctuation of the permeability.
+TEST(VerifyScenes, SteadyProfileOwnPackingConservesTheFlux) {
+  const SceneDef sc = verify_scene("steady_profile");
+  Simulation sim(sc);
+  const long steps = std::lround(sc.run.end_time / sim.dt());
+  const long last = std::lround(sc.run.output_interval / sim.dt());
+  for (long k = 0; k < steps - last; ++k) sim.step();
+  const double in0 = sim.gas()->mass_in(), out0 = sim.gas()->mass_out();
+  for (long k = 0; k < last; ++k) sim.step();
+  const double in = sim.gas()->mass_in() - in0, out = sim.gas()->mass_out() - out0;
+  ASSERT_GT(in, 0.0);
+  EXPECT_NEAR(out / in, 1.0, 1e-6);
+  const Field2D& p = sim.gas()->pressure();
+  const double pin = sc.gas.p0 + sc.gas.injection_pressure, p0 = sc.gas.p0;
+  double worst = 0;
+  for (int j = 0; j < p.ny; ++j) {
+    double p2 = 0;
+    for (int i = 0; i < p.nx; ++i) p2 += p(i, j) * p(i, j) / p.nx;
+    const double y = (j + 0.5) * p.dy;
+    const double exact = pin * pin - (pin * pin - p0 * p0) * y / sc.cell.length;
+    worst = std::max(worst, std::abs(p2 - exact) / (pin * pin - p0 * p0));
+  }
+  std::printf(
+      "steady profile (own packing): out/in - 1 = %.2e, row-mean P^2 off linear by %.2e "
+      "of its drop\n",
+      out / in - 1.0, worst);
+  EXPECT_LT(worst, 0.03);  // 1.3e-2 measured
+}
+
+// linear_diffusion.toml on a uniform packing: linear diffusion from the inlet step with
+// D0 = kappa P0 / (phi mu), against the Fourier series of the finite cell at the scene's end
+// time, second order in dx (the scene's rows refined 2 and 4 times; two columns, as the answer
+// does not depend on x: 16 times less work at the finest grid. The explicit sub-step limit
+// counts a cell's x neighbours, so the time error differs from the 12-column grid's: 3.8e-6
+// against 3.9e-5 rms at the scene's grid, both second order).
+double diffusion_error(const SceneDef& sc, const SimulationInfo& info, int refine) {
+  UniformCase u = uniform_case(sc, info, refine, 2);
+  run_to_end(sc, u);
+  const double L = sc.cell.length, p0 = sc.gas.p0, dp = sc.gas.injection_pressure;
+  const double rho = sc.grains.rho_s0;
+  const double D0 =
+      carman_kozeny(rho, info.grain_a, kappa_cap(sc)) * p0 / ((1.0 - rho) * sc.gas.viscosity);
+  const double t = sc.run.end_time;
+  const Field2D& p = u.gas->pressure();
   double err = 0;
-  for (int j = 0; j < ny; ++j) {
-    const double y = (j + 0.5) * dx;
-    double u = 1.0 - y / L;
+  for (int j = 0; j < p.ny; ++j) {
+    const double y = (j + 0.5) * p.dy;
+    double v = 1.0 - y / L;
     for (int q = 1; q < 2000; ++q)
-      u -= 2.0 / (q * M_PI) * std::sin(q * M_PI * y / L) *
+      v -= 2.0 / (q * M_PI) * std::sin(q * M_PI * y / L) *
            std::exp(-D0 * q * q * M_PI * M_PI * t / (L * L));
-    err += std::pow((s->pressure()(0, j) - p0) / dp - u, 2);
+    err += std::pow((p(0, j) - p0) / dp - v, 2);
   }
-  return std::sqrt(err / ny);
+  return std::sqrt(err / p.ny);
 }
 
-TEST(Gas, LinearDiffusionMatchesFourierSeriesSecondOrder) {
-  const double e1 = diffusion_error(20), e2 = diffusion_error(40), e3 = diffusion_error(80);
+TEST(VerifyScenes, LinearDiffusionUniformPackingMatchesFourierSeriesSecondOrder) {
+  const SceneDef sc = verify_scene("linear_diffusion");
+  ASSERT_EQ(sc.gas.mode, "linear");
+  ASSERT_EQ(sc.gas.ramp_time, 0.0);
+  const SimulationInfo info = Simulation(sc).info();
+  const double e1 = diffusion_error(sc, info, 1), e2 = diffusion_error(sc, info, 2),
+               e3 = diffusion_error(sc, info, 4);
   const double o1 = std::log2(e1 / e2), o2 = std::log2(e2 / e3);
-  std::printf("diffusion: rms error %.3e %.3e %.3e on 20/40/80 cells, order %.2f %.2f\n", e1, e2,
-              e3, o1, o2);
-  EXPECT_LT(e3, 2e-3);
+  std::printf("diffusion: rms error %.3e %.3e %.3e on %d/%d/%d rows, order %.2f %.2f\n", e1, e2, e3,
+              info.ny, 2 * info.ny, 4 * info.ny, o1, o2);
+  EXPECT_LT(e3, 1e-5);  // 2.4e-6 measured
   EXPECT_GT(o1, 1.7);
   EXPECT_GT(o2, 1.7);
+}
+
+// closed_box.toml: no inlet, no outlet, moving grains: the gas mass stays what it was (to
+// rounding with the explicit solver, to the CG tolerance with the implicit one), while the
+// grains do compress the gas locally. The first 600 of the scene's 7,468 steps (the whole run
+// would add half a minute to the suite).
+TEST(VerifyScenes, ClosedBoxWithMovingGrainsKeepsGasMass) {
+  for (std::string kind : {"explicit", "implicit"}) {
+    const SceneDef sc =
+        verify_scene("closed_box", {"gas.solver=\"" + kind + "\"", "gas.tolerance=1e-12"});
+    ASSERT_FALSE(sc.gas.inlet_open || sc.gas.outlet_open);
+    Simulation sim(sc);
+    const double m0 = sim.gas()->gas_mass();
+    double worst = 0;
+    for (int k = 0; k < 600 && sim.time() < sc.run.end_time; ++k) {
+      sim.step();
+      worst = std::max(worst, std::abs(sim.gas()->gas_mass() - m0) / m0);
+    }
+    std::printf("closed box (%s, %ld steps): max relative gas-mass change %.2e\n", kind.c_str(),
+                sim.steps(), worst);
+    EXPECT_LT(worst, kind == "explicit" ? 1e-13 : 1e-9) << kind;
+    double pmax = 0;
+    for (double p : sim.gas()->pressure().data) pmax = std::max(pmax, p);
+    EXPECT_GT(pmax, sc.gas.p0 * (1 + 1e-6));
+  }
 }
 
 TEST(Gas, ExplicitAndImplicitAgreeOnSharedCase) {
@@ -124,36 +235,6 @@ TEST(Gas, ImplicitBackwardEulerBoundedAtAirViscosityWith100xStep) {
       ASSERT_GE(p, p0 * (1 - 1e-9));
       ASSERT_LE(p, (p0 + pi) * (1 + 1e-9));
     }
-  }
-}
-
-SceneDef closed_box(const std::string& solver_kind) {
-  SceneDef sc;
-  sc.cell.width = sc.cell.length = 4e-3;
-  sc.gas.inlet_open = sc.gas.outlet_open = false;
-  sc.gas.solver = solver_kind;
-  sc.gas.tolerance = 1e-12;
-  sc.plates.friction = false;
-  sc.grains.initial_speed = 0.5;
-  sc.render.enabled = false;
-  return sc;
-}
-
-TEST(Gas, ClosedBoxWithMovingGrainsKeepsGasMass) {
-  for (std::string kind : {"explicit", "implicit"}) {
-    Simulation sim(closed_box(kind));
-    const double m0 = sim.gas()->gas_mass();
-    double worst = 0;
-    for (int k = 0; k < 400; ++k) {
-      sim.step();
-      worst = std::max(worst, std::abs(sim.gas()->gas_mass() - m0) / m0);
-    }
-    std::printf("closed box (%s): max relative gas-mass change %.2e\n", kind.c_str(), worst);
-    EXPECT_LT(worst, kind == "explicit" ? 1e-13 : 1e-9) << kind;
-    // The grains did move and compress the gas locally.
-    double pmax = 0;
-    for (double p : sim.gas()->pressure().data) pmax = std::max(pmax, p);
-    EXPECT_GT(pmax, 1e5 * (1 + 1e-6));
   }
 }
 
