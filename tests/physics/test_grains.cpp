@@ -377,11 +377,16 @@ TEST(Packing, ReachesRhoS0HomogeneousWithSmallOverlap) {
       "packing: %zu grains, rho_s %.5f, worst overlap %.2e d, fluctuation %.4f (interior %.4f)\n",
       info.grains, info.rho_s_mean, info.packing.worst_overlap_rel, info.rho_s_fluctuation,
       info.rho_s_fluctuation_interior);
-  // Every grain inside the cell.
+  // Every grain inside the cell, across (x) and along (y): its whole disk, up to the overlap
+  // with a wall the packing tolerates.
+  const auto& g = sim.grains().store();
+  ASSERT_EQ(g.size(), info.grains);
+  const double slack = sc.grains.packing_tolerance * sc.grains.diameter;
   for (std::size_t i = 0; i < info.grains; ++i) {
-    const auto& g = sim.grains().store();
-    ASSERT_GE(g.x[i], 0.0);
-    ASSERT_LE(g.x[i], sc.cell.width);
+    ASSERT_GE(g.x[i] - g.radius[i], -slack) << i;
+    ASSERT_LE(g.x[i] + g.radius[i], sc.cell.width + slack) << i;
+    ASSERT_GE(g.y[i] - g.radius[i], -slack) << i;
+    ASSERT_LE(g.y[i] + g.radius[i], sc.cell.length + slack) << i;
   }
 }
 
