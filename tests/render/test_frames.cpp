@@ -2,6 +2,7 @@
 // pixels at places the layout names.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <sstream>
@@ -19,6 +20,8 @@ namespace {
 using test::colour_diff;
 using test::dark_pixels;
 using test::fresh_dir;
+using test::golden_diff;
+using test::GoldenDiff;
 using test::load;
 using test::mean_grey;
 
@@ -315,14 +318,42 @@ TEST(Golden, TinySceneMatches) {
       continue;
     }
     ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing; see the comment above";
-    const Image a = load(made), b = load(golden);
-    ASSERT_EQ(a.width, b.width);
-    ASSERT_EQ(a.height, b.height);
-    double sum = 0;
-    for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(a.rgb[i] - b.rgb[i]);
-    // Tolerance: llvmpipe versions or FreeType hinting may move a few edge pixels.
-    EXPECT_LT(sum / a.rgb.size(), 1.0) << kind;
+    const GoldenDiff d = golden_diff(load(made), load(golden));
+    std::ostringstream os;
+    os << d;
+    std::printf("golden %s: %s\n", kind.c_str(), os.str().c_str());
+    EXPECT_TRUE(d.matches()) << kind << ": " << d;
   }
+}
+
+// The comparison is strict enough to fail what a reader would see: the golden frame with its
+// time label blanked, and the golden frame shifted by one pixel, must not match it.
+TEST(Golden, ComparisonFailsAMissingLabelAndAShift) {
+  const Image golden = load(std::filesystem::path(AF_RENDER_GOLDEN_DIR) / "density_tiny.png");
+  ASSERT_GT(golden.width, 0);
+  EXPECT_TRUE(golden_diff(golden, golden).matches());
+  // The time label ("t = 12.5 ms") sits above the plot, on its left half.
+  const FrameLayout lay = frame_layout(0.01, 0.015, 320);
+  ASSERT_EQ(golden.width, lay.width);
+  const Rect label{lay.plot.x, 0, lay.plot.w / 2, lay.plot.y - lay.line_px};
+  ASSERT_GT(dark_pixels(golden, label), 0) << "no label where the test expects it";
+  Image blanked = golden;
+  fill_rect(blanked, label, k_white);
+  const GoldenDiff missing = golden_diff(blanked, golden);
+  EXPECT_FALSE(missing.matches()) << "label blanked: " << missing;
+  // Everything one pixel to the right (the left column repeated).
+  Image shifted = golden;
+  for (int y = 0; y < golden.height; ++y)
+    for (int x = 1; x < golden.width; ++x) std::copy_n(golden.at(x - 1, y), 3, shifted.at(x, y));
+  const GoldenDiff shift = golden_diff(shifted, golden);
+  EXPECT_FALSE(shift.matches()) << "shifted by 1 px: " << shift;
+  std::ostringstream os;
+  os << "label blanked: " << missing << "; shifted by 1 px: " << shift;
+  std::printf("%s\n", os.str().c_str());
+  // One level of rounding everywhere still matches.
+  Image rounded = golden;
+  for (auto& v : rounded.rgb) v = v == 255 ? 254 : v + 1;
+  EXPECT_TRUE(golden_diff(rounded, golden).matches());
 }
 
 }  // namespace

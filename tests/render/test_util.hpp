@@ -2,9 +2,11 @@
 // Helpers shared by the renderer tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "render/image.hpp"
@@ -36,6 +38,38 @@ inline Image load(const std::filesystem::path& p, PngText* text = nullptr) {
 // Largest channel difference.
 inline int colour_diff(Rgb a, Rgb b) {
   return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+}
+
+// How far a frame is from its golden one. It matches when no channel differs by more than 2
+// levels (llvmpipe versions and FreeType hinting move antialiased edges by a level or two) and
+// fewer than 0.1% of the pixels differ by more than 1: a missing label, a shifted element or a
+// changed colour fails, where a mean difference under one level let them pass.
+struct GoldenDiff {
+  bool same_size = false;
+  int max_channel = 0;     // largest channel difference over all pixels
+  long pixels_over_1 = 0;  // pixels with some channel differing by more than 1
+  long pixels = 0;
+  bool matches() const { return same_size && max_channel <= 2 && pixels_over_1 * 1000 < pixels; }
+};
+
+inline GoldenDiff golden_diff(const Image& made, const Image& golden) {
+  GoldenDiff d;
+  d.same_size = made.width == golden.width && made.height == golden.height;
+  if (!d.same_size) return d;
+  d.pixels = static_cast<long>(made.width) * made.height;
+  for (int y = 0; y < made.height; ++y)
+    for (int x = 0; x < made.width; ++x) {
+      const int c = colour_diff(made.pixel(x, y), golden.pixel(x, y));
+      d.max_channel = std::max(d.max_channel, c);
+      if (c > 1) ++d.pixels_over_1;
+    }
+  return d;
+}
+
+inline std::ostream& operator<<(std::ostream& os, const GoldenDiff& d) {
+  return os << "size " << (d.same_size ? "same" : "differs") << ", max channel difference "
+            << d.max_channel << ", " << d.pixels_over_1 << " of " << d.pixels
+            << " pixels differ by more than 1";
 }
 
 inline bool is_white(Rgb c) {
