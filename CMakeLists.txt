@@ -16,7 +16,11 @@ option(AEROFRAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 # division, no contraction); OFF for a binary to copy to other machines.
 option(AEROFRAC_NATIVE "Tune for the build machine (-march=native)" ON)
 option(AEROFRAC_TESTS "Build the tests" ON)
-option(AEROFRAC_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(AEROFRAC_BENCH "Build the Google Benchmark micro-benchmarks (bench/micro)" ON)
+# The physics alone (core, grains, gas, coupling, scene, io) and its tests: no renderer, analysis
+# or command line, so neither OSMesa, FreeType, libpng, FFTW, CLI11 nor fmt is needed (a
+# machine or a sanitizer/profiler build that only exercises the physics).
+option(AEROFRAC_LIBS_ONLY "Build only the physics libraries and tests/physics" OFF)
 
 # Bitwise determinism: no fused multiply-add contraction that could differ between code paths
 # (Box2D does the same). Every loop must give the same bits whatever the thread count.
@@ -34,16 +38,16 @@ endif()
 
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
-find_package(PNG REQUIRED)
-find_package(CLI11 REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
-find_package(fmt REQUIRED CONFIG)
-find_package(Freetype REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-# Debian ships no .pc file for the OpenMP flavour of FFTW.
-find_library(FFTW3_OMP_LIBRARY NAMES fftw3_omp REQUIRED)
+if(NOT AEROFRAC_LIBS_ONLY)
+  find_package(PNG REQUIRED)
+  find_package(CLI11 REQUIRED CONFIG)
+  find_package(fmt REQUIRED CONFIG)
+  find_package(Freetype REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+endif()
 
 include_directories(${CMAKE_SOURCE_DIR}/src)
 
@@ -56,8 +60,6 @@ add_subdirectory(src/io)
 if(NOT AEROFRAC_LIBS_ONLY)
   add_subdirectory(src/render)
   add_subdirectory(src/analysis)
-endif()
-if(NOT AEROFRAC_LIBS_ONLY)
   add_subdirectory(src/app)
 endif()
 
@@ -67,8 +69,8 @@ if(AEROFRAC_TESTS)
   add_subdirectory(tests)
 endif()
 if(AEROFRAC_BENCH)
-  find_package(benchmark QUIET CONFIG)
-  if(benchmark_FOUND)
-    add_subdirectory(bench)
-  endif()
+  # Required when asked for: an option that quietly builds nothing hides a missing package
+  # (Debian: libbenchmark-dev, in scripts/install-deps); -DAEROFRAC_BENCH=OFF goes without.
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(bench)
 endif()

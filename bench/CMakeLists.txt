@@ -1,1 +1,3 @@
-# micro-benchmarks (Google Benchmark)
+# Micro-benchmarks (Google Benchmark) of the hot parts of one step; the whole-step benchmarks are
+# `aerofrac bench` (bench/RESULTS.md).
+add_subdirectory(micro)
