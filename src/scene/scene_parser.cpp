@@ -228,7 +228,7 @@ std::string origin_of(const Origins& o, const std::string& key) {
 
 // Checks that involve several keys; single-key ranges were checked on assignment.
 void validate(const SceneDef& d, const Origins& o) {
-  constexpr double kStiffnessPerLoadMin = 100.0;  // k >= 100 h P_I (tests/extremes)
+  constexpr double kStiffnessPerLoadMin = 150.0;  // k >= 150 h P_I (tests/extremes)
   const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
   auto bad = [&](const std::string& key, const std::string& what) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
@@ -263,10 +263,11 @@ void validate(const SceneDef& d, const Origins& o) {
   // An explicit stiffness must carry the gas load: a grain column bears about P_I h d, so the
   // static overlap is about P_I h / k of d, and the impacts of grains the gas accelerated
   // multiply it by about 8 (a fixed 3e4 N/m saw transient overlaps of 5% at 2e5 Pa and 8% at
-  // 3e5 Pa, where the static estimate is 0.7% and 1%). The linear contact model of rigid grains
-  // holds while overlaps stay a few percent of d; refuse where the static estimate exceeds 1%
-  // (transients ~8-10%): k >= 100 h P_I. Between that and the automatic rule (300 h P_I) the
-  // scene runs with a warning (scene_warnings).
+  // 3e5 Pa, where the static estimate is 0.7% and 1%), by up to 18 in the loosest packing of
+  // tests/extremes (5.9% at 300 h P_I, rho_s0 = 0.30). The linear contact model of rigid grains
+  // holds while overlaps stay a few percent of d; refuse where the static estimate exceeds 2/3%
+  // (transients ~5%, up to ~12% in loose packings): k >= 150 h P_I. Between that and the
+  // automatic rule (300 h P_I) the scene runs with a warning (scene_warnings).
   if (d.grains.stiffness > 0.0 && d.gas.mode != "off" && d.grains.mode == "moving") {
     const double k_min = kStiffnessPerLoadMin * d.gas.injection_pressure * d.cell.gap;
     if (d.grains.stiffness < k_min * (1.0 - 1e-9)) {
@@ -274,7 +275,8 @@ void validate(const SceneDef& d, const Origins& o) {
       std::snprintf(buf, sizeof buf,
                     "%g N/m is too soft for gas.injection_pressure = %g Pa: the estimated static "
                     "overlap P_I h / k = %.3g of the diameter is above the contact model's limit "
-                    "1%% (transients reach ~8x that); the limit is k >= 100 h P_I = %g N/m, or 0 "
+                    "2/3%% (transients reach ~8x that); the limit is k >= 150 h P_I = %g N/m, or "
+                    "0 "
                     "(auto, 300 h max(P_I, 1e5 Pa))",
                     d.grains.stiffness, d.gas.injection_pressure,
                     d.gas.injection_pressure * d.cell.gap / d.grains.stiffness, k_min);

@@ -36,8 +36,9 @@ void expect_healthy_or_refused(const Case& c, bool may_refuse = true) {
   EXPECT_TRUE(o.watchdog.empty()) << describe(c) << ": " << o.watchdog;
 }
 
-// The softest contacts the scene parser accepts at P_I: k = 300 h P_I (h = 1 mm).
-double softest_stiffness(double p_i) {
+// The automatic rule's contacts at P_I: k = 300 h P_I (h = 1 mm). The parser accepts down to
+// half of it, with a warning below it.
+double auto_stiffness(double p_i) {
   return 300.0 * 1e-3 * p_i;
 }
 
@@ -79,16 +80,17 @@ TEST(Extremes, SolidFractionAboveThePackingIsRefused) {
 }
 
 TEST(Extremes, Stiffness) {
-  // At P_I = 2e5 Pa, h = 1 mm the softest accepted is k = 6e4 N/m.
-  for (double k : {6e4, 1e5, 1e6}) {
+  // At P_I = 2e5 Pa, h = 1 mm the automatic rule is k = 6e4 N/m and the softest accepted 3e4
+  // (with a warning): a fixed k of 3e4 and 4e4 N/m runs healthy here.
+  for (double k : {3e4, 4e4, 6e4, 1e5, 1e6}) {
     Case c;
     c.k = k;
     expect_healthy_or_refused(c, false);
   }
 }
 
-// The one test of the stiffness refusal: below 300 h P_I the contact would let grains pass
-// through each other under the gas force; the scene is refused naming the key and its limit.
+// The one test of the stiffness refusal: below 150 h P_I the static overlap estimate leaves the
+// linear contact model (transients ~8x it); the scene is refused naming the key and its limit.
 TEST(Extremes, StiffnessBelowTheLimitIsRefused) {
   Case c;
   c.k = 1e4;
@@ -98,7 +100,7 @@ TEST(Extremes, StiffnessBelowTheLimitIsRefused) {
                            "gas.injection_pressure = 200000 Pa"),
             std::string::npos)
       << o.refusal;
-  EXPECT_NE(o.refusal.find("the limit is k >= 300 h P_I = 60000 N/m"), std::string::npos)
+  EXPECT_NE(o.refusal.find("the limit is k >= 150 h P_I = 30000 N/m"), std::string::npos)
       << o.refusal;
   EXPECT_FALSE(expected_refusal(o.refusal)) << o.refusal;
 }
@@ -137,12 +139,12 @@ TEST_P(Corner, HealthyOrRefused) {
   c.p_i = (b & 1) ? 3e6 : 1e3;
   c.mu = (b & 2) ? 1.0 : 1.8e-5;
   c.rho_s0 = (b & 4) ? 0.55 : 0.30;
-  // Soft: twice the softest the scene parser accepts at this P_I (600 N/m at 1e3 Pa, 1.8e6 N/m
+  // Soft: twice the automatic rule at this P_I (600 N/m at 1e3 Pa, 1.8e6 N/m
   // at 3e6 Pa); stiff: 1e6 N/m (softer than "soft" at 3e6 Pa: the order of the ends flips
   // there, both still run). At exactly the limit, corner 2 (P_I = 1e3 Pa, mu = 1 Pa s,
   // rho_s0 = 0.30, d = 50 um: a steep gradient on a loose packing) reached an overlap of 5.85%
   // of d, over the 5% bound here, where the parser's comment expects transients of 3-4%.
-  c.k = (b & 8) ? 1e6 : 2.0 * softest_stiffness(c.p_i);
+  c.k = (b & 8) ? 1e6 : 2.0 * auto_stiffness(c.p_i);
   c.d = (b & 16) ? 500e-6 : 50e-6;
   // Corners 9 and 25 (P_I = 3e6 Pa at once, air, loose) once broke the explicit gas: its
   // sub-step limit was taken at the pressure of the step's start. It now bounds every face by

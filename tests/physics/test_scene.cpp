@@ -104,5 +104,27 @@ TEST(Scene, MessagesQuoteUserTextShortAndPrintable) {
   EXPECT_EQ(number_for_message(0.1234567), "0.1234567");  // more digits when 6 do not read back
 }
 
+// A fixed stiffness (issue J): refused below 150 h P_I, warned between that and the automatic
+// 300 h P_I, silent at or above it and whenever the gas cannot load the grains.
+TEST(Scene, FixedStiffnessIsRefusedOnlyBeyondTheContactModel) {
+  const std::string at = "[gas]\ninjection_pressure = 2e5\n[grains]\nstiffness = ";
+  const std::string refused = error_of(at + "2.9e4\n");
+  EXPECT_NE(refused.find("bad.toml"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("key 'grains.stiffness': 29000 N/m is too soft"), std::string::npos)
+      << refused;
+  EXPECT_NE(refused.find("the limit is k >= 150 h P_I = 30000 N/m"), std::string::npos) << refused;
+  EXPECT_EQ(error_of(at + "3e4\n"), "");
+  const auto warned = scene_warnings(load_scene_text(at + "4e4\n", "ok.toml"));
+  ASSERT_EQ(warned.size(), 1u);
+  EXPECT_NE(warned[0].find("grains.stiffness = 40000 N/m is below the automatic rule 300 h P_I = "
+                           "60000 N/m"),
+            std::string::npos)
+      << warned[0];
+  EXPECT_NE(warned[0].find("0.5% of d"), std::string::npos) << warned[0];
+  EXPECT_TRUE(scene_warnings(load_scene_text(at + "6e4\n", "ok.toml")).empty());
+  EXPECT_TRUE(scene_warnings(load_scene_text(at + "0\n", "ok.toml")).empty());
+  EXPECT_TRUE(scene_warnings(load_scene_text(at + "1e3\n", "ok.toml", {"gas.mode=off"})).empty());
+}
+
 }  // namespace
 }  // namespace af
