@@ -103,6 +103,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     opt.dump_fields = args->dump_fields;
     opt.resume = resume;
     opt.restart = args->restart;
+    opt.on_step = test_hook_from_environment();
     try {
       const RunResult r = run_scene(scene, opt);
       // Stopped by a signal after writing a checkpoint, or while encoding the movies (which

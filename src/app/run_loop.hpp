@@ -1,66 +1,23 @@
 #pragma once
-#include <cstdint>
-#include <filesystem>
-#include <string>
+// The run layer (src/run/) as the commands call it, and the test hooks only the command line
+// installs (the library reads no environment).
+#include <functional>
 
-#include "scene/scene_def.hpp"
+#include "run/checkpoint_state.hpp"
+#include "run/run_scene.hpp"
 
 namespace af::app {
 
-struct RunOptions {
-  std::filesystem::path out_dir;
-  int threads = 0;           // 0 = OpenMP's default
-  bool dump_fields = false;  // --dump-fields (or run.dump_fields)
-  bool progress = true;      // progress line on stderr when it is a terminal
-  bool quiet = false;        // no summary lines on stdout
-  // Continue the run in out_dir from out_dir/checkpoint.bin (`run --resume RUN`). The scene
-  // must be the one of out_dir/scene.toml; only the keys of resume_may_change() may differ.
-  bool resume = false;
-  // Start over in a folder whose checkpoint is interrupted or cannot be read (`run --restart`):
-  // without it such a checkpoint is never overwritten.
-  bool restart = false;
-  // Moves every grain of the packing by up to this much (m) before the run (0: none); the
-  // tradeoff's chaos-floor run. Not a scene key: it is no physics a user would choose.
-  double perturb = 0.0;
-};
+using run::check_output_count;
+using run::kMaxOutputs;
+using run::resume_may_change;
+using run::run_scene;
+using run::RunOptions;
+using run::RunResult;
 
-struct RunResult {
-  long steps = 0;
-  double sim_time = 0.0;
-  double wall_s = 0.0;
-  std::uint64_t state_hash = 0;
-  double final_tip_y = 0.0;
-  int stop_signal = 0;          // SIGINT or SIGTERM when the run stopped on a signal, else 0
-  long resumed_from_step = -1;  // the checkpoint's step on --resume, else -1
-  // Why a completed run ended: "end_time" (run.end_time reached) or "tip_stall"
-  // (run.stop_after_tip_stall); empty when it stopped on a signal.
-  std::string stop_reason;
-  // The run is complete but its movies (render.movie) failed, with a message on stderr; not set
-  // when a signal stopped the encoding (then render::last_movie_stop_signal() says which).
-  bool movie_failed = false;
-};
-
-// Runs a scene into out_dir: scene.toml, metrics.csv, summary.json, frames/, fields/, and
-// checkpoint.bin (every run.checkpoint_interval simulated seconds, every
-// run.checkpoint_wall_minutes wall minutes, on SIGINT/SIGTERM and at the end).
-// Throws af::SceneError for a scene the run folder cannot take (a folder that is not new, empty
-// or a run of this scene; an interrupted or unreadable checkpoint without opt.restart; too many
-// outputs), af::RunFolderError for a folder another process writes, af::CheckpointError for a
-// checkpoint that cannot be resumed (all: bad input, nothing written) and af::IoError on failed
-// writes (the message says where the last checkpoint is). The folder is locked (RUN/.lock) from
-// before the first check to the end.
-RunResult run_scene(const SceneDef& scene, const RunOptions& opt);
-
-// The most output times a run may have: each writes a metrics row and frames, and millions of
-// them (a tiny run.output_interval) fill a disk long before the run ends.
-inline constexpr double kMaxOutputs = 100000;
-
-// Throws af::SceneError naming run.output_interval, the count and the limit when the scene has
-// more than kMaxOutputs output times.
-void check_output_count(const SceneDef& scene);
-
-// The scene keys `run --resume` lets --set change: they do not change the physics or the
-// outputs up to the checkpoint.
-bool resume_may_change(const std::string& key);
+// Test hook of the end-to-end watchdog test (tests/reliability): AEROFRAC_TEST_NAN_AT_STEP=N
+// puts a NaN into one grain's velocity after step N, a run gone unstable on demand. Empty when
+// the variable is not set.
+std::function<void(Simulation&)> test_hook_from_environment();
 
 }  // namespace af::app

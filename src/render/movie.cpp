@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/signal_guard.hpp"
 #include "io/atomic_file.hpp"
 #include "render/frame_series.hpp"
 #include "render/png_io.hpp"
@@ -120,44 +121,13 @@ std::string prepare_target(const fs::path& out) {
   return "";
 }
 
-// The signal that stopped the encoding. The handler is installed only while ffmpeg runs.
-volatile std::sig_atomic_t g_movie_signal = 0;
 int g_last_stop_signal = 0;  // the last encoding's outcome, for last_movie_stop_signal()
-extern "C" void on_movie_signal(int sig) {
-  g_movie_signal = sig;
-}
 
-// SIGINT and SIGTERM set g_movie_signal for the life of the guard; signals ignored before (a
-// background job's SIGINT) stay ignored. On the way out, the previous handler (the run loop's,
-// which checkpoints on it) is given the signal too.
-class MovieSignalGuard {
- public:
-  MovieSignalGuard() {
-    g_movie_signal = 0;
-    for (int i = 0; i < 2; ++i) {
-      ::sigaction(kSignals[i], nullptr, &old_[i]);
-      if (old_[i].sa_handler == SIG_IGN) continue;
-      struct sigaction sa {};
-      sa.sa_handler = on_movie_signal;
-      sigemptyset(&sa.sa_mask);
-      ::sigaction(kSignals[i], &sa, nullptr);
-    }
-  }
-  ~MovieSignalGuard() {
-    for (int i = 0; i < 2; ++i) {
-      ::sigaction(kSignals[i], &old_[i], nullptr);
-      const bool is_function = old_[i].sa_handler != SIG_DFL && old_[i].sa_handler != SIG_IGN &&
-                               !(old_[i].sa_flags & SA_SIGINFO);
-      if (g_movie_signal == kSignals[i] && is_function) old_[i].sa_handler(kSignals[i]);
-    }
-  }
-  MovieSignalGuard(const MovieSignalGuard&) = delete;
-  MovieSignalGuard& operator=(const MovieSignalGuard&) = delete;
-
- private:
-  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
-  struct sigaction old_[2]{};
-};
+// SIGINT and SIGTERM while ffmpeg runs: it is stopped and the temporary movie removed. Signals
+// ignored before (a background job's SIGINT) stay ignored; on the way out, the previous handler
+// (the run loop's, which checkpoints on it) is given the signal too.
+constexpr SignalGuardOptions kMovieSignals{
+    .second_signal_kills = false, .keep_ignored = true, .forward_on_exit = true};
 
 // The frame count of ffmpeg's last -progress block, or -1.
 long progress_frames(const fs::path& progress) {
@@ -178,9 +148,9 @@ std::string glob_pattern(const fs::path& frames, const std::string& kind) {
   return out + "/" + kind + "_*.png";
 }
 
-// Runs exe and waits; a stop signal (g_movie_signal) stops the child with SIGTERM. Returns the
+// Runs exe and waits; a stop signal (caught by `signals`) stops the child with SIGTERM. Returns the
 // exit status, or -1 when it could not start or did not exit normally.
-int run(const fs::path& exe, const std::vector<std::string>& args) {
+int run(const fs::path& exe, const std::vector<std::string>& args, const SignalGuard& signals) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -199,17 +169,13 @@ int run(const fs::path& exe, const std::vector<std::string>& args) {
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
     if (r < 0 && errno != EINTR) return -1;
-    if (g_movie_signal && !stopped) {
+    if (signals.signal() && !stopped) {
       ::kill(pid, SIGTERM);
       stopped = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-const char* signal_name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
 }  // namespace
@@ -266,8 +232,8 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
 
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", fps);
-  MovieSignalGuard guard;
-  for (int i = 0; i < 2 && !g_movie_signal; ++i) {
+  const SignalGuard signals(kMovieSignals);
+  for (int i = 0; i < 2 && !signals.signal(); ++i) {
     const std::string& kind = kinds[i];
     const int n = counts[i];
     if (n == 0) {
@@ -289,13 +255,13 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
         "-pix_fmt",   "yuv420p",      "-movflags",
         "+faststart", "-progress",    "file:" + progress.string(),
         "-f",         "mp4",          tmp.string()};
-    const int rc = run(*ffmpeg, args);
+    const int rc = run(*ffmpeg, args, signals);
     const long encoded = progress_frames(progress);
     std::error_code ec;
     fs::remove(progress, ec);
-    if (g_movie_signal) {
+    if (signals.signal()) {
       fs::remove(tmp, ec);
-      result.stop_signal = g_movie_signal;
+      result.stop_signal = signals.signal();
       log << "movie: stopped by " << signal_name(result.stop_signal) << " while encoding "
           << out.string() << "; it was not written\n";
       break;
@@ -333,7 +299,7 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
     log << "movie: " << out.string() << " (" << encoded << " frames at " << rate << " fps)\n";
     ++result.movies;
   }
-  if (g_movie_signal && !result.stop_signal) result.stop_signal = g_movie_signal;
+  if (signals.signal() && !result.stop_signal) result.stop_signal = signals.signal();
   g_last_stop_signal = result.stop_signal;
   return result;
 }

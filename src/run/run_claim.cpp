@@ -1,4 +1,4 @@
-#include "app/run_claim.hpp"
+#include "run/run_claim.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include "io/checkpoint.hpp"
 #include "scene/scene_parser.hpp"
 
-namespace af::app {
+namespace af::run {
 namespace fs = std::filesystem;
 
 std::string fmt_t(double t) {
@@ -100,4 +100,4 @@ void clear_stale_temporaries(const fs::path& dir) {
                removed.size() > 1 ? ", ..." : "");
 }
 
-}  // namespace af::app
+}  // namespace af::run

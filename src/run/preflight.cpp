@@ -1,4 +1,4 @@
-#include "app/preflight.hpp"
+#include "run/preflight.hpp"
 
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -10,7 +10,7 @@
 #include "render/layout.hpp"
 #include "scene/scene_parser.hpp"
 
-namespace af::app {
+namespace af::run {
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
@@ -99,4 +99,4 @@ void preflight(const SceneDef& s, const MemoryLimits& lim) {
   }
 }
 
-}  // namespace af::app
+}  // namespace af::run

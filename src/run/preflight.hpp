@@ -4,7 +4,7 @@
 
 #include "scene/scene_def.hpp"
 
-namespace af::app {
+namespace af::run {
 
 // What a run of a scene will hold in memory at its peak (bytes), by part. The per-grain and
 // per-cell figures are measured (peak resident size of runs at 16k and 65k grains, and on
@@ -33,4 +33,4 @@ MemoryLimits memory_limits();
 // with what it needs and what there is.
 void preflight(const SceneDef& scene, const MemoryLimits& limits = memory_limits());
 
-}  // namespace af::app
+}  // namespace af::run

@@ -7,7 +7,7 @@
 
 #include "io/run_folder.hpp"
 
-namespace af::app {
+namespace af::run {
 
 // Takes `dir` for a new run of the scene `scene_text`: creates it when missing, locks it into
 // `lock`, and refuses (SceneError, nothing written) a folder that is not new, empty or a run of
@@ -24,4 +24,4 @@ void clear_stale_temporaries(const std::filesystem::path& dir);
 // A simulated time in messages: "0.0015 s".
 std::string fmt_t(double t);
 
-}  // namespace af::app
+}  // namespace af::run

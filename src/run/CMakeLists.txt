@@ -1,0 +1,12 @@
+# The run layer: one scene run into its run folder (schedule, metrics table, checkpoint state,
+# summary, folder claim and preflight, the loop). Linked by the app and tests/run.
+add_library(af_run STATIC
+  checkpoint_state.cpp
+  metrics_row.cpp
+  preflight.cpp
+  run_claim.cpp
+  run_scene.cpp
+  run_session.cpp
+  schedule.cpp
+  summary.cpp)
+target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE fmt::fmt)

@@ -1,0 +1,61 @@
+#include "run/metrics_row.hpp"
+
+#include <fmt/format.h>
+
+namespace af::run {
+namespace {
+
+using S = MetricsSample;
+
+// The formats are those of the first metrics tables: a change of one changes every row written
+// from then on, and the checkpoint's rows would no longer match a rerun's.
+constexpr MetricsColumn kMetricsColumns[] = {
+    {"t", "s", "{:.9g}", &S::t},
+    {"step", "1", "{}", &S::step},
+    {"kinetic_energy", "J", "{:.9g}", &S::kinetic_energy},
+    {"max_overlap_rel", "1", "{:.6g}", &S::max_overlap_rel},
+    {"contacts_per_grain", "1", "{:.4f}", &S::contacts_per_grain},
+    {"gas_mass", "kg", "{:.12g}", &S::gas_mass},
+    {"gas_mass_in", "kg", "{:.9g}", &S::gas_mass_in},
+    {"gas_mass_out", "kg", "{:.9g}", &S::gas_mass_out},
+    {"mass_balance_rel", "1", "{:.3e}", &S::mass_balance_rel},
+    {"p_max", "Pa", "{:.9g}", &S::p_max},
+    {"p_mean", "Pa", "{:.9g}", &S::p_mean},
+    {"gas_substeps", "1", "{}", &S::gas_substeps},
+    {"solver_iterations", "1", "{}", &S::solver_iterations},
+    {"solver_residual", "1", "{:.3e}", &S::solver_residual},
+    {"tip_y", "m", "{:.6g}", &S::tip_y},
+    {"k_mean", "1/m", "{:.6g}", &S::k_mean},
+    {"finger_count", "1", "{:.4g}", &S::finger_count},
+    {"finger_width", "m", "{:.4g}", &S::finger_width},
+    {"rebuilds", "1", "{}", &S::rebuilds},
+    {"wall_s", "s", "{:.3f}", &S::wall_s},
+};
+
+}  // namespace
+
+std::span<const MetricsColumn> metrics_columns() {
+  return kMetricsColumns;
+}
+
+const std::string& metrics_header() {
+  static const std::string header = [] {
+    std::string h;
+    for (const MetricsColumn& c : kMetricsColumns)
+      h += (h.empty() ? "" : ",") + std::string(c.name);
+    return h + "\n";
+  }();
+  return header;
+}
+
+std::string metrics_row(const MetricsSample& s) {
+  std::string row;
+  for (const MetricsColumn& c : kMetricsColumns) {
+    if (!row.empty()) row += ',';
+    std::visit([&](auto member) { row += fmt::format(fmt::runtime(c.format), s.*member); },
+               c.field);
+  }
+  return row + "\n";
+}
+
+}  // namespace af::run

@@ -1,0 +1,41 @@
+#pragma once
+// The metrics table (RUN/metrics.csv): one row per output time. One table of columns makes both
+// the header and every row, so they cannot drift apart; a new column is one line in
+// kMetricsColumns (metrics_row.cpp) and one field here.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <variant>
+
+namespace af::run {
+
+// What one output measures.
+struct MetricsSample {
+  double t = 0.0;
+  std::int64_t step = 0;
+  double kinetic_energy = 0.0, max_overlap_rel = 0.0, contacts_per_grain = 0.0;
+  double gas_mass = 0.0, gas_mass_in = 0.0, gas_mass_out = 0.0, mass_balance_rel = 0.0;
+  double p_max = 0.0, p_mean = 0.0;
+  std::int64_t gas_substeps = 0, solver_iterations = 0;
+  double solver_residual = 0.0;
+  double tip_y = 0.0, k_mean = 0.0, finger_count = 0.0, finger_width = 0.0;
+  std::int64_t rebuilds = 0;
+  double wall_s = 0.0;
+};
+
+struct MetricsColumn {
+  const char* name;    // the header's name
+  const char* unit;    // SI unit, "1" for a pure number
+  const char* format;  // {fmt} replacement field of the value
+  std::variant<double MetricsSample::*, std::int64_t MetricsSample::*> field;
+};
+
+std::span<const MetricsColumn> metrics_columns();
+
+// "t,step,...,wall_s\n".
+const std::string& metrics_header();
+
+// One row, "\n"-terminated, in the columns of metrics_header().
+std::string metrics_row(const MetricsSample& s);
+
+}  // namespace af::run

@@ -1,0 +1,51 @@
+#include "run/run_scene.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/parallel.hpp"
+#include "core/signal_guard.hpp"
+#include "run/run_session.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::run {
+
+void check_output_count(const SceneDef& scene) {
+  const double outputs = std::floor(scene.run.end_time / scene.run.output_interval) + 1.0;
+  if (outputs > kMaxOutputs)
+    throw SceneError(fmt::format(
+        "run.output_interval = {} s makes {:.0f} outputs to run.end_time = {} s, more than the "
+        "limit of {:.0f} (each writes a metrics row and frames): set run.output_interval to at "
+        "least {:.6g} s",
+        scene.run.output_interval, outputs, scene.run.end_time, kMaxOutputs,
+        scene.run.end_time / (kMaxOutputs - 1.0)));
+}
+
+RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
+  RunClaim claim;
+  claim_run(scene, opt, claim);  // nothing is written before every check has passed
+  // SIGINT/SIGTERM: the handler only records it; the loop checkpoints at the end of the step.
+  // A second signal stops at once; the previous checkpoint stays intact.
+  const SignalGuard signals;
+  set_threads(opt.threads);
+  RunSession run(scene, opt, claim);
+  run.start();
+  bool stalled = run.stalled_at_output();
+  while (!stalled && !run.at_end()) {
+    run.step();
+    if (run.output_due()) {
+      run.output();
+      if ((stalled = run.stalled_at_output())) break;
+    }
+    const bool due = run.checkpoint_due();
+    const int sig = signals.signal();
+    // The last step's checkpoint is written after the loop, before the forced end output.
+    if ((due || sig) && !run.at_end()) run.checkpoint_now();
+    if (sig && !run.at_end()) return run.stopped_by(sig);
+    run.progress();
+  }
+  return run.finish(stalled, signals);
+}
+
+}  // namespace af::run

@@ -1,0 +1,445 @@
+#include "run/run_session.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/hash.hpp"
+#include "core/parallel.hpp"
+#include "core/signal_guard.hpp"
+#include "io/atomic_file.hpp"
+#include "run/preflight.hpp"
+#include "run/run_claim.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::run {
+namespace fs = std::filesystem;
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// --resume: every check that can refuse the checkpoint comes before anything is written.
+void claim_for_resume(const RunOptions& opt, RunClaim& c) {
+  if (!fs::is_directory(opt.out_dir))
+    throw CheckpointError(opt.out_dir.string() + ": no such run folder to resume");
+  c.lock.emplace(opt.out_dir);
+  clear_stale_temporaries(opt.out_dir);
+  if (!fs::exists(c.checkpoint_path))
+    throw CheckpointError(opt.out_dir.string() +
+                          ": no checkpoint.bin to resume from (the run "
+                          "stopped before its first checkpoint, or this is not a run folder)");
+  c.checkpoint = read_checkpoint(c.checkpoint_path);
+  if (c.checkpoint.header.scene_hash != c.scene_hash)
+    throw CheckpointError(c.checkpoint_path.string() +
+                          ": the checkpoint is of another scene than " +
+                          (opt.out_dir / "scene.toml").string() + " (scene hash " +
+                          Hasher::to_hex(c.checkpoint.header.scene_hash) + ", the folder's scene " +
+                          Hasher::to_hex(c.scene_hash) + ")");
+}
+
+}  // namespace
+
+void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
+  preflight(scene);  // memory and frame layout, before anything is written
+  check_output_count(scene);
+  c.scene_text = resolved_scene_toml(scene);
+  c.checkpoint_path = opt.out_dir / "checkpoint.bin";
+  c.scene_hash = checkpoint_scene_hash(scene);
+  if (opt.resume)
+    claim_for_resume(opt, c);
+  else
+    claim_run_dir(opt.out_dir, c.scene_text, opt.restart, c.lock);
+}
+
+RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunClaim& claim)
+    : scene_(scene),
+      opt_(opt),
+      claim_(claim),
+      wall0_(omp_get_wtime()),
+      sim_(scene, opt.resume ? 0.0 : opt.perturb),
+      info_(sim_.info()),
+      total_steps_(end_step(scene.run.end_time, info_.dt)),
+      outputs_(scene.run.output_interval, info_.dt),
+      spectrum_(info_.nx),
+      sim_checkpoints_(0.0, info_.dt, 0),
+      wall_checkpoints_(scene.run.checkpoint_wall_minutes, 0.0) {
+  if (opt.resume)
+    resume_from_checkpoint();
+  else
+    start_new_folder();
+  prepare_frames_and_fields();
+  if (!opt.quiet) print_intro();
+  tty_ = opt.progress && ::isatty(2);
+  wall_before_ = ls_.wall_s;
+  have_checkpoint_ = opt.resume;
+  ck_time_ = opt.resume ? claim.checkpoint.header.time : 0.0;
+  ck_step_ = opt.resume ? claim.checkpoint.header.step : 0;
+  wall_checkpoints_.reset(omp_get_wtime());
+  watchdog_.emplace(sim_);  // its reference energy is that of the state now
+}
+
+void RunSession::resume_from_checkpoint() {
+  const CheckpointHeader& head = claim_.checkpoint.header;
+  const std::string name = claim_.checkpoint_path.string();
+  if (head.step > total_steps_)
+    throw SceneError("run.end_time = " + fmt_t(scene_.run.end_time) +
+                     " ends before the checkpoint (t = " + fmt_t(head.time) + ", step " +
+                     std::to_string(head.step) + "): on --resume run.end_time may only grow");
+  Simulation::State st;
+  decode_run_state(claim_.checkpoint.payload(), name, st, ls_);
+  try {
+    sim_.restore(st);
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError(name + ": the checkpoint does not fit its scene: " + e.what());
+  }
+  if (sim_.steps() != head.step || sim_.state_hash() != head.state_hash)
+    throw CheckpointError(name +
+                          ": the restored state does not match the header "
+                          "(step or state hash differs)");
+  res_.resumed_from_step = sim_.steps();
+  // Take over the folder: the scene (run.end_time may have grown) and the metrics rows up to
+  // the checkpoint; later rows are dropped and computed again.
+  if (read_text(opt_.out_dir / "scene.toml") != claim_.scene_text)
+    write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
+  write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
+}
+
+void RunSession::start_new_folder() {
+  write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
+  write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
+  ls_.mass0 = sim_.gas() ? sim_.gas()->gas_mass() : 0.0;
+}
+
+void RunSession::prepare_frames_and_fields() {
+  // A resume keeps the fields of a run started with --dump-fields; --dump-fields on a resume
+  // turns them on from there.
+  dump_ = opt_.dump_fields || scene_.run.dump_fields || ls_.dump_fields;
+  ls_.dump_fields = dump_;
+  if (dump_) ensure_directory(opt_.out_dir / "fields");
+  if (!scene_.render.enabled) return;
+  render::RenderDef rd;
+  rd.long_side_px = scene_.render.long_side_px;
+  rd.density_from_grid = scene_.render.density_source == "grid";
+  rd.threads = opt_.threads > 0 ? opt_.threads : max_threads();
+  ensure_directory(opt_.out_dir / "frames");
+  frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / "frames");
+}
+
+void RunSession::print_intro() const {
+  std::printf("aerofrac: %zu grains, dt = %.3g s (t_c = %.3g s, k = %.3g N/m), %d x %d gas grid\n",
+              info_.grains, info_.dt, info_.contact_time, info_.stiffness, info_.nx, info_.ny);
+  std::printf(
+      "aerofrac: packing: area fraction %.4f (rho_s %.4f), worst overlap %.2e d, "
+      "rho_s fluctuation %.3f (interior %.3f) on %.3g m cells\n",
+      info_.packing.area_fraction, info_.rho_s_mean, info_.packing.worst_overlap_rel,
+      info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx);
+  if (opt_.resume)
+    std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
+                opt_.out_dir.c_str(), sim_.time(), sim_.steps(), total_steps_, ls_.output_index);
+  std::fflush(stdout);
+}
+
+double RunSession::wall_now() const {
+  return ls_.wall_s + (omp_get_wtime() - wall0_);
+}
+
+// A failed write stops the run; the message says which checkpoint is left to resume from.
+IoError RunSession::stopped_error(const std::string& what) const {
+  std::string m = what + "\naerofrac: the run stopped at t = " + fmt_t(sim_.time()) + " (step " +
+                  std::to_string(sim_.steps()) + "); ";
+  if (have_checkpoint_)
+    m += "its last checkpoint (t = " + fmt_t(ck_time_) + ", step " + std::to_string(ck_step_) +
+         ") is intact in " + claim_.checkpoint_path.string() +
+         ": make room and continue with `aerofrac run --resume " + opt_.out_dir.string() + "`";
+  else
+    m += "no checkpoint had been written yet";
+  return IoError(m);
+}
+
+template <class F>
+void RunSession::guarded(F&& write) {
+  try {
+    write();
+  } catch (const IoError& e) {
+    throw stopped_error(e.what());
+  } catch (const fs::filesystem_error& e) {
+    throw stopped_error(e.what());
+  } catch (const std::runtime_error& e) {  // frames: file errors
+    throw stopped_error(e.what());
+  }
+}
+
+void RunSession::start() {
+  check_health();
+  if (!opt_.resume) guarded([&] { write_output(); });
+  run_wall0_ = omp_get_wtime();
+  first_step_ = sim_.steps();
+  sim_checkpoints_ =
+      SimTimeCheckpointTrigger(scene_.run.checkpoint_interval, info_.dt, sim_.steps());
+}
+
+bool RunSession::stalled_at_output() const {
+  // run.stop_after_tip_stall: the run ends at the output where Y_t has not grown by more than a
+  // mean grain diameter for that long (the fingers have stopped); run.end_time stays a ceiling.
+  // Only at an output: a checkpoint between outputs (a signal) must go on to the next one, as
+  // the uninterrupted run does. Half a step of slack: output times sit on whole steps, within
+  // dt / 2 of the asked time.
+  const double stall = scene_.run.stop_after_tip_stall;
+  return ls_.last_output_step == sim_.steps() && stall > 0.0 &&
+         sim_.time() - ls_.stall_since >= stall - 0.5 * info_.dt;
+}
+
+void RunSession::step() {
+  // Gas windows end at outputs, not at the end: an end off the output grid with
+  // gas.update_interval > 1 leaves the gas up to that many steps ahead in its last row, so that
+  // extending run.end_time continues bit for bit as a longer run would.
+  sim_.set_gas_sync_step(ls_.next_output);
+  sim_.step();
+  if (opt_.on_step) opt_.on_step(sim_);
+}
+
+void RunSession::output() {
+  check_health(false);
+  write_output_now();
+  remember_good();
+}
+
+void RunSession::write_output_now() {
+  // Keep the grid's rho_s current for the analysis when grains move but the gas is off.
+  if (sim_.grains_move() && !sim_.has_gas()) sim_.refresh_medium();
+  guarded([&] { write_output(); });
+}
+
+MetricsSample RunSession::measure() {
+  const GrainSystem& gs = sim_.grains();
+  const Simulation::GasCounters gc = sim_.take_gas_counters();
+  MetricsSample m;
+  m.t = sim_.time(), m.step = sim_.steps();
+  m.kinetic_energy = gs.kinetic_energy();
+  m.max_overlap_rel = gs.max_overlap_rel();
+  m.contacts_per_grain = gs.contacts_per_grain();
+  if (const PressureField* gas = sim_.gas()) {
+    const auto& p = gas->pressure().data;
+    m.gas_mass = gas->gas_mass();
+    for (double v : p) m.p_max = std::max(m.p_max, v), m.p_mean += v;
+    m.p_mean /= static_cast<double>(p.size());
+    m.gas_mass_in = gas->mass_in(), m.gas_mass_out = gas->mass_out();
+    const double expect = ls_.mass0 + gas->mass_in() - gas->mass_out();
+    m.mass_balance_rel = (m.gas_mass - expect) / ls_.mass0;
+  }
+  m.gas_substeps = gc.substeps, m.solver_iterations = gc.iterations;
+  m.solver_residual = gc.max_residual;
+  Field2D rho = sim_.medium().rho_s;
+  const analysis::TipRegion region = analysis::inlet_region(rho, 0.5 * scene_.grains.rho_s0);
+  ls_.tip = m.tip_y = region.tip_y;
+  if (ls_.tip > ls_.stall_tip + scene_.grains.diameter)
+    ls_.stall_tip = ls_.tip, ls_.stall_since = sim_.time();
+  const int tip_rows = analysis::rows_to_tip(region);
+  m.k_mean = tip_rows > 0 ? spectrum_.k_mean(rho, 0, tip_rows) : 0.0;
+  const analysis::FingerRows fingers = analysis::finger_rows_outer_half(region, rho);
+  m.finger_count = fingers.count, m.finger_width = fingers.width;
+  m.rebuilds = gs.rebuilds();
+  m.wall_s = wall_now();
+  return m;
+}
+
+void RunSession::write_output() {
+  // One metrics row, the frames and the fields of this output time. One row appended, not the
+  // table rewritten: a crash can leave a torn last row, which a resume replaces with the
+  // checkpoint's rows.
+  const std::string row = metrics_row(measure());
+  append_file(opt_.out_dir / "metrics.csv", row);
+  ls_.metrics += row;
+  write_frames_and_fields();
+  ++ls_.output_index;
+  ls_.next_output = outputs_.step_of(ls_.output_index);
+  ls_.last_output_step = sim_.steps();
+}
+
+void RunSession::write_frames_and_fields() {
+  Field2D pn;
+  if (sim_.gas()) pn = sim_.pressure_norm();
+  if (frames_) {
+    const auto& g = sim_.grains().store();
+    render::FrameInput in;
+    in.width_m = scene_.cell.width;
+    in.length_m = scene_.cell.length;
+    in.time_s = sim_.time();
+    in.rho_s0 = scene_.grains.rho_s0;
+    in.injection_pressure = scene_.gas.injection_pressure;
+    in.grains = {g.x, g.y, g.radius};
+    in.solid_fraction = &sim_.medium().rho_s;
+    in.pressure_norm = sim_.gas() ? &pn : nullptr;
+    frames_->write(ls_.output_index, in);
+  }
+  if (!dump_) return;
+  const std::string idx = fmt::format("{:05d}", ls_.output_index);
+  if (sim_.gas())
+    write_file_atomic(opt_.out_dir / "fields" / ("pressure_" + idx + ".npy"),
+                      npy_bytes(sim_.gas()->pressure().data.data(), info_.ny, info_.nx));
+  write_file_atomic(opt_.out_dir / "fields" / ("solid_fraction_" + idx + ".npy"),
+                    npy_bytes(sim_.medium().rho_s.data.data(), info_.ny, info_.nx));
+}
+
+bool RunSession::checkpoint_due() {
+  bool due = sim_checkpoints_.due(sim_.steps());
+  if (wall_checkpoints_.due(omp_get_wtime())) due = true;
+  return due;
+}
+
+void RunSession::checkpoint_now() {
+  check_health();
+  guarded([&] { write_checkpoint_file(false); });
+}
+
+void RunSession::write_checkpoint_file(bool finished) {
+  CheckpointHeader h;
+  h.scene_hash = claim_.scene_hash;
+  h.step = sim_.steps();
+  h.time = sim_.time();
+  h.state_hash = sim_.state_hash();
+  h.finished = finished;
+  LoopState l = ls_;
+  l.wall_s = wall_now();
+  write_checkpoint(claim_.checkpoint_path, h, encode_run_state(sim_.snapshot(), l));
+  have_checkpoint_ = true;
+  ck_time_ = sim_.time(), ck_step_ = sim_.steps();
+  wall_checkpoints_.reset(omp_get_wtime());
+}
+
+void RunSession::remember_good() {
+  good_state_ = sim_.snapshot(), good_loop_ = ls_, good_step_ = sim_.steps();
+}
+
+// `remember = false` at an output time: the good state is taken after the output, so that its
+// loop state says the output was made (a resume from it must not make it again).
+void RunSession::check_health(bool remember) {
+  const HealthReport h = watchdog_->inspect(sim_);
+  if (h.ok()) {
+    if (remember) remember_good();
+    return;
+  }
+  if (tty_) std::fprintf(stderr, "\n");
+  std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
+                              fmt_t(sim_.time()), sim_.steps(), h.problem);
+  if (good_step_ >= 0 && (!have_checkpoint_ || good_step_ > ck_step_)) {
+    sim_.restore(good_state_);
+    ls_ = good_loop_;
+    guarded([&] { write_checkpoint_file(false); });
+  }
+  if (have_checkpoint_)
+    m += "the last good state (t = " + fmt_t(ck_time_) + ", step " + std::to_string(ck_step_) +
+         ") is kept in " + claim_.checkpoint_path.string();
+  else
+    m += "no good state was recorded before the failure";
+  throw WatchdogError(m);
+}
+
+RunResult RunSession::stopped_by(int sig) {
+  if (tty_) std::fprintf(stderr, "\n");
+  std::fprintf(stderr,
+               "aerofrac: %s: stopped at t = %.6g s (step %ld of %ld); checkpoint written to %s; "
+               "continue with `aerofrac run --resume %s`\n",
+               signal_name(sig), sim_.time(), sim_.steps(), total_steps_,
+               claim_.checkpoint_path.c_str(), opt_.out_dir.c_str());
+  RunResult res = res_;
+  res.stop_signal = sig;
+  res.steps = sim_.steps();
+  res.sim_time = sim_.time();
+  res.state_hash = sim_.state_hash();
+  res.wall_s = wall_now();
+  res.final_tip_y = ls_.tip;
+  return res;
+}
+
+void RunSession::progress() {
+  if (!tty_) return;
+  const double now = omp_get_wtime();
+  if (now - last_progress_ <= 0.5) return;
+  last_progress_ = now;
+  const double frac =
+      static_cast<double>(sim_.steps() - first_step_) / std::max(1L, total_steps_ - first_step_);
+  const double eta = (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9);
+  std::fprintf(stderr, "\r  t = %.4g s  step %ld/%ld  %5.1f%%  ETA %.0f s   ", sim_.time(),
+               sim_.steps(), total_steps_, 100.0 * static_cast<double>(sim_.steps()) / total_steps_,
+               eta);
+}
+
+RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
+  RunSummary s;
+  s.steps = res.steps, s.sim_time = res.sim_time, s.wall_s = res.wall_s;
+  s.step_wall_s = run_wall;
+  const long session_steps = res.steps - first_step_;
+  s.grain_steps_per_s = sim_.grains_move() && run_wall > 0.0
+                            ? info_.grains * static_cast<double>(session_steps) / run_wall
+                            : 0.0;
+  s.threads = max_threads();
+  s.state_hash = res.state_hash, s.gas_hash = sim_.gas_hash();
+  s.final_tip_y = ls_.tip;
+  s.resumed_from_step = res.resumed_from_step;
+  s.wall_s_earlier_sessions = wall_before_;
+  s.stop_reason = res.stop_reason;
+  s.tip_last_grew_at_s = ls_.stall_since;
+  s.info = info_;
+  s.timers = sim_.timers();
+  // Of this session's grain-steps, the share whose contact force sleeping kept.
+  const GrainSystem& gs = sim_.grains();
+  s.sleeping_skipped_fraction =
+      gs.evaluated() > 0 ? static_cast<double>(gs.skipped()) / gs.evaluated() : 0.0;
+  return s;
+}
+
+RunResult RunSession::finish(bool stalled, const SignalGuard& signals) {
+  if (tty_) std::fprintf(stderr, "\n");
+  // The end: a checkpoint of the state an uninterrupted longer run would also have here (so that
+  // `--resume RUN --set run.end_time=...` can extend the run), then the end's own output when
+  // the end is not an output time.
+  check_health();
+  guarded([&] { write_checkpoint_file(true); });
+  if (ls_.last_output_step != sim_.steps()) write_output_now();
+  RunResult res = res_;
+  res.wall_s = wall_now();
+  const double run_wall = omp_get_wtime() - run_wall0_;
+  res.steps = sim_.steps();
+  res.sim_time = sim_.time();
+  res.state_hash = sim_.state_hash();
+  res.final_tip_y = ls_.tip;
+  res.stop_reason = stalled ? "tip_stall" : "end_time";
+  const RunSummary s = summary(res, run_wall);
+  guarded([&] { write_file_atomic(opt_.out_dir / "summary.json", summary_json(s)); });
+  if (signals.signal()) {
+    // Stopped during the end's output: the run is complete; only the movies are left out.
+    res.stop_signal = signals.signal();
+    std::fprintf(stderr, "aerofrac: %s: the run is complete (t = %.6g s); movies not encoded\n",
+                 signal_name(res.stop_signal), sim_.time());
+    return res;
+  }
+  // A movie that fails (bad frames, a target that is not a regular file, ffmpeg) is said by
+  // encode_movies_checked; the run is complete, and its command reports the movie's failure.
+  if (frames_ && scene_.render.movie) {
+    const render::MovieOutcome m =
+        render::encode_movies_checked(opt_.out_dir, scene_.render.movie_fps, std::cerr);
+    res.movie_failed = !m.stop_signal && m.exit_code() != 0;
+  }
+  if (!opt_.quiet)
+    std::printf(
+        "aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "
+        "tip %.3g m -> %s\n",
+        res.steps, res.sim_time, res.wall_s, s.grain_steps_per_s,
+        Hasher::to_hex(res.state_hash).c_str(), ls_.tip, opt_.out_dir.c_str());
+  return res;
+}
+
+}  // namespace af::run

@@ -1,0 +1,120 @@
+#pragma once
+// The parts of run_scene (run_scene.cpp reads as the loop over them): the folder's claim, then
+// one session of a run, which owns the simulation, its outputs, checkpoints and watchdog.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "analysis/finger_analysis.hpp"
+#include "coupling/simulation.hpp"
+#include "coupling/watchdog.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
+#include "render/frame_series.hpp"
+#include "run/checkpoint_state.hpp"
+#include "run/metrics_row.hpp"
+#include "run/run_scene.hpp"
+#include "run/schedule.hpp"
+#include "run/summary.hpp"
+
+namespace af {
+class SignalGuard;
+}
+
+namespace af::run {
+
+// The run folder taken by this process: locked, checked, and on --resume its checkpoint read
+// and matched to the scene. Nothing is written before all of it has passed.
+struct RunClaim {
+  std::string scene_text;  // the resolved scene
+  std::uint64_t scene_hash = 0;
+  std::filesystem::path checkpoint_path;
+  LoadedCheckpoint checkpoint;        // on --resume
+  std::optional<RunFolderLock> lock;  // held to the end of the run
+};
+// Preflight (memory, frame layout), the output count, then the folder's rules under its lock.
+void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& claim);
+
+// One session of a run: from the start (or the checkpoint) to the end, a signal or a failure.
+class RunSession {
+ public:
+  // Builds the simulation (restored from the checkpoint on --resume), writes scene.toml and the
+  // metrics table so far, prepares frames and fields, and says what runs.
+  RunSession(const SceneDef& scene, const RunOptions& opt, const RunClaim& claim);
+
+  // Checks the starting state and makes the first output (not on a resume: it has it).
+  void start();
+  bool at_end() const { return sim_.steps() >= total_steps_; }
+  // Whether the run stopped by run.stop_after_tip_stall (checked at outputs, where Y_t is
+  // measured; a resumed run that had stalled ends at once).
+  bool stalled_at_output() const;
+  // One step, with the gas window cut at the next output, and the on_step hook.
+  void step();
+  bool output_due() const { return OutputTrigger::due(sim_.steps(), ls_.next_output); }
+  // The output of this step: watchdog, metrics row, frames, fields; the state is then the last
+  // good one.
+  void output();
+  // A checkpoint by simulated time or by wall time is due (each trigger moves on).
+  bool checkpoint_due();
+  // Watchdog, then checkpoint.bin.
+  void checkpoint_now();
+  // The run stopped on `sig` after its checkpoint: says so on stderr.
+  RunResult stopped_by(int sig);
+  void progress();
+  // The end: the final checkpoint and output, summary.json, the movies.
+  RunResult finish(bool stalled, const SignalGuard& signals);
+
+ private:
+  void resume_from_checkpoint();
+  void start_new_folder();
+  void prepare_frames_and_fields();
+  void print_intro() const;
+  double wall_now() const;
+  MetricsSample measure();
+  void write_output();      // metrics row, frames, fields; the next output planned
+  void write_output_now();  // the same with the grid's rho_s brought up to date first
+  void write_frames_and_fields();
+  void write_checkpoint_file(bool finished);
+  void check_health(bool remember = true);
+  void remember_good();
+  RunSummary summary(const RunResult& res, double run_wall) const;
+  template <class F>
+  void guarded(F&& write);
+  IoError stopped_error(const std::string& what) const;
+
+  const SceneDef& scene_;
+  const RunOptions& opt_;
+  const RunClaim& claim_;
+  const double wall0_;
+  Simulation sim_;
+  const SimulationInfo& info_;
+  const long total_steps_;
+  const OutputTrigger outputs_;
+  LoopState ls_ = initial_loop_state();
+  RunResult res_;
+  bool dump_ = false;
+  std::unique_ptr<render::FrameSeries> frames_;
+  analysis::FingerSpectrum spectrum_;
+  bool tty_ = false;
+  double last_progress_ = 0.0;
+  double wall_before_ = 0.0;  // earlier sessions
+  // Where the last good checkpoint is, for the messages.
+  bool have_checkpoint_ = false;
+  double ck_time_ = 0.0;
+  long ck_step_ = 0;
+  SimTimeCheckpointTrigger sim_checkpoints_;
+  WallClockCheckpointTrigger wall_checkpoints_;
+  // Watchdog (issue E): at every output time and before every checkpoint. The last state that
+  // passed is kept in memory; on a failure it is written as the checkpoint (unless a newer good
+  // checkpoint exists) and the run stops with the problem.
+  std::optional<Watchdog> watchdog_;
+  Simulation::State good_state_;
+  LoopState good_loop_;
+  long good_step_ = -1;
+  double run_wall0_ = 0.0;
+  long first_step_ = 0;
+};
+
+}  // namespace af::run

@@ -1,0 +1,32 @@
+#pragma once
+// RUN/summary.json: what a finished run reports (the keys are listed in the README's run-folder
+// section; scripts and `aerofrac tradeoff` read them by name).
+#include <cstdint>
+#include <string>
+
+#include "coupling/simulation.hpp"
+
+namespace af::run {
+
+struct RunSummary {
+  long steps = 0;
+  double sim_time = 0.0;
+  double wall_s = 0.0;       // all sessions
+  double step_wall_s = 0.0;  // this session's loop
+  double grain_steps_per_s = 0.0;
+  int threads = 0;
+  std::uint64_t state_hash = 0, gas_hash = 0;
+  double final_tip_y = 0.0;
+  long resumed_from_step = -1;
+  double wall_s_earlier_sessions = 0.0;
+  std::string stop_reason;          // "end_time" or "tip_stall"
+  double tip_last_grew_at_s = 0.0;  // run.stop_after_tip_stall's reference time
+  SimulationInfo info;
+  StepTimers timers;
+  double sleeping_skipped_fraction = 0.0;  // this session's grain-steps whose force sleeping kept
+};
+
+// The JSON text, "\n"-terminated.
+std::string summary_json(const RunSummary& s);
+
+}  // namespace af::run
