@@ -1,0 +1,74 @@
+// The metrics table: header and rows from one table of columns, and rows bitwise those of the
+// format string the run loop used before the table (the resume tests compare rows across runs).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "run/metrics_row.hpp"
+
+namespace af::run {
+namespace {
+
+long columns(const std::string& line) {
+  return std::count(line.begin(), line.end(), ',') + 1;
+}
+
+MetricsSample known_sample() {
+  MetricsSample s;
+  s.t = 1.25e-3, s.step = 4200, s.kinetic_energy = 3.14159265358979e-9;
+  s.max_overlap_rel = 0.0123456789, s.contacts_per_grain = 3.98765;  // 3.98764999... in binary
+  s.gas_mass = 1.234567890123456e-7, s.gas_mass_in = 2.5e-9, s.gas_mass_out = 1.0 / 3.0 * 1e-9;
+  s.mass_balance_rel = -1.5e-12, s.p_max = 101325.0 + 1e5, s.p_mean = 150000.123456789;
+  s.gas_substeps = 17, s.solver_iterations = 123456, s.solver_residual = 9.87654e-11;
+  s.tip_y = 0.0123456, s.k_mean = 1234.5678, s.finger_count = 2.5, s.finger_width = 1.234567e-3;
+  s.rebuilds = 99, s.wall_s = 12.3456;
+  return s;
+}
+
+TEST(MetricsRow, HeaderIsTheDocumentedColumnList) {
+  EXPECT_EQ(metrics_header(),
+            "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
+            "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
+            "solver_residual,tip_y,k_mean,finger_count,finger_width,rebuilds,wall_s\n");
+  EXPECT_EQ(columns(metrics_header()), 20);
+  EXPECT_EQ(metrics_columns().size(), 20u);
+}
+
+TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
+  const std::string row = metrics_row(known_sample());
+  EXPECT_EQ(columns(row), columns(metrics_header()));
+  ASSERT_EQ(row.back(), '\n');
+  EXPECT_EQ(row,
+            "0.00125,4200,3.14159265e-09,0.0123457,3.9876,1.23456789012e-07,2.5e-09,"
+            "3.33333333e-10,-1.500e-12,201325,150000.123,17,123456,9.877e-11,0.0123456,1234.57,"
+            "2.5,0.001235,99,12.346\n");
+}
+
+TEST(MetricsRow, RowIsBitwiseTheFormatStringOfTheOldRunLoop) {
+  MetricsSample s = known_sample();
+  for (int i = 0; i < 50; ++i) {
+    s.t *= 1.37, s.kinetic_energy *= -0.71, s.p_mean += 1e3 / 7.0, s.finger_width /= 3.0;
+    s.step += 97, s.rebuilds += 3, s.wall_s += 0.0105;
+    const std::string old = fmt::format(
+        "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
+        "{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
+        s.t, s.step, s.kinetic_energy, s.max_overlap_rel, s.contacts_per_grain, s.gas_mass,
+        s.gas_mass_in, s.gas_mass_out, s.mass_balance_rel, s.p_max, s.p_mean, s.gas_substeps,
+        s.solver_iterations, s.solver_residual, s.tip_y, s.k_mean, s.finger_count, s.finger_width,
+        s.rebuilds, s.wall_s);
+    ASSERT_EQ(metrics_row(s), old) << i;
+  }
+}
+
+TEST(MetricsRow, EveryColumnHasANameAUnitAndAFormat) {
+  for (const MetricsColumn& c : metrics_columns()) {
+    EXPECT_NE(std::string(c.name), "");
+    EXPECT_NE(std::string(c.unit), "") << c.name;
+    EXPECT_EQ(std::string(c.format).front(), '{') << c.name;
+  }
+}
+
+}  // namespace
+}  // namespace af::run

@@ -1,0 +1,83 @@
+// run_scene on the tiny scene of the exactness guard: the on_step hook (the watchdog test's way
+// of making a run unstable), and the folder it writes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "coupling/watchdog.hpp"
+#include "io/checkpoint.hpp"
+#include "run/metrics_row.hpp"
+#include "run/run_scene.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::run {
+namespace {
+namespace fs = std::filesystem;
+
+SceneDef tiny_scene() {
+  return load_scene(std::nullopt,
+                    {"cell.width=0.004", "cell.length=0.004", "run.end_time=1e-4",
+                     "run.output_interval=1e-4", "render.enabled=false", "render.movie=false"});
+}
+
+RunOptions options(const std::string& name) {
+  RunOptions opt;
+  opt.out_dir = fs::path(testing::TempDir()) / ("af-run-" + std::to_string(::getpid()) + name);
+  fs::remove_all(opt.out_dir);
+  opt.threads = 1, opt.quiet = true, opt.progress = false;
+  return opt;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(RunScene, OnStepSeesEveryStepAndTheRunKeepsItsGoldenHash) {
+  RunOptions opt = options("-hook");
+  std::vector<long> seen;
+  opt.on_step = [&](Simulation& sim) { seen.push_back(sim.steps()); };
+  const RunResult r = run_scene(tiny_scene(), opt);
+  ASSERT_GT(r.steps, 2);
+  ASSERT_EQ(seen.size(), static_cast<std::size_t>(r.steps));
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<long>(i) + 1);
+  // The exactness guard's scene and hash (frames off: they do not touch the physics).
+  EXPECT_EQ(r.state_hash, 0x1a0599ea4f436f51ULL);
+  EXPECT_EQ(r.stop_reason, "end_time");
+  const std::string metrics = read(opt.out_dir / "metrics.csv");
+  EXPECT_EQ(metrics.rfind(metrics_header(), 0), 0u);
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 2);  // header, t = 0 and 1e-4
+  EXPECT_NE(read(opt.out_dir / "summary.json").find("\"state_hash\": \"1a0599ea4f436f51\""),
+            std::string::npos);
+  EXPECT_TRUE(read_checkpoint(opt.out_dir / "checkpoint.bin").header.finished);
+  fs::remove_all(opt.out_dir);
+}
+
+TEST(RunScene, ANanFromTheHookStopsTheRunWithTheLastGoodStateAsCheckpoint) {
+  RunOptions opt = options("-nan");
+  long nan_step = 0;
+  opt.on_step = [&](Simulation& sim) {
+    if (nan_step == 0) nan_step = sim.steps() + 5;  // five steps in
+    if (sim.steps() == nan_step) sim.grains().store().vx[0] = NAN;
+  };
+  try {
+    (void)run_scene(tiny_scene(), opt);
+    ADD_FAILURE() << "the run went on with a NaN";
+  } catch (const WatchdogError& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable at t = "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is kept in"), std::string::npos) << e.what();
+  }
+  const CheckpointHeader h = read_checkpoint(opt.out_dir / "checkpoint.bin").header;
+  EXPECT_LT(h.step, nan_step);
+  EXPECT_FALSE(h.finished);
+  fs::remove_all(opt.out_dir);
+}
+
+}  // namespace
+}  // namespace af::run
