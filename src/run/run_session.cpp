@@ -70,7 +70,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
       wall0_(omp_get_wtime()),
       sim_(scene, opt.resume ? 0.0 : opt.perturb),
       info_(sim_.info()),
-      total_steps_(end_step(scene.run.end_time, info_.dt)),
+      end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
       spectrum_(info_.nx),
       sim_checkpoints_(0.0, info_.dt, 0),
@@ -93,7 +93,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
 void RunSession::resume_from_checkpoint() {
   const CheckpointHeader& head = claim_.checkpoint.header;
   const std::string name = claim_.checkpoint_path.string();
-  if (head.step > total_steps_)
+  if (head.step > end_.step())
     throw SceneError("run.end_time = " + fmt_t(scene_.run.end_time) +
                      " ends before the checkpoint (t = " + fmt_t(head.time) + ", step " +
                      std::to_string(head.step) + "): on --resume run.end_time may only grow");
@@ -147,7 +147,7 @@ void RunSession::print_intro() const {
       info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx);
   if (opt_.resume)
     std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
-                opt_.out_dir.c_str(), sim_.time(), sim_.steps(), total_steps_, ls_.output_index);
+                opt_.out_dir.c_str(), sim_.time(), sim_.steps(), end_.step(), ls_.output_index);
   std::fflush(stdout);
 }
 
@@ -202,10 +202,7 @@ bool RunSession::stalled_at_output() const {
 }
 
 void RunSession::step() {
-  // Gas windows end at outputs, not at the end: an end off the output grid with
-  // gas.update_interval > 1 leaves the gas up to that many steps ahead in its last row, so that
-  // extending run.end_time continues bit for bit as a longer run would.
-  sim_.set_gas_sync_step(ls_.next_output);
+  sim_.set_gas_sync_step(gas_sync_step(ls_.next_output));
   sim_.step();
   if (opt_.on_step) opt_.on_step(sim_);
 }
@@ -352,7 +349,7 @@ RunResult RunSession::stopped_by(int sig) {
   std::fprintf(stderr,
                "aerofrac: %s: stopped at t = %.6g s (step %ld of %ld); checkpoint written to %s; "
                "continue with `aerofrac run --resume %s`\n",
-               signal_name(sig), sim_.time(), sim_.steps(), total_steps_,
+               signal_name(sig), sim_.time(), sim_.steps(), end_.step(),
                claim_.checkpoint_path.c_str(), opt_.out_dir.c_str());
   RunResult res = res_;
   res.stop_signal = sig;
@@ -370,10 +367,10 @@ void RunSession::progress() {
   if (now - last_progress_ <= 0.5) return;
   last_progress_ = now;
   const double frac =
-      static_cast<double>(sim_.steps() - first_step_) / std::max(1L, total_steps_ - first_step_);
+      static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
   const double eta = (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9);
   std::fprintf(stderr, "\r  t = %.4g s  step %ld/%ld  %5.1f%%  ETA %.0f s   ", sim_.time(),
-               sim_.steps(), total_steps_, 100.0 * static_cast<double>(sim_.steps()) / total_steps_,
+               sim_.steps(), end_.step(), 100.0 * static_cast<double>(sim_.steps()) / end_.step(),
                eta);
 }
 

@@ -46,7 +46,7 @@ class RunSession {
 
   // Checks the starting state and makes the first output (not on a resume: it has it).
   void start();
-  bool at_end() const { return sim_.steps() >= total_steps_; }
+  bool at_end() const { return end_.reached(sim_.steps()); }
   // Whether the run stopped by run.stop_after_tip_stall (checked at outputs, where Y_t is
   // measured; a resumed run that had stalled ends at once).
   bool stalled_at_output() const;
@@ -90,7 +90,7 @@ class RunSession {
   const double wall0_;
   Simulation sim_;
   const SimulationInfo& info_;
-  const long total_steps_;
+  const EndTrigger end_;
   const OutputTrigger outputs_;
   LoopState ls_ = initial_loop_state();
   RunResult res_;

@@ -10,9 +10,26 @@ namespace af::run {
 // The last step of a run to `end_time`: lround(end_time / dt), at least 1.
 long end_step(double end_time, double dt);
 
+// The run's end (run.end_time): the loop runs while it is not reached.
+class EndTrigger {
+ public:
+  EndTrigger(double end_time, double dt) : step_(end_step(end_time, dt)) {}
+  long step() const { return step_; }
+  bool reached(long step) const { return step >= step_; }
+
+ private:
+  long step_;
+};
+
+// The step the current gas window must end at: the next output's, never cut at the end. An end
+// off the output grid with gas.update_interval > 1 leaves the gas up to that many steps ahead
+// in its last row, so that extending run.end_time continues bit for bit as a longer run would.
+inline long gas_sync_step(long next_output_step) {
+  return next_output_step;
+}
+
 // Output times (metrics row, frames, fields): output k at step lround(k * interval / dt),
-// k = 0, 1, ... The gas window also ends at the next output (set_gas_sync_step), so that
-// extending run.end_time continues bit for bit as a longer run would.
+// k = 0, 1, ...
 class OutputTrigger {
  public:
   OutputTrigger(double interval, double dt) : interval_steps_(interval / dt) {}

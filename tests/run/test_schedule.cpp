@@ -19,12 +19,12 @@ long brute_force_next(double interval_steps, long step) {
 // after a step, and the end's own output when the end is not an output time.
 std::vector<long> output_steps(double interval, double dt, double end_time) {
   const OutputTrigger out(interval, dt);
-  const long end = end_step(end_time, dt);
+  const EndTrigger end(end_time, dt);
   std::vector<long> steps = {0};
   long index = 1, next = out.step_of(1);
-  for (long s = 1; s <= end; ++s)
+  for (long s = 1; !end.reached(s - 1); ++s)
     if (OutputTrigger::due(s, next)) steps.push_back(s), next = out.step_of(++index);
-  if (steps.back() != end) steps.push_back(end);
+  if (steps.back() != end.step()) steps.push_back(end.step());
   return steps;
 }
 
@@ -34,6 +34,16 @@ TEST(Schedule, EndStepRoundsToTheNearestStepAndIsAtLeastOne) {
   EXPECT_EQ(end_step(1e-9, 1e-6), 1);
   EXPECT_EQ(end_step(2.4e-6, 1e-6), 2);
   EXPECT_EQ(end_step(2.6e-6, 1e-6), 3);
+}
+
+TEST(Schedule, TheEndIsReachedAtItsStepAndTheGasWindowIsNotCutThere) {
+  const EndTrigger end(2.5e-4, 1e-6);
+  EXPECT_EQ(end.step(), 250);
+  EXPECT_FALSE(end.reached(249));
+  EXPECT_TRUE(end.reached(250));
+  // The next output (step 300) ends the gas window even though the run ends at 250.
+  const OutputTrigger out(1e-4, 1e-6);
+  EXPECT_EQ(gas_sync_step(out.step_of(3)), 300);
 }
 
 TEST(Schedule, AnOutputAtKTimesTheIntervalWithinRoundingLandsOnKTimesItsSteps) {
