@@ -60,6 +60,7 @@ add_subdirectory(src/io)
 if(NOT AEROFRAC_LIBS_ONLY)
   add_subdirectory(src/render)
   add_subdirectory(src/analysis)
+  add_subdirectory(src/run)
   add_subdirectory(src/app)
 endif()
 
