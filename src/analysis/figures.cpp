@@ -1,9 +1,6 @@
 #include "analysis/figures.hpp"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -38,17 +35,6 @@ bool write_atomic(const fs::path& path, const std::string& text, std::ostream& l
     return false;
   }
   return true;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
 }
 
 std::string json_string(std::string_view s) {
@@ -213,31 +199,11 @@ SeedStats seed_stats(const PressureGroup& g, Metric m) {
   return s;
 }
 
-std::string find_program(const std::string& name) {
-  if (name.empty()) return {};
-  if (name.find('/') != std::string::npos)
-    return ::access(name.c_str(), X_OK) == 0 ? name : std::string();
-  const char* path = std::getenv("PATH");
-  std::string p = path ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  for (;;) {
-    std::size_t colon = p.find(':', start);
-    std::string dir = p.substr(start, colon - start);
-    if (dir.empty()) dir = ".";
-    std::string cand = dir + "/" + name;
-    std::error_code ec;
-    if (fs::is_regular_file(cand, ec) && ::access(cand.c_str(), X_OK) == 0) return cand;
-    if (colon == std::string::npos) break;
-    start = colon + 1;
-  }
-  return {};
-}
-
 namespace {
 
 // Draws `script` in `dir` into `png` through a temporary file. False, with a message, on failure.
-bool run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& script,
-                 const std::string& png, std::ostream& log) {
+bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& script,
+          const std::string& png, std::ostream& log) {
   const fs::path final_png = dir / png;
   const std::string tmp = temp_path(final_png).filename().string();
   std::error_code ec;
@@ -250,13 +216,11 @@ bool run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::str
     log << "aerofrac figures: " << e.what() << "\n";
     return false;
   }
-  const std::string cmd = "cd " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) +
-                          " -e " + shell_quote("outfile='" + tmp + "'") + " " + shell_quote(script);
   log.flush();
-  int status = std::system(cmd.c_str());
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (status "
-        << status << ")\n";
+  const int status = run_gnuplot(gnuplot, dir, {"-e", "outfile='" + tmp + "'", script});
+  if (status != 0) {
+    log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (exit " << status
+        << ")\n";
     fs::remove(tmp_path, ec);
     return false;
   }
@@ -280,19 +244,12 @@ struct PlotOutcome {
   bool plot_failed = false;
 };
 
-PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>& groups,
-                           const BetaFit& beta, const FiguresOptions& opt,
-                           const std::string& gnuplot, std::ostream& log) {
-  PlotOutcome o;
-  o.record.id = lp.id;
-  o.record.png = lp.stem + ".png";
-  o.record.csv = lp.stem + ".csv";
-  o.record.script = lp.stem + ".gp";
-  o.record.note = lp.note;
-
+// A line figure's CSV: one block of rows per P_I with data; *labels gets the key of each block.
+std::string plot_csv(const LinePlot& lp, const std::vector<PressureGroup>& groups,
+                     std::vector<std::string>* labels_out) {
+  std::vector<std::string>& labels = *labels_out;
   std::string csv =
       fmt::format("group,P_I_Pa,t_ms,{0}_mean,{0}_min,{0}_max,{0}_std,seeds\n", lp.column);
-  std::vector<std::string> labels;
   for (const PressureGroup& g : groups) {
     if (!(lp.scale(g.injection_pressure) > 0.0 && std::isfinite(lp.scale(g.injection_pressure))))
       continue;
@@ -308,7 +265,12 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>&
     if (s.seeds > 1) label += fmt::format(" ({} seeds)", s.seeds);
     labels.push_back(label);
   }
+  return csv;
+}
 
+// A line figure's gnuplot script, drawing its CSV into `outfile` (default STEM.png).
+std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labels,
+                        const BetaFit& beta) {
   std::string gp;
   gp += fmt::format(
       "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
@@ -353,7 +315,21 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>&
         "       with lines lw 2 lc g+1 title label[g+1] noenhanced\n",
         lp.stem);
   }
+  return gp;
+}
 
+PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>& groups,
+                           const BetaFit& beta, const FiguresOptions& opt,
+                           const std::string& gnuplot, std::ostream& log) {
+  PlotOutcome o;
+  o.record.id = lp.id;
+  o.record.png = lp.stem + ".png";
+  o.record.csv = lp.stem + ".csv";
+  o.record.script = lp.stem + ".gp";
+  o.record.note = lp.note;
+  std::vector<std::string> labels;
+  const std::string csv = plot_csv(lp, groups, &labels);
+  const std::string gp = plot_script(lp, labels, beta);
   const fs::path dir = opt.out_dir;
   if (!write_atomic(dir / o.record.csv, csv, log) ||
       !write_atomic(dir / o.record.script, gp, log)) {
@@ -375,7 +351,7 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>&
                     ": run `gnuplot " + o.record.script + "` in this folder";
     return o;
   }
-  if (!run_gnuplot(gnuplot, dir, o.record.script, o.record.png, log)) {
+  if (!draw(gnuplot, dir, o.record.script, o.record.png, log)) {
     o.plot_failed = true;
     o.record.note = "gnuplot failed: " + lp.note;
     return o;
@@ -386,21 +362,15 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>&
 
 }  // namespace
 
-FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
-                            std::ostream& log) {
-  FiguresResult res;
-  std::error_code ec;
-  fs::create_directories(opt.out_dir, ec);
-  if (ec || !fs::is_directory(opt.out_dir)) {
-    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
-    res.exit_code = 1;
-    return res;
-  }
+namespace {
+
+// The warnings of the runs themselves, and of the groups: a seed given twice, a seed that ends
+// before the others of its P_I.
+std::vector<std::string> group_warnings(const std::vector<RunData>& runs,
+                                        const std::vector<PressureGroup>& groups) {
   std::vector<std::string> warnings;
   for (const RunData& r : runs)
     for (const std::string& w : r.warnings) warnings.push_back(w);
-
-  std::vector<PressureGroup> groups = group_by_pressure(runs);
   for (const PressureGroup& g : groups) {
     for (std::size_t i = 1; i < g.runs.size(); ++i)
       if (g.runs[i]->seed == g.runs[i - 1]->seed)
@@ -418,24 +388,12 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
             r->dir.string(), r->t.back(), pressure_label(g.injection_pressure)));
   }
 
-  std::vector<TipCurve> curves;
-  for (const RunData& r : runs)
-    curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
-  res.beta = fit_beta_early(curves, opt.window);
-  if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
-  for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
+  return warnings;
+}
 
-  std::string gnuplot = find_program(opt.gnuplot);
-  if (gnuplot.empty()) {
-    log << "aerofrac figures: "
-        << (opt.gnuplot.empty() ? std::string("drawing turned off")
-                                : "gnuplot not found (looked for '" + opt.gnuplot +
-                                      "'; on Debian: sudo apt-get install gnuplot-nox)")
-        << ": writing the CSVs and gnuplot scripts only; draw later with `gnuplot FILE.gp` in "
-        << opt.out_dir.string() << "\n";
-  }
-
-  const std::vector<LinePlot> plots = {
+// The three line figures: what each shows and how.
+std::vector<LinePlot> line_plots() {
+  return {
       {"fig4", "fig4_tip", "Most advanced finger tip", "Y_t (cm)", "tip_cm", Metric::tip_y,
        [](double) { return 100.0; }, true,
        "Y_t(t), the most advanced finger tip, for each P_I (mean over seeds, min-max band)"},
@@ -449,21 +407,10 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
        "without fingers (k_mean = 0) left out",
        "top right"},
   };
-  bool write_failed = false, plot_failed = false;
-  for (const LinePlot& lp : plots) {
-    PlotOutcome o = make_line_plot(lp, groups, res.beta, opt, gnuplot, log);
-    write_failed = write_failed || o.write_failed;
-    plot_failed = plot_failed || o.plot_failed;
-    res.figures.push_back(std::move(o.record));
-  }
-  std::vector<FigureRecord> all = opt.extra;
-  all.insert(all.end(), res.figures.begin(), res.figures.end());
-  std::sort(all.begin(), all.end(),
-            [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
+}
 
-  // figures.json
-  const BetaFit& b = res.beta;
-  const EarlyWindow& w = opt.window;
+// figures.json's "beta_fit" object: the fit, its method and its window.
+std::string beta_json(const BetaFit& b, const EarlyWindow& w) {
   std::string j = "{\n";
   j += "  \"beta_fit\": {\n";
   j += fmt::format("    \"ok\": {},\n", b.ok ? "true" : "false");
@@ -512,6 +459,12 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   j += b.times.empty() ? "]\n" : "\n    ]\n";
   j += "  },\n";
 
+  return j;
+}
+
+// figures.json's "pressures" list: per P_I, its seeds and the final tip over them.
+std::string pressures_json(const std::vector<PressureGroup>& groups) {
+  std::string j;
   j += "  \"pressures\": [";
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const PressureGroup& g = groups[gi];
@@ -532,6 +485,12 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   }
   j += groups.empty() ? "],\n" : "\n  ],\n";
 
+  return j;
+}
+
+// figures.json's "runs" list: per run folder, its scene and final values.
+std::string runs_json(const std::vector<RunData>& runs) {
+  std::string j;
   j += "  \"runs\": [";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunData& r = runs[i];
@@ -548,6 +507,13 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   }
   j += runs.empty() ? "],\n" : "\n  ],\n";
 
+  return j;
+}
+
+// figures.json's "figures" and "warnings" lists and its closing brace.
+std::string figure_list_json(const std::vector<FigureRecord>& all,
+                             const std::vector<std::string>& warnings) {
+  std::string j;
   j += "  \"figures\": [";
   for (std::size_t i = 0; i < all.size(); ++i) {
     const FigureRecord& f = all[i];
@@ -565,6 +531,55 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
     j += (i ? ",\n    " : "\n    ") + json_string(warnings[i]);
   j += warnings.empty() ? "]\n" : "\n  ]\n";
   j += "}\n";
+  return j;
+}
+
+}  // namespace
+
+FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
+                            std::ostream& log) {
+  FiguresResult res;
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec || !fs::is_directory(opt.out_dir)) {
+    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
+    res.exit_code = 1;
+    return res;
+  }
+  const std::vector<PressureGroup> groups = group_by_pressure(runs);
+  std::vector<std::string> warnings = group_warnings(runs, groups);
+  std::vector<TipCurve> curves;
+  for (const RunData& r : runs)
+    curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
+  res.beta = fit_beta_early(curves, opt.window);
+  if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
+  for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
+
+  std::string gnuplot = find_program(opt.gnuplot);
+  if (gnuplot.empty()) {
+    log << "aerofrac figures: "
+        << (opt.gnuplot.empty() ? std::string("drawing turned off")
+                                : "gnuplot not found (looked for '" + opt.gnuplot +
+                                      "'; on Debian: sudo apt-get install gnuplot-nox)")
+        << ": writing the CSVs and gnuplot scripts only; draw later with `gnuplot FILE.gp` in "
+        << opt.out_dir.string() << "\n";
+  }
+
+  bool write_failed = false, plot_failed = false;
+  for (const LinePlot& lp : line_plots()) {
+    PlotOutcome o = make_line_plot(lp, groups, res.beta, opt, gnuplot, log);
+    write_failed = write_failed || o.write_failed;
+    plot_failed = plot_failed || o.plot_failed;
+    res.figures.push_back(std::move(o.record));
+  }
+  std::vector<FigureRecord> all = opt.extra;
+  all.insert(all.end(), res.figures.begin(), res.figures.end());
+  std::sort(all.begin(), all.end(),
+            [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
+
+  const BetaFit& b = res.beta;
+  const std::string j = beta_json(b, opt.window) + pressures_json(groups) + runs_json(runs) +
+                        figure_list_json(all, warnings);
   if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
 
   if (b.ok)

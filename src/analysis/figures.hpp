@@ -1,11 +1,12 @@
 #pragma once
-// analysis/ may include core/ and its own headers only.
+// analysis/ may include core/, io/ and its own headers only.
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "analysis/gnuplot.hpp"
 #include "analysis/power_law_fit.hpp"
 #include "analysis/run_data.hpp"
 
@@ -66,9 +67,5 @@ struct FiguresResult {
 // temporary name first and is renamed. Messages go to `log`.
 FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
                             std::ostream& log);
-
-// Absolute path of an executable: `name` itself when it holds a '/', else the first match in
-// PATH. Empty when not found.
-std::string find_program(const std::string& name);
 
 }  // namespace af::analysis

@@ -90,6 +90,7 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
     return -1;
   };
   const int ct = column("t"), cy = column("tip_y"), ck = column("k_mean");
+  const int cb = column("mass_balance_rel");  // optional
   for (auto [c, name] : {std::pair{ct, "t"}, {cy, "tip_y"}, {ck, "k_mean"}})
     if (c < 0)
       return fail(error,
@@ -107,14 +108,17 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
       return fail(error, where + ": " + std::to_string(f.size()) + " fields, the header has " +
                              std::to_string(header.size()));
     }
-    double t, y, k;
+    double t, y, k, b = 0.0;
     if (!parse_double(f[ct], &t) || !parse_double(f[cy], &y) || !parse_double(f[ck], &k))
       return fail(error, where + ": t, tip_y or k_mean is not a number");
+    if (cb >= 0 && !parse_double(f[cb], &b))
+      return fail(error, where + ": mass_balance_rel is not a number");
     if (!run.t.empty() && !(t > run.t.back()))
       return fail(error, where + ": t = " + f[ct] + " does not increase");
     run.t.push_back(t);
     run.tip_y.push_back(y);
     run.k_mean.push_back(k);
+    if (cb >= 0) run.mass_balance.push_back(b);
   }
   if (run.t.empty()) return fail(error, file.string() + ": no data rows below the header");
   return true;

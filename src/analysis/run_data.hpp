@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ may include core/ and its own headers only.
+// analysis/ may include core/, io/ and its own headers only.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -12,13 +12,14 @@ namespace af::analysis {
 // RUN/scene.toml, the resolved scene, and RUN/metrics.csv, one row per output time.
 struct RunData {
   std::filesystem::path dir;
-  double injection_pressure = 0.0;  // Pa, gas.injection_pressure (required)
-  std::uint64_t seed = 0;           // run.seed (0 when the scene has none)
-  double length = 0.0;              // m, cell.length; 0 when the scene has none
-  double width = 0.0;               // m, cell.width; 0 when the scene has none
-  std::vector<double> t;            // s
-  std::vector<double> tip_y;        // m
-  std::vector<double> k_mean;       // rad/m; 0 where there were no fingers
+  double injection_pressure = 0.0;   // Pa, gas.injection_pressure (required)
+  std::uint64_t seed = 0;            // run.seed (0 when the scene has none)
+  double length = 0.0;               // m, cell.length; 0 when the scene has none
+  double width = 0.0;                // m, cell.width; 0 when the scene has none
+  std::vector<double> t;             // s
+  std::vector<double> tip_y;         // m
+  std::vector<double> k_mean;        // rad/m; 0 where there were no fingers
+  std::vector<double> mass_balance;  // mass_balance_rel, when the file has that column
   std::vector<std::string> warnings;
 };
 

@@ -3,34 +3,18 @@
 // another or N at a time into DIR/<scene>-s<seed>/, resumable, then the paper's figures of all
 // runs into DIR/figures/.
 //
-// A sweep file (TOML, every key optional; paths relative to the sweep file):
-//   scenes = ["../paper/PI50kPa.toml", ...]  # default: the six of configs/paper/
-//   cell = 0.025                # m, cell.width and cell.length (or width = ..., length = ...)
-//   end_time = 0.0025           # s, run.end_time
-//   output_interval = 1.25e-4   # s, run.output_interval
-//   seeds = 3                   # seeds 1, 2, 3 (or a list: seeds = [1, 7]); run.seed
-//   set = ["render.movie=false"]  # any scene key, as with `aerofrac run --set`
-//   [figures]                   # passed to `aerofrac figures`
-//   montage_times = [5e-4, 1e-3]   fit_t_min = 0.0   fit_t_max = 0.01   fit_y_max = 0.8
-//   fit_stall = 0.9
-//
-// Resuming. A run folder with summary.json whose scene.toml resolves to the scene the sweep would
-// run is finished and left alone. One without summary.json (the sweep was stopped during that
-// run) continues from its checkpoint.bin (run --resume); without a checkpoint its files are
-// removed and it is run again; with one that cannot be read the sweep refuses (exit 2) unless
-// --restart says to start it over. A finished run whose end time the sweep has since raised
-// continues from its end checkpoint. A folder with another scene (the sweep file changed) is
-// cleared and run again. Clearing removes only the files a run writes (is_run_file); a folder
-// holding anything else is refused up front. Each run folder is locked (RUN/.lock) by its run
-// from before it is cleared to the end. Each run is a child process (fork) calling run_scene, so
-// one run's crash does not end the sweep; SIGINT/SIGTERM to the sweep stop every running run at a
+// The sweep file's format (sweep/sweep_file.hpp), its plan of runs (sweep/sweep_plan.hpp) and
+// what each run folder's state means (sweep/run_state.hpp) are library code; this file parses
+// the command line and launches the runs. Each run folder is locked (RUN/.lock) by its run from
+// before it is cleared to the end. Each run is a child process (fork) calling run_scene, so one
+// run's crash does not end the sweep; SIGINT/SIGTERM to the sweep stop every running run at a
 // checkpoint.
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
-#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -41,10 +25,10 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -52,390 +36,76 @@
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
+#include "figures/make_figures.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
+#include "sweep/run_state.hpp"
+#include "sweep/sweep_file.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace af::app {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// A bad sweep file: the message names the file, line and key. Exit code 2.
-class SweepError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// One scene-key override and the sweep-file line it came from.
-struct Override {
-  std::string assignment;  // key=value, as for --set
-  std::string at;          // file:line
-  std::string sweep_key;   // the sweep key that made it
-};
-
-struct SweepDef {
-  fs::path file;
-  struct SceneRef {
-    fs::path path;
-    std::string at;
-  };
-  std::vector<SceneRef> scenes;
-  std::vector<Override> overrides;       // cell, width, length, end_time, output_interval, set
-  std::vector<std::uint64_t> seeds;      // empty: each scene's own run.seed
-  std::vector<std::string> figure_args;  // options of `aerofrac figures`
-};
-
-struct PlannedRun {
-  std::string name;  // folder name: <scene stem>-s<seed>
-  fs::path scene_file;
-  SceneDef scene;
-  std::string scene_text;  // resolved_scene_toml(scene)
-  fs::path dir;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string at_line(const fs::path& file, const toml::node& n) {
-  return file.string() + ":" + std::to_string(n.source().begin.line);
-}
-
-[[noreturn]] void bad(const std::string& at, const std::string& key, const std::string& what) {
-  throw SweepError(at + ": key '" + key + "': " + what);
-}
-
-// Shortest text that reads back to the same double (TOML and the scene parser take it).
-std::string number_text(double v) {
-  return fmt::format("{}", v);
-}
-
-double number_of(const fs::path& file, const std::string& key, const toml::node& n) {
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  if (auto f = n.as_floating_point()) return f->get();
-  bad(at_line(file, n), key, "wrong type, expected a number");
-}
-
-// The default scene list: the six paper scenes. Sweep files live in configs/sweeps/, so
-// ../paper/ beside the sweep file first, then configs/paper/ below the working folder.
-std::vector<fs::path> default_scenes(const fs::path& sweep_file, const std::string& at) {
-  const fs::path candidates[] = {sweep_file.parent_path() / ".." / "paper",
-                                 fs::path("configs/paper")};
-  for (const fs::path& dir : candidates) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
-    std::vector<fs::path> found;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().extension() == ".toml") found.push_back(e.path().lexically_normal());
-    std::sort(found.begin(), found.end());
-    if (!found.empty()) return found;
-  }
-  throw SweepError(at +
-                   ": key 'scenes' not given and no default scenes found (looked for *.toml in " +
-                   candidates[0].lexically_normal().string() + " and " + candidates[1].string() +
-                   "); list them: scenes = [\"PI50kPa.toml\", ...]");
-}
-
-const char* const kSweepKeys =
-    "scenes, cell, width, length, end_time, output_interval, seeds, set, [figures]";
-
-SweepDef parse_sweep(const fs::path& file) {
-  SweepDef def;
-  def.file = file;
-  std::error_code ec;
-  // The scene files' rules: a readable regular file (a folder, a device, a FIFO are refused
-  // without blocking) of at most 1 MiB.
-  std::string text;
-  try {
-    text = read_scene_file(file, "sweep");
-  } catch (const SceneError& e) {
-    throw SweepError(e.what());
-  }
-  toml::table root;
-  try {
-    root = toml::parse(text, file.string());
-  } catch (const toml::parse_error& e) {
-    throw SweepError(file.string() + ":" + std::to_string(e.source().begin.line) +
-                     ": malformed TOML: " + std::string(e.description()));
-  }
-  const fs::path base = file.parent_path();
-  const std::string file_at = file.string() + ":1";
-  bool cell = false;
-  std::string cell_at;
-  std::set<std::string> dedicated;  // scene keys set by the dedicated sweep keys
-  auto add_number = [&](const std::string& key, const toml::node& n, const std::string& scene_key) {
-    const double v = number_of(file, key, n);
-    def.overrides.push_back({scene_key + "=" + number_text(v), at_line(file, n), key});
-    dedicated.insert(scene_key);
-  };
-  std::vector<std::pair<std::string, const toml::node*>> sets;
-  for (const auto& [k, node] : root) {
-    const std::string key(k.str());
-    const std::string at = at_line(file, node);
-    if (key == "scenes") {
-      const auto* arr = node.as_array();
-      if (!arr)
-        bad(at, key,
-            "wrong type, expected a list of scene files, e.g. [\"../paper/PI50kPa.toml\"]");
-      if (arr->empty()) bad(at, key, "the list is empty");
-      for (const auto& e : *arr) {
-        const auto* s = e.as_string();
-        if (!s) bad(at_line(file, e), key, "wrong type, expected a scene file name (a string)");
-        fs::path p(s->get());
-        if (p.is_relative()) p = base / p;
-        p = p.lexically_normal();
-        if (!fs::is_regular_file(p, ec))
-          bad(at_line(file, e), key, "cannot open the scene file " + p.string());
-        def.scenes.push_back({p, at_line(file, e)});
-      }
-    } else if (key == "cell") {
-      add_number(key, node, "cell.width");
-      add_number(key, node, "cell.length");
-      cell = true;
-      cell_at = at;
-    } else if (key == "width") {
-      add_number(key, node, "cell.width");
-    } else if (key == "length") {
-      add_number(key, node, "cell.length");
-    } else if (key == "end_time") {
-      add_number(key, node, "run.end_time");
-    } else if (key == "output_interval") {
-      add_number(key, node, "run.output_interval");
-    } else if (key == "seeds") {
-      if (auto i = node.as_integer()) {
-        if (i->get() < 1 || i->get() > 10000)
-          bad(at, key, "a seed count must be in [1, 10000] (or give a list: seeds = [1, 7])");
-        for (std::int64_t s = 1; s <= i->get(); ++s)
-          def.seeds.push_back(static_cast<std::uint64_t>(s));
-      } else if (const auto* arr = node.as_array()) {
-        if (arr->empty()) bad(at, key, "the list is empty");
-        for (const auto& e : *arr) {
-          auto s = e.as_integer();
-          if (!s || s->get() < 0)
-            bad(at_line(file, e), key, "wrong type, expected non-negative integers");
-          const auto v = static_cast<std::uint64_t>(s->get());
-          if (std::find(def.seeds.begin(), def.seeds.end(), v) != def.seeds.end())
-            bad(at_line(file, e), key, "seed " + std::to_string(v) + " is listed twice");
-          def.seeds.push_back(v);
-        }
-      } else {
-        bad(at, key,
-            "wrong type, expected a seed count (seeds = 3: seeds 1, 2, 3) or a list of seeds");
-      }
-      dedicated.insert("run.seed");
-    } else if (key == "set") {
-      const auto* arr = node.as_array();
-      if (!arr)
-        bad(at, key,
-            "wrong type, expected a list of \"key=value\" strings, e.g. [\"render.movie=false\"]");
-      for (const auto& e : *arr) {
-        if (!e.as_string())
-          bad(at_line(file, e), key, "wrong type, expected a \"key=value\" string");
-        sets.emplace_back(e.as_string()->get(), &e);
-      }
-    } else if (key == "figures") {
-      const auto* t = node.as_table();
-      if (!t) bad(at, key, "expected a table [figures]");
-      for (const auto& [fk, fnode] : *t) {
-        const std::string name(fk.str());
-        const std::string full = "figures." + name;
-        if (name == "montage_times") {
-          const auto* arr = fnode.as_array();
-          if (!arr || arr->empty())
-            bad(at_line(file, fnode), full, "expected a list of times in s");
-          std::string list;
-          for (const auto& e : *arr) {
-            const double v = number_of(file, full, e);
-            if (!(v > 0)) bad(at_line(file, e), full, "times must be positive (s)");
-            list += (list.empty() ? "" : ",") + number_text(v);
-          }
-          def.figure_args.insert(def.figure_args.end(), {"--montage-times", list});
-        } else if (name == "fit_t_min" || name == "fit_t_max" || name == "fit_y_max" ||
-                   name == "fit_stall") {
-          const double v = number_of(file, full, fnode);
-          if (v < 0) bad(at_line(file, fnode), full, "must not be negative");
-          std::string opt = "--" + name;
-          std::replace(opt.begin(), opt.end(), '_', '-');
-          def.figure_args.insert(def.figure_args.end(), {opt, number_text(v)});
-        } else {
-          throw SweepError(
-              at_line(file, fnode) + ": unknown key '" + full +
-              "' (figures keys: montage_times, fit_t_min, fit_t_max, fit_y_max, fit_stall)");
-        }
-      }
-    } else {
-      throw SweepError(at + ": unknown key '" + key + "' (sweep keys: " + kSweepKeys + ")");
-    }
-  }
-  if (cell && (root.contains("width") || root.contains("length")))
-    bad(cell_at, "cell", "give either cell (a square cell) or width and length, not both");
-  for (const auto& [assignment, node] : sets) {
-    const auto eq = assignment.find('=');
-    const std::string scene_key = assignment.substr(0, eq == std::string::npos ? 0 : eq);
-    if (dedicated.count(scene_key))
-      bad(at_line(file, *node), "set",
-          "'" + scene_key +
-              "' is already set by another sweep key (cell, width, length, "
-              "end_time, output_interval, seeds)");
-    def.overrides.push_back({assignment, at_line(file, *node), "set"});
-  }
-  // Each override on its own against the built-in scene: a bad value is reported at its line.
-  for (const Override& o : def.overrides) {
-    try {
-      (void)load_scene(std::nullopt, {o.assignment});
-    } catch (const SceneError& e) {
-      bad(o.at, o.sweep_key, e.what());
-    }
-  }
-  if (def.scenes.empty())
-    for (const fs::path& p : default_scenes(file, file_at)) def.scenes.push_back({p, file_at});
-  return def;
-}
-
-// Every run of the sweep, each scene loaded and validated with the sweep's overrides.
-std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out,
-                                  const std::string& preset) {
-  std::vector<PlannedRun> runs;
-  std::map<std::string, fs::path> names;
-  std::vector<std::optional<std::uint64_t>> seeds;
-  if (def.seeds.empty()) seeds.push_back(std::nullopt);
-  for (auto s : def.seeds) seeds.push_back(s);
-  for (const auto& ref : def.scenes) {
-    for (const auto& seed : seeds) {
-      // As on `run`: the preset after the scene file, the sweep's own keys after the preset.
-      std::vector<std::string> ov =
-          preset.empty() ? std::vector<std::string>{} : preset_overrides(preset);
-      for (const Override& o : def.overrides) ov.push_back(o.assignment);
-      if (seed) ov.push_back("run.seed=" + std::to_string(*seed));
-      PlannedRun r;
-      r.scene_file = ref.path;
-      try {
-        r.scene = load_scene(ref.path, ov);
-        check_output_count(r.scene);
-      } catch (const SceneError& e) {
-        throw SweepError(ref.at + ": key 'scenes': scene " + ref.path.string() +
-                         " with the sweep's overrides: " + e.what());
-      }
-      r.scene_text = resolved_scene_toml(r.scene);
-      r.name = ref.path.stem().string() + "-s" + std::to_string(r.scene.run.seed);
-      if (r.name == "figures" || r.name == "logs")
-        throw SweepError(ref.at + ": key 'scenes': the run name '" + r.name + "' is reserved");
-      auto [it, fresh] = names.emplace(r.name, ref.path);
-      if (!fresh)
-        throw SweepError(ref.at + ": key 'scenes': two runs would share the folder " + r.name +
-                         " (" + it->second.string() + " and " + ref.path.string() +
-                         "): give the scene files different names");
-      r.dir = out / r.name;
-      runs.push_back(std::move(r));
-    }
-  }
-  return runs;
-}
-
-// What a run folder holds, against the run the sweep would make.
-enum class RunState {
-  fresh,       // no folder: run
-  finished,    // summary.json, the same scene: skip
-  resume,      // stopped (no summary.json) with a checkpoint of this scene: continue from it
-  extend,      // finished, the sweep's end time grew, a checkpoint at its end: continue from it
-  restart,     // stopped without a checkpoint: clear and run again
-  changed,     // another scene (the sweep file changed): clear and run again
-  unreadable,  // stopped, its checkpoint cannot be read: refused, or with --restart run again
-};
-
-// The resolved scene of a run folder, or nullopt when it has none or it no longer parses.
-std::optional<SceneDef> folder_scene(const fs::path& dir) {
-  std::error_code ec;
-  const fs::path p = dir / "scene.toml";
-  if (!fs::exists(p, ec)) return std::nullopt;
-  try {
-    // Not read_text: a FIFO planted as scene.toml must not hang the sweep.
-    return load_scene_text(read_scene_file(p), p.string());
-  } catch (const SceneError&) {
-    return std::nullopt;
-  }
-}
-
-RunState inspect(const PlannedRun& r) {
-  std::error_code ec;
-  if (!fs::exists(r.dir, ec)) return RunState::fresh;
-  const bool summary = fs::exists(r.dir / "summary.json", ec);
-  const bool checkpoint = fs::exists(r.dir / "checkpoint.bin", ec);
-  auto readable = [&] {
-    try {
-      (void)read_checkpoint(r.dir / "checkpoint.bin");
-      return true;
-    } catch (const CheckpointError&) {
-      return false;
-    }
-  };
-  const std::optional<SceneDef> done = folder_scene(r.dir);
-  // A scene this aerofrac cannot read (written by a newer one, say) with a checkpoint beside it:
-  // the checkpoint is not ours to clear without --restart.
-  if (!done)
-    return checkpoint ? RunState::unreadable : summary ? RunState::changed : RunState::restart;
-  // Scenes are compared resolved, not as texts: a key added to aerofrac since the run keeps its
-  // default in both, and the comments may change. The keys a resume may change (run.end_time,
-  // the checkpoint intervals) do not change the physics up to the run's end.
-  SceneDef same = *done;
-  same.run.end_time = r.scene.run.end_time;
-  same.run.checkpoint_interval = r.scene.run.checkpoint_interval;
-  same.run.checkpoint_wall_minutes = r.scene.run.checkpoint_wall_minutes;
-  same.run.stop_after_tip_stall = r.scene.run.stop_after_tip_stall;
-  if (resolved_scene_toml(same) != r.scene_text)
-    return summary ? RunState::changed : RunState::restart;
-  const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
-  // Another stall rule on a finished run: go on from its end checkpoint under the new rule (a
-  // run still stalled ends at once; one the rule stopped early goes on).
-  const bool stall_changed = done->run.stop_after_tip_stall != r.scene.run.stop_after_tip_stall;
-  if (t_done == t_want && summary && stall_changed && checkpoint)
-    return readable() ? RunState::extend : RunState::unreadable;
-  if (t_done == t_want) {
-    if (summary) return RunState::finished;
-    if (!checkpoint) return RunState::restart;
-    return readable() ? RunState::resume : RunState::unreadable;
-  }
-  if (t_done < t_want && checkpoint) {
-    if (!readable()) return RunState::unreadable;
-    return summary ? RunState::extend : RunState::resume;
-  }
-  return summary ? RunState::changed : RunState::restart;
-}
-
-const char* state_text(RunState s) {
-  switch (s) {
-    case RunState::fresh:
-      return "new";
-    case RunState::finished:
-      return "finished";
-    case RunState::resume:
-      return "unfinished (no summary.json), with a checkpoint: resumed";
-    case RunState::extend:
-      return "finished to an earlier end time or under another tip-stall rule: continued from "
-             "its checkpoint";
-    case RunState::restart:
-      return "unfinished (no summary.json), no usable checkpoint: restarted";
-    case RunState::unreadable:
-      return "unfinished, its checkpoint cannot be read: restarted (--restart)";
-    case RunState::changed:
-      return "holds another scene (the sweep changed): run again";
-  }
-  return "";
-}
+using sweep::PlannedRun;
+using sweep::RunState;
 
 void say(const std::string& line) {
   std::fputs(("aerofrac sweep: " + line + "\n").c_str(), stdout);
   std::fflush(stdout);
 }
 
-// The child: run_scene into the run folder (continued from its checkpoint when `resume`),
+// Runs `r` in this (child) process; returns its exit code.
+int run_child(const PlannedRun& r, int threads, RunState state) {
+  const bool resume = sweep::resumes(state);
+  try {
+    std::optional<RunFolderLock> lock;
+    for (const std::string& f : sweep::prepare_folder(r, state, lock))
+      std::printf("aerofrac sweep: %s: left %s (not a file a run writes)\n", r.name.c_str(),
+                  f.c_str());
+    RunOptions opt;
+    opt.out_dir = r.dir;
+    opt.threads = threads;
+    opt.progress = false;
+    opt.resume = resume;
+    std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(), r.scene_file.c_str(),
+                threads, resume ? ", resuming from its checkpoint" : "");
+    std::fflush(stdout);
+    // A checkpoint that cannot be resumed is not started over here (nothing is deleted that
+    // the sweep did not look at): the run fails with the reason, exit 2.
+    const RunResult res = run_scene(r.scene, opt);
+    if (res.stop_signal) return 128 + res.stop_signal;
+    if (res.movie_failed) {
+      std::fprintf(stderr,
+                   "aerofrac: the run itself is complete; only its movies failed (see above): "
+                   "encode them with `aerofrac movie %s --fps %g`\n",
+                   r.dir.c_str(), r.scene.render.movie_fps);
+      return 1;
+    }
+    return 0;
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 2;
+  } catch (const RunFolderError& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 2;
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
+    return 2;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aerofrac: %s\n", e.what());
+    return 1;
+  }
+}
+
+// The child: run_scene into the run folder (continued from its checkpoint when it resumes),
 // stdout and stderr into the log. Exits 0, 1 (failed), 2 (refused) or 128 + signal (stopped by
 // the sweep, checkpoint written). Never returns.
 [[noreturn]] void child_run(const PlannedRun& r, const fs::path& log, int threads, RunState state,
@@ -455,69 +125,16 @@ void say(const std::string& line) {
     std::fprintf(stderr, "aerofrac sweep: %s: cannot open the log (%s); the run's output follows\n",
                  log.c_str(), std::strerror(errno));
   }
-  int rc = 0;
-  const bool resume = state == RunState::resume || state == RunState::extend;
-  const bool clear =
-      state == RunState::restart || state == RunState::changed || state == RunState::unreadable;
-  try {
-    // The folder is cleared under the run's own lock (run_scene takes it again, shared), so that
-    // no other writer comes between the sweep's look at the folder and its run.
-    std::optional<RunFolderLock> lock;
-    if (clear || state == RunState::extend) lock.emplace(r.dir);
-    if (clear) {
-      const std::vector<std::string> left = remove_run_files(r.dir);
-      for (const std::string& f : left)
-        std::printf("aerofrac sweep: %s: left %s (not a file a run writes)\n", r.name.c_str(),
-                    f.c_str());
-    }
-    // The extended run writes summary.json again at its new end: until then it is unfinished.
-    std::error_code ec;
-    if (state == RunState::extend) fs::remove(r.dir / "summary.json", ec);
-    if (ec) throw IoError((r.dir / "summary.json").string() + ": cannot remove: " + ec.message());
-    RunOptions opt;
-    opt.out_dir = r.dir;
-    opt.threads = threads;
-    opt.progress = false;
-    opt.resume = resume;
-    std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(), r.scene_file.c_str(),
-                threads, resume ? ", resuming from its checkpoint" : "");
-    std::fflush(stdout);
-    // A checkpoint that cannot be resumed is not started over here (nothing is deleted that
-    // the sweep did not look at): the run fails with the reason, exit 2.
-    const RunResult res = run_scene(r.scene, opt);
-    if (res.stop_signal) rc = 128 + res.stop_signal;
-    if (!rc && res.movie_failed) {
-      std::fprintf(stderr,
-                   "aerofrac: the run itself is complete; only its movies failed (see above): "
-                   "encode them with `aerofrac movie %s --fps %g`\n",
-                   r.dir.c_str(), r.scene.render.movie_fps);
-      rc = 1;
-    }
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    rc = 2;
-  } catch (const RunFolderError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    rc = 2;
-  } catch (const CheckpointError& e) {
-    std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
-    rc = 2;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
-    rc = 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    rc = 1;
-  }
+  const int rc = run_child(r, threads, state);
   std::fflush(stdout);
   std::fflush(stderr);
   ::_exit(rc);
 }
 
 std::string last_line(const fs::path& p) {
-  std::string text = read_text(p), line;
-  std::istringstream is(text);
-  for (std::string l; std::getline(is, l);)
+  std::ifstream f(p, std::ios::binary);
+  std::string line;
+  for (std::string l; std::getline(f, l);)
     if (!l.empty()) line = l;
   return line;
 }
@@ -565,224 +182,238 @@ struct SweepArgs {
   std::string preset;
 };
 
-int run_sweep(const SweepArgs& a) {
-  SweepDef def;
+// The runs of a sweep, with the state of each run folder.
+struct Plan {
+  sweep::SweepDef def;
   std::vector<PlannedRun> runs;
-  const fs::path out = a.out.empty() ? fs::path("runs") / fs::path(a.file).stem() : fs::path(a.out);
-  try {
-    def = parse_sweep(a.file);
-    runs = plan_runs(def, out, a.preset);
-  } catch (const SweepError& e) {
-    std::fprintf(stderr, "aerofrac sweep: %s\n", e.what());
-    return 2;
-  }
-  const int total_threads = a.threads > 0 ? a.threads : max_threads();
-  const int jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(runs.size())));
-  const int threads = std::max(1, total_threads / jobs);
-
   std::vector<RunState> states;
+  fs::path out;
+  int jobs = 1, threads = 1;
+};
+
+void report_plan(const Plan& p) {
   std::map<RunState, int> count;
-  for (const PlannedRun& r : runs) {
-    states.push_back(inspect(r));
-    ++count[states.back()];
-  }
-  const std::size_t n_seeds = std::max<std::size_t>(1, def.seeds.size());
+  for (RunState s : p.states) ++count[s];
+  const std::size_t n_scenes = p.def.scenes.size();
+  const std::size_t n_seeds = std::max<std::size_t>(1, p.def.seeds.size());
   say(fmt::format(
       "{} runs into {} ({} scene{} x {} seed{}): {} finished, {} to resume, {} to "
       "extend, {} to restart, {} changed, {} new, {} with an unreadable checkpoint; {} at a "
       "time, {} thread{} each",
-      runs.size(), out.string(), def.scenes.size(), def.scenes.size() == 1 ? "" : "s", n_seeds,
+      p.runs.size(), p.out.string(), n_scenes, n_scenes == 1 ? "" : "s", n_seeds,
       n_seeds == 1 ? "" : "s", count[RunState::finished], count[RunState::resume],
       count[RunState::extend], count[RunState::restart], count[RunState::changed],
-      count[RunState::fresh], count[RunState::unreadable], jobs, threads, threads == 1 ? "" : "s"));
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    if (states[i] == RunState::unreadable && !a.restart) {
-      std::string why;
-      try {
-        (void)read_checkpoint(runs[i].dir / "checkpoint.bin");
-      } catch (const CheckpointError& e) {
-        why = e.what();
+      count[RunState::fresh], count[RunState::unreadable], p.jobs, p.threads,
+      p.threads == 1 ? "" : "s"));
+}
+
+// Runs the plan's unfinished runs, `jobs` at a time, each a child process; stops them at a
+// checkpoint on SIGINT/SIGTERM.
+class RunPool {
+ public:
+  explicit RunPool(const Plan& p) : p_(p) {
+    for (std::size_t i = 0; i < p.runs.size(); ++i) {
+      if (p.states[i] == RunState::finished) {
+        say(fmt::format("{}: finished before (summary.json, same scene): skipped", p.runs[i].name));
+        continue;
       }
-      std::fprintf(stderr,
-                   "aerofrac sweep: %s\naerofrac sweep: %s: this checkpoint cannot be read, and "
-                   "the sweep does not overwrite it: resume it with the aerofrac version that "
-                   "wrote it, move it away, or start the run over (the checkpoint is lost) with "
-                   "`aerofrac sweep ... --restart`\n",
-                   why.c_str(), runs[i].dir.c_str());
-      return 2;
+      todo_.push_back(i);
     }
-  // Only a folder the run loop could have made is cleared: is_run_file names every file in it.
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (states[i] != RunState::restart && states[i] != RunState::changed &&
-        states[i] != RunState::unreadable)
-      continue;
-    std::vector<std::string> foreign;
-    try {
-      foreign = foreign_files(runs[i].dir);
-    } catch (const IoError& e) {
-      foreign = {e.what()};
-    }
-    if (!foreign.empty()) {
-      std::fprintf(stderr,
-                   "aerofrac sweep: %s holds files a run does not write (%s); not deleting it "
-                   "(move it away or choose another --out)\n",
-                   runs[i].dir.c_str(), foreign.front().c_str());
-      return 2;
+    to_run_ = todo_.size();
+  }
+  // The sweep's exit code: 0, 1 (a run failed or was stopped from outside), 128 + signal.
+  int run();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void check_signal();
+  void start_more();
+  bool wait_one();  // false: nothing more to wait for
+  void finished(std::size_t i, int status, double wall);
+  fs::path log_of(std::size_t i) const { return p_.out / "logs" / (p_.runs[i].name + ".log"); }
+
+  const Plan& p_;
+  std::deque<std::size_t> todo_;
+  std::size_t to_run_ = 0;
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running_;
+  int failed_ = 0, stopped_ = 0, done_now_ = 0, started_ = 0;
+  const pid_t self_ = ::getpid();
+  int stop_signal_ = 0;
+  bool forwarded_ = false;
+  Clock::time_point stop_at_;
+};
+
+int RunPool::run() {
+  const auto sweep_start = Clock::now();
+  {
+    SweepSignals signals;
+    while (!todo_.empty() || !running_.empty()) {
+      check_signal();
+      start_more();
+      if (running_.empty() || !wait_one()) break;
     }
   }
-  if (a.dry_run) {
-    for (std::size_t i = 0; i < runs.size(); ++i)
-      say(fmt::format("{}: {} ({})", runs[i].name, state_text(states[i]),
-                      runs[i].scene_file.string()));
+  const double sweep_wall = std::chrono::duration<double>(Clock::now() - sweep_start).count();
+  say(fmt::format("{} run{} done now, {} skipped, {} stopped, {} failed; {:.0f} s", done_now_,
+                  done_now_ == 1 ? "" : "s", p_.runs.size() - to_run_, stopped_, failed_,
+                  sweep_wall));
+  if (stop_signal_) return 128 + stop_signal_;
+  // A run stopped from outside (its own SIGTERM) is unfinished too: the next sweep resumes it.
+  return failed_ || stopped_ ? 1 : 0;
+}
+
+void RunPool::check_signal() {
+  if (g_sweep_signal && !stop_signal_) {
+    stop_signal_ = g_sweep_signal;
+    stop_at_ = Clock::now();
+    say(fmt::format(
+        "{}: stopping; each running run writes a checkpoint (the next sweep resumes it)",
+        stop_signal_ == SIGINT ? "SIGINT" : "SIGTERM"));
+    todo_.clear();
+  }
+  // The runs get their SIGTERM after a grace time: a signal sent to every aerofrac process
+  // (kill by name) has reached them already, and the run loop takes a second one as "stop
+  // at once, without a checkpoint".
+  constexpr auto kForwardDelay = std::chrono::seconds(3);
+  if (stop_signal_ && !forwarded_ && Clock::now() - stop_at_ >= kForwardDelay) {
+    for (const auto& [pid, run] : running_) ::kill(pid, SIGTERM);
+    forwarded_ = true;
+  }
+}
+
+void RunPool::start_more() {
+  while (!stop_signal_ && static_cast<int>(running_.size()) < p_.jobs && !todo_.empty()) {
+    const std::size_t i = todo_.front();
+    todo_.pop_front();
+    const PlannedRun& r = p_.runs[i];
+    const fs::path log = log_of(i);
+    // A fresh log for a fresh run; a resumed run's log goes on.
+    std::error_code ec;
+    if (!sweep::resumes(p_.states[i])) fs::remove(log, ec);
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      std::fprintf(stderr, "aerofrac sweep: fork failed for %s\n", r.name.c_str());
+      ++failed_;
+      continue;
+    }
+    if (pid == 0) child_run(r, log, p_.threads, p_.states[i], self_);
+    ::setpgid(pid, pid);  // also here, so that a signal sent right away finds the group
+    running_[pid] = {i, Clock::now()};
+    ++started_;
+    say(fmt::format("{}: {} -> started, pid {} ({} of {}; log {})", r.name,
+                    sweep::state_text(p_.states[i]), pid, started_, to_run_, log.string()));
+  }
+}
+
+bool RunPool::wait_one() {
+  int status = 0;
+  // Blocks until a run ends, except while a stop waits for its grace time to pass.
+  const bool waiting = stop_signal_ && !forwarded_;
+  const pid_t pid = ::waitpid(-1, &status, waiting ? WNOHANG : 0);
+  if (pid == 0) {
+    ::usleep(100000);
+    return true;
+  }
+  if (pid < 0) return errno == EINTR;
+  auto it = running_.find(pid);
+  if (it == running_.end()) return true;
+  const auto [i, t0] = it->second;
+  running_.erase(it);
+  finished(i, status, std::chrono::duration<double>(Clock::now() - t0).count());
+  return true;
+}
+
+void RunPool::finished(std::size_t i, int status, double wall) {
+  const std::string& name = p_.runs[i].name;
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::error_code ec;
+  if (code == 0 && fs::exists(p_.runs[i].dir / "summary.json", ec)) {
+    ++done_now_;
+    say(fmt::format("{}: done in {:.0f} s", name, wall));
+  } else if (code == 128 + SIGTERM || code == 128 + SIGINT) {
+    ++stopped_;
+    say(fmt::format("{}: stopped after {:.0f} s, checkpoint written: {}", name, wall,
+                    last_line(log_of(i))));
+  } else {
+    ++failed_;
+    const std::string why = WIFSIGNALED(status)
+                                ? fmt::format("killed by signal {}", WTERMSIG(status))
+                                : fmt::format("exit {}", code);
+    say(fmt::format("{}: FAILED ({}) after {:.0f} s: {}", name, why, wall, last_line(log_of(i))));
+  }
+}
+
+// The figures of every finished run into OUT/figures, as `aerofrac figures` with the sweep
+// file's [figures] keys makes them; the line said names that command. Returns its exit code.
+int sweep_figures(const Plan& p, const std::string& gnuplot) {
+  figures::FiguresRequest req;
+  std::error_code ec;
+  for (const PlannedRun& r : p.runs)
+    if (fs::exists(r.dir / "summary.json", ec)) req.runs.push_back(r.dir);
+  if (req.runs.empty()) {
+    say("no finished runs, no figures");
     return 0;
   }
+  req.out_dir = p.out / "figures";
+  req.gnuplot = gnuplot;
+  const sweep::FigureKeys& k = p.def.figures;
+  req.montage_times = k.montage_times;
+  std::string shown = "aerofrac figures";
+  for (const fs::path& d : req.runs) shown += " " + d.string();
+  shown += " --out " + req.out_dir.string() + " --gnuplot " + gnuplot;
+  for (auto [value, option, field] : {std::tuple{k.fit_t_min, "--fit-t-min", &req.window.t_min},
+                                      {k.fit_t_max, "--fit-t-max", &req.window.t_max},
+                                      {k.fit_y_max, "--fit-y-max", &req.window.y_max_fraction},
+                                      {k.fit_stall, "--fit-stall", &req.window.stall_fraction}}) {
+    if (!value) continue;
+    *field = *value;
+    shown += fmt::format(" {} {}", option, *value);
+  }
+  if (!k.montage_times.empty())
+    shown += fmt::format(" --montage-times {}", fmt::join(k.montage_times, ","));
+  say("figures: " + shown);
+  const int rc = figures::make_figures(req, std::cerr);
+  say(rc ? fmt::format("figures failed (exit {})", rc) : "figures in " + req.out_dir.string());
+  return rc;
+}
 
+int run_sweep(const SweepArgs& a) {
+  Plan p;
+  p.out = a.out.empty() ? fs::path("runs") / fs::path(a.file).stem() : fs::path(a.out);
+  try {
+    p.def = sweep::parse_sweep(a.file);
+    p.runs = sweep::plan_runs(p.def, p.out, a.preset, check_output_count);
+  } catch (const sweep::SweepError& e) {
+    std::fprintf(stderr, "aerofrac sweep: %s\n", e.what());
+    return 2;
+  }
+  const int total_threads = a.threads > 0 ? a.threads : max_threads();
+  p.jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(p.runs.size())));
+  p.threads = std::max(1, total_threads / p.jobs);
+  for (const PlannedRun& r : p.runs) p.states.push_back(sweep::inspect(r));
+  report_plan(p);
+  if (auto why = sweep::refusal(p.runs, p.states, a.restart)) {
+    std::fprintf(stderr, "aerofrac sweep: %s\n", why->c_str());
+    return 2;
+  }
+  if (a.dry_run) {
+    for (std::size_t i = 0; i < p.runs.size(); ++i)
+      say(fmt::format("{}: {} ({})", p.runs[i].name, sweep::state_text(p.states[i]),
+                      p.runs[i].scene_file.string()));
+    return 0;
+  }
   std::error_code ec;
-  fs::create_directories(out / "logs", ec);
+  fs::create_directories(p.out / "logs", ec);
   if (ec) {
-    std::fprintf(stderr, "aerofrac sweep: cannot create %s: %s\n", (out / "logs").c_str(),
+    std::fprintf(stderr, "aerofrac sweep: cannot create %s: %s\n", (p.out / "logs").c_str(),
                  ec.message().c_str());
     return 1;
   }
-  std::deque<std::size_t> todo;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (states[i] == RunState::finished) {
-      say(fmt::format("{}: finished before (summary.json, same scene): skipped", runs[i].name));
-      continue;
-    }
-    todo.push_back(i);
-  }
-  using clock = std::chrono::steady_clock;
-  const auto sweep_start = clock::now();
-  std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
-  int failed = 0, stopped = 0, done_now = 0, started = 0;
-  const std::size_t to_run = todo.size();
-  const pid_t self = ::getpid();
-  int stop_signal = 0;
-  bool forwarded = false;
-  clock::time_point stop_at;
-  constexpr auto kForwardDelay = std::chrono::seconds(3);
-  {
-    SweepSignals signals;
-    while (!todo.empty() || !running.empty()) {
-      if (g_sweep_signal && !stop_signal) {
-        stop_signal = g_sweep_signal;
-        stop_at = clock::now();
-        say(
-            fmt::format("{}: stopping; each running run writes a checkpoint (the next sweep "
-                        "resumes it)",
-                        stop_signal == SIGINT ? "SIGINT" : "SIGTERM"));
-        todo.clear();
-      }
-      // The runs get their SIGTERM after a grace time: a signal sent to every aerofrac process
-      // (kill by name) has reached them already, and the run loop takes a second one as "stop
-      // at once, without a checkpoint".
-      if (stop_signal && !forwarded && clock::now() - stop_at >= kForwardDelay) {
-        for (const auto& [pid, run] : running) ::kill(pid, SIGTERM);
-        forwarded = true;
-      }
-      while (!stop_signal && static_cast<int>(running.size()) < jobs && !todo.empty()) {
-        const std::size_t i = todo.front();
-        todo.pop_front();
-        const PlannedRun& r = runs[i];
-        const bool resume = states[i] == RunState::resume || states[i] == RunState::extend;
-        const fs::path log = out / "logs" / (r.name + ".log");
-        // A fresh log for a fresh run; a resumed run's log goes on.
-        if (!resume) fs::remove(log, ec);
-        std::fflush(nullptr);
-        const pid_t pid = ::fork();
-        if (pid < 0) {
-          std::fprintf(stderr, "aerofrac sweep: fork failed for %s\n", r.name.c_str());
-          ++failed;
-          continue;
-        }
-        if (pid == 0) child_run(r, log, threads, states[i], self);
-        ::setpgid(pid, pid);  // also here, so that a signal sent right away finds the group
-        running[pid] = {i, clock::now()};
-        ++started;
-        say(fmt::format("{}: {} -> started, pid {} ({} of {}; log {})", r.name,
-                        state_text(states[i]), pid, started, to_run, log.string()));
-      }
-      if (running.empty()) break;
-      int status = 0;
-      // Blocks until a run ends, except while a stop waits for its grace time to pass.
-      const bool waiting = stop_signal && !forwarded;
-      const pid_t pid = ::waitpid(-1, &status, waiting ? WNOHANG : 0);
-      if (pid == 0) {
-        ::usleep(100000);
-        continue;
-      }
-      if (pid < 0) {
-        if (errno == EINTR) continue;
-        break;
-      }
-      auto it = running.find(pid);
-      if (it == running.end()) continue;
-      const auto [i, t0] = it->second;
-      running.erase(it);
-      const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-      const fs::path log = out / "logs" / (runs[i].name + ".log");
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      if (code == 0 && fs::exists(runs[i].dir / "summary.json", ec)) {
-        ++done_now;
-        say(fmt::format("{}: done in {:.0f} s", runs[i].name, wall));
-      } else if (code == 128 + SIGTERM || code == 128 + SIGINT) {
-        ++stopped;
-        say(fmt::format("{}: stopped after {:.0f} s, checkpoint written: {}", runs[i].name, wall,
-                        last_line(log)));
-      } else {
-        ++failed;
-        const std::string why = WIFSIGNALED(status)
-                                    ? fmt::format("killed by signal {}", WTERMSIG(status))
-                                    : fmt::format("exit {}", code);
-        say(fmt::format("{}: FAILED ({}) after {:.0f} s: {}", runs[i].name, why, wall,
-                        last_line(log)));
-      }
-    }
-  }
-  const double sweep_wall = std::chrono::duration<double>(clock::now() - sweep_start).count();
-  say(fmt::format("{} run{} done now, {} skipped, {} stopped, {} failed; {:.0f} s", done_now,
-                  done_now == 1 ? "" : "s", runs.size() - to_run, stopped, failed, sweep_wall));
-  if (stop_signal) return 128 + stop_signal;
-
-  // A run stopped from outside (its own SIGTERM) is unfinished too: the next sweep resumes it.
-  int rc = failed || stopped ? 1 : 0;
-  if (a.no_figures) return rc;
-  std::vector<std::string> finished;
-  for (const PlannedRun& r : runs)
-    if (fs::exists(r.dir / "summary.json", ec)) finished.push_back(r.dir.string());
-  if (finished.empty()) {
-    say("no finished runs, no figures");
-    return rc;
-  }
-  // The figures command itself, so that `aerofrac figures DIR/*-s* --out DIR/figures` with the
-  // same options gives the same files.
-  const fs::path fig_dir = out / "figures";
-  std::vector<std::string> argv = {"figures"};
-  argv.insert(argv.end(), finished.begin(), finished.end());
-  argv.insert(argv.end(), {"--out", fig_dir.string(), "--gnuplot", a.gnuplot});
-  argv.insert(argv.end(), def.figure_args.begin(), def.figure_args.end());
-  std::string shown = "aerofrac";
-  for (const auto& s : argv) shown += " " + s;
-  say("figures: " + shown);
-  CLI::App fig_app{"aerofrac"};
-  fig_app.require_subcommand(1);
-  int fig_rc = 0;
-  register_figures_command(fig_app, fig_rc);
-  std::reverse(argv.begin(), argv.end());  // CLI11 takes the arguments last first
-  try {
-    fig_app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "aerofrac sweep: figures: %s\n", e.what());
-    fig_rc = 2;
-  }
-  if (fig_rc != 0) {
-    say(fmt::format("figures failed (exit {})", fig_rc));
-    rc = rc ? rc : 1;
-  } else {
-    say("figures in " + fig_dir.string());
-  }
-  return rc;
+  const int rc = RunPool(p).run();
+  if (rc > 1 || a.no_figures) return rc;
+  const int fig_rc = sweep_figures(p, a.gnuplot);
+  return rc ? rc : fig_rc ? 1 : 0;
 }
 
 }  // namespace

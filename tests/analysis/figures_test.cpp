@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -11,32 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.hpp"
+#include "analysis_test_util.hpp"
+#include "figures/make_figures.hpp"
 #include "render/frame_series.hpp"
 
 namespace af::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("af_analysis_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
@@ -88,23 +69,20 @@ bool is_png(const fs::path& p) {
   return s.size() > 100 && s.compare(1, 3, "PNG") == 0;
 }
 
-// Runs `aerofrac figures ARGS...` through the real CLI registration.
-int run_cli(std::vector<std::string> args, std::string* err = nullptr) {
-  CLI::App app("aerofrac");
-  int exit_code = 0;
-  app::register_figures_command(app, exit_code);
-  args.insert(args.begin(), "figures");
-  std::vector<const char*> argv = {"aerofrac"};
-  for (const std::string& a : args) argv.push_back(a.c_str());
-  ::testing::internal::CaptureStderr();
-  try {
-    app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    exit_code = app.exit(e);
-  }
-  std::string e = ::testing::internal::GetCapturedStderr();
-  if (err) *err = e;
-  return exit_code;
+// Makes the figures of `runs` into `out` as `aerofrac figures` and `aerofrac sweep` do; the
+// messages go to *err.
+int run_figures(figures::FiguresRequest req, std::string* err = nullptr) {
+  std::ostringstream log;
+  const int code = figures::make_figures(req, log);
+  if (err) *err = log.str();
+  return code;
+}
+
+figures::FiguresRequest request(const std::vector<fs::path>& runs, const fs::path& out) {
+  figures::FiguresRequest req;
+  req.runs = runs;
+  req.out_dir = out;
+  return req;
 }
 
 TEST(ReadRun, ReadsSceneAndMetrics) {
@@ -216,17 +194,15 @@ TEST(SeedStats, SeedsWhoseOutputTimesDifferByAStepStillAlign) {
   EXPECT_EQ(log.str().find("before other seeds"), std::string::npos) << log.str();
 }
 
-TEST(FiguresCommand, WritesFiguresAndTheFittedBeta) {
+TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
   TempDir tmp("cli");
-  std::vector<std::string> args;
+  std::vector<fs::path> runs;
   for (double p : {0.5e5, 1e5, 1.5e5, 2e5, 2.5e5, 3e5})
-    for (int seed : {1, 2, 3}) args.push_back(make_run(tmp.path() / "runs", p, seed).string());
+    for (int seed : {1, 2, 3}) runs.push_back(make_run(tmp.path() / "runs", p, seed));
   const fs::path out = tmp.path() / "figs";
-  args.push_back("--out");
-  args.push_back(out.string());
   const bool have_gnuplot = !find_program("gnuplot").empty();
   std::string err;
-  int code = run_cli(args, &err);
+  int code = run_figures(request(runs, out), &err);
   EXPECT_EQ(code, have_gnuplot ? 0 : 1) << err;
 
   for (const char* stem : {"fig4_tip", "fig5_tip_scaled", "fig6_k_mean"}) {
@@ -294,14 +270,14 @@ void write_frames(const fs::path& run, int rows, double p) {
   }
 }
 
-TEST(FiguresCommand, DrawsTheMontagesFromTheRunsFrames) {
+TEST(MakeFigures, DrawsTheMontagesFromTheRunsFrames) {
   TempDir tmp("montage");
-  std::vector<std::string> args;
+  std::vector<fs::path> runs;
   try {
     for (double p : {1e5, 2e5}) {
       fs::path run = make_run(tmp.path(), p, 1, 0.03, 9);
       write_frames(run, 9, p);
-      args.push_back(run.string());
+      runs.push_back(run);
     }
   } catch (const std::runtime_error& e) {
     // Only a machine without an OSMesa context is a reason to skip; any other renderer error
@@ -311,10 +287,10 @@ TEST(FiguresCommand, DrawsTheMontagesFromTheRunsFrames) {
     FAIL() << "writing frames failed: " << e.what();
   }
   const fs::path out = tmp.path() / "figs";
-  for (const char* a : {"--out", out.c_str(), "--montage-times", "0.0005,0.001,0.002"})
-    args.push_back(a);
+  figures::FiguresRequest req = request(runs, out);
+  req.montage_times = {0.0005, 0.001, 0.002};
   std::string err;
-  int code = run_cli(args, &err);
+  int code = run_figures(req, &err);
   EXPECT_EQ(code, find_program("gnuplot").empty() ? 1 : 0) << err;
   EXPECT_TRUE(is_png(out / "fig2_density.png")) << err;
   EXPECT_TRUE(is_png(out / "fig3_pressure.png")) << err;
@@ -323,16 +299,13 @@ TEST(FiguresCommand, DrawsTheMontagesFromTheRunsFrames) {
   EXPECT_NE(json.find("columns at t = 0.5, 1, 2 ms"), std::string::npos) << json;
 }
 
-TEST(FiguresCommand, WithoutGnuplotStillWritesDataAndScripts) {
+TEST(MakeFigures, WithoutGnuplotStillWritesDataAndScripts) {
   TempDir tmp("nognuplot");
-  std::vector<std::string> args = {make_run(tmp.path(), 1e5, 1).string(),
-                                   make_run(tmp.path(), 2e5, 1).string(),
-                                   "--out",
-                                   (tmp.path() / "figs").string(),
-                                   "--gnuplot",
-                                   "/nonexistent/gnuplot"};
+  figures::FiguresRequest req =
+      request({make_run(tmp.path(), 1e5, 1), make_run(tmp.path(), 2e5, 1)}, tmp.path() / "figs");
+  req.gnuplot = "/nonexistent/gnuplot";
   std::string err;
-  EXPECT_EQ(run_cli(args, &err), 1);
+  EXPECT_EQ(run_figures(req, &err), 1);
   EXPECT_NE(err.find("gnuplot not found"), std::string::npos) << err;
   EXPECT_TRUE(fs::exists(tmp.path() / "figs" / "fig4_tip.csv"));
   EXPECT_TRUE(fs::exists(tmp.path() / "figs" / "fig4_tip.gp"));
@@ -342,26 +315,37 @@ TEST(FiguresCommand, WithoutGnuplotStillWritesDataAndScripts) {
   EXPECT_NE(json.find("\"drawn\": false"), std::string::npos);
 }
 
-TEST(FiguresCommand, BadInputExitsWithTwoAndNamesTheFile) {
+TEST(MakeFigures, BadInputExitsWithTwoAndNamesTheFile) {
   TempDir tmp("clibad");
   fs::path good = make_run(tmp.path(), 1e5, 1);
   fs::path out = tmp.path() / "figs";
   std::string err;
-  EXPECT_EQ(
-      run_cli({good.string(), (tmp.path() / "missing").string(), "--out", out.string()}, &err), 2);
+  EXPECT_EQ(run_figures(request({good, tmp.path() / "missing"}, out), &err), 2);
   EXPECT_NE(err.find("missing"), std::string::npos) << err;
 
   fs::path bad = make_run(tmp.path(), 2e5, 1);
   write_text(bad / "metrics.csv", "t,k_mean\n0,0\n");
-  EXPECT_EQ(run_cli({good.string(), bad.string(), "--out", out.string()}, &err), 2);
+  EXPECT_EQ(run_figures(request({good, bad}, out), &err), 2);
   EXPECT_NE(err.find((bad / "metrics.csv").string()), std::string::npos) << err;
   EXPECT_NE(err.find("tip_y"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out / "figures.json"));  // nothing written on bad input
 
   fs::path nometrics = make_run(tmp.path(), 3e5, 1);
   fs::remove(nometrics / "metrics.csv");
-  EXPECT_EQ(run_cli({nometrics.string(), "--out", out.string()}, &err), 2);
+  EXPECT_EQ(run_figures(request({nometrics}, out), &err), 2);
   EXPECT_NE(err.find((nometrics / "metrics.csv").string()), std::string::npos) << err;
+
+  // A window that ends before it begins is refused before anything is read or written.
+  figures::FiguresRequest req = request({good}, out);
+  req.window.t_min = 0.02;
+  EXPECT_EQ(run_figures(req, &err), 2);
+  EXPECT_NE(err.find("--fit-t-max (0.01) must be above --fit-t-min (0.02)"), std::string::npos)
+      << err;
+  req.window.t_min = 0.0;
+  req.window.y_max_fraction = 1.5;
+  EXPECT_EQ(run_figures(req, &err), 2);
+  EXPECT_NE(err.find("--fit-y-max (1.5) must be in [0, 1]"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out / "figures.json"));
 }
 
 }  // namespace

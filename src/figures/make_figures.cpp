@@ -1,0 +1,95 @@
+#include "figures/make_figures.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <ostream>
+#include <tuple>
+
+#include "render/montage.hpp"
+
+namespace af::figures {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Figs. 2 and 3 from the frames the runs wrote (the renderer's montage). One row per P_I: the
+// first seed of each, since a montage of every seed would bury the pressure trend. Columns:
+// the given times, else five times evenly spread up to the end of the shortest run. A run
+// without frames (render.enabled = false) leaves the montage undrawn, with a message; that is not
+// an error of the command.
+std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::RunData>& runs,
+                                                  std::vector<double> times,
+                                                  const fs::path& out_dir, std::ostream& log) {
+  std::vector<fs::path> dirs;
+  double t_end = std::numeric_limits<double>::infinity();
+  for (const analysis::PressureGroup& g : analysis::group_by_pressure(runs)) {
+    dirs.push_back(g.runs.front()->dir);
+    for (const analysis::RunData* r : g.runs) t_end = std::min(t_end, r->t.back());
+  }
+  if (times.empty())
+    for (int c = 1; c <= 5; ++c) times.push_back(t_end * c / 5.0);
+  std::string when;
+  for (double t : times) when += (when.empty() ? "" : ", ") + fmt::format("{:g}", t * 1e3);
+  std::vector<analysis::FigureRecord> out;
+  for (auto [id, kind, png] : {std::tuple{"fig2", "density", "fig2_density.png"},
+                               {"fig3", "pressure", "fig3_pressure.png"}}) {
+    analysis::FigureRecord r;
+    r.id = id;
+    r.png = png;
+    std::string error;
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    try {
+      r.drawn = render::make_montage(dirs, times, kind, out_dir / png, &error);
+    } catch (const std::exception& e) {
+      r.drawn = false;
+      error = e.what();
+    }
+    if (r.drawn) {
+      r.note = std::string(kind) +
+               " montage: one row per P_I (first seed), columns at t = " + when + " ms";
+    } else {
+      r.png.clear();
+      r.note = std::string(kind) + " montage not made: " + error;
+      log << "aerofrac figures: " << id << " (" << kind << " montage) not made: " << error << "\n";
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> window_error(const analysis::EarlyWindow& w) {
+  if (!(w.t_max > w.t_min))
+    return fmt::format("--fit-t-max ({}) must be above --fit-t-min ({})", w.t_max, w.t_min);
+  if (!(w.y_max_fraction >= 0.0 && w.y_max_fraction <= 1.0))
+    return fmt::format("--fit-y-max ({}) must be in [0, 1]", w.y_max_fraction);
+  if (!(w.stall_fraction > 0.0))
+    return fmt::format("--fit-stall ({}) must be positive", w.stall_fraction);
+  return std::nullopt;
+}
+
+int make_figures(const FiguresRequest& req, std::ostream& log) {
+  if (auto e = window_error(req.window)) {
+    log << "aerofrac figures: " << *e << "\n";
+    return 2;
+  }
+  std::string error;
+  auto runs = analysis::load_runs(req.runs, &error);
+  if (!runs) {
+    log << "aerofrac figures: " << error << "\n";
+    return 2;
+  }
+  analysis::FiguresOptions opt;
+  opt.out_dir = req.out_dir;
+  opt.window = req.window;
+  opt.gnuplot = req.gnuplot;
+  opt.extra = make_montages(*runs, req.montage_times, opt.out_dir, log);
+  return analysis::write_figures(*runs, opt, log).exit_code;
+}
+
+}  // namespace af::figures

@@ -1,0 +1,59 @@
+#pragma once
+// sweep/ may include core/, io/, scene/ and its own headers; never app/.
+//
+// A sweep file (TOML, every key optional; paths relative to the sweep file):
+//   scenes = ["../paper/PI50kPa.toml", ...]  # default: the six of configs/paper/
+//   cell = 0.025                # m, cell.width and cell.length (or width = ..., length = ...)
+//   end_time = 0.0025           # s, run.end_time
+//   output_interval = 1.25e-4   # s, run.output_interval
+//   seeds = 3                   # seeds 1, 2, 3 (or a list: seeds = [1, 7]); run.seed
+//   set = ["render.movie=false"]  # any scene key, as with `aerofrac run --set`
+//   [figures]                   # the options of `aerofrac figures`
+//   montage_times = [5e-4, 1e-3]   fit_t_min = 0.0   fit_t_max = 0.01   fit_y_max = 0.8
+//   fit_stall = 0.9
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace af::sweep {
+
+// A bad sweep file or plan: the message names the file, line and key ("FILE:LINE: key 'K': ...").
+class SweepError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One scene-key override and the sweep-file line it came from.
+struct Override {
+  std::string assignment;  // key=value, as for --set
+  std::string at;          // file:line
+  std::string sweep_key;   // the sweep key that made it
+};
+
+// The [figures] table: only the keys the file gives (the others keep the figures' defaults).
+struct FigureKeys {
+  std::vector<double> montage_times;  // s; empty: the figures' default columns
+  std::optional<double> fit_t_min, fit_t_max, fit_y_max, fit_stall;
+};
+
+struct SweepDef {
+  std::filesystem::path file;
+  struct SceneRef {
+    std::filesystem::path path;
+    std::string at;  // file:line of its entry (line 1 for the default scenes)
+  };
+  std::vector<SceneRef> scenes;
+  std::vector<Override> overrides;   // cell, width, length, end_time, output_interval, set
+  std::vector<std::uint64_t> seeds;  // empty: each scene's own run.seed
+  FigureKeys figures;
+};
+
+// Reads and checks a sweep file: types, ranges, unknown keys, scene files that exist, each
+// override against the built-in scene. Without `scenes`, the *.toml of ../paper/ beside the file,
+// else of configs/paper/ below the working folder. Throws SweepError.
+SweepDef parse_sweep(const std::filesystem::path& file);
+
+}  // namespace af::sweep

@@ -1,0 +1,177 @@
+// The tradeoff's comparisons on hand-made fields and series with known norms, the one .npy
+// reader, the summary.json reader and the gnuplot launcher.
+#include "analysis/field_compare.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "analysis/gnuplot.hpp"
+#include "analysis/run_summary.hpp"
+#include "analysis_test_util.hpp"
+#include "io/atomic_file.hpp"
+#include "io/npy.hpp"
+
+namespace af::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+NpyArray grid(int ny, int nx, std::vector<double> v) {
+  NpyArray g;
+  g.ny = ny;
+  g.nx = nx;
+  g.values = std::move(v);
+  return g;
+}
+
+TEST(ErrorNorms, KnownL1L2AndMaxOfHandMadeArrays) {
+  // a - ref = (1, -2, 2, 0): L1 5, L2 3, max 2; ref: L1 10, L2 sqrt(30).
+  const std::vector<double> ref = {1, 2, 3, 4}, a = {2, 0, 5, 4};
+  const ErrorNorms n = difference_norms(a, ref);
+  EXPECT_EQ(n.l1, 5.0);
+  EXPECT_EQ(n.l2_squared, 9.0);
+  EXPECT_EQ(n.l2(), 3.0);
+  EXPECT_EQ(n.max, 2.0);
+  EXPECT_EQ(n.count, 4u);
+  EXPECT_DOUBLE_EQ(n.rel_l1(), 0.5);
+  EXPECT_DOUBLE_EQ(n.rel_l2(), 3.0 / std::sqrt(30.0));
+  EXPECT_DOUBLE_EQ(relative_l2(a, ref), 3.0 / std::sqrt(30.0));
+  // A zero reference: NaN for the field norms; 0 or infinity for a series.
+  const std::vector<double> zero = {0, 0};
+  EXPECT_TRUE(std::isnan(difference_norms({1, 0}, zero).rel_l2()));
+  EXPECT_TRUE(std::isnan(difference_norms({1, 0}, zero).rel_l1()));
+  EXPECT_EQ(relative_l2({1, 0}, zero), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(relative_l2(zero, zero), 0.0);
+}
+
+TEST(Interpolate, LinearInsideHeldOutside) {
+  const std::vector<double> t = {0, 1, 3}, y = {0, 10, 30};
+  EXPECT_EQ(interpolate(t, y, 0.5), 5.0);
+  EXPECT_EQ(interpolate(t, y, 2.0), 20.0);
+  EXPECT_EQ(interpolate(t, y, -1.0), 0.0);
+  EXPECT_EQ(interpolate(t, y, 9.0), 30.0);
+  EXPECT_TRUE(std::isnan(interpolate({}, {}, 1.0)));
+}
+
+TEST(SampleBilinear, CellCentresExactLinearBetweenHeldAtEdges) {
+  // f(i, j) = i + 10 j on a 3 x 2 grid (nx = 3, ny = 2).
+  const NpyArray g = grid(2, 3, {0, 1, 2, 10, 11, 12});
+  EXPECT_EQ(sample_bilinear(g, 0.5 / 3, 0.25), 0.0);
+  EXPECT_EQ(sample_bilinear(g, 2.5 / 3, 0.75), 12.0);
+  EXPECT_DOUBLE_EQ(sample_bilinear(g, 0.5, 0.5), 6.0);  // between all four centres
+  EXPECT_EQ(sample_bilinear(g, 0.0, 0.0), 0.0);         // held at the corner cell
+  EXPECT_EQ(sample_bilinear(g, 1.0, 1.0), 12.0);
+}
+
+RunFields run_with(std::vector<double> t, std::vector<double> tip, std::vector<NpyArray> p,
+                   std::vector<NpyArray> rho, std::vector<double> balance = {}) {
+  RunFields f;
+  f.metrics.t = std::move(t);
+  f.metrics.tip_y = std::move(tip);
+  f.metrics.mass_balance = std::move(balance);
+  f.pressure = std::move(p);
+  f.solid_fraction = std::move(rho);
+  return f;
+}
+
+TEST(CompareRuns, ErrorsOfSyntheticRunsAgainstAReference) {
+  // Reference pressure on 1 x 2 cells, outlet row (the last) at P0 = 1: P - P0 = (2, 0).
+  const RunFields ref = run_with({0, 1}, {1, 2}, {grid(2, 1, {3, 1})}, {grid(2, 1, {0.5, 0.5})});
+  // Same grid: P - P0 = (3, 0) -> relative L2 1/2; solid fraction (0.25, 0.5) -> relative L1 1/4;
+  // Y_t (1, 3) against (1, 2) -> relative L2 1/sqrt(5).
+  const RunFields a =
+      run_with({0, 1}, {1, 3}, {grid(2, 1, {4, 1})}, {grid(2, 1, {0.25, 0.5})}, {0.01, -0.03});
+  const RunErrors e = compare_runs(a, ref);
+  EXPECT_DOUBLE_EQ(e.tip, 1.0 / std::sqrt(5.0));
+  EXPECT_DOUBLE_EQ(e.pressure, 0.5);
+  EXPECT_DOUBLE_EQ(e.solid_fraction, 0.25);
+  EXPECT_EQ(e.balance, 0.03);
+  // The reference against itself: zero errors; the width-averaged profile is P - P0 per row.
+  const RunErrors self = compare_runs(ref, ref);
+  EXPECT_EQ(self.tip, 0.0);
+  EXPECT_EQ(self.pressure, 0.0);
+  EXPECT_EQ(self.solid_fraction, 0.0);
+  EXPECT_EQ(profile_on(ref, ref), (std::vector<double>{2, 0}));
+  EXPECT_EQ(profile_on(a, ref), (std::vector<double>{3, 0}));
+  // Another run's times: Y_t interpolated onto the reference's.
+  const RunFields b = run_with({0, 2}, {0, 4}, {NpyArray{}}, {NpyArray{}});
+  EXPECT_EQ(tip_on(b, ref), (std::vector<double>{0, 2}));
+  // No fields at an output: no field errors (NaN), the tip error still there: (0, 2) against
+  // (1, 2).
+  const RunErrors nb = compare_runs(b, ref);
+  EXPECT_TRUE(std::isnan(nb.pressure));
+  EXPECT_TRUE(std::isnan(nb.solid_fraction));
+  EXPECT_DOUBLE_EQ(nb.tip, 1.0 / std::sqrt(5.0));
+}
+
+TEST(Npy, ReadsWhatNpyBytesWritesAndRefusesOtherFiles) {
+  const std::vector<double> v = {1.5, -2, 3, 4, 5, 6e-300};
+  const NpyArray g = parse_npy(npy_bytes(v.data(), 2, 3), "a.npy");
+  EXPECT_EQ(g.ny, 2);
+  EXPECT_EQ(g.nx, 3);
+  EXPECT_EQ(g.values, v);
+  EXPECT_EQ(g(2, 1), 6e-300);
+  auto error_of = [](const std::string& bytes) {
+    try {
+      (void)parse_npy(bytes, "b.npy");
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string bytes = npy_bytes(v.data(), 2, 3);
+  EXPECT_EQ(error_of("hello"), "b.npy: not a 2-D float64 .npy file: no NumPy magic");
+  EXPECT_EQ(error_of(bytes.substr(0, bytes.size() - 8)),
+            "b.npy: not a 2-D float64 .npy file: 40 data bytes for shape (2, 3)");
+  std::string f4 = bytes;
+  f4.replace(f4.find("<f8"), 3, "<f4");
+  EXPECT_EQ(error_of(f4), "b.npy: not a 2-D float64 .npy file: dtype is not '<f8'");
+  TempDir tmp("npy");
+  EXPECT_THROW((void)read_npy(tmp.path() / "missing.npy"), IoError);
+}
+
+TEST(RunSummary, TopLevelNumbersOnly) {
+  std::string error;
+  auto s = parse_summary(
+      "{\n  \"steps\": 120,\n  \"wall_s\": 1.5,\n  \"state_hash\": \"1a05\",\n"
+      "  \"stop\": {\"reason\": \"end_time\", \"time_s\": 9},\n  \"grid\": {\"origin\": [0.0, "
+      "0.0], \"nx\": 4},\n  \"grains\": 370,\n  \"ok\": true\n}\n",
+      "summary.json", &error);
+  ASSERT_TRUE(s) << error;
+  EXPECT_EQ(s->number("steps"), 120.0);
+  EXPECT_EQ(s->number("wall_s"), 1.5);
+  EXPECT_EQ(s->number("grains"), 370.0);
+  EXPECT_FALSE(s->number("time_s"));  // inside "stop"
+  EXPECT_FALSE(s->number("nx"));      // inside "grid"
+  EXPECT_FALSE(s->number("state_hash"));
+  EXPECT_FALSE(parse_summary("{\"steps\": 1,", "cut.json", &error));
+  EXPECT_EQ(error, "cut.json: not a JSON object (malformed or cut short)");
+  TempDir tmp("summary");
+  EXPECT_FALSE(read_summary(tmp.path(), &error));
+  EXPECT_EQ(error, (tmp.path() / "summary.json").string() + ": cannot open");
+}
+
+TEST(Gnuplot, ArgumentsReachTheProgramAsTheyAre) {
+  // A folder and a script whose names hold a space and a quote: with a shell between, these
+  // would break the command (or run another one).
+  TempDir tmp("gnuplot");
+  const fs::path dir = tmp.path() / "it's a folder";
+  fs::create_directories(dir);
+  EXPECT_EQ(run_gnuplot("/bin/false", dir, {}), 1);
+  EXPECT_EQ(run_gnuplot((tmp.path() / "no such program").string(), dir, {}), 127);
+  const std::string gnuplot = find_program("gnuplot");
+  if (gnuplot.empty()) GTEST_SKIP() << "no gnuplot here";
+  const std::string script = "the 'plot'; rm -rf x.gp";
+  std::ofstream(dir / script) << "set terminal pngcairo size 64,64\nset output outfile\nplot x\n";
+  EXPECT_EQ(run_gnuplot(gnuplot, dir, {"-e", "outfile='out put.png'", script}), 0);
+  EXPECT_GT(fs::file_size(dir / "out put.png"), 0u);
+  EXPECT_NE(run_gnuplot(gnuplot, dir, {"missing script.gp"}), 0);
+}
+
+}  // namespace
+}  // namespace af::analysis

@@ -1,0 +1,151 @@
+// The sweep file's format (parse_sweep: every error names file:line and key) and the plan.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scene/scene_parser.hpp"
+#include "sweep/sweep_file.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep_test_util.hpp"
+
+namespace af::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+using test::write_text;
+
+// The message parse_sweep throws for a sweep file of `text` (in a folder with a.toml).
+std::string error_of(const TempDir& tmp, const std::string& text) {
+  write_text(tmp.path() / "a.toml", "[gas]\ninjection_pressure = 1e5\n");
+  const fs::path f = tmp.path() / "s.toml";
+  write_text(f, text);
+  try {
+    (void)parse_sweep(f);
+  } catch (const SweepError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SweepFile, EachErrorNamesFileLineAndKey) {
+  TempDir tmp("errors");
+  const std::string f = (tmp.path() / "s.toml").string();
+  struct Case {
+    const char* text;
+    std::string want;
+  } cases[] = {
+      {"cell = \"big\"\n", f + ":1: key 'cell': wrong type, expected a number"},
+      {"scenes = [\"a.toml\"]\ncels = 0.003\n", f + ":2: unknown key 'cels' (sweep keys:"},
+      {"scenes = [\"a.toml\"]\nset = [\"gas.nope=1\"]\n",
+       f + ":2: key 'set': --set gas.nope=1: unknown key 'gas.nope'"},
+      {"scenes = [\"a.toml\"]\ncell = 0.003\nset = [\"cell.width=0.004\"]\n",
+       f + ":3: key 'set': 'cell.width' is already set by another sweep key"},
+      {"scenes = [\"a.toml\",\n  \"missing.toml\"]\n",
+       f + ":2: key 'scenes': cannot open the scene file " +
+           (tmp.path() / "missing.toml").string()},
+      {"scenes = []\n", f + ":1: key 'scenes': the list is empty"},
+      {"scenes = [\"a.toml\"]\nend_time = -1\n", f + ":2: key 'end_time': "},
+      {"scenes = [\"a.toml\"]\nseeds = [1, 2, 1]\n", f + ":2: key 'seeds': seed 1 is listed twice"},
+      {"scenes = [\"a.toml\"]\nseeds = 0\n", f + ":2: key 'seeds': a seed count must be in"},
+      {"scenes = [\"a.toml\"]\nseeds = [1, -2]\n", f + ":2: key 'seeds': wrong type"},
+      {"scenes = [\"a.toml\"\n", f + ":"},
+      {"scenes = [\"a.toml\"]\n[figures]\nfit_window = 1\n",
+       f + ":3: unknown key 'figures.fit_window' (figures keys:"},
+      {"scenes = [\"a.toml\"]\n[figures]\nfit_t_max = -1\n",
+       f + ":3: key 'figures.fit_t_max': must not be negative"},
+      {"scenes = [\"a.toml\"]\n[figures]\nmontage_times = [1e-3, 0]\n",
+       f + ":3: key 'figures.montage_times': times must be positive (s)"},
+      {"scenes = [\"a.toml\"]\nfigures = 1\n", f + ":2: key 'figures': expected a table"},
+      {"scenes = [\"a.toml\"]\ncell = 0.003\nwidth = 0.002\n",
+       f + ":2: key 'cell': give either cell (a square cell) or width and length, not both"},
+  };
+  for (const Case& c : cases) {
+    const std::string got = error_of(tmp, c.text);
+    EXPECT_EQ(got.rfind(c.want, 0), 0u) << c.text << "\n got: " << got;
+  }
+  // A missing file: the scene files' own message.
+  try {
+    (void)parse_sweep(tmp.path() / "none.toml");
+    ADD_FAILURE() << "no error for a missing sweep file";
+  } catch (const SweepError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open the sweep file"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SweepFile, KeysBecomeOverridesAtTheirLines) {
+  TempDir tmp("keys");
+  write_text(tmp.path() / "a.toml", "[gas]\ninjection_pressure = 1e5\n");
+  const fs::path f = tmp.path() / "s.toml";
+  write_text(f,
+             "scenes = [\"a.toml\"]\ncell = 0.003\nend_time = 2e-5\nseeds = 2\n"
+             "set = [\"render.movie=false\"]\n[figures]\nfit_t_max = 0.004\n"
+             "montage_times = [5e-4, 1e-3]\n");
+  const SweepDef d = parse_sweep(f);
+  ASSERT_EQ(d.scenes.size(), 1u);
+  EXPECT_EQ(d.scenes[0].path, (tmp.path() / "a.toml").lexically_normal());
+  EXPECT_EQ(d.scenes[0].at, f.string() + ":1");
+  ASSERT_EQ(d.overrides.size(), 4u);
+  EXPECT_EQ(d.overrides[0].assignment, "cell.width=0.003");
+  EXPECT_EQ(d.overrides[1].assignment, "cell.length=0.003");
+  EXPECT_EQ(d.overrides[1].at, f.string() + ":2");
+  EXPECT_EQ(d.overrides[2].assignment, "run.end_time=2e-05");
+  EXPECT_EQ(d.overrides[3].assignment, "render.movie=false");
+  EXPECT_EQ(d.overrides[3].sweep_key, "set");
+  EXPECT_EQ(d.seeds, (std::vector<std::uint64_t>{1, 2}));
+  EXPECT_EQ(d.figures.fit_t_max, 0.004);
+  EXPECT_FALSE(d.figures.fit_t_min);
+  EXPECT_EQ(d.figures.montage_times, (std::vector<double>{5e-4, 1e-3}));
+}
+
+TEST(SweepPlan, ScenesTimesSeedsInOrderWithTheirOverrides) {
+  TempDir tmp("plan");
+  write_text(tmp.path() / "a.toml", "[gas]\ninjection_pressure = 1e5\n");
+  write_text(tmp.path() / "b.toml", "[gas]\ninjection_pressure = 2e5\n");
+  const fs::path f = tmp.path() / "s.toml";
+  write_text(f, "scenes = [\"b.toml\", \"a.toml\"]\ncell = 0.003\nseeds = [7, 1]\n");
+  const auto runs = plan_runs(parse_sweep(f), tmp.path() / "out", "");
+  ASSERT_EQ(runs.size(), 4u);
+  const char* names[] = {"b-s7", "b-s1", "a-s7", "a-s1"};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(runs[i].name, names[i]);
+    EXPECT_EQ(runs[i].dir, tmp.path() / "out" / names[i]);
+    EXPECT_EQ(runs[i].scene.cell.width, 0.003);
+    EXPECT_EQ(runs[i].scene_text, resolved_scene_toml(runs[i].scene));
+  }
+  EXPECT_EQ(runs[0].scene.run.seed, 7u);
+  EXPECT_EQ(runs[1].scene.run.seed, 1u);
+  EXPECT_EQ(runs[0].scene.gas.injection_pressure, 2e5);
+  EXPECT_EQ(runs[2].scene.gas.injection_pressure, 1e5);
+}
+
+TEST(SweepPlan, RefusesSharedFoldersReservedNamesAndFailedChecks) {
+  TempDir tmp("planbad");
+  write_text(tmp.path() / "a.toml", "[gas]\ninjection_pressure = 1e5\n");
+  write_text(tmp.path() / "x" / "a.toml", "[gas]\ninjection_pressure = 2e5\n");
+  write_text(tmp.path() / "figures.toml", "[run]\nseed = 0\n");
+  const fs::path f = tmp.path() / "s.toml";
+  auto plan_error = [&](const std::string& text, const SceneCheck& check = {}) {
+    write_text(f, text);
+    try {
+      (void)plan_runs(parse_sweep(f), tmp.path() / "out", "", check);
+    } catch (const SweepError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string e = plan_error("scenes = [\"a.toml\",\n\"x/a.toml\"]\n");
+  EXPECT_EQ(e.rfind(f.string() + ":2: key 'scenes': two runs would share the folder a-s", 0), 0u)
+      << e;
+  // run.seed = 0 in figures.toml makes the folder "figures-s0": allowed; only the bare names
+  // "figures" and "logs" are reserved, which <stem>-s<seed> can never be.
+  EXPECT_EQ(plan_error("scenes = [\"figures.toml\"]\n"), "(no error)");
+  e = plan_error("scenes = [\"a.toml\"]\n",
+                 [](const SceneDef&) { throw SceneError("too many outputs"); });
+  EXPECT_EQ(e, f.string() + ":1: key 'scenes': scene " + (tmp.path() / "a.toml").string() +
+                   " with the sweep's overrides: too many outputs");
+}
+
+}  // namespace
+}  // namespace af::sweep
