@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/power_law_fit.hpp"
 #include "io/atomic_file.hpp"
 
 namespace af::analysis {
@@ -48,16 +49,6 @@ double relative_l2(const std::vector<double>& a, const std::vector<double>& ref)
   return n.l2_squared > 0 ? std::numeric_limits<double>::infinity() : 0.0;
 }
 
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double s) {
-  if (t.empty()) return kNaN;
-  if (s <= t.front()) return y.front();
-  if (s >= t.back()) return y.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), s);
-  const std::size_t j = static_cast<std::size_t>(it - t.begin());
-  const double a = (s - t[j - 1]) / (t[j] - t[j - 1]);
-  return (1 - a) * y[j - 1] + a * y[j];
-}
-
 double sample_bilinear(const NpyArray& g, double fx, double fy) {
   const int nx = g.nx, ny = g.ny;
   const double x = std::clamp(fx * nx - 0.5, 0.0, nx - 1.0),
@@ -95,7 +86,8 @@ std::optional<RunFields> read_run_fields(const fs::path& dir, int outputs, std::
 
 std::vector<double> tip_on(const RunFields& a, const RunFields& ref) {
   std::vector<double> v;
-  for (double t : ref.metrics.t) v.push_back(interpolate(a.metrics.t, a.metrics.tip_y, t));
+  constexpr double kHeld = std::numeric_limits<double>::infinity();  // no time is too far out
+  for (double t : ref.metrics.t) v.push_back(interpolate(a.metrics.t, a.metrics.tip_y, t, kHeld));
   return v;
 }
 

@@ -38,9 +38,6 @@ ErrorNorms difference_norms(const std::vector<double>& a, const std::vector<doub
 // reference gives 0 when a equals it and infinity otherwise.
 double relative_l2(const std::vector<double>& a, const std::vector<double>& ref);
 
-// Linear interpolation of the series (t, y) at time s, held at the end values outside.
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double s);
-
 // Bilinear sample of a cell-centred field at the fractional position (fx, fy) in [0, 1] of the
 // cell, held at the edge cells' values beyond their centres.
 double sample_bilinear(const NpyArray& g, double fx, double fy);
@@ -57,7 +54,8 @@ struct RunFields {
 std::optional<RunFields> read_run_fields(const std::filesystem::path& dir, int outputs,
                                          std::string* error);
 
-// Y_t of run a at the reference's output times.
+// Y_t of run a at the reference's output times (interpolated linearly, held at its end values
+// outside its times).
 std::vector<double> tip_on(const RunFields& a, const RunFields& ref);
 
 // The width-averaged excess pressure P(y) - P0 of every output time, on the reference's rows

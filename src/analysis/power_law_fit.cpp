@@ -79,6 +79,68 @@ double interpolate(std::span<const double> t, std::span<const double> v, double 
   return v[k - 1] + w * (v[k] - v[k - 1]);
 }
 
+namespace {
+
+// beta as the mean of beta(t) over the window, its spread and mean standard error.
+void slope_statistics(BetaFit& out) {
+  const std::size_t nt = out.times.size();
+  double mean = 0.0;
+  for (double s : out.slopes) mean += s;
+  mean /= nt;
+  double var = 0.0;
+  for (double s : out.slopes) var += (s - mean) * (s - mean);
+  out.beta = mean;
+  out.beta_spread = nt > 1 ? std::sqrt(var / (nt - 1)) : 0.0;
+  double se = 0.0;
+  int se_n = 0;
+  for (double s : out.stderrs)
+    if (std::isfinite(s)) {
+      se += s;
+      ++se_n;
+    }
+  out.beta_stderr_mean = se_n > 0 ? se / se_n : kNaN;
+  out.beta_uncertainty = std::sqrt(out.beta_spread * out.beta_spread +
+                                   (se_n > 0 ? out.beta_stderr_mean * out.beta_stderr_mean : 0.0));
+}
+
+// One least-squares fit of log Y_t = beta log P_I + c(t) over all window times: pooled_y[k][r]
+// is run r's Y_t at window time k.
+void pooled_fit(const std::vector<double>& p, const std::vector<std::vector<double>>& pooled_y,
+                BetaFit& out) {
+  const std::size_t nt = out.times.size();
+  // Pooled fit with one intercept per time: the same runs at every time, so the centred
+  // log P_I is the same at every time.
+  const std::size_t nr = p.size();
+  double mx = 0.0;
+  std::vector<double> lx(nr);
+  for (std::size_t r = 0; r < nr; ++r) mx += (lx[r] = std::log(p[r]));
+  mx /= nr;
+  double sxx = 0.0;
+  for (std::size_t r = 0; r < nr; ++r) sxx += (lx[r] - mx) * (lx[r] - mx);
+  std::vector<double> my(nt, 0.0);
+  double sxy = 0.0;
+  for (std::size_t k = 0; k < nt; ++k) {
+    for (std::size_t r = 0; r < nr; ++r) my[k] += std::log(pooled_y[k][r]);
+    my[k] /= nr;
+    for (std::size_t r = 0; r < nr; ++r) sxy += (lx[r] - mx) * (std::log(pooled_y[k][r]) - my[k]);
+  }
+  out.pooled_beta = sxy / (sxx * nt);
+  const double dof = static_cast<double>(nr * nt) - nt - 1.0;
+  if (dof > 0) {
+    double ssr = 0.0;
+    for (std::size_t k = 0; k < nt; ++k)
+      for (std::size_t r = 0; r < nr; ++r) {
+        double res = std::log(pooled_y[k][r]) - my[k] - out.pooled_beta * (lx[r] - mx);
+        ssr += res * res;
+      }
+    out.pooled_stderr = std::sqrt(ssr / dof / (sxx * nt));
+  } else {
+    out.pooled_stderr = kNaN;
+  }
+}
+
+}  // namespace
+
 BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& window) {
   BetaFit out;
   std::vector<const TipCurve*> curves;
@@ -143,57 +205,11 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
                  std::to_string(window.stall_fraction) + " of its largest, within the time window";
     return out;
   }
-  const std::size_t nt = out.times.size();
   out.t_begin = out.times.front();
   out.t_end = out.times.back();
 
-  double mean = 0.0;
-  for (double s : out.slopes) mean += s;
-  mean /= nt;
-  double var = 0.0;
-  for (double s : out.slopes) var += (s - mean) * (s - mean);
-  out.beta = mean;
-  out.beta_spread = nt > 1 ? std::sqrt(var / (nt - 1)) : 0.0;
-  double se = 0.0;
-  int se_n = 0;
-  for (double s : out.stderrs)
-    if (std::isfinite(s)) {
-      se += s;
-      ++se_n;
-    }
-  out.beta_stderr_mean = se_n > 0 ? se / se_n : kNaN;
-  out.beta_uncertainty = std::sqrt(out.beta_spread * out.beta_spread +
-                                   (se_n > 0 ? out.beta_stderr_mean * out.beta_stderr_mean : 0.0));
-
-  // Pooled fit with one intercept per time: the same runs at every time, so the centred
-  // log P_I is the same at every time.
-  const std::size_t nr = curves.size();
-  double mx = 0.0;
-  std::vector<double> lx(nr);
-  for (std::size_t r = 0; r < nr; ++r) mx += (lx[r] = std::log(p[r]));
-  mx /= nr;
-  double sxx = 0.0;
-  for (std::size_t r = 0; r < nr; ++r) sxx += (lx[r] - mx) * (lx[r] - mx);
-  std::vector<double> my(nt, 0.0);
-  double sxy = 0.0;
-  for (std::size_t k = 0; k < nt; ++k) {
-    for (std::size_t r = 0; r < nr; ++r) my[k] += std::log(pooled_y[k][r]);
-    my[k] /= nr;
-    for (std::size_t r = 0; r < nr; ++r) sxy += (lx[r] - mx) * (std::log(pooled_y[k][r]) - my[k]);
-  }
-  out.pooled_beta = sxy / (sxx * nt);
-  const double dof = static_cast<double>(nr * nt) - nt - 1.0;
-  if (dof > 0) {
-    double ssr = 0.0;
-    for (std::size_t k = 0; k < nt; ++k)
-      for (std::size_t r = 0; r < nr; ++r) {
-        double res = std::log(pooled_y[k][r]) - my[k] - out.pooled_beta * (lx[r] - mx);
-        ssr += res * res;
-      }
-    out.pooled_stderr = std::sqrt(ssr / dof / (sxx * nt));
-  } else {
-    out.pooled_stderr = kNaN;
-  }
+  slope_statistics(out);
+  pooled_fit(p, pooled_y, out);
   out.ok = true;
   return out;
 }

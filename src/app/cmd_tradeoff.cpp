@@ -39,10 +39,10 @@ struct Rung {
     kernel_width,  // gas.kernel_width = factor x d
   };
   std::string name, what;
-  std::vector<std::string> keys;  // as for --set
+  std::vector<std::string> keys = {};  // as for --set
   Change change = Change::none;
   double factor = 0.0;
-  std::string preset;
+  std::string preset = {};
 };
 
 // What one run of a rung is: the scene keys in the order they apply, and the perturbation.

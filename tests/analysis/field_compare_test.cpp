@@ -49,15 +49,6 @@ TEST(ErrorNorms, KnownL1L2AndMaxOfHandMadeArrays) {
   EXPECT_EQ(relative_l2(zero, zero), 0.0);
 }
 
-TEST(Interpolate, LinearInsideHeldOutside) {
-  const std::vector<double> t = {0, 1, 3}, y = {0, 10, 30};
-  EXPECT_EQ(interpolate(t, y, 0.5), 5.0);
-  EXPECT_EQ(interpolate(t, y, 2.0), 20.0);
-  EXPECT_EQ(interpolate(t, y, -1.0), 0.0);
-  EXPECT_EQ(interpolate(t, y, 9.0), 30.0);
-  EXPECT_TRUE(std::isnan(interpolate({}, {}, 1.0)));
-}
-
 TEST(SampleBilinear, CellCentresExactLinearBetweenHeldAtEdges) {
   // f(i, j) = i + 10 j on a 3 x 2 grid (nx = 3, ny = 2).
   const NpyArray g = grid(2, 3, {0, 1, 2, 10, 11, 12});
@@ -101,6 +92,9 @@ TEST(CompareRuns, ErrorsOfSyntheticRunsAgainstAReference) {
   // Another run's times: Y_t interpolated onto the reference's.
   const RunFields b = run_with({0, 2}, {0, 4}, {NpyArray{}}, {NpyArray{}});
   EXPECT_EQ(tip_on(b, ref), (std::vector<double>{0, 2}));
+  // Before its first output a run's Y_t is held at its first value.
+  const RunFields c = run_with({0.5, 1.5}, {1, 3}, {}, {});
+  EXPECT_EQ(tip_on(c, ref), (std::vector<double>{1, 2}));
   // No fields at an output: no field errors (NaN), the tip error still there: (0, 2) against
   // (1, 2).
   const RunErrors nb = compare_runs(b, ref);
