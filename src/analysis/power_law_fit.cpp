@@ -1,5 +1,7 @@
 #include "analysis/power_law_fit.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -55,6 +57,16 @@ PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) 
     f.beta_stderr = std::sqrt(ssr / (n - 2) / sxx);
   }
   return f;
+}
+
+std::optional<std::string> window_error(const EarlyWindow& w, const WindowNames& n) {
+  if (!(w.t_max > w.t_min))
+    return fmt::format("{} ({}) must be above {} ({})", n.t_max, w.t_max, n.t_min, w.t_min);
+  if (!(w.y_max_fraction >= 0.0 && w.y_max_fraction <= 1.0))
+    return fmt::format("{} ({}) must be in [0, 1]", n.y_max, w.y_max_fraction);
+  if (!(w.stall_fraction > 0.0))
+    return fmt::format("{} ({}) must be positive", n.stall, w.stall_fraction);
+  return std::nullopt;
 }
 
 double time_tolerance(std::span<const double> t) {

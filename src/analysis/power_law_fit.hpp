@@ -1,5 +1,6 @@
 #pragma once
 // analysis/ may include core/ and its own headers only.
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,6 +39,19 @@ struct EarlyWindow {
   double y_max_fraction = 0.8;  // of L
   double stall_fraction = 0.9;  // of the run's own largest Y_t; above 1 turns the bound off
 };
+
+// The names the bounds of a window go by in a message: the figures command's options, or the
+// keys of a sweep file's [figures] table.
+struct WindowNames {
+  const char* t_min = "--fit-t-min";
+  const char* t_max = "--fit-t-max";
+  const char* y_max = "--fit-y-max";
+  const char* stall = "--fit-stall";
+};
+
+// Why a window cannot be fitted over (t_max not above t_min, y_max_fraction outside [0, 1],
+// stall_fraction not positive), naming the bound; nullopt when it can.
+std::optional<std::string> window_error(const EarlyWindow& w, const WindowNames& names = {});
 
 // beta of Y_t ~ P_I^beta at early times, from several runs (seeds of one P_I may repeat).
 //

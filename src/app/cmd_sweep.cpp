@@ -362,14 +362,12 @@ int sweep_figures(const Plan& p, const std::string& gnuplot) {
   std::string shown = "aerofrac figures";
   for (const fs::path& d : req.runs) shown += " " + d.string();
   shown += " --out " + req.out_dir.string() + " --gnuplot " + gnuplot;
-  for (auto [value, option, field] : {std::tuple{k.fit_t_min, "--fit-t-min", &req.window.t_min},
-                                      {k.fit_t_max, "--fit-t-max", &req.window.t_max},
-                                      {k.fit_y_max, "--fit-y-max", &req.window.y_max_fraction},
-                                      {k.fit_stall, "--fit-stall", &req.window.stall_fraction}}) {
-    if (!value) continue;
-    *field = *value;
-    shown += fmt::format(" {} {}", option, *value);
-  }
+  req.window = k.window();
+  for (auto [value, option] : {std::pair{k.fit_t_min, "--fit-t-min"},
+                               {k.fit_t_max, "--fit-t-max"},
+                               {k.fit_y_max, "--fit-y-max"},
+                               {k.fit_stall, "--fit-stall"}})
+    if (value) shown += fmt::format(" {} {}", option, *value);
   if (!k.montage_times.empty())
     shown += fmt::format(" --montage-times {}", fmt::join(k.montage_times, ","));
   say("figures: " + shown);

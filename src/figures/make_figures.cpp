@@ -63,18 +63,8 @@ std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::Ru
 
 }  // namespace
 
-std::optional<std::string> window_error(const analysis::EarlyWindow& w) {
-  if (!(w.t_max > w.t_min))
-    return fmt::format("--fit-t-max ({}) must be above --fit-t-min ({})", w.t_max, w.t_min);
-  if (!(w.y_max_fraction >= 0.0 && w.y_max_fraction <= 1.0))
-    return fmt::format("--fit-y-max ({}) must be in [0, 1]", w.y_max_fraction);
-  if (!(w.stall_fraction > 0.0))
-    return fmt::format("--fit-stall ({}) must be positive", w.stall_fraction);
-  return std::nullopt;
-}
-
 int make_figures(const FiguresRequest& req, std::ostream& log) {
-  if (auto e = window_error(req.window)) {
+  if (auto e = analysis::window_error(req.window)) {
     log << "aerofrac figures: " << *e << "\n";
     return 2;
   }

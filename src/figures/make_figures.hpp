@@ -20,9 +20,6 @@ struct FiguresRequest {
   std::vector<double> montage_times;  // s; empty: five times up to the end of the shortest run
 };
 
-// Why the request's fit window is invalid (the message names the option), or nullopt.
-std::optional<std::string> window_error(const analysis::EarlyWindow& w);
-
 // Figs. 2 to 6 and figures.json into out_dir (analysis::write_figures and the montages of the
 // runs' frames). Messages go to `log`, each "aerofrac figures: ...". Returns the exit code: 0 ok,
 // 1 a file could not be written or a gnuplot asked for is missing or failed, 2 bad input (a

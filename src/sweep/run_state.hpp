@@ -1,5 +1,5 @@
 #pragma once
-// sweep/ may include core/, io/, scene/ and its own headers; never app/.
+// sweep/ may include core/, io/, scene/, analysis/ and its own headers; never app/.
 //
 // The run-folder state machine of a sweep. A run folder with summary.json whose scene.toml
 // resolves to the scene the sweep would run is finished and left alone. One without summary.json

@@ -211,6 +211,9 @@ void Parser::figures(const toml::node& node) {
     if (v < 0) bad(at(fnode), full, "must not be negative");
     *slot = v;
   }
+  if (auto e =
+          analysis::window_error(f.window(), {"fit_t_min", "fit_t_max", "fit_y_max", "fit_stall"}))
+    bad(at(node), "figures", "the fit window: " + *e);
 }
 
 void Parser::finish(const toml::table& root) {
@@ -240,6 +243,15 @@ void Parser::finish(const toml::table& root) {
 }
 
 }  // namespace
+
+analysis::EarlyWindow FigureKeys::window() const {
+  analysis::EarlyWindow w;
+  if (fit_t_min) w.t_min = *fit_t_min;
+  if (fit_t_max) w.t_max = *fit_t_max;
+  if (fit_y_max) w.y_max_fraction = *fit_y_max;
+  if (fit_stall) w.stall_fraction = *fit_stall;
+  return w;
+}
 
 SweepDef parse_sweep(const fs::path& file) {
   return Parser(file).run();

@@ -1,5 +1,5 @@
 #pragma once
-// sweep/ may include core/, io/, scene/ and its own headers; never app/.
+// sweep/ may include core/, io/, scene/, analysis/ and its own headers; never app/.
 //
 // A sweep file (TOML, every key optional; paths relative to the sweep file):
 //   scenes = ["../paper/PI50kPa.toml", ...]  # default: the six of configs/paper/
@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "analysis/power_law_fit.hpp"
 
 namespace af::sweep {
 
@@ -37,6 +39,8 @@ struct Override {
 struct FigureKeys {
   std::vector<double> montage_times;  // s; empty: the figures' default columns
   std::optional<double> fit_t_min, fit_t_max, fit_y_max, fit_stall;
+  // The figures' fit window with these keys over its defaults.
+  analysis::EarlyWindow window() const;
 };
 
 struct SweepDef {
@@ -52,8 +56,9 @@ struct SweepDef {
 };
 
 // Reads and checks a sweep file: types, ranges, unknown keys, scene files that exist, each
-// override against the built-in scene. Without `scenes`, the *.toml of ../paper/ beside the file,
-// else of configs/paper/ below the working folder. Throws SweepError.
+// override against the built-in scene, the [figures] fit window (before any run, not at the end).
+// Without `scenes`, the *.toml of ../paper/ beside the file, else of configs/paper/ below the
+// working folder. Throws SweepError.
 SweepDef parse_sweep(const std::filesystem::path& file);
 
 }  // namespace af::sweep

@@ -1,5 +1,5 @@
 #pragma once
-// sweep/ may include core/, io/, scene/ and its own headers; never app/.
+// sweep/ may include core/, io/, scene/, analysis/ and its own headers; never app/.
 #include <filesystem>
 #include <functional>
 #include <string>

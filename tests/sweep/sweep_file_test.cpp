@@ -57,6 +57,11 @@ TEST(SweepFile, EachErrorNamesFileLineAndKey) {
       {"scenes = [\"a.toml\"]\n[figures]\nmontage_times = [1e-3, 0]\n",
        f + ":3: key 'figures.montage_times': times must be positive (s)"},
       {"scenes = [\"a.toml\"]\nfigures = 1\n", f + ":2: key 'figures': expected a table"},
+      // The fit window is checked here, not after the runs.
+      {"scenes = [\"a.toml\"]\n[figures]\nfit_t_min = 0.02\nfit_t_max = 0.01\n",
+       f + ":2: key 'figures': the fit window: fit_t_max (0.01) must be above fit_t_min (0.02)"},
+      {"scenes = [\"a.toml\"]\n[figures]\nfit_y_max = 2\n",
+       f + ":2: key 'figures': the fit window: fit_y_max (2) must be in [0, 1]"},
       {"scenes = [\"a.toml\"]\ncell = 0.003\nwidth = 0.002\n",
        f + ":2: key 'cell': give either cell (a square cell) or width and length, not both"},
   };
@@ -97,6 +102,11 @@ TEST(SweepFile, KeysBecomeOverridesAtTheirLines) {
   EXPECT_EQ(d.figures.fit_t_max, 0.004);
   EXPECT_FALSE(d.figures.fit_t_min);
   EXPECT_EQ(d.figures.montage_times, (std::vector<double>{5e-4, 1e-3}));
+  // The keys given over the figures' defaults.
+  const analysis::EarlyWindow w = d.figures.window();
+  EXPECT_EQ(w.t_max, 0.004);
+  EXPECT_EQ(w.t_min, analysis::EarlyWindow{}.t_min);
+  EXPECT_EQ(w.y_max_fraction, analysis::EarlyWindow{}.y_max_fraction);
 }
 
 TEST(SweepPlan, ScenesTimesSeedsInOrderWithTheirOverrides) {
