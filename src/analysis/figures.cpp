@@ -1,4 +1,5 @@
 #include "analysis/figures.hpp"
+#include "core/json_text.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -35,32 +36,6 @@ bool write_atomic(const fs::path& path, const std::string& text, std::ostream& l
     return false;
   }
   return true;
-}
-
-std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20)
-          out += fmt::format("\\u{:04x}", static_cast<int>(c));
-        else
-          out += c;
-    }
-  }
-  return out + "\"";
 }
 
 // Shortest text that reads back to the same double; JSON has no NaN, so null.

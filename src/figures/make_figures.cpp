@@ -17,22 +17,17 @@ namespace fs = std::filesystem;
 
 // Figs. 2 and 3 from the frames the runs wrote (the renderer's montage). One row per P_I: the
 // first seed of each, since a montage of every seed would bury the pressure trend. Columns:
-// the given times, else five times evenly spread up to the end of the shortest run. A run
-// without frames (render.enabled = false) leaves the montage undrawn, with a message; that is not
-// an error of the command.
+// the given times, else five frames on the output grid evenly spread up to the end of the
+// shortest run (the montage's own default); each panel is labelled, and the note lists, the
+// time of the frame shown. A time with no frame within half an output interval leaves the
+// montage undrawn with the montage's message, as does a run without frames
+// (render.enabled = false); neither is an error of the command.
 std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::RunData>& runs,
-                                                  std::vector<double> times,
+                                                  const std::vector<double>& times,
                                                   const fs::path& out_dir, std::ostream& log) {
   std::vector<fs::path> dirs;
-  double t_end = std::numeric_limits<double>::infinity();
-  for (const analysis::PressureGroup& g : analysis::group_by_pressure(runs)) {
+  for (const analysis::PressureGroup& g : analysis::group_by_pressure(runs))
     dirs.push_back(g.runs.front()->dir);
-    for (const analysis::RunData* r : g.runs) t_end = std::min(t_end, r->t.back());
-  }
-  if (times.empty())
-    for (int c = 1; c <= 5; ++c) times.push_back(t_end * c / 5.0);
-  std::string when;
-  for (double t : times) when += (when.empty() ? "" : ", ") + fmt::format("{:g}", t * 1e3);
   std::vector<analysis::FigureRecord> out;
   for (auto [id, kind, png] : {std::tuple{"fig2", "density", "fig2_density.png"},
                                {"fig3", "pressure", "fig3_pressure.png"}}) {
@@ -42,12 +37,15 @@ std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::Ru
     std::string error;
     std::error_code ec;
     fs::create_directories(out_dir, ec);
+    std::vector<double> shown;
     try {
-      r.drawn = render::make_montage(dirs, times, kind, out_dir / png, &error);
+      r.drawn = render::make_montage(dirs, times, kind, out_dir / png, &error, {}, &shown);
     } catch (const std::exception& e) {
       r.drawn = false;
       error = e.what();
     }
+    std::string when;
+    for (double t : shown) when += (when.empty() ? "" : ", ") + fmt::format("{:g}", t * 1e3);
     if (r.drawn) {
       r.note = std::string(kind) +
                " montage: one row per P_I (first seed), columns at t = " + when + " ms";

@@ -9,4 +9,4 @@ add_library(af_run STATIC
   run_session.cpp
   schedule.cpp
   summary.cpp)
-target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE fmt::fmt)
+target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE af_version fmt::fmt)

@@ -24,9 +24,22 @@ namespace {
 // over an interrupted or unreadable checkpoint without --restart. Checked once before the lock
 // (so that a refused folder gets no lock file either) and again under it, where it counts: no
 // other writer comes between the check and the writes.
+// The same scene written by another aerofrac (another number format, a key since added with its
+// default) is the same scene: compared resolved, as the sweep compares them.
+bool same_scene_resolved(const fs::path& dir, const std::string& scene_text) {
+  try {
+    const fs::path f = dir / "scene.toml";
+    return resolved_scene_toml(load_scene_text(read_scene_file(f), f.string())) ==
+           resolved_scene_toml(load_scene_text(scene_text, "scene"));
+  } catch (const SceneError&) {
+    return false;
+  }
+}
+
 void check_run_dir(const fs::path& dir, const std::string& scene_text) {
   switch (inspect_folder(dir, scene_text)) {
     case FolderContent::other_scene:
+      if (same_scene_resolved(dir, scene_text)) return;
       throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
                        (dir / "scene.toml").string() + "); choose another --out folder");
     case FolderContent::not_a_run:

@@ -54,7 +54,7 @@ void claim_for_resume(const RunOptions& opt, RunClaim& c) {
 void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
   preflight(scene);  // memory and frame layout, before anything is written
   check_output_count(scene);
-  c.scene_text = resolved_scene_toml(scene);
+  c.scene_text = resolved_scene_toml(scene, SceneText::readable);
   c.checkpoint_path = opt.out_dir / "checkpoint.bin";
   c.scene_hash = checkpoint_scene_hash(scene);
   if (opt.resume)
@@ -145,6 +145,8 @@ void RunSession::print_intro() const {
       "rho_s fluctuation %.3f (interior %.3f) on %.3g m cells\n",
       info_.packing.area_fraction, info_.rho_s_mean, info_.packing.worst_overlap_rel,
       info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx);
+  for (const std::string& w : scene_warnings(scene_))
+    std::fprintf(stderr, "aerofrac: warning: %s\n", w.c_str());
   if (opt_.resume)
     std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
                 opt_.out_dir.c_str(), sim_.time(), sim_.steps(), end_.step(), ls_.output_index);
@@ -263,6 +265,25 @@ void RunSession::write_output() {
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);
   ls_.last_output_step = sim_.steps();
+  log_output();
+}
+
+// Without a terminal (a batch job, a log file) the progress line is not drawn; one line per
+// output instead says where the run is, so that a scheduler's log shows a live run.
+void RunSession::log_output() const {
+  if (tty_ || !opt_.progress) return;
+  std::string when;
+  if (sim_.steps() > first_step_ && run_wall0_ > 0.0) {
+    const double now = omp_get_wtime();
+    const double frac =
+        static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
+    when = fmt::format(", {:.0f} s so far, ETA {:.0f} s", now - run_wall0_,
+                       (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
+  }
+  std::fprintf(
+      stderr, "aerofrac: output %d at t = %.6g s, step %ld of %ld (%.1f%%), Y_t = %.4g m%s\n",
+      ls_.output_index - 1, sim_.time(), sim_.steps(), end_.step(),
+      100.0 * static_cast<double>(sim_.steps()) / std::max(1L, end_.step()), ls_.tip, when.c_str());
 }
 
 void RunSession::write_frames_and_fields() {
@@ -391,6 +412,7 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
   s.tip_last_grew_at_s = ls_.stall_since;
   s.info = info_;
   s.timers = sim_.timers();
+  s.warnings = scene_warnings(scene_);
   // Of this session's grain-steps, the share whose contact force sleeping kept.
   const GrainSystem& gs = sim_.grains();
   s.sleeping_skipped_fraction =

@@ -63,6 +63,7 @@ class RunSession {
   // The run stopped on `sig` after its checkpoint: says so on stderr.
   RunResult stopped_by(int sig);
   void progress();
+  void log_output() const;
   // The end: the final checkpoint and output, summary.json, the movies.
   RunResult finish(bool stalled, const SignalGuard& signals);
 

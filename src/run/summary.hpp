@@ -3,6 +3,7 @@
 // section; scripts and `aerofrac tradeoff` read them by name).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "coupling/simulation.hpp"
 
@@ -24,6 +25,7 @@ struct RunSummary {
   SimulationInfo info;
   StepTimers timers;
   double sleeping_skipped_fraction = 0.0;  // this session's grain-steps whose force sleeping kept
+  std::vector<std::string> warnings;       // scene_warnings of the scene
 };
 
 // The JSON text, "\n"-terminated.
