@@ -13,7 +13,8 @@ namespace {
 class Scanner {
  public:
   explicit Scanner(std::string_view s) : s_(s) {}
-  bool object(RunSummary* top);  // top: record the numbers of this object's own keys
+  // top: record this object's numbers and strings, nested objects' under "outer.inner" keys.
+  bool object(RunSummary* top, const std::string& prefix = "");
 
  private:
   void space() {
@@ -25,7 +26,8 @@ class Scanner {
     return false;
   }
   bool string(std::string* out);
-  bool value(double* number, bool* is_number);
+  bool value(double* number, bool* is_number, RunSummary* top = nullptr,
+             const std::string& key = "");
   bool array();
 
   std::string_view s_;
@@ -53,14 +55,19 @@ bool Scanner::array() {
   return eat(']');
 }
 
-bool Scanner::value(double* number, bool* is_number) {
+bool Scanner::value(double* number, bool* is_number, RunSummary* top, const std::string& key) {
   *is_number = false;
   space();
   if (at_ >= s_.size()) return false;
   const char c = s_[at_];
-  if (c == '{') return ++at_, object(nullptr);
+  if (c == '{') return ++at_, object(top, key);
   if (c == '[') return ++at_, array();
-  if (c == '"') return string(nullptr);
+  if (c == '"') {
+    std::string text;
+    if (!string(&text)) return false;
+    if (top) top->texts[key] = std::move(text);
+    return true;
+  }
   for (std::string_view lit : {"true", "false", "null"})
     if (s_.substr(at_, lit.size()) == lit) return at_ += lit.size(), true;
   const char* b = s_.data() + at_;
@@ -71,15 +78,16 @@ bool Scanner::value(double* number, bool* is_number) {
   return true;
 }
 
-bool Scanner::object(RunSummary* top) {
+bool Scanner::object(RunSummary* top, const std::string& prefix) {
   if (eat('}')) return true;
   do {
     std::string key;
     if (!string(&key) || !eat(':')) return false;
+    const std::string full = prefix.empty() ? key : prefix + "." + key;
     double v;
     bool is_number;
-    if (!value(&v, &is_number)) return false;
-    if (top && is_number) top->numbers[key] = v;
+    if (!value(&v, &is_number, top, full)) return false;
+    if (top && is_number) top->numbers[full] = v;
   } while (eat(','));
   return eat('}');
 }
@@ -89,6 +97,12 @@ bool Scanner::object(RunSummary* top) {
 std::optional<double> RunSummary::number(std::string_view key) const {
   auto it = numbers.find(key);
   if (it == numbers.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::string> RunSummary::text(std::string_view key) const {
+  auto it = texts.find(key);
+  if (it == texts.end()) return std::nullopt;
   return it->second;
 }
 

@@ -8,12 +8,15 @@
 
 namespace af::analysis {
 
-// The top-level numbers of a run's summary.json ("steps", "wall_s", "grain_steps_per_s",
-// "grains", ...): the keys whose value is a number, outside the nested objects ("stop", "grid",
-// "timers_s", ... are left out, so their "time_s" or "nx" never shadow a top-level key).
+// The numbers and strings of a run's summary.json: top-level keys as they are ("steps",
+// "wall_s", "state_hash", ...), those of nested objects under dotted keys ("stop.reason",
+// "stop.time_s", "grid.nx", "aerofrac.commit"), so that a nested "time_s" never shadows a
+// top-level key. Arrays are skipped.
 struct RunSummary {
   std::map<std::string, double, std::less<>> numbers;
+  std::map<std::string, std::string, std::less<>> texts;
   std::optional<double> number(std::string_view key) const;
+  std::optional<std::string> text(std::string_view key) const;
 };
 
 // Parses summary.json's text; nullopt and *error (naming `name`) when it is not a JSON object.

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_summary.hpp"
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
@@ -40,11 +41,13 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
+#include "run/preflight.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 #include "sweep/run_state.hpp"
 #include "sweep/sweep_file.hpp"
 #include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_report.hpp"
 
 namespace af::app {
 
@@ -180,6 +183,12 @@ struct SweepArgs {
   bool restart = false;
   std::string gnuplot = "gnuplot";
   std::string preset;
+  // For a workflow engine (workflow/Snakefile): print the plan, run one run, make one group's
+  // figures, write sweep.csv. Each is one job of the workflow; --threads is then per run.
+  bool plan = false;
+  std::string only;
+  std::string figures_only;
+  bool summary = false;
 };
 
 // The runs of a sweep, with the state of each run folder.
@@ -376,6 +385,52 @@ int sweep_figures(const Plan& p, const std::string& gnuplot) {
   return rc;
 }
 
+// Keeps only the run called `name` (nothing when the sweep has none: run_only says so).
+void restrict_to(Plan& p, const std::string& name) {
+  for (std::size_t i = 0; i < p.runs.size(); ++i)
+    if (p.runs[i].name == name) {
+      p.runs = {p.runs[i]};
+      p.states = {p.states[i]};
+      return;
+    }
+  p.runs.clear();
+  p.states.clear();
+}
+
+// One run of the sweep in this process, with the sweep's own rules (a finished run is left
+// alone, a stopped one resumes, the folder's lock against a second writer), its output on this
+// process's stdout and stderr: a workflow job. Exit codes as a sweep's child: 0, 1, 2, 128 + sig.
+int run_only(const Plan& p, const std::string& name, int threads) {
+  if (p.runs.empty()) {
+    std::fprintf(stderr,
+                 "aerofrac sweep: --only %s: no run of that name in this sweep (see --plan)\n",
+                 name.c_str());
+    return 2;
+  }
+  const PlannedRun& r = p.runs.front();
+  if (p.states.front() == RunState::finished) {
+    say(fmt::format("{}: finished before (summary.json, same scene): nothing to do", r.name));
+    return 0;
+  }
+  say(fmt::format("{}: {}", r.name, sweep::state_text(p.states.front())));
+  return run_child(r, threads, p.states.front());
+}
+
+// OUT/sweep.csv from the plan and each run's summary.json (empty columns for unfinished runs).
+int write_sweep_csv(const Plan& p) {
+  std::vector<std::optional<analysis::RunSummary>> summaries;
+  for (const PlannedRun& r : p.runs) summaries.push_back(analysis::read_summary(r.dir, nullptr));
+  const fs::path csv = p.out / "sweep.csv";
+  try {
+    write_file_atomic(csv, sweep::sweep_csv(p.runs, summaries));
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "aerofrac sweep: output failed: %s\n", e.what());
+    return 1;
+  }
+  say("summary: " + csv.string());
+  return 0;
+}
+
 int run_sweep(const SweepArgs& a) {
   Plan p;
   p.out = a.out.empty() ? fs::path("runs") / fs::path(a.file).stem() : fs::path(a.out);
@@ -390,11 +445,31 @@ int run_sweep(const SweepArgs& a) {
   p.jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(p.runs.size())));
   p.threads = std::max(1, total_threads / p.jobs);
   for (const PlannedRun& r : p.runs) p.states.push_back(sweep::inspect(r));
-  report_plan(p);
+  if (!a.plan) report_plan(p);  // --plan's stdout is the JSON alone
+  if (!a.only.empty()) restrict_to(p, a.only);
   if (auto why = sweep::refusal(p.runs, p.states, a.restart)) {
     std::fprintf(stderr, "aerofrac sweep: %s\n", why->c_str());
     return 2;
   }
+  if (a.plan) {
+    std::vector<sweep::RunResources> res;
+    for (const PlannedRun& r : p.runs)
+      res.push_back(sweep::estimate_resources(r.scene, total_threads,
+                                              run::estimate_memory(r.scene).resident()));
+    std::fputs(sweep::plan_json(p.def, p.out, p.runs, p.states, res).c_str(), stdout);
+    return 0;
+  }
+  if (a.summary) return write_sweep_csv(p);
+  if (!a.figures_only.empty()) {
+    if (a.figures_only != "all") {
+      std::fprintf(stderr,
+                   "aerofrac sweep: --figures-only %s: this sweep has one figure group, all\n",
+                   a.figures_only.c_str());
+      return 2;
+    }
+    return sweep_figures(p, a.gnuplot) ? 1 : 0;
+  }
+  if (!a.only.empty()) return run_only(p, a.only, total_threads);
   if (a.dry_run) {
     for (std::size_t i = 0; i < p.runs.size(); ++i)
       say(fmt::format("{}: {} ({})", p.runs[i].name, sweep::state_text(p.states[i]),
@@ -444,6 +519,17 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--gnuplot", args->gnuplot,
                   "gnuplot program for the figures (empty: CSVs and scripts only)")
       ->capture_default_str();
+  cmd->add_flag("--plan", args->plan,
+                "Print the plan as JSON (runs, folders, states, figure groups, each run's "
+                "estimated threads, memory and time) and exit: what workflow/Snakefile reads");
+  cmd->add_option("--only", args->only,
+                  "Run only the run of this name (as --plan names it), in this process, with the "
+                  "sweep's rules (finished: left alone; stopped: resumed); --threads is its own");
+  cmd->add_option("--figures-only", args->figures_only,
+                  "Make only the figures of this group (as --plan names it: all) and exit");
+  cmd->add_flag("--summary", args->summary,
+                "Write OUT/sweep.csv (one row per run: parameters, steps, stop, final Y_t, wall "
+                "time, state hash) and exit");
   cmd->callback([args, &exit_code] { exit_code = run_sweep(*args); });
 }
 

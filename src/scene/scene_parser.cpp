@@ -432,11 +432,15 @@ std::vector<std::string> scene_warnings(const SceneDef& d) {
   return out;
 }
 
-// The shortest text that reads back to the same double (6e-3, not 0.0060000000000000001),
-// always with a decimal point or exponent so that TOML reads a float.
+// The shortest text that reads back to the same double (6e-3, not 0.0060000000000000001): plain
+// digits between 1e-3 and 1e7 (200000.0, 0.006), an exponent outside (1e-04), always with a
+// decimal point or exponent so that TOML reads a float.
 static std::string toml_double(double v) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  const double a = std::abs(v);
+  const bool plain = a == 0.0 || (a >= 1e-3 && a < 1e7);
+  const auto r = std::to_chars(buf, buf + sizeof buf, v,
+                               plain ? std::chars_format::fixed : std::chars_format::scientific);
   std::string s(buf, r.ptr);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;

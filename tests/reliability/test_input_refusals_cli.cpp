@@ -273,10 +273,11 @@ TEST_F(MovieCli, AFrameRateOrTimeThatIsNotFiniteIsRefused) {
 
 TEST_F(MovieCli, EncodesEveryFrameAndSaysHowMany) {
   if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
+  // The run's render.movie_fps (its default, 20), not a fixed rate of the command.
   const Outcome o = run_bounded({"movie", run_dir.string()}, tmp / "log");
   EXPECT_EQ(o.code, 0) << o.out;
-  EXPECT_NE(o.out.find("density.mp4 (4 frames at 25 fps)"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("pressure.mp4 (4 frames at 25 fps)"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("density.mp4 (4 frames at 20 fps)"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("pressure.mp4 (4 frames at 20 fps)"), std::string::npos) << o.out;
   EXPECT_GT(fs::file_size(run_dir / "density.mp4"), 500u);
 }
 

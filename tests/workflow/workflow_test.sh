@@ -26,22 +26,26 @@ for tool in snakemake sbatch; do
 done
 
 cd "$tmp"
-# b runs long enough (about 45,000 steps, tens of seconds) to be cancelled in the middle.
+export USER=${USER:-$(id -un)}  # Snakemake's Slurm executor reads it
+t0=$SECONDS
+# b runs long enough (about 300,000 steps, some 30 s) to be cancelled in the middle.
 printf '[gas]\ninjection_pressure = 1e5\n[run]\nend_time = 2e-4\noutput_interval = 1e-4\n' > a.toml
-printf '[gas]\ninjection_pressure = 2e5\n[run]\nend_time = 3e-3\noutput_interval = 5e-4\ncheckpoint_wall_minutes = 0\n' > b.toml
+printf '[gas]\ninjection_pressure = 2e5\n[run]\nend_time = 2e-2\noutput_interval = 1e-3\ncheckpoint_wall_minutes = 0\n' > b.toml
 cat > s.toml << 'TOML'
 scenes = ["a.toml", "b.toml"]
 cell = 0.003
 set = ["render.long_side_px=256", "render.movie=false"]
 TOML
-smk=(snakemake -s "$src/workflow/Snakefile" --config sweep="$tmp/s.toml" aerofrac="$bin" threads=1)
+# One --config with every key: a second --config replaces the first.
+smk=(snakemake -s "$src/workflow/Snakefile")
+cfg=(sweep="$tmp/s.toml" aerofrac="$bin" threads=1)
 
 # ---- the plan is aerofrac's ----
 plan=$("$bin" sweep s.toml --plan --threads 1 --out "$tmp/local")
 [[ $plan == *'"name": "a-s1"'* && $plan == *'"name": "b-s1"'* ]] || no "plan: $plan"
 
 # ---- locally ----
-if ! "${smk[@]}" out="$tmp/local" -j 2 > local.log 2>&1; then
+if ! "${smk[@]}" -j 2 --config "${cfg[@]}" out="$tmp/local" > local.log 2>&1; then
   no "local snakemake failed:"
   tail -n 30 local.log
 fi
@@ -49,19 +53,20 @@ for f in local/a-s1/summary.json local/b-s1/summary.json local/sweep.csv local/f
   [[ -s $f ]] || no "local: $f missing"
 done
 
+echo "workflow: local part in $((SECONDS - t0)) s"
 # ---- on Slurm ----
 if ! "$src/scripts/local-slurm" start > slurm-start.log 2>&1; then
   echo "FAIL: could not start a local Slurm (needs root and Debian's slurm-wlm, munge):"
   cat slurm-start.log
   exit 1
 fi
-prof=(--profile "$src/workflow/profiles/slurm" --config out="$tmp/slurm")
+prof=(--profile "$src/workflow/profiles/slurm" --config "${cfg[@]}" out="$tmp/slurm")
 "${smk[@]}" "${prof[@]}" > slurm1.log 2>&1 &
 wf=$!
 # Wait until b's job runs and has written its first output, then cancel it.
 jid=""
 for _ in $(seq 240); do
-  jid=$(squeue -h -t R -o '%i %j' 2> /dev/null | awk '$2 ~ /b-s1/ {print $1; exit}')
+  jid=$(squeue -h -t R -o '%i %j' 2> /dev/null | awk '$2 == "aerofrac.b-s1" {print $1; exit}')
   rows=$(grep -c . slurm/b-s1/metrics.csv 2> /dev/null || echo 0)
   [[ -n $jid && $rows -ge 3 ]] && break
   sleep 0.5
@@ -95,11 +100,11 @@ done
 for f in slurm/sweep.csv slurm/figures/figures.json; do
   [[ -s $f ]] || no "slurm: $f missing"
 done
-grep -q "sbatch" slurm1.log || no "the Slurm run did not go through sbatch"
+grep -q "submitted with SLURM jobid" slurm1.log || no "the Slurm run did not go through sbatch"
 
 if ((fail)); then
   echo "--- slurm1.log"; tail -n 40 slurm1.log
   echo "--- slurm2.log"; tail -n 40 slurm2.log
   exit 1
 fi
-echo "workflow: local and Slurm runs agree; the cancelled job resumed"
+echo "workflow: local and Slurm runs agree; the cancelled job resumed ($((SECONDS - t0)) s)"

@@ -1,0 +1,110 @@
+#include "sweep/sweep_report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/json_text.hpp"
+#include "grains/contact_law.hpp"
+
+namespace af::sweep {
+namespace {
+
+constexpr double kSecondsPerGrainStep = 89e-9;  // late phase, 1 thread (bench/RESULTS.md)
+constexpr double kSerialFraction = 0.29;        // 2 / S(2) - 1 with S(2) = 1.55 (docs/scaling.md)
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q;
+  q.reserve(s.size() + 2);
+  q.push_back('"');
+  for (char c : s) {
+    if (c == '"') q.push_back('"');
+    q.push_back(c);
+  }
+  q.push_back('"');
+  return q;
+}
+
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : "null";
+}
+
+}  // namespace
+
+double estimated_dt(const SceneDef& s) {
+  const GrainsDef& g = s.grains;
+  const double a_min = 0.5 * g.diameter * (1.0 - g.polydispersity);
+  const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * s.cell.gap;
+  const double m_eff = 0.5 * m_min;
+  const auto law = SpringDashpot::from_restitution(effective_stiffness(s), g.restitution);
+  return contact_time(law.k, law.damping_coefficient(m_eff), m_eff) / g.steps_per_contact;
+}
+
+RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes) {
+  RunResources r;
+  r.threads = std::max(1, threads);
+  const double d = s.grains.diameter, p = s.grains.polydispersity;
+  const double disk = M_PI / 4.0 * d * d * (1.0 + p * p / 3.0);
+  r.grains = 1.5 * s.grains.rho_s0 * s.cell.width * s.cell.length / disk;
+  r.steps = std::ceil(s.run.end_time / estimated_dt(s));
+  const double speedup = 1.0 / (kSerialFraction + (1.0 - kSerialFraction) / r.threads);
+  r.minutes = r.steps * r.grains * kSecondsPerGrainStep / speedup / 60.0;
+  // 30% and 100 MB above the preflight's estimate: a scheduler kills a job at its limit.
+  r.mem_mb = std::ceil(1.3 * resident_bytes / (1024.0 * 1024.0) + 100.0);
+  return r;
+}
+
+std::string plan_json(const SweepDef& def, const std::filesystem::path& out,
+                      const std::vector<PlannedRun>& runs, const std::vector<RunState>& states,
+                      const std::vector<RunResources>& res) {
+  const std::filesystem::path abs_out = std::filesystem::absolute(out).lexically_normal();
+  std::string j = "{\n  \"sweep\": " +
+                  json_string(std::filesystem::absolute(def.file).lexically_normal().string()) +
+                  ",\n  \"out\": " + json_string(abs_out.string()) + ",\n  \"runs\": [";
+  std::string names;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const PlannedRun& r = runs[i];
+    j += fmt::format(
+        "{}\n    {{\"name\": {}, \"dir\": {}, \"scene_file\": {}, \"seed\": {}, "
+        "\"injection_pressure\": {}, \"state\": {}, \"threads\": {}, \"grains\": {:.0f}, "
+        "\"steps\": {:.0f}, \"mem_mb\": {:.0f}, \"minutes\": {:.1f}}}",
+        i ? "," : "", json_string(r.name), json_string((abs_out / r.dir.filename()).string()),
+        json_string(std::filesystem::absolute(r.scene_file).lexically_normal().string()),
+        r.scene.run.seed, num(r.scene.gas.injection_pressure), json_string(state_text(states[i])),
+        res[i].threads, res[i].grains, res[i].steps, res[i].mem_mb, res[i].minutes);
+    names += (i ? ", " : "") + json_string(r.name);
+  }
+  j += "\n  ],\n  \"groups\": [\n    {\"name\": \"all\", \"dir\": " +
+       json_string((abs_out / "figures").string()) + ", \"runs\": [" + names + "]}\n  ]\n}\n";
+  return j;
+}
+
+std::string sweep_csv(const std::vector<PlannedRun>& runs,
+                      const std::vector<std::optional<analysis::RunSummary>>& summaries) {
+  std::string c =
+      "run,scene,seed,injection_pressure_pa,cell_width_m,cell_length_m,end_time_s,steps,"
+      "sim_time_s,stop_reason,final_tip_y_m,wall_s,state_hash\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const PlannedRun& r = runs[i];
+    c += fmt::format("{},{},{},{},{},{},{}", csv_cell(r.name), csv_cell(r.scene_file.string()),
+                     r.scene.run.seed, r.scene.gas.injection_pressure, r.scene.cell.width,
+                     r.scene.cell.length, r.scene.run.end_time);
+    const auto& s = summaries[i];
+    auto number = [&](const char* key) {
+      const auto v = s ? s->number(key) : std::nullopt;
+      return v ? fmt::format("{}", *v) : std::string();
+    };
+    auto text = [&](const char* key) {
+      const auto v = s ? s->text(key) : std::nullopt;
+      return v ? csv_cell(*v) : std::string();
+    };
+    c += fmt::format(",{},{},{},{},{},{}\n", number("steps"), number("sim_time_s"),
+                     text("stop.reason"), number("final_tip_y"), number("wall_s"),
+                     text("state_hash"));
+  }
+  return c;
+}
+
+}  // namespace af::sweep
