@@ -143,11 +143,8 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
   return 0;
 }
 
-}  // namespace
-
-void register_bench_command(CLI::App& app, int& exit_code) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks (timing only; see bench/RESULTS.md)");
-  bench->require_subcommand(1);
+// Grain-only scene of the LAMMPS peer (bench/lammps/).
+void register_bench_grains(CLI::App* bench, int& exit_code) {
   auto* grains = bench->add_subcommand("grains", "Grain-only scene of the LAMMPS peer");
   struct Args {
     std::string scene = "dense";
@@ -209,8 +206,10 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
     exit_code = 0;
   });
+}
 
-  // Gas stencil against the machine's memory bandwidth, measured in the same run.
+// Gas stencil against the machine's memory bandwidth, measured in the same run.
+void register_bench_gas(CLI::App* bench, int& exit_code) {
   auto* gas =
       bench->add_subcommand("gas", "Explicit stencil vs a STREAM triad; implicit solve time");
   struct GasArgs {
@@ -299,8 +298,11 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         cups * bytes / stream, median(solve), iters, median(solve_big), iters_big);
     exit_code = 0;
   });
+}
 
-  // The coupled step's time split on a scene (default: the paper scene, 200,000 grains).
+// The coupled step's time split on a scene (default: the paper scene, 200,000 grains), or of
+// the paper run's late phase (bench_late).
+void register_bench_coupled(CLI::App* bench, int& exit_code) {
   auto* coupled = bench->add_subcommand("coupled", "Time split of the coupled step");
   struct CoupledArgs {
     std::string scene;
@@ -375,6 +377,16 @@ void register_bench_command(CLI::App& app, int& exit_code) {
         ms(t0.integration, t1.integration), 1e3 * wall / ca->steps, n * ca->steps / wall);
     exit_code = 0;
   });
+}
+
+}  // namespace
+
+void register_bench_command(CLI::App& app, int& exit_code) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks (timing only; see bench/RESULTS.md)");
+  bench->require_subcommand(1);
+  register_bench_grains(bench, exit_code);
+  register_bench_gas(bench, exit_code);
+  register_bench_coupled(bench, exit_code);
 }
 
 }  // namespace af::app

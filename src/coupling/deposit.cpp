@@ -7,20 +7,48 @@
 #include "gas/pressure_solver.hpp"
 
 namespace af {
+namespace {
+
+// One grid row's sums while the bins reaching it are added: volume and momentum per cell.
+struct RowSums {
+  std::vector<double> v, px, py;
+  void reset(int nx) {
+    v.assign(static_cast<std::size_t>(nx), 0.0);
+    px.assign(static_cast<std::size_t>(nx), 0.0);
+    py.assign(static_cast<std::size_t>(nx), 0.0);
+  }
+  // Grain g's part in this row at row weight wy (the weights as the stencil gives them).
+  void add(const CicStencil& s, double wy, double vol, double vxg, double vyg, bool vel) {
+    const double w0 = s.wx0 * wy * vol, w1 = s.wx1 * wy * vol;
+    v[s.i0] += w0;
+    v[s.i1] += w1;
+    if (vel) {
+      px[s.i0] += w0 * vxg, px[s.i1] += w1 * vxg;
+      py[s.i0] += w0 * vyg, py[s.i1] += w1 * vyg;
+    }
+  }
+};
+
+}  // namespace
 
 void Depositor::deposit(const double* x, const double* y, const double* vx, const double* vy,
                         const double* volume, std::size_t n, double gap, Field2D& rho_s,
                         Field2D* ux, Field2D* uy) {
   const int nx = rho_s.nx, ny = rho_s.ny;
-  stencil_.resize(n);
+  point_.resize(n);
+  row_.resize(n);
   start_.assign(static_cast<std::size_t>(ny) + 1, 0);
   members_.resize(n);
-  // Stencils, then the grains binned by lower stencil row: each thread counts its contiguous
-  // share of grains per row, one scan turns the counts into per-thread offsets (row by row,
-  // threads in order), and each thread fills its share in grain order. The bins come out
-  // exactly as a serial fill in grain order, for any thread count.
+  const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
+  const bool vel = ux && uy;
+  const bool smooth = !kernel_.identity();
 #pragma omp parallel
   {
+    // Stencils, then the grains binned by lower stencil row: each thread counts its contiguous
+    // share of grains per row, one scan turns the counts into per-thread offsets (row by row,
+    // threads in order), and each thread fills its share in grain order. The bins come out
+    // exactly as a serial fill in grain order, for any thread count. The fill reads the row from
+    // its own 4-byte array, not from the stencils.
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
@@ -29,8 +57,10 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
     counts_.assign(nt * stride, 0);
     std::uint32_t* c = counts_.data() + t * stride;
     for (std::size_t i = lo; i < hi; ++i) {
-      stencil_[i] = cic_stencil(x[i], y[i], rho_s);
-      ++c[stencil_[i].j0];
+      point_[i] = cic_point(x[i], y[i], rho_s);
+      const std::uint32_t j0 = static_cast<std::uint32_t>(clamp_cell(point_[i].iy, ny));
+      row_[i] = j0;
+      ++c[j0];
     }
 #pragma omp barrier
 #pragma omp single
@@ -46,46 +76,61 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
       }
       start_[ny] = acc;
     }
-    for (std::size_t i = lo; i < hi; ++i)
-      members_[c[stencil_[i].j0]++] = static_cast<std::uint32_t>(i);
-  }
-  const double inv_cell = 1.0 / (rho_s.dx * rho_s.dy * gap);
-  const bool vel = ux && uy;
-  const bool smooth = !kernel_.identity();
-#pragma omp parallel
-  {
-    std::vector<double> v(nx), px(nx), py(nx);
-#pragma omp for schedule(static)
-    for (int j = 0; j < ny; ++j) {
-      std::fill(v.begin(), v.end(), 0.0);
-      std::fill(px.begin(), px.end(), 0.0);
-      std::fill(py.begin(), py.end(), 0.0);
-      for (int bj = std::max(0, j - 1); bj <= j; ++bj) {
-        for (std::uint32_t m = start_[bj]; m < start_[bj + 1]; ++m) {
-          const std::uint32_t g = members_[m];
-          const CicStencil& s = stencil_[g];
-          const double wy = (s.j0 == j ? s.wy0 : 0.0) + (s.j1 == j ? s.wy1 : 0.0);
-          if (wy == 0.0) continue;
-          const double w0 = s.wx0 * wy * volume[g], w1 = s.wx1 * wy * volume[g];
-          v[s.i0] += w0;
-          v[s.i1] += w1;
-          if (vel) {
-            px[s.i0] += w0 * vx[g], px[s.i1] += w1 * vx[g];
-            py[s.i0] += w0 * vy[g], py[s.i1] += w1 * vy[g];
-          }
+    for (std::size_t i = lo; i < hi; ++i) members_[c[row_[i]]++] = static_cast<std::uint32_t>(i);
+#pragma omp barrier
+    // This thread's rows [j_lo, j_hi): the first row whose cumulative work (grains of the bins
+    // below it, and a row's own output pass) reaches t / nt of the total. Any split gives the
+    // same sums; this one keeps the threads equally busy.
+    auto row_at = [&](std::size_t share) {
+      const double total = static_cast<double>(n) + static_cast<double>(ny) * nx / 8.0;
+      const double target = total * static_cast<double>(share) / static_cast<double>(nt);
+      int j = 0;
+      while (j < ny && static_cast<double>(start_[j]) + static_cast<double>(j) * nx / 8.0 < target)
+        ++j;
+      return j;
+    };
+    const int j_lo = t == 0 ? 0 : row_at(t), j_hi = t + 1 == nt ? ny : row_at(t + 1);
+    RowSums cur, next;  // rows j and j + 1 of the sweep
+    cur.reset(nx);
+    next.reset(nx);
+    auto grain = [&](std::uint32_t m) {
+      const std::uint32_t g = members_[m];
+      return std::pair<std::uint32_t, CicStencil>(g, expand(point_[g], nx, ny));
+    };
+    // Row j_lo's part of bin j_lo - 1 (its grains' upper weights), first, as in a row's sum.
+    if (j_lo > 0 && j_lo < j_hi)
+      for (std::uint32_t m = start_[j_lo - 1]; m < start_[j_lo]; ++m) {
+        const auto [g, s] = grain(m);
+        const double wy = 0.0 + (s.j1 == j_lo ? s.wy1 : 0.0);
+        if (wy != 0.0) cur.add(s, wy, volume[g], vel ? vx[g] : 0.0, vel ? vy[g] : 0.0, vel);
+      }
+    for (int j = j_lo; j < j_hi; ++j) {
+      const bool up = j + 1 < j_hi;  // row j + 1 is this thread's
+      for (std::uint32_t m = start_[j]; m < start_[j + 1]; ++m) {
+        const auto [g, s] = grain(m);
+        const double vol = volume[g], vxg = vel ? vx[g] : 0.0, vyg = vel ? vy[g] : 0.0;
+        // The row weights exactly as a row's own sum forms them: (s.j0 == j ? wy0 : 0) +
+        // (s.j1 == j ? wy1 : 0), here with s.j0 == j, and for row j + 1 with s.j0 != j + 1.
+        const double w_lo = s.wy0 + (s.j1 == j ? s.wy1 : 0.0);
+        if (w_lo != 0.0) cur.add(s, w_lo, vol, vxg, vyg, vel);
+        if (up) {
+          const double w_up = 0.0 + (s.j1 == j + 1 ? s.wy1 : 0.0);
+          if (w_up != 0.0) next.add(s, w_up, vol, vxg, vyg, vel);
         }
       }
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = rho_s.index(i, j);
-        rho_s.data[c] = v[i] * inv_cell;
+        rho_s.data[c] = cur.v[i] * inv_cell;
         if (vel && smooth) {  // momentum densities, divided after the kernel
-          ux->data[c] = px[i] * inv_cell;
-          uy->data[c] = py[i] * inv_cell;
+          ux->data[c] = cur.px[i] * inv_cell;
+          uy->data[c] = cur.py[i] * inv_cell;
         } else if (vel) {
-          ux->data[c] = v[i] > 0.0 ? px[i] / v[i] : 0.0;
-          uy->data[c] = v[i] > 0.0 ? py[i] / v[i] : 0.0;
+          ux->data[c] = cur.v[i] > 0.0 ? cur.px[i] / cur.v[i] : 0.0;
+          uy->data[c] = cur.v[i] > 0.0 ? cur.py[i] / cur.v[i] : 0.0;
         }
       }
+      std::swap(cur, next);
+      next.reset(nx);
     }
   }
   if (!smooth) return;

@@ -34,6 +34,12 @@ double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
   return std::sqrt(std::max(0.0, s2 / n - mean * mean)) / mean;
 }
 
+// A disk of radius a stands for a column of grains spanning the gap h: its solid volume is
+// V = (2/3) pi a^2 h (docs/model.md section 2).
+double grain_volume(double a, double h) {
+  return 2.0 / 3.0 * M_PI * a * a * h;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
@@ -41,8 +47,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   const double h = scene_.cell.gap;
   grains_move_ = cg.mode == "moving";
 
-  // Grains: packing, masses, solid volumes. A disk of radius a stands for a column of grains
-  // spanning the gap: V = (2/3) pi a^2 h, m = rho_m V (docs/model.md section 2).
+  // Grains: packing, masses (m = rho_m V), solid volumes.
   GrainStore g;
   PackingDef pd;
   pd.width = scene_.cell.width;
@@ -70,7 +75,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   double m_min = HUGE_VAL, r2 = 0, r3 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = g.radius[i];
-    volume_[i] = 2.0 / 3.0 * M_PI * a * a * h;
+    volume_[i] = grain_volume(a, h);
     g.mass[i] = cg.density * volume_[i];
     m_min = std::min(m_min, g.mass[i]);
     r2 += a * a, r3 += a * a * a;
@@ -116,8 +121,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   info_.kernel_width = kernel_width(scene_);
   depositor_.set_kernel(KernelFilter(info_.kernel_width / dx));
   grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
-  volume_ = grains_.store().radius;
-  for (auto& v : volume_) v = 2.0 / 3.0 * M_PI * v * v * h;
+  update_volumes();
   deposit_medium();
   info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
   info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
@@ -151,6 +155,13 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   }
 }
 
+void Simulation::update_volumes() {
+  const auto& r = grains_.store().radius;
+  const double h = scene_.cell.gap;
+  volume_.resize(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = grain_volume(r[i], h);
+}
+
 void Simulation::deposit_medium() {
   const auto& g = grains_.store();
   depositor_.deposit(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), volume_.data(), g.size(),
@@ -180,26 +191,49 @@ void Simulation::update_acceleration() {
   depositor_.kernel().apply(ay_, rs.nx, rs.ny);
 }
 
-// Grid to grain: F_f = -V grad P / rho_s interpolated with the deposit's own weights, so that
-// the total force on the grains is minus the total pressure-gradient force on the gas. Each
-// grain writes only its own force.
-void Simulation::fluid_forces(bool deposited_here) {
-  const auto& g = grains_.store();
-  const std::size_t n = g.size();
-  const Field2D& rs = medium_.rho_s;
-  // Deposited at these positions this step: its stencils are this step's (the same bits).
-  const CicStencil* kept = deposited_here ? depositor_.stencils().data() : nullptr;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const CicStencil s = kept ? kept[i] : cic_stencil(g.x[i], g.y[i], rs);
+namespace {
+
+// Grid to grain for one grain: F_f = -V grad P / rho_s interpolated with the deposit's own
+// weights, so that the total force on the grains is minus the total pressure-gradient force on
+// the gas. Kept: the stencils of a deposit at these very positions (the same bits, not computed
+// again). As kick_drift's external force it also stores F_f (checkpoints, tests) and adds it
+// to the contact force; each grain writes only its own.
+template <bool Kept>
+struct FluidForce {
+  const CicPoint* kept;
+  const Field2D& grid;
+  const double* ax;
+  const double* ay;
+  const double* volume;
+  double* ffx;
+  double* ffy;
+  void operator()(std::size_t i, double xi, double yi, double& ftx, double& fty) const {
+    const CicStencil s = Kept ? expand(kept[i], grid.nx, grid.ny) : cic_stencil(xi, yi, grid);
     const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
     const double w11 = s.wx1 * s.wy1;
-    const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
-    const std::size_t c = rs.index(s.i0, s.j1), d = rs.index(s.i1, s.j1);
-    const double ax = w00 * ax_[a] + w10 * ax_[b] + w01 * ax_[c] + w11 * ax_[d];
-    const double ay = w00 * ay_[a] + w10 * ay_[b] + w01 * ay_[c] + w11 * ay_[d];
-    ffx_[i] = -volume_[i] * ax;
-    ffy_[i] = -volume_[i] * ay;
+    const std::size_t a = grid.index(s.i0, s.j0), b = grid.index(s.i1, s.j0);
+    const std::size_t c = grid.index(s.i0, s.j1), d = grid.index(s.i1, s.j1);
+    const double gx = w00 * ax[a] + w10 * ax[b] + w01 * ax[c] + w11 * ax[d];
+    const double gy = w00 * ay[a] + w10 * ay[b] + w01 * ay[c] + w11 * ay[d];
+    const double fx = -volume[i] * gx, fy = -volume[i] * gy;
+    ffx[i] = fx, ffy[i] = fy;
+    ftx += fx, fty += fy;
+  }
+};
+
+}  // namespace
+
+// The fluid force alone (with grains frozen, or on demand): the kick's own pass computes it in
+// a step (step()).
+void Simulation::fluid_forces() {
+  const auto& g = grains_.store();
+  const std::size_t n = g.size();
+  const FluidForce<false> f{nullptr,        medium_.rho_s, ax_.data(), ay_.data(),
+                            volume_.data(), ffx_.data(),   ffy_.data()};
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double unused_x = 0.0, unused_y = 0.0;
+    f(i, g.x[i], g.y[i], unused_x, unused_y);
   }
 }
 
@@ -209,12 +243,7 @@ void Simulation::step() {
     Stopwatch sw{timers_.neighbors};
     const long before = grains_.rebuilds();
     grains_.prepare();
-    if (grains_.rebuilds() != before) {
-      // The store was re-sorted: solid volumes follow from the radii again.
-      const auto& r = grains_.store().radius;
-      const double h = scene_.cell.gap;
-      for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = 2.0 / 3.0 * M_PI * r[i] * r[i] * h;
-    }
+    if (grains_.rebuilds() != before) update_volumes();  // the store was re-sorted
   }
   // 1-3. The gas, once per window of n_gas grain steps (shorter where an output or the end
   // comes first): deposit, advance P over the window, grad P on the grid at its end.
@@ -238,20 +267,31 @@ void Simulation::step() {
     new_gradient = true;
   }
   if (grains_move_) {
-    // 3. Fluid force on each grain (recomputed every step: the grains move under the field).
-    if (gas_) {
+    // 3. grad P / rho_s per cell, smoothed, after a gas update (the per-grain interpolation is
+    // in the kick's pass, below).
+    if (new_gradient) {
       Stopwatch sw{timers_.interpolation};
-      if (new_gradient) update_acceleration();
-      fluid_forces(new_gradient);
+      update_acceleration();
     }
     // 4. Contacts and the elastic stress that sets the plate friction.
     {
       Stopwatch sw{timers_.contacts};
       grains_.compute_forces();
     }
-    // 5. Kick (with the stick/slip rule) and drift.
+    // 5. Kick (with the stick/slip rule) and drift, with the fluid force of each grain at its
+    // position before the drift (recomputed every step: the grains move under the field), from
+    // the stencils of this step's deposit if there was one.
     Stopwatch sw{timers_.integration};
-    grains_.kick_drift(dt, gas_ ? ffx_.data() : nullptr, gas_ ? ffy_.data() : nullptr);
+    if (!gas_) {
+      grains_.kick_drift(dt);
+    } else if (new_gradient) {
+      grains_.kick_drift_with(
+          dt, FluidForce<true>{depositor_.stencils().data(), medium_.rho_s, ax_.data(), ay_.data(),
+                               volume_.data(), ffx_.data(), ffy_.data()});
+    } else {
+      grains_.kick_drift_with(dt, FluidForce<false>{nullptr, medium_.rho_s, ax_.data(), ay_.data(),
+                                                    volume_.data(), ffx_.data(), ffy_.data()});
+    }
   }
   t_ += dt;
   ++steps_;

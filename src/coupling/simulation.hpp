@@ -73,7 +73,7 @@ class Simulation {
   void compute_fluid_forces() {
     ffx_.resize(grains_.store().size());
     ffy_.resize(grains_.store().size());
-    if (gas_) gas_->gradient(gx_, gy_, t_), update_acceleration(), fluid_forces(false);
+    if (gas_) gas_->gradient(gx_, gy_, t_), update_acceleration(), fluid_forces();
   }
 
   // Gas statistics since the last call (for one metrics row).
@@ -122,9 +122,11 @@ class Simulation {
   void restore(const State& s);
 
  private:
+  // The solid volumes in the store's current order, from the radii.
+  void update_volumes();
   void deposit_medium();
   void update_acceleration();
-  void fluid_forces(bool deposited_here);
+  void fluid_forces();
 
   SceneDef scene_;
   SimulationInfo info_;
