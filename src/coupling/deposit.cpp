@@ -56,12 +56,22 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
 #pragma omp single
     counts_.assign(nt * stride, 0);
     std::uint32_t* c = counts_.data() + t * stride;
-    for (std::size_t i = lo; i < hi; ++i) {
-      point_[i] = cic_point(x[i], y[i], rho_s);
-      const std::uint32_t j0 = static_cast<std::uint32_t>(clamp_cell(point_[i].iy, ny));
-      row_[i] = j0;
-      ++c[j0];
+    {
+      std::int32_t* __restrict pix = point_.ix.data();
+      std::int32_t* __restrict piy = point_.iy.data();
+      double* __restrict ptx = point_.tx.data();
+      double* __restrict pty = point_.ty.data();
+      std::uint32_t* __restrict row = row_.data();
+      const Field2D& grid = rho_s;
+      // Vectorised (the two divisions a grain dominate): no scatter in this loop.
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        const CicPoint p = cic_point(x[i], y[i], grid);
+        pix[i] = p.ix, piy[i] = p.iy, ptx[i] = p.tx, pty[i] = p.ty;
+        row[i] = static_cast<std::uint32_t>(clamp_cell(p.iy, ny));
+      }
     }
+    for (std::size_t i = lo; i < hi; ++i) ++c[row_[i]];
 #pragma omp barrier
 #pragma omp single
     {
@@ -93,9 +103,10 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
     RowSums cur, next;  // rows j and j + 1 of the sweep
     cur.reset(nx);
     next.reset(nx);
+    const CicPoints::View pts = point_.view();
     auto grain = [&](std::uint32_t m) {
       const std::uint32_t g = members_[m];
-      return std::pair<std::uint32_t, CicStencil>(g, expand(point_[g], nx, ny));
+      return std::pair<std::uint32_t, CicStencil>(g, expand(pts[g], nx, ny));
     };
     // Row j_lo's part of bin j_lo - 1 (its grains' upper weights), first, as in a row's sum.
     if (j_lo > 0 && j_lo < j_hi)

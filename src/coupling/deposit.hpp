@@ -26,15 +26,40 @@ struct CicPoint {
   double tx, ty;
 };
 
-inline CicPoint cic_point(double x, double y, const Field2D& grid) {
-  double fx = x / grid.dx - 0.5, fy = y / grid.dy - 0.5;
+// Many grains' points, as arrays (the loops that write and read them vectorise).
+struct CicPoints {
+  std::vector<std::int32_t> ix, iy;
+  std::vector<double> tx, ty;
+  void resize(std::size_t n) { ix.resize(n), iy.resize(n), tx.resize(n), ty.resize(n); }
+  std::size_t size() const { return ix.size(); }
+  void set(std::size_t i, const CicPoint& p) {
+    ix[i] = p.ix, iy[i] = p.iy, tx[i] = p.tx, ty[i] = p.ty;
+  }
+  CicPoint operator[](std::size_t i) const { return {ix[i], iy[i], tx[i], ty[i]}; }
+  // Read-only pointers for a hot loop.
+  struct View {
+    const std::int32_t* ix;
+    const std::int32_t* iy;
+    const double* tx;
+    const double* ty;
+    CicPoint operator[](std::size_t i) const { return {ix[i], iy[i], tx[i], ty[i]}; }
+  };
+  View view() const { return {ix.data(), iy.data(), tx.data(), ty.data()}; }
+};
+
+inline CicPoint cic_point(double x, double y, double dx, double dy, int nx, int ny) {
+  double fx = x / dx - 0.5, fy = y / dy - 0.5;
   // Keep the index computation defined for any input (a NaN position is the watchdog's to
   // report, not a reason to write outside the grid).
-  fx = fx > -1.0 ? (fx < grid.nx ? fx : grid.nx) : -1.0;
-  fy = fy > -1.0 ? (fy < grid.ny ? fy : grid.ny) : -1.0;
+  fx = fx > -1.0 ? (fx < nx ? fx : nx) : -1.0;
+  fy = fy > -1.0 ? (fy < ny ? fy : ny) : -1.0;
   const int ix = static_cast<int>(fx + 1.0) - 1;  // floor for fx > -1
   const int iy = static_cast<int>(fy + 1.0) - 1;
   return {ix, iy, fx - ix, fy - iy};
+}
+
+inline CicPoint cic_point(double x, double y, const Field2D& grid) {
+  return cic_point(x, y, grid.dx, grid.dy, grid.nx, grid.ny);
 }
 
 inline int clamp_cell(int v, int n) {
@@ -76,13 +101,13 @@ class Depositor {
   void set_kernel(KernelFilter k) { kernel_ = std::move(k); }
   // The cloud-in-cell stencil of each grain at the last deposit's positions (the grid to grain
   // interpolation of the same step reuses them: the same weights, computed once; expand()).
-  const std::vector<CicPoint>& stencils() const { return point_; }
+  const CicPoints& stencils() const { return point_; }
   const KernelFilter& kernel() const { return kernel_; }
 
  private:
   KernelFilter kernel_;
   std::vector<std::uint32_t> start_, members_, counts_, row_;
-  std::vector<CicPoint> point_;
+  CicPoints point_;
 };
 
 }  // namespace af

@@ -191,49 +191,27 @@ void Simulation::update_acceleration() {
   depositor_.kernel().apply(ay_, rs.nx, rs.ny);
 }
 
-namespace {
-
-// Grid to grain for one grain: F_f = -V grad P / rho_s interpolated with the deposit's own
-// weights, so that the total force on the grains is minus the total pressure-gradient force on
-// the gas. Kept: the stencils of a deposit at these very positions (the same bits, not computed
-// again). As kick_drift's external force it also stores F_f (checkpoints, tests) and adds it
-// to the contact force; each grain writes only its own.
-template <bool Kept>
-struct FluidForce {
-  const CicPoint* kept;
-  const Field2D& grid;
-  const double* ax;
-  const double* ay;
-  const double* volume;
-  double* ffx;
-  double* ffy;
-  void operator()(std::size_t i, double xi, double yi, double& ftx, double& fty) const {
-    const CicStencil s = Kept ? expand(kept[i], grid.nx, grid.ny) : cic_stencil(xi, yi, grid);
-    const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
-    const double w11 = s.wx1 * s.wy1;
-    const std::size_t a = grid.index(s.i0, s.j0), b = grid.index(s.i1, s.j0);
-    const std::size_t c = grid.index(s.i0, s.j1), d = grid.index(s.i1, s.j1);
-    const double gx = w00 * ax[a] + w10 * ax[b] + w01 * ax[c] + w11 * ax[d];
-    const double gy = w00 * ay[a] + w10 * ay[b] + w01 * ay[c] + w11 * ay[d];
-    const double fx = -volume[i] * gx, fy = -volume[i] * gy;
-    ffx[i] = fx, ffy[i] = fy;
-    ftx += fx, fty += fy;
-  }
-};
-
-}  // namespace
-
-// The fluid force alone (with grains frozen, or on demand): the kick's own pass computes it in
-// a step (step()).
-void Simulation::fluid_forces() {
+// Grid to grain: F_f = -V grad P / rho_s interpolated with the deposit's own weights, so that
+// the total force on the grains is minus the total pressure-gradient force on the gas. Each
+// grain writes only its own force.
+void Simulation::fluid_forces(bool deposited_here) {
   const auto& g = grains_.store();
   const std::size_t n = g.size();
-  const FluidForce<false> f{nullptr,        medium_.rho_s, ax_.data(), ay_.data(),
-                            volume_.data(), ffx_.data(),   ffy_.data()};
+  const Field2D& rs = medium_.rho_s;
+  // Deposited at these positions this step: its stencils are this step's (the same bits).
+  const CicPoints::View kept = depositor_.stencils().view();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    double unused_x = 0.0, unused_y = 0.0;
-    f(i, g.x[i], g.y[i], unused_x, unused_y);
+    const CicStencil s =
+        expand(deposited_here ? kept[i] : cic_point(g.x[i], g.y[i], rs), rs.nx, rs.ny);
+    const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
+    const double w11 = s.wx1 * s.wy1;
+    const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
+    const std::size_t c = rs.index(s.i0, s.j1), d = rs.index(s.i1, s.j1);
+    const double ax = w00 * ax_[a] + w10 * ax_[b] + w01 * ax_[c] + w11 * ax_[d];
+    const double ay = w00 * ay_[a] + w10 * ay_[b] + w01 * ay_[c] + w11 * ay_[d];
+    ffx_[i] = -volume_[i] * ax;
+    ffy_[i] = -volume_[i] * ay;
   }
 }
 
@@ -267,31 +245,20 @@ void Simulation::step() {
     new_gradient = true;
   }
   if (grains_move_) {
-    // 3. grad P / rho_s per cell, smoothed, after a gas update (the per-grain interpolation is
-    // in the kick's pass, below).
-    if (new_gradient) {
+    // 3. Fluid force on each grain (recomputed every step: the grains move under the field).
+    if (gas_) {
       Stopwatch sw{timers_.interpolation};
-      update_acceleration();
+      if (new_gradient) update_acceleration();
+      fluid_forces(new_gradient);
     }
     // 4. Contacts and the elastic stress that sets the plate friction.
     {
       Stopwatch sw{timers_.contacts};
       grains_.compute_forces();
     }
-    // 5. Kick (with the stick/slip rule) and drift, with the fluid force of each grain at its
-    // position before the drift (recomputed every step: the grains move under the field), from
-    // the stencils of this step's deposit if there was one.
+    // 5. Kick (with the stick/slip rule) and drift.
     Stopwatch sw{timers_.integration};
-    if (!gas_) {
-      grains_.kick_drift(dt);
-    } else if (new_gradient) {
-      grains_.kick_drift_with(
-          dt, FluidForce<true>{depositor_.stencils().data(), medium_.rho_s, ax_.data(), ay_.data(),
-                               volume_.data(), ffx_.data(), ffy_.data()});
-    } else {
-      grains_.kick_drift_with(dt, FluidForce<false>{nullptr, medium_.rho_s, ax_.data(), ay_.data(),
-                                                    volume_.data(), ffx_.data(), ffy_.data()});
-    }
+    grains_.kick_drift(dt, gas_ ? ffx_.data() : nullptr, gas_ ? ffy_.data() : nullptr);
   }
   t_ += dt;
   ++steps_;

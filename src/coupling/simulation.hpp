@@ -73,7 +73,7 @@ class Simulation {
   void compute_fluid_forces() {
     ffx_.resize(grains_.store().size());
     ffy_.resize(grains_.store().size());
-    if (gas_) gas_->gradient(gx_, gy_, t_), update_acceleration(), fluid_forces();
+    if (gas_) gas_->gradient(gx_, gy_, t_), update_acceleration(), fluid_forces(false);
   }
 
   // Gas statistics since the last call (for one metrics row).
@@ -126,7 +126,7 @@ class Simulation {
   void update_volumes();
   void deposit_medium();
   void update_acceleration();
-  void fluid_forces();
+  void fluid_forces(bool deposited_here);
 
   SceneDef scene_;
   SimulationInfo info_;

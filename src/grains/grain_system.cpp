@@ -6,6 +6,7 @@
 
 #include "core/hash.hpp"
 #include "grains/contacts.hpp"
+#include "grains/integrator.hpp"
 
 namespace af {
 
@@ -124,17 +125,14 @@ void GrainSystem::compute_forces() {
   forces_fresh_ = true;
 }
 
-std::uint8_t* GrainSystem::quiet_for_kick() {
-  if (!def_.sleeping) return nullptr;
-  quiet_.resize(g_.size());
-  return quiet_.data();
-}
-
 void GrainSystem::kick_drift(double dt, const double* efx, const double* efy) {
-  if (efx)
-    kick_drift_with(dt, ExternalForceArrays{efx, efy});
-  else
-    kick_drift_with(dt, NoExternalForce{});
+  std::uint8_t* quiet = nullptr;
+  if (def_.sleeping) {
+    quiet_.resize(g_.size());
+    quiet = quiet_.data();
+  }
+  max_move2_ = def_.friction ? af::kick_drift<true>(g_, dt, efx, efy, def_.plate, quiet)
+                             : af::kick_drift<false>(g_, dt, efx, efy, def_.plate, quiet);
 }
 
 double GrainSystem::kinetic_energy() const {

@@ -7,7 +7,6 @@
 #include "grains/contact_law.hpp"
 #include "grains/contacts.hpp"
 #include "grains/grain_store.hpp"
-#include "grains/integrator.hpp"
 #include "grains/plate_friction.hpp"
 #include "grains/walls.hpp"
 
@@ -35,14 +34,6 @@ class GrainSystem {
   void prepare();
   void compute_forces();
   void kick_drift(double dt, const double* ext_fx = nullptr, const double* ext_fy = nullptr);
-  // The same, with each grain's external force computed inside the kick's pass by `ext`
-  // (af::kick_drift's Ext: adds grain i's force, given its position before the drift).
-  template <class Ext>
-  void kick_drift_with(double dt, const Ext& ext) {
-    std::uint8_t* quiet = quiet_for_kick();
-    max_move2_ = def_.friction ? af::kick_drift<true>(g_, dt, ext, def_.plate, quiet)
-                               : af::kick_drift<false>(g_, dt, ext, def_.plate, quiet);
-  }
 
   GrainStore& store() { return g_; }
   const GrainStore& store() const { return g_; }
@@ -73,7 +64,6 @@ class GrainSystem {
  private:
   void rebuild();
   void fill_damping();
-  std::uint8_t* quiet_for_kick();  // sleeping's per-grain flags for the kick to write, or null
   GrainSystemDef def_;
   GrainStore g_;
   CellList cells_;

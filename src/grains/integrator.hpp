@@ -9,19 +9,6 @@
 
 namespace af {
 
-// External forces for kick_drift: none, or one given per grain in two arrays.
-struct NoExternalForce {
-  void operator()(std::size_t, double, double, double&, double&) const {}
-};
-struct ExternalForceArrays {
-  const double* fx;
-  const double* fy;
-  void operator()(std::size_t i, double, double, double& ftx, double& fty) const {
-    ftx += fx[i];
-    fty += fy[i];
-  }
-};
-
 // Leapfrog (kick, then drift): v(n+1/2) = v(n-1/2) + dt F(n)/m, x(n+1) = x(n) + dt v(n+1/2).
 // It is velocity Verlet for the positions: symplectic, second order, one force evaluation a
 // step, and the kick is the single place where a velocity is set, which is where the plate
@@ -38,12 +25,9 @@ struct ExternalForceArrays {
 // O(dt). Returns the largest squared displacement since the last neighbour-list build, measured
 // here where the positions are written anyway. `quiet`, when given, receives 1 for each grain at
 // rest before and after this kick (it did not move and kept v = 0), for sleeping.
-//
-// `ext(i, x_i, y_i, fx, fy)` adds grain i's external force (other components', e.g. the gas's)
-// to its contact force fx, fy, given its position before the drift: computed here, in the pass
-// that reads the grain anyway, instead of in a pass of its own whose result the kick reads back.
-template <bool Friction, class Ext>
-double kick_drift(GrainStore& g, double dt, const Ext& ext, const PlateFriction& pf,
+template <bool Friction>
+double kick_drift(GrainStore& g, double dt, const double* __restrict ext_fx,
+                  const double* __restrict ext_fy, const PlateFriction& pf,
                   std::uint8_t* __restrict quiet = nullptr) {
   const std::size_t n = g.size();
   double* __restrict x = g.x.data();
@@ -61,7 +45,10 @@ double kick_drift(GrainStore& g, double dt, const Ext& ext, const PlateFriction&
 #pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
     double ftx = fx[i], fty = fy[i];
-    ext(i, x[i], y[i], ftx, fty);
+    if (ext_fx) {
+      ftx += ext_fx[i];
+      fty += ext_fy[i];
+    }
     const double h = dt / m[i];
     double ux = vx[i] + h * ftx, uy = vy[i] + h * fty;
     if constexpr (Friction) {

@@ -1,7 +1,7 @@
 // The speed work of issue H changes how the coupled step computes, never what: each new path
 // against the plain one it replaced, bitwise. The references below are the replaced code, kept
-// here verbatim as oracles (the deposit row by row over the grain bins, the fluid force in a
-// pass of its own with freshly computed stencils, the kick reading that force from arrays).
+// here verbatim as oracles (the stencil, the deposit row by row over the grain bins, the fluid
+// force from freshly computed stencils).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -14,7 +14,6 @@
 #include "core/rng.hpp"
 #include "coupling/deposit.hpp"
 #include "coupling/simulation.hpp"
-#include "grains/grain_system.hpp"
 #include "scene/scene_def.hpp"
 
 namespace af {
@@ -178,55 +177,11 @@ TEST(ExactPaths, OneSweepDepositEqualsRowByRowDepositBitwise) {
   omp_set_num_threads(2);
 }
 
-// The kick with its external force computed inside its own pass (kick_drift_with) against the
-// force given in arrays, with and without plate friction and sleeping.
-TEST(ExactPaths, KickWithInPassForceEqualsKickWithForceArraysBitwise) {
-  SceneDef sc;
-  sc.cell.width = sc.cell.length = 5e-3;
-  sc.gas.mode = "off";
-  sc.grains.initial_speed = 1.0;  // fast enough for list rebuilds (re-sorts) within the run
-  sc.render.enabled = false;
-  // A force field of the position, strong enough to beat the plate friction in places.
-  auto field = [](double x, double y, double& fx, double& fy) {
-    fx = 2e-6 * std::sin(3e3 * x) * std::cos(2e3 * y);
-    fy = 1e-6 * std::cos(5e3 * x + 1e3 * y) - 4e-7;
-  };
-  struct InPass {
-    decltype(field)* f;
-    void operator()(std::size_t, double x, double y, double& ftx, double& fty) const {
-      double ex, ey;
-      (*f)(x, y, ex, ey);
-      ftx += ex, fty += ey;
-    }
-  };
-  for (bool friction : {true, false})
-    for (bool sleeping : {true, false}) {
-      sc.plates.friction = friction;
-      sc.grains.sleeping = sleeping;
-      Simulation sim(sc);
-      GrainSystem a = sim.grains(), b = sim.grains();
-      std::vector<double> fx, fy;
-      for (int k = 0; k < 400; ++k) {
-        a.prepare(), a.compute_forces();
-        const auto& g = a.store();
-        fx.resize(g.size()), fy.resize(g.size());
-        for (std::size_t i = 0; i < g.size(); ++i) field(g.x[i], g.y[i], fx[i], fy[i]);
-        a.kick_drift(sim.dt(), fx.data(), fy.data());
-        b.prepare(), b.compute_forces();
-        b.kick_drift_with(sim.dt(), InPass{&field});
-      }
-      EXPECT_EQ(a.state_hash(), b.state_hash()) << friction << sleeping;
-      EXPECT_EQ(a.max_move2(), b.max_move2());
-      EXPECT_GT(a.rebuilds(), 1);
-      EXPECT_NE(a.state_hash(), sim.grains().state_hash());  // the grains did move
-    }
-}
-
-// The fluid force of a step, now formed inside the kick (from the deposit's kept stencils right
-// after a gas update, else from fresh ones), against the separate pass of before: -V times the
-// cloud-in-cell interpolation, at the positions before the drift, of the smoothed
-// grad P / rho_s of the current gradient and medium. Gas every step and every third step.
-TEST(ExactPaths, FluidForceInTheKickEqualsTheSeparatePassBitwise) {
+// The fluid force of a step, from the deposit's kept compact stencils right after a gas update,
+// else from fresh ones, against the plain formula: -V times the cloud-in-cell interpolation, at
+// the positions before the drift, of the smoothed grad P / rho_s of the current gradient and
+// medium. Gas every step and every third step.
+TEST(ExactPaths, FluidForceFromKeptStencilsEqualsThePlainFormulaBitwise) {
   for (int every : {1, 3}) {
     SceneDef sc;
     sc.cell.width = 6e-3, sc.cell.length = 8e-3;
