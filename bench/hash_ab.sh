@@ -17,6 +17,7 @@ scenes=(
   "snap_linear_sealed|--set cell.width=0.003 --set cell.length=0.003 --set grains.initial_speed=1.0 --set gas.mode=linear --set gas.outlet_open=false --set run.end_time=3e-5"
   "snap_gas_off|--set cell.width=0.003 --set cell.length=0.003 --set grains.initial_speed=1.0 --set gas.mode=off --set run.end_time=3e-5"
   "snap_no_friction|--set cell.width=0.003 --set cell.length=0.003 --set grains.initial_speed=1.0 --set plates.friction=false --set gas.update_interval=4 --set run.end_time=3e-5"
+  "kernel_fine_grid|--set cell.width=6e-3 --set cell.length=6e-3 --set gas.dx=1.4e-4 --set run.end_time=3e-5"
   "default_5e-4|--set run.end_time=5e-4"
 )
 for s in "${scenes[@]}"; do
