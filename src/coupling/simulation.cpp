@@ -34,6 +34,12 @@ double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
   return std::sqrt(std::max(0.0, s2 / n - mean * mean)) / mean;
 }
 
+// A disk of radius a stands for a column of grains spanning the gap h: its solid volume is
+// V = (2/3) pi a^2 h (docs/model.md section 2).
+double grain_volume(double a, double h) {
+  return 2.0 / 3.0 * M_PI * a * a * h;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
@@ -41,8 +47,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   const double h = scene_.cell.gap;
   grains_move_ = cg.mode == "moving";
 
-  // Grains: packing, masses, solid volumes. A disk of radius a stands for a column of grains
-  // spanning the gap: V = (2/3) pi a^2 h, m = rho_m V (docs/model.md section 2).
+  // Grains: packing, masses (m = rho_m V), solid volumes.
   GrainStore g;
   PackingDef pd;
   pd.width = scene_.cell.width;
@@ -70,7 +75,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   double m_min = HUGE_VAL, r2 = 0, r3 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = g.radius[i];
-    volume_[i] = 2.0 / 3.0 * M_PI * a * a * h;
+    volume_[i] = grain_volume(a, h);
     g.mass[i] = cg.density * volume_[i];
     m_min = std::min(m_min, g.mass[i]);
     r2 += a * a, r3 += a * a * a;
@@ -116,8 +121,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   info_.kernel_width = kernel_width(scene_);
   depositor_.set_kernel(KernelFilter(info_.kernel_width / dx));
   grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
-  volume_ = grains_.store().radius;
-  for (auto& v : volume_) v = 2.0 / 3.0 * M_PI * v * v * h;
+  update_volumes();
   deposit_medium();
   info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
   info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
@@ -149,6 +153,13 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
       ffy_.assign(n, 0.0);
     }
   }
+}
+
+void Simulation::update_volumes() {
+  const auto& r = grains_.store().radius;
+  const double h = scene_.cell.gap;
+  volume_.resize(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = grain_volume(r[i], h);
 }
 
 void Simulation::deposit_medium() {
@@ -188,10 +199,11 @@ void Simulation::fluid_forces(bool deposited_here) {
   const std::size_t n = g.size();
   const Field2D& rs = medium_.rho_s;
   // Deposited at these positions this step: its stencils are this step's (the same bits).
-  const CicStencil* kept = deposited_here ? depositor_.stencils().data() : nullptr;
+  const CicPoints::View kept = depositor_.stencils().view();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const CicStencil s = kept ? kept[i] : cic_stencil(g.x[i], g.y[i], rs);
+    const CicStencil s =
+        expand(deposited_here ? kept[i] : cic_point(g.x[i], g.y[i], rs), rs.nx, rs.ny);
     const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
     const double w11 = s.wx1 * s.wy1;
     const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
@@ -209,12 +221,7 @@ void Simulation::step() {
     Stopwatch sw{timers_.neighbors};
     const long before = grains_.rebuilds();
     grains_.prepare();
-    if (grains_.rebuilds() != before) {
-      // The store was re-sorted: solid volumes follow from the radii again.
-      const auto& r = grains_.store().radius;
-      const double h = scene_.cell.gap;
-      for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = 2.0 / 3.0 * M_PI * r[i] * r[i] * h;
-    }
+    if (grains_.rebuilds() != before) update_volumes();  // the store was re-sorted
   }
   // 1-3. The gas, once per window of n_gas grain steps (shorter where an output or the end
   // comes first): deposit, advance P over the window, grad P on the grid at its end.

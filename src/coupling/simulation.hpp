@@ -122,6 +122,8 @@ class Simulation {
   void restore(const State& s);
 
  private:
+  // The solid volumes in the store's current order, from the radii.
+  void update_volumes();
   void deposit_medium();
   void update_acceleration();
   void fluid_forces(bool deposited_here);
