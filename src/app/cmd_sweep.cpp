@@ -37,6 +37,7 @@
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
+#include "core/signal_guard.hpp"
 #include "figures/make_figures.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -142,36 +143,9 @@ std::string last_line(const fs::path& p) {
   return line;
 }
 
-volatile std::sig_atomic_t g_sweep_signal = 0;
-extern "C" void on_sweep_signal(int sig) {
-  g_sweep_signal = sig;
-}
-
-// SIGINT/SIGTERM while the sweep runs: stop starting runs, send each running one SIGTERM (it
-// writes a checkpoint and stops), wait for them. No SA_RESTART, so waitpid returns EINTR;
-// SA_RESETHAND, so a second signal stops the sweep at once.
-class SweepSignals {
- public:
-  SweepSignals() {
-    g_sweep_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_sweep_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    ::sigaction(SIGINT, &sa, &old_int_);
-    ::sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~SweepSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SweepSignals(const SweepSignals&) = delete;
-  SweepSignals& operator=(const SweepSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
-};
+// SIGINT/SIGTERM while the sweep runs (core/signal_guard.hpp, no SA_RESTART, so waitpid returns
+// EINTR; a second signal stops the sweep at once): stop starting runs, send each running one
+// SIGTERM (it writes a checkpoint and stops), wait for them.
 
 struct SweepArgs {
   std::string file;
@@ -248,6 +222,7 @@ class RunPool {
   int failed_ = 0, stopped_ = 0, done_now_ = 0, started_ = 0;
   const pid_t self_ = ::getpid();
   int stop_signal_ = 0;
+  const SignalGuard* signals_ = nullptr;  // while run() runs
   bool forwarded_ = false;
   Clock::time_point stop_at_;
 };
@@ -255,12 +230,14 @@ class RunPool {
 int RunPool::run() {
   const auto sweep_start = Clock::now();
   {
-    SweepSignals signals;
+    SignalGuard signals;
+    signals_ = &signals;
     while (!todo_.empty() || !running_.empty()) {
       check_signal();
       start_more();
       if (running_.empty() || !wait_one()) break;
     }
+    signals_ = nullptr;
   }
   const double sweep_wall = std::chrono::duration<double>(Clock::now() - sweep_start).count();
   say(fmt::format("{} run{} done now, {} skipped, {} stopped, {} failed; {:.0f} s", done_now_,
@@ -272,8 +249,8 @@ int RunPool::run() {
 }
 
 void RunPool::check_signal() {
-  if (g_sweep_signal && !stop_signal_) {
-    stop_signal_ = g_sweep_signal;
+  if (signals_ && signals_->signal() && !stop_signal_) {
+    stop_signal_ = signals_->signal();
     stop_at_ = Clock::now();
     say(fmt::format(
         "{}: stopping; each running run writes a checkpoint (the next sweep resumes it)",

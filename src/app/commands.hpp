@@ -11,6 +11,7 @@ void register_run_command(CLI::App& app, int& exit_code);
 void register_bench_command(CLI::App& app, int& exit_code);
 void register_movie_command(CLI::App& app, int& exit_code);     // cmd_render.cpp
 void register_montage_command(CLI::App& app, int& exit_code);   // cmd_render.cpp
+void register_export_command(CLI::App& app, int& exit_code);    // cmd_export.cpp
 void register_figures_command(CLI::App& app, int& exit_code);   // cmd_figures.cpp
 void register_sweep_command(CLI::App& app, int& exit_code);     // cmd_sweep.cpp
 void register_tradeoff_command(CLI::App& app, int& exit_code);  // cmd_tradeoff.cpp

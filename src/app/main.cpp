@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   af::app::register_bench_command(app, exit_code);
   af::app::register_movie_command(app, exit_code);
   af::app::register_montage_command(app, exit_code);
+  af::app::register_export_command(app, exit_code);
   af::app::register_figures_command(app, exit_code);
   af::app::register_sweep_command(app, exit_code);
   af::app::register_tradeoff_command(app, exit_code);

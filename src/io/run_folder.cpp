@@ -155,7 +155,7 @@ bool is_run_file(const std::string& rel) {
   static const std::regex re(
       R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|\.lock|density\.mp4|)"
       R"(pressure\.mp4|frames/(density|pressure)_[0-9]+\.png|)"
-      R"(fields/(pressure|solid_fraction)_[0-9]+\.npy))"
+      R"(fields/(pressure|solid_fraction)_[0-9]+\.npy|grains/grains_[0-9]+\.afg))"
       R"((\.tmp(\.[0-9]+)?|\.progress)?)");
   return std::regex_match(rel, re);
 }
@@ -183,7 +183,7 @@ std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
       removed.push_back(rel);
     }
   };
-  for (const char* sub : {"frames", "fields"})
+  for (const char* sub : {"frames", "fields", "grains"})
     if (fs::is_directory(fs::symlink_status(dir / sub, ec)))
       remove_in(dir / sub, std::string(sub) + "/");
   remove_in(dir, "");
@@ -200,7 +200,7 @@ std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
     std::vector<fs::path> doomed;
     for (const auto& e : fs::directory_iterator(folder, ec)) {
       const std::string rel = prefix + e.path().filename().string();
-      const bool sub = prefix.empty() && (rel == "frames" || rel == "fields");
+      const bool sub = prefix.empty() && (rel == "frames" || rel == "fields" || rel == "grains");
       if (sub && e.is_directory(ec) && !e.is_symlink(ec)) continue;
       // A run writes regular files only; anything else by that name is not its own. The lock
       // stays: it may be ours, and its holder removes it.
@@ -216,7 +216,7 @@ std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
       if (::unlink(p.c_str()) != 0 && errno != ENOENT)
         throw IoError(p.string() + ": cannot remove: " + std::strerror(errno));
   };
-  for (const char* sub : {"frames", "fields"}) {
+  for (const char* sub : {"frames", "fields", "grains"}) {
     const fs::path p = dir / sub;
     if (!fs::is_directory(fs::symlink_status(p, ec))) continue;
     remove_in(p, std::string(sub) + "/");

@@ -1,4 +1,6 @@
 #include "run/run_session.hpp"
+#include "io/grain_dump.hpp"
+#include "run/grain_output.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -128,6 +130,7 @@ void RunSession::prepare_frames_and_fields() {
   dump_ = opt_.dump_fields || scene_.run.dump_fields || ls_.dump_fields;
   ls_.dump_fields = dump_;
   if (dump_) ensure_directory(opt_.out_dir / "fields");
+  if (scene_.run.dump_grains) ensure_directory(opt_.out_dir / "grains");
   if (!scene_.render.enabled) return;
   render::RenderDef rd;
   rd.long_side_px = scene_.render.long_side_px;
@@ -302,8 +305,10 @@ void RunSession::write_frames_and_fields() {
     in.pressure_norm = sim_.gas() ? &pn : nullptr;
     frames_->write(ls_.output_index, in);
   }
-  if (!dump_) return;
   const std::string idx = fmt::format("{:05d}", ls_.output_index);
+  if (scene_.run.dump_grains)
+    write_grain_dump(opt_.out_dir / "grains" / ("grains_" + idx + ".afg"), grain_frame(sim_));
+  if (!dump_) return;
   if (sim_.gas())
     write_file_atomic(opt_.out_dir / "fields" / ("pressure_" + idx + ".npy"),
                       npy_bytes(sim_.gas()->pressure().data.data(), info_.ny, info_.nx));

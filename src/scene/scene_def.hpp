@@ -65,6 +65,7 @@ struct RunDef {
   double output_interval = 1.5e-4;   // s, simulated time between outputs (metrics row, frames)
   std::uint64_t seed = 1;            // packing and initial-velocity seed
   bool dump_fields = false;          // write fields/*.npy at each output time
+  bool dump_grains = false;          // write grains/grains_NNNNN.afg (every grain) at each output
   double checkpoint_interval = 0.0;  // s, simulated time between checkpoints; 0 = none
   double checkpoint_wall_minutes = 10.0;  // min, wall-clock time between checkpoints; 0 = none
   // s, end the run once the finger tip Y_t has not grown by more than a mean grain diameter for

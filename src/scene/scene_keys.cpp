@@ -104,6 +104,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           "simulated time between outputs", true),
       SceneKey{"run.seed", &d.run.seed, 0, 0, false, {}, "", "random seed (packing, velocities)"},
       flag("run.dump_fields", &d.run.dump_fields, "write fields/*.npy at every output"),
+      flag("run.dump_grains", &d.run.dump_grains,
+           "write grains/grains_NNNNN.afg at every output: every grain's position, radius, "
+           "velocity, forces, contacts and P_par (`aerofrac export` turns them into VTK or LAMMPS "
+           "files)"),
       num("run.checkpoint_interval", &d.run.checkpoint_interval, 0, 1e3, "s",
           "simulated time between checkpoints (RUN/checkpoint.bin); 0 = none (one is still "
           "written every run.checkpoint_wall_minutes, on SIGINT/SIGTERM and at the end)"),

@@ -11,3 +11,5 @@ target_compile_definitions(export_tests PRIVATE AF_EXPORT_TEST_DIR="${CMAKE_CURR
                                                 AF_PYTHON="${AF_PYTHON}")
 include(GoogleTest)
 gtest_discover_tests(export_tests TEST_PREFIX "export." DISCOVERY_TIMEOUT 60)
+add_test(NAME export.cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh $<TARGET_FILE:aerofrac>)
+set_tests_properties(export.cli_end_to_end PROPERTIES TIMEOUT 300)

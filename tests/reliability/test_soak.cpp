@@ -17,10 +17,11 @@
 namespace af::test {
 namespace {
 
-// 0.12 ms of the tiny scene: 1789 steps (about 2 s on a free core), 13 outputs (every 149
+// 0.12 ms of the tiny scene: 1789 steps (0.5 to 2 s on a free core), 13 outputs (every 149
 // steps, the last at the end), a checkpoint every 75 steps. The 30 interruptions take the run
 // most of the way, often past its end (then into its end checkpoint, end output, summary, and
-// resumes of the finished run).
+// resumes of the finished run). Their delays are fractions of the uninterrupted run's wall
+// time, so that a faster step (or a quieter machine) does not make them land after the end.
 const std::string kEnd = "1.2e-4";
 const std::vector<std::string> kMore = {"--set", "run.checkpoint_interval=5e-6"};
 constexpr int kInterruptions = 30;
@@ -95,7 +96,7 @@ TEST(Soak, ThirtyRandomKillsAndResumesEndAsTheUninterruptedRun) {
     // metrics.csv, the first steps), half once the segment has made progress (a new checkpoint)
     // and then somewhere within the next output or two, so that the run moves on between kills.
     const bool anywhere = rng() % 2 == 0;
-    const double delay = anywhere ? uniform(0.0, 0.4) : uniform(0.0, 0.06);
+    const double delay = anywhere ? uniform(0.0, 0.2 * ref_wall) : uniform(0.0, 0.03 * ref_wall);
     const long step_before = checkpoint_step(run_dir);
     // A run killed before its first checkpoint is started again (its folder holds the same
     // scene, no checkpoint); otherwise it is resumed.

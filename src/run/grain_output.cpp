@@ -1,0 +1,65 @@
+#include "run/grain_output.hpp"
+
+#include <cmath>
+
+#include "io/checkpoint.hpp"
+#include "run/checkpoint_state.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::run {
+
+GrainFrame grain_frame(const Simulation& sim) {
+  const GrainStore& g = sim.grains().store();
+  const NeighborList& nl = sim.grains().neighbors();
+  const SceneDef& s = sim.scene();
+  const std::size_t n = g.size();
+  GrainFrame f;
+  f.step = sim.steps(), f.time = sim.time();
+  f.width = s.cell.width, f.length = s.cell.length, f.gap = s.cell.gap;
+  for (auto* v :
+       {&f.x, &f.y, &f.radius, &f.mass, &f.vx, &f.vy, &f.ffx, &f.ffy, &f.contact_force, &f.p_par})
+    v->resize(n);
+  f.id.resize(n), f.contacts.resize(n);
+  const bool column = s.plates.stress == "column";
+  const auto& ffx = sim.fluid_fx();
+  const auto& ffy = sim.fluid_fy();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = g.id[i];  // the grains are kept in cell order; files go by id
+    const double a = g.radius[i];
+    f.id[k] = k;
+    f.x[k] = g.x[i], f.y[k] = g.y[i], f.radius[k] = a, f.mass[k] = g.mass[i];
+    f.vx[k] = g.vx[i], f.vy[k] = g.vy[i];
+    f.ffx[k] = i < ffx.size() ? ffx[i] : 0.0;
+    f.ffy[k] = i < ffy.size() ? ffy[i] : 0.0;
+    f.contact_force[k] = g.f_el[i];
+    f.p_par[k] = g.f_el[i] / (column ? 2.0 * M_PI * a * s.cell.gap : 4.0 * M_PI * a * a);
+    // Contacts: list neighbours that overlap, and the walls it touches.
+    std::uint32_t c = 0;
+    if (i + 1 < nl.offset.size())
+      for (std::uint32_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e) {
+        const std::uint32_t j = nl.index[e];
+        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], r = a + g.radius[j];
+        if (dx * dx + dy * dy < r * r) ++c;
+      }
+    c += (g.x[i] < a) + (g.x[i] > s.cell.width - a) + (g.y[i] < a) + (g.y[i] > s.cell.length - a);
+    f.contacts[k] = c;
+  }
+  return f;
+}
+
+std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir) {
+  const std::filesystem::path scene_file = run_dir / "scene.toml";
+  const SceneDef scene = load_scene(scene_file, {});
+  const LoadedCheckpoint ck = read_checkpoint(run_dir / "checkpoint.bin");
+  if (ck.header.scene_hash != checkpoint_scene_hash(scene))
+    throw CheckpointError((run_dir / "checkpoint.bin").string() +
+                          ": the checkpoint is of another scene than " + scene_file.string());
+  auto sim = std::make_unique<Simulation>(scene);
+  Simulation::State state;
+  LoopState loop;
+  decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop);
+  sim->restore(state);
+  return sim;
+}
+
+}  // namespace af::run

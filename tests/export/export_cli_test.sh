@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# `aerofrac export` end to end on a tiny run with grain dumps and fields, read by the real
+# readers: VTK's Python readers count the points and cells and read the times; LAMMPS reads the
+# data file and the dump with the run's grain count and the first grain where the run put it.
+# Usage: export_cli_test.sh AEROFRAC
+set -u
+bin=$(realpath "$1")
+py=/usr/bin/python3; [[ -x $py ]] || py=python3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+no() { echo "FAIL $*"; fail=$((fail + 1)); }
+cd "$tmp"
+"$bin" run --set cell.width=0.003 --set cell.length=0.003 --set run.end_time=2e-5 \
+  --set run.output_interval=1e-5 --set render.enabled=false --set run.dump_grains=true \
+  --dump-fields --out run --threads 1 > run.log 2>&1 || { no "run failed"; cat run.log; exit 1; }
+n=$(sed -n 's/.*"grains": \([0-9]*\).*/\1/p' run/summary.json)
+[[ $(ls run/grains/grains_*.afg | wc -l) -eq 3 ]] || no "3 grain dumps expected: $(ls run/grains)"
+"$bin" export run --format vtk --out vtk > vtk.log 2>&1 || no "export vtk: $(cat vtk.log)"
+"$bin" export run --format lammps-dump --out lmp > d.log 2>&1 || no "export dump: $(cat d.log)"
+"$bin" export run --format lammps-data --out lmp > a.log 2>&1 || no "export data: $(cat a.log)"
+"$py" - "$n" << 'PY' || no "VTK readers"
+import sys, xml.etree.ElementTree as ET
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLImageDataReader
+n = int(sys.argv[1])
+times = [float(l.split(",")[0]) for l in open("run/metrics.csv").read().splitlines()[1:]]
+bad = 0
+for name, reader, count in (("grains.pvd", vtkXMLPolyDataReader, lambda d: d.GetNumberOfPoints()),
+                            ("fields.pvd", vtkXMLImageDataReader, lambda d: d.GetNumberOfCells())):
+    sets = [(float(e.get("timestep")), e.get("file")) for e in ET.parse("vtk/" + name).getroot().iter("DataSet")]
+    # metrics.csv has 9 significant digits; the .pvd every digit of the double
+    if len(sets) != len(times) or any(abs(t - m) > 1e-8 * max(abs(m), 1e-12) for (t, _), m in zip(sets, times)):
+        print("FAIL", name, "times", [t for t, _ in sets], "metrics", times); bad += 1
+    for t, f in sets:
+        r = reader(); r.SetFileName("vtk/" + f); r.Update(); d = r.GetOutput()
+        if name == "grains.pvd" and count(d) != n:
+            print("FAIL", f, count(d), "points, the run has", n); bad += 1
+        if name == "fields.pvd" and (count(d) == 0 or d.GetCellData().GetArray("pressure") is None):
+            print("FAIL", f, "no pressure cells"); bad += 1
+sys.exit(1 if bad else 0)
+PY
+# The first grain (id 1) where the run's last dump put it.
+x0=$("$py" -c "
+import struct,sys
+b=open('run/grains/grains_00002.afg','rb').read(); n=struct.unpack_from('<Q',b,16)[0]
+print(repr(struct.unpack_from('<d',b,72+4*n)[0]))")
+cd lmp && cat > in.check << 'LMP'
+units si
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+read_data grains.data
+variable n equal count(all)
+variable x1 equal x[1]
+print "DATA ${n} ${x1}"
+read_dump grains.dump 0 x y vx vy box yes
+print "DUMP ${n} ${x1}"
+LMP
+out=$(lmp -in in.check -log none -echo none -nocite 2>&1) || no "lmp failed: $out"
+grep -q "DATA $n " <<< "$out" || no "LAMMPS read_data: $(grep DATA <<< "$out"), want $n atoms"
+grep -q "DUMP $n " <<< "$out" || no "LAMMPS read_dump: $(grep DUMP <<< "$out"), want $n atoms"
+"$py" -c "import sys; a=float('$(grep '^DATA' <<< "$out" | awk '{print $3}')'); b=$x0; sys.exit(abs(a-b) > 1e-12*abs(b))" ||
+  no "LAMMPS x[1] $(grep '^DATA' <<< "$out") against the dump's $x0"
+((fail)) && exit 1
+echo "export: $n grains, VTK and LAMMPS read them"
