@@ -155,7 +155,8 @@ bool is_run_file(const std::string& rel) {
   static const std::regex re(
       R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|\.lock|density\.mp4|)"
       R"(pressure\.mp4|frames/(density|pressure)_[0-9]+\.png|)"
-      R"(fields/(pressure|solid_fraction)_[0-9]+\.npy|grains/grains_[0-9]+\.afg))"
+      R"(fields/(pressure|solid_fraction)_[0-9]+\.npy|fields/fields_[0-9]+\.json|)"
+      R"(grains/grains_[0-9]+\.afg))"
       R"((\.tmp(\.[0-9]+)?|\.progress)?)");
   return std::regex_match(rel, re);
 }

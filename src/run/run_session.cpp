@@ -314,6 +314,15 @@ void RunSession::write_frames_and_fields() {
                       npy_bytes(sim_.gas()->pressure().data.data(), info_.ny, info_.nx));
   write_file_atomic(opt_.out_dir / "fields" / ("solid_fraction_" + idx + ".npy"),
                     npy_bytes(sim_.medium().rho_s.data.data(), info_.ny, info_.nx));
+  // A .npy holds numbers only: the sidecar says when and where they are (cell (0, 0)'s corner
+  // at the origin, the inlet's left end; row j at y = (j + 1/2) dy).
+  write_file_atomic(
+      opt_.out_dir / "fields" / ("fields_" + idx + ".json"),
+      fmt::format("{{\"t\": {}, \"step\": {}, \"origin\": [0.0, 0.0], \"spacing\": [{}, {}], "
+                  "\"shape\": [{}, {}], \"layout\": \"row-major, row 0 at the inlet (y = 0)\", "
+                  "\"files\": [{}\"solid_fraction_{}.npy\"]}}\n",
+                  sim_.time(), sim_.steps(), info_.dx, info_.dy, info_.ny, info_.nx,
+                  sim_.gas() ? "\"pressure_" + idx + ".npy\", " : std::string(), idx));
 }
 
 bool RunSession::checkpoint_due() {

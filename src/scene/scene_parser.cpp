@@ -457,6 +457,9 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
   os << "# aerofrac resolved scene: every key with the value this run used\n";
   std::string section;
   for (const auto& k : scene_keys(def)) {
+    // Keys added after checkpoint format 3 leave the canonical text (the checkpoints' scene
+    // hash) while at their default, so that runs made before them still resume.
+    if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
     const auto dot = k.name.find('.');
     const std::string sec = k.name.substr(0, dot), key = k.name.substr(dot + 1);
     if (sec != section) {

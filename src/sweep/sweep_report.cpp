@@ -12,7 +12,7 @@ namespace af::sweep {
 namespace {
 
 constexpr double kSecondsPerGrainStep = 89e-9;  // late phase, 1 thread (bench/RESULTS.md)
-constexpr double kSerialFraction = 0.29;        // 2 / S(2) - 1 with S(2) = 1.55 (docs/scaling.md)
+constexpr double kSerialFraction = 0.39;        // 2 / S(2) - 1 with S(2) = 1.44 (docs/scaling.md)
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -30,7 +30,7 @@ struct RunResources {
 double estimated_dt(const SceneDef& s);
 // `resident_bytes` is the run's preflight estimate (run/preflight's estimate_memory). The time
 // is steps x grains x 89 ns (the coupled step's late phase at 200,000 grains on one core,
-// bench/RESULTS.md) over Amdahl's speed-up with the measured serial fraction 0.29.
+// bench/RESULTS.md) over Amdahl's speed-up with the measured serial fraction 0.39.
 RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes);
 
 // The plan as JSON: {"sweep", "out", "runs": [{name, dir, scene_file, seed, injection_pressure,

@@ -41,6 +41,18 @@ for f in scene.toml metrics.csv summary.json frames/density_00002.png frames/pre
          fields/pressure_00002.npy fields/solid_fraction_00002.npy; do
   [[ -s "$tmp/tiny/$f" ]] || { echo "FAIL tiny: missing $f"; fail=$((fail + 1)); }
 done
+# The fields' sidecar: the output's time (metrics.csv's, to its 9 digits), origin and spacing.
+/usr/bin/python3 - "$tmp/tiny" << 'PY' || { echo "FAIL tiny: fields sidecar"; fail=$((fail + 1)); }
+import json, sys
+d = sys.argv[1]
+m = json.load(open(d + "/fields/fields_00002.json"))
+t = float(open(d + "/metrics.csv").read().splitlines()[3].split(",")[0])
+s = json.load(open(d + "/summary.json"))["grid"]
+near = lambda a, b: abs(a - b) <= 1e-8 * abs(b)  # summary.json and metrics.csv keep 9 digits
+ok = near(m["t"], t) and m["origin"] == [0.0, 0.0] and near(m["spacing"][0], s["dx"]) and near(m["spacing"][1], s["dy"])
+ok = ok and m["shape"] == [s["ny"], s["nx"]] and m["files"] == ["pressure_00002.npy", "solid_fraction_00002.npy"]
+sys.exit(0 if ok else print(m, t, s) or 1)
+PY
 rows=$(($(wc -l < "$tmp/tiny/metrics.csv") - 1))
 [[ $rows -eq 3 ]] || { echo "FAIL tiny: $rows metrics rows, want 3"; fail=$((fail + 1)); }
 # `aerofrac movie` encodes at the run's render.movie_fps unless told otherwise.
