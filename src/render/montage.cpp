@@ -290,8 +290,9 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   Image canvas(width + width % 2, height + height % 2, k_white);
 
   // Every label is the time of the frame shown, not the time asked for. A column is headed by
-  // its top row's frame; a panel whose run has its frame at another time (another output
-  // grid) carries its own label in its top left corner.
+  // its top row's frame; a panel whose run has its frame at another time as printed (another
+  // output grid; runs at other pressures have another dt, so their frames differ below the
+  // printed digits) carries its own label in its top left corner.
   std::vector<double> shown;
   for (const Panel& p : rows[0].panels) shown.push_back(p.time_s);
   const std::vector<std::string> headings = time_texts(shown);
@@ -304,7 +305,7 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
       const Rect p{left + c * (pw + space), y, pw, ph};
       rects->push_back(p);
       blit(canvas, resample_area(rows[r].panels[c].plot, pw, ph), p.x, p.y);
-      if (own_text[c] != headings[c] || own[c] != shown[c]) {
+      if (own_text[c] != headings[c]) {
         const int pad = st.gap_px;
         const int tw = font.advance(own_text[c], st.font_px) + 2 * pad;
         const Rect box{p.x + st.line_px, p.y + st.line_px, std::min(tw, pw - 2 * st.line_px),

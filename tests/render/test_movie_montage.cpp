@@ -237,6 +237,15 @@ TEST(MontageTimes, APanelOnAnotherGridCarriesItsOwnLabel) {
   const Rgb field = viridis(0.5);
   EXPECT_LE(colour_diff(img.pixel(p[0].x + 3, p[0].y + 3), field), 3);
   EXPECT_EQ(img.pixel(p[1].x + 3, p[1].y + 3), k_white);
+  // A run whose frames differ only below the printed digits (another dt) gets no label of its
+  // own: the column's heading is its time too.
+  make_run_at(dir / "c", 1e5, {0.0, 1e-3 + 1e-9, 2e-3 + 2e-9}, flat, true);
+  ASSERT_TRUE(make_montage({dir / "a", dir / "c"}, {1e-3}, "pressure", dir / "n.png", &err)) << err;
+  PngText nt;
+  const Image n = test::load(dir / "n.png", &nt);
+  const auto q = panels_of(nt);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_LE(colour_diff(n.pixel(q[1].x + 3, q[1].y + 3), field), 3);
 }
 
 }  // namespace
