@@ -1,3 +1,5 @@
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -26,59 +28,110 @@ class ExplicitSolver final : public PressureField {
     const double k = std::ceil(dt / limit);
     const int n = !(k >= 1.0) ? 1 : (k < 1e9 ? static_cast<int>(k) : 1000000000);
     const double h = dt / n;
+    face_kappa();
     for (int s = 0; s < n; ++s) substep(medium, t + s * h, h);
     return {n, 0, 0.0};
   }
 
  private:
+  // The harmonic mean of kappa on every interior face, as face_d forms it: kappa is fixed over
+  // an advance(), so its sub-steps read it instead of dividing again.
+  void face_kappa() {
+    const int nx = nx_, ny = ny_;
+    kfx_.resize(fx_.size()), kfy_.resize(fy_.size());
+    const double* kap = kappa_.data.data();
+#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 1; i < nx; ++i) {
+        const std::size_t a = p_.index(i - 1, j), b = a + 1;
+        kfx_[static_cast<std::size_t>(j) * (nx + 1) + i] =
+            2.0 * kap[a] * kap[b] / (kap[a] + kap[b]);
+      }
+      if (j == 0) continue;
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t a = p_.index(i, j - 1), b = p_.index(i, j);
+        kfy_[static_cast<std::size_t>(j) * nx + i] = 2.0 * kap[a] * kap[b] / (kap[a] + kap[b]);
+      }
+    }
+  }
+
+  // One sub-step in one pass over the rows. Row j's update needs its x faces and the y faces
+  // below and above it, and every face must see the pressures before the update: a thread
+  // computes the face above a row before it updates the row, and the face below its first row
+  // (whose lower row is the previous thread's) before the barrier. Each face and cell is
+  // computed as by three separate sweeps (the same expressions), so the bits do not change.
   void substep(const MediumFields& m, double t, double h) {
     const int nx = nx_, ny = ny_;
     const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
-    const double* p = p_.data.data();
+    double* p = p_.data.data();
     const double* phi = phi_.data.data();
-    // x faces: face i sits left of cell i; faces 0 and nx are the sealed sides.
-#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
-    for (int j = 0; j < ny; ++j) {
+    const double* ux = m.ux.data.data();
+    const double* uy = m.uy.data.data();
+    const double visc = par_.viscosity;
+    const bool linear = par_.linear;
+    const double p0 = bc_.p0;
+    // D_f with the cached kappa_f (face_d's expression).
+    auto d_face = [&](double kf, std::size_t a, std::size_t b) {
+      const double pf = linear ? p0 : 0.5 * (p[a] + p[b]);
+      return kf * pf / visc;
+    };
+    // x faces of row j: face i sits left of cell i; faces 0 and nx are the sealed sides.
+    auto x_faces = [&](int j) {
       double* f = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
+      const double* kf = kfx_.data() + static_cast<std::size_t>(j) * (nx + 1);
       f[0] = 0.0;
       f[nx] = 0.0;
       for (int i = 1; i < nx; ++i) {
         const std::size_t a = p_.index(i - 1, j), b = a + 1;
-        const double u = 0.5 * (m.ux.data[a] + m.ux.data[b]);
+        const double u = 0.5 * (ux[a] + ux[b]);
         const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
-        f[i] = face_d(a, b) * (p[a] - p[b]) / dx_ + adv;
+        f[i] = d_face(kf[i], a, b) * (p[a] - p[b]) / dx_ + adv;
       }
-    }
-    // y faces: face j sits below row j; face 0 is the inlet, face ny the outlet.
-#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
-    for (int j = 0; j <= ny; ++j) {
+    };
+    // y faces of row j: face j sits below row j; face 0 is the inlet, face ny the outlet.
+    auto y_faces = [&](int j) {
       double* f = fy_.data() + static_cast<std::size_t>(j) * nx;
-      for (int i = 0; i < nx; ++i) {
-        if (j == 0) {
+      if (j == 0) {
+        for (int i = 0; i < nx; ++i) {
           const std::size_t b = p_.index(i, 0);
           f[i] = bc_.inlet_open ? boundary_d(b, p_in) * (p_in - p[b]) / (0.5 * dy_) : 0.0;
-        } else if (j == ny) {
+        }
+      } else if (j == ny) {
+        for (int i = 0; i < nx; ++i) {
           const std::size_t a = p_.index(i, ny - 1);
           f[i] = bc_.outlet_open ? boundary_d(a, p_out) * (p[a] - p_out) / (0.5 * dy_) : 0.0;
-        } else {
+        }
+      } else {
+        const double* kf = kfy_.data() + static_cast<std::size_t>(j) * nx;
+        for (int i = 0; i < nx; ++i) {
           const std::size_t a = p_.index(i, j - 1), b = p_.index(i, j);
-          const double u = 0.5 * (m.uy.data[a] + m.uy.data[b]);
+          const double u = 0.5 * (uy[a] + uy[b]);
           const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
-          f[i] = face_d(a, b) * (p[a] - p[b]) / dy_ + adv;
+          f[i] = d_face(kf[i], a, b) * (p[a] - p[b]) / dy_ + adv;
         }
       }
-    }
-    double* pw = p_.data.data();
-#pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
-    for (int j = 0; j < ny; ++j) {
+    };
+    auto update_row = [&](int j) {
+      const double* fxr = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
+      const double* fyl = fy_.data() + static_cast<std::size_t>(j) * nx;
+      const double* fyu = fyl + nx;
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = p_.index(i, j);
-        const double* fxr = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
-        const double dq =
-            (fxr[i] - fxr[i + 1]) / dx_ + (fy_[static_cast<std::size_t>(j) * nx + i] -
-                                           fy_[static_cast<std::size_t>(j + 1) * nx + i]) /
-                                              dy_;
-        pw[c] = (phi[c] * pw[c] + h * dq) / phi[c];
+        const double dq = (fxr[i] - fxr[i + 1]) / dx_ + (fyl[i] - fyu[i]) / dy_;
+        p[c] = (phi[c] * p[c] + h * dq) / phi[c];
+      }
+    };
+#pragma omp parallel if (nx_ * ny_ >= kParallelCells)
+    {
+      const int nt = omp_get_num_threads(), th = omp_get_thread_num();
+      const int j_lo = ny * th / nt, j_hi = ny * (th + 1) / nt;
+      if (j_lo < j_hi) y_faces(j_lo);
+      if (th + 1 == nt) y_faces(ny);
+#pragma omp barrier
+      for (int j = j_lo; j < j_hi; ++j) {
+        x_faces(j);
+        if (j + 1 < j_hi) y_faces(j + 1);
+        update_row(j);
       }
     }
     double in = 0.0, out = 0.0;
@@ -92,6 +145,7 @@ class ExplicitSolver final : public PressureField {
 
   double safety_;
   std::vector<double> fx_, fy_;
+  std::vector<double> kfx_, kfy_;  // kappa_f of the interior faces (face_kappa)
 };
 
 }  // namespace

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 namespace af {
 
@@ -87,24 +86,11 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
   half_offset.resize(n + 1);
   offset[0] = 0, half_offset[0] = 0;
   const int cnx = cells.nx(), cny = cells.ny();
-  const std::uint32_t* mem = cells.members().data();
-  // The three cells of a row of the 3 x 3 stencil are consecutive cells, so their members are
-  // one range: three loops instead of nine, visiting the same grains in the same order.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const int c = static_cast<int>(cells.cell(i));  // binned from these positions
-    const int ci = c % cnx, cj = c / cnx;
-    const int i0 = ci > 0 ? ci - 1 : 0, i1 = ci + 1 < cnx ? ci + 1 : cnx - 1;
-    const double xi = x[i], yi = y[i], ri = r[i];
-    for (int j = cj > 0 ? cj - 1 : 0; j <= cj + 1 && j < cny; ++j) {
-      const std::uint32_t m1 = cells.start(j * cnx + i1 + 1);
-      for (std::uint32_t m = cells.start(j * cnx + i0); m < m1; ++m) {
-        const std::uint32_t k = mem[m];
-        const double dx = xi - x[k], dy = yi - y[k];
-        const double cut = ri + r[k] + skin;  // in this order: the same for (i, k) and (k, i)
-        if (dx * dx + dy * dy < cut * cut && k != i) emit(k);
-      }
-    }
-  };
+  const std::uint32_t* __restrict mem = cells.members().data();
+  const std::uint32_t* __restrict start = cells.starts();
+  const double* __restrict px = x;
+  const double* __restrict py = y;
+  const double* __restrict pr = r;
   // One pass: each thread lists its contiguous share of grains into its own buffer, the counts
   // become offsets by one scan, and each buffer is copied to its place. The same list as a
   // count pass and a fill pass over the grains in order, for any thread count.
@@ -116,16 +102,38 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
 #pragma omp single
     if (buffers_.size() < nt) buffers_.resize(nt);
     std::vector<std::uint32_t>& buf = buffers_[t];
-    buf.clear();
+    std::size_t used = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t before = buf.size();
-      std::uint32_t above = 0;  // the half list's count, while the row is at hand
-      visit(i, [&](std::uint32_t k) {
-        buf.push_back(k);
-        above += k > i;
-      });
-      offset[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+      // The three cells of a row of the 3 x 3 stencil are consecutive cells, so their members
+      // are one range: three ranges instead of nine cells, the same grains in the same order.
+      const int c = static_cast<int>(cells.cell(i));  // binned from these positions
+      const int ci = c % cnx, cj = c / cnx;
+      const int i0 = ci > 0 ? ci - 1 : 0, i1 = ci + 1 < cnx ? ci + 1 : cnx - 1;
+      const int j0 = cj > 0 ? cj - 1 : 0, j1 = cj + 1 < cny ? cj + 1 : cny - 1;
+      std::uint32_t m0[3], m1[3], candidates = 0;
+      for (int j = j0; j <= j1; ++j) {
+        m0[j - j0] = start[j * cnx + i0], m1[j - j0] = start[j * cnx + i1 + 1];
+        candidates += m1[j - j0] - m0[j - j0];
+      }
+      if (used + candidates > buf.size()) buf.resize(2 * (used + candidates) + 1024);
+      // Every candidate is written and the count advances only for a neighbour: no branch on
+      // the distance (about half the candidates are apart, in no predictable order).
+      std::uint32_t* __restrict out = buf.data() + used;
+      std::uint32_t found = 0, above = 0;  // above: the half list's count, while the row is here
+      const double xi = px[i], yi = py[i], ri = pr[i];
+      for (int row = 0; row <= j1 - j0; ++row)
+        for (std::uint32_t m = m0[row]; m < m1[row]; ++m) {
+          const std::uint32_t k = mem[m];
+          const double dx = xi - px[k], dy = yi - py[k];
+          const double cut = ri + pr[k] + skin;  // in this order: the same for (i, k) and (k, i)
+          const bool near = (dx * dx + dy * dy < cut * cut) & (k != i);
+          out[found] = k;
+          found += near;
+          above += near & (k > i);
+        }
+      offset[i + 1] = found;
       half_offset[i + 1] = above;
+      used += found;
     }
 #pragma omp barrier
 #pragma omp single
@@ -133,7 +141,8 @@ void NeighborList::build(const CellList& cells, const double* x, const double* y
       for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
       index.resize(offset[n]);
     }
-    std::copy(buf.begin(), buf.end(), index.begin() + offset[lo]);
+    std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(used),
+              index.begin() + offset[lo]);
   }
 }
 
@@ -142,27 +151,46 @@ void NeighborList::build_pairs() {
   // half_offset holds each row's count of entries j > i, from build().
   for (std::size_t i = 0; i < n; ++i) half_offset[i + 1] += half_offset[i];
   const std::size_t np = half_offset[n];
-  pair_i.resize(np), pair_j.resize(np), pair_damping.resize(np), slot.resize(index.size());
+  // Spare pair slots past the end, one per thread, take the writes of entries j < i (below).
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  pair_i.resize(np + nt), pair_j.resize(np + nt), pair_damping.resize(np),
+      slot.resize(index.size());
+  const std::uint32_t* __restrict idx = index.data();
+  const std::uint32_t* __restrict off = offset.data();
+  const std::uint32_t* __restrict hoff = half_offset.data();
+  std::uint32_t* __restrict pi = pair_i.data();
+  std::uint32_t* __restrict pj = pair_j.data();
+  std::uint32_t* __restrict sl = slot.data();
+#pragma omp parallel
+  {
+    const std::uint32_t spare = static_cast<std::uint32_t>(np) + omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      // Entries j > i take the row's pairs in order. Every entry is written and only those
+      // advance p: no branch on the order of i and j, which is unpredictable.
+      std::uint32_t p = hoff[i];
+      for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
+        const std::uint32_t j = idx[q];
+        const std::uint32_t up = j > i;
+        const std::uint32_t w = (p & (0u - up)) | (spare & (up - 1u));  // a select GCC keeps as one
+        pi[w] = static_cast<std::uint32_t>(i), pj[w] = j;
+        sl[q] = w;
+        p += up;
+      }
+    }
+  }
+  // Each pair (i, j > i) is entry (j, i) of row j: found there, it gets its slot too. Every
+  // entry (j, i < j) is some pair's, so each is written once, after the loop above wrote the
+  // spare into it.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t p = half_offset[i];
-    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q)
-      if (index[q] > i) {
-        pair_i[p] = static_cast<std::uint32_t>(i), pair_j[p] = index[q];
-        slot[q] = p++;
-      }
-  }
-  // Entries (i, j < i): the pair sits in j's half row.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t q = offset[i]; q < offset[i + 1]; ++q) {
-      const std::uint32_t j = index[q];
-      if (j > i) continue;
-      std::uint32_t p = half_offset[j];
-      while (p < half_offset[j + 1] && pair_j[p] != i) ++p;
-      if (p == half_offset[j + 1]) std::abort();  // cannot happen: the cut-off test is symmetric
-      slot[q] = p;
+    for (std::uint32_t k = hoff[i]; k < hoff[i + 1]; ++k) {
+      std::uint32_t q = off[pj[k]];
+      while (idx[q] != i) ++q;  // found: the cut-off test is symmetric
+      sl[q] = k;
     }
+  }
+  pair_i.resize(np), pair_j.resize(np);
 }
 
 }  // namespace af

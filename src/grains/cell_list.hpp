@@ -23,6 +23,7 @@ class CellList {
   // Grains of cell c are members()[start(c) .. start(c + 1)).
   const std::vector<std::uint32_t>& members() const { return members_; }
   std::uint32_t start(int c) const { return start_[c]; }
+  const std::uint32_t* starts() const { return start_.data(); }
 
  private:
   int nx_ = 0, ny_ = 0;

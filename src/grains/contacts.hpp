@@ -22,7 +22,46 @@ struct PairScratch {
   std::vector<std::uint8_t> dense;
   bool recount = true;
   std::vector<std::uint8_t> used;  // per block: 1 when this evaluation took the pair pass
+  // The threads' shares (share_balanced): block weights and the n_threads + 1 bounds.
+  std::vector<std::uint64_t> block_work;
+  std::vector<std::size_t> bounds;
 };
+
+// Splits grains [0, n) into nt shares of whole blocks (kBlock grains, a power of two) with about
+// equal work, for compute_contact_forces. A grain whose force will likely be kept (quiet, when
+// sleeping) costs little, one that is summed costs its row: with an even split by count, the
+// thread whose share holds the moving grains (the fingers, near the inlet) did most of the work
+// while the other's share, far from the inlet, slept. The forces do not depend on the shares (see
+// compute_contact_forces), so any split gives the same bits; this one is fixed by the inputs.
+// Called by every thread of a parallel region; ends with the bounds visible to all.
+inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
+                           const std::uint32_t* off, const std::uint8_t* quiet, std::size_t nt,
+                           std::size_t t) {
+  const std::size_t nb = (n + block - 1) / block;
+#pragma omp single
+  s.block_work.resize(nb), s.bounds.resize(nt + 1);
+  for (std::size_t b = nb * t / nt; b < nb * (t + 1) / nt; ++b) {
+    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+    std::uint64_t w = 0;
+    for (std::size_t i = i0; i < i1; ++i) w += quiet && quiet[i] ? 1u : 4u + off[i + 1] - off[i];
+    s.block_work[b] = w;
+  }
+#pragma omp barrier
+#pragma omp single
+  {
+    std::uint64_t total = 0;
+    for (std::uint64_t w : s.block_work) total += w;
+    std::uint64_t acc = 0;
+    std::size_t b = 0;
+    s.bounds[0] = 0;
+    for (std::size_t k = 1; k < nt; ++k) {
+      const std::uint64_t goal = total * k / nt;
+      while (b < nb && acc + s.block_work[b] / 2 < goal) acc += s.block_work[b++];
+      s.bounds[k] = std::min(n, b * block);
+    }
+    s.bounds[nt] = n;
+  }  // implicit barrier
+}
 
 // Sleeping, decided inside the contact loop (grain_system.cpp says why it is exact): grain i
 // keeps its stored force when it and every grain of its list are quiet. Done block by block
@@ -147,7 +186,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    share_balanced(pair, n, kBlock, off, sleep ? sleep->quiet : skip, nt, t);
+    const std::size_t lo = pair.bounds[t], hi = pair.bounds[t + 1];
     long long kept = 0;
     const std::uint8_t* skipped = sleep ? sleep->keep : skip;  // keep aliases it: no restrict
     for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {

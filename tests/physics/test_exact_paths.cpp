@@ -1,7 +1,7 @@
 // The speed work of issue H changes how the coupled step computes, never what: each new path
 // against the plain one it replaced, bitwise. The references below are the replaced code, kept
 // here verbatim as oracles (the stencil, the deposit row by row over the grain bins, the fluid
-// force from freshly computed stencils).
+// force from freshly computed stencils, the explicit gas sub-step as three sweeps).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -14,6 +14,8 @@
 #include "core/rng.hpp"
 #include "coupling/deposit.hpp"
 #include "coupling/simulation.hpp"
+#include "gas/permeability.hpp"
+#include "gas/pressure_solver.hpp"
 #include "scene/scene_def.hpp"
 
 namespace af {
@@ -221,6 +223,140 @@ TEST(ExactPaths, FluidForceFromKeptStencilsEqualsThePlainFormulaBitwise) {
       }
     }
     EXPECT_GT(worst, 0.0);  // the gas pushes: the comparison is not of zeros
+  }
+}
+
+// The explicit gas solver as it was before its sub-step became one pass over the rows with
+// cached face kappa: three sweeps (x faces, y faces, update), face_d's division every sub-step.
+class ThreeSweepSolver final : public PressureField {
+ public:
+  ThreeSweepSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double safety)
+      : PressureField(nx, ny, dx, dy, p, bc),
+        safety_(safety),
+        fx_(static_cast<std::size_t>(nx + 1) * ny),
+        fy_(static_cast<std::size_t>(nx) * (ny + 1)) {}
+  GasStepStats advance(const MediumFields& medium, double t, double dt) override {
+    take_medium(medium.rho_s);
+    const double limit = safety_ * explicit_limit(medium);
+    const double k = std::ceil(dt / limit);
+    const int n = !(k >= 1.0) ? 1 : (k < 1e9 ? static_cast<int>(k) : 1000000000);
+    const double h = dt / n;
+    for (int s = 0; s < n; ++s) substep(medium, t + s * h, h);
+    return {n, 0, 0.0};
+  }
+
+ private:
+  void substep(const MediumFields& m, double t, double h) {
+    const int nx = nx_, ny = ny_;
+    const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
+    const double* p = p_.data.data();
+    const double* phi = phi_.data.data();
+    for (int j = 0; j < ny; ++j) {
+      double* f = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
+      f[0] = 0.0;
+      f[nx] = 0.0;
+      for (int i = 1; i < nx; ++i) {
+        const std::size_t a = p_.index(i - 1, j), b = a + 1;
+        const double u = 0.5 * (m.ux.data[a] + m.ux.data[b]);
+        const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
+        f[i] = face_d(a, b) * (p[a] - p[b]) / dx_ + adv;
+      }
+    }
+    for (int j = 0; j <= ny; ++j) {
+      double* f = fy_.data() + static_cast<std::size_t>(j) * nx;
+      for (int i = 0; i < nx; ++i) {
+        if (j == 0) {
+          const std::size_t b = p_.index(i, 0);
+          f[i] = bc_.inlet_open ? boundary_d(b, p_in) * (p_in - p[b]) / (0.5 * dy_) : 0.0;
+        } else if (j == ny) {
+          const std::size_t a = p_.index(i, ny - 1);
+          f[i] = bc_.outlet_open ? boundary_d(a, p_out) * (p[a] - p_out) / (0.5 * dy_) : 0.0;
+        } else {
+          const std::size_t a = p_.index(i, j - 1), b = p_.index(i, j);
+          const double u = 0.5 * (m.uy.data[a] + m.uy.data[b]);
+          const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
+          f[i] = face_d(a, b) * (p[a] - p[b]) / dy_ + adv;
+        }
+      }
+    }
+    double* pw = p_.data.data();
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = p_.index(i, j);
+        const double* fxr = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
+        const double dq =
+            (fxr[i] - fxr[i + 1]) / dx_ + (fy_[static_cast<std::size_t>(j) * nx + i] -
+                                           fy_[static_cast<std::size_t>(j + 1) * nx + i]) /
+                                              dy_;
+        pw[c] = (phi[c] * pw[c] + h * dq) / phi[c];
+      }
+    }
+    double in = 0.0, out = 0.0;
+    for (int i = 0; i < nx; ++i) {
+      in += fy_[i];
+      out += fy_[static_cast<std::size_t>(ny) * nx + i];
+    }
+    mass_in_ += in * dx_ * par_.gap * h;
+    mass_out_ += out * dx_ * par_.gap * h;
+  }
+  double safety_;
+  std::vector<double> fx_, fy_;
+};
+
+// Grids above and below kParallelCells (the one-pass sub-step runs threaded only above), odd
+// sizes, a heterogeneous medium that moves, nonlinear and linearised gas, a sealed outlet: the
+// pressure and the inlet and outlet totals after several updates, bitwise, at 1 to 4 threads.
+TEST(ExactPaths, OnePassExplicitGasSubstepEqualsThreeSweepsBitwise) {
+  struct Case {
+    int nx, ny;
+    bool linear, outlet_open;
+  };
+  for (const Case cs :
+       {Case{181, 163, false, true}, Case{37, 29, false, true}, Case{150, 120, true, false}}) {
+    ASSERT_EQ(cs.nx * cs.ny >= kParallelCells, cs.nx > 100);
+    const double dx = 4.2e-4;
+    GasParams gp;
+    gp.linear = cs.linear;
+    GasBoundary bc;
+    bc.p_injection = 2e5;
+    bc.ramp_time = 2e-5;
+    bc.outlet_open = cs.outlet_open;
+    Rng rng(99);
+    MediumFields m{Field2D(cs.nx, cs.ny, dx, dx), Field2D(cs.nx, cs.ny, dx, dx),
+                   Field2D(cs.nx, cs.ny, dx, dx)};
+    auto stir = [&] {
+      for (std::size_t c = 0; c < m.rho_s.size(); ++c) {
+        m.rho_s.data[c] = 0.05 + 0.55 * rng.uniform();
+        m.ux.data[c] = 0.4 * (rng.uniform() - 0.5);
+        m.uy.data[c] = 0.4 * (rng.uniform() - 0.5);
+      }
+    };
+    stir();
+    ThreeSweepSolver ref(cs.nx, cs.ny, dx, dx, gp, bc, 0.5);
+    ref.set_medium(m.rho_s);
+    std::vector<MediumFields> media;
+    for (int k = 0; k < 4; ++k) {
+      media.push_back(m);
+      ref.advance(m, k * 1e-5, 1e-5);
+      stir();
+    }
+    double spread = 0.0;
+    for (double v : ref.pressure().data) spread = std::max(spread, std::abs(v - bc.p0));
+    EXPECT_GT(spread, 1e3);  // the gas moved: the comparison is not of a uniform field
+    for (int threads : {1, 2, 3, 4}) {
+      omp_set_num_threads(threads);
+      auto gas = make_explicit_solver(cs.nx, cs.ny, dx, dx, gp, bc, 0.5);
+      gas->set_medium(media[0].rho_s);
+      int substeps = 0;
+      for (int k = 0; k < 4; ++k) substeps += gas->advance(media[k], k * 1e-5, 1e-5).substeps;
+      EXPECT_GT(substeps, 4);
+      for (std::size_t c = 0; c < ref.pressure().size(); ++c)
+        ASSERT_EQ(bits(gas->pressure().data[c]), bits(ref.pressure().data[c]))
+            << cs.nx << " x " << cs.ny << ", " << threads << " threads, cell " << c;
+      EXPECT_EQ(bits(gas->mass_in()), bits(ref.mass_in()));
+      EXPECT_EQ(bits(gas->mass_out()), bits(ref.mass_out()));
+    }
+    omp_set_num_threads(2);
   }
 }
 
