@@ -154,6 +154,10 @@ int FingerSpectrum::nx() const {
 }
 
 double FingerSpectrum::k_mean(const Field2D& density, int j_begin, int j_end) {
+  return stats(density, j_begin, j_end).k_mean;
+}
+
+FingerSpectrum::Stats FingerSpectrum::stats(const Field2D& density, int j_begin, int j_end) {
   Impl& s = *impl_;
   if (density.nx != s.nx)
     throw std::invalid_argument(
@@ -187,20 +191,22 @@ double FingerSpectrum::k_mean(const Field2D& density, int j_begin, int j_end) {
     }
     ++rows;
   }
-  if (rows == 0) return 0.0;
+  if (rows == 0) return {};
   // The mean over rows divides both sums alike, so the sums are used directly.
   const double dk = 2.0 * std::numbers::pi / (nx * density.dx);
   double num = 0.0, den = 0.0;
+  int peak = 1;
   for (int m = 1; m <= half; ++m) {
     num += m * dk * s.power[m];
     den += s.power[m];
+    if (s.power[m] > s.power[peak]) peak = m;
   }
   // Rows that are constant to rounding leave power of order eps^2: call that no variation.
   double scale = 0.0;
   for (int j = j_begin; j < j_end; ++j)
     for (int i = 0; i < nx; ++i) scale = std::max(scale, std::abs(density(i, j)));
-  if (!(den > 0.0) || den <= 1e-24 * scale * scale * nx * nx * rows) return 0.0;
-  return num / den;
+  if (!(den > 0.0) || den <= 1e-24 * scale * scale * nx * nx * rows) return {};
+  return {num / den, peak * dk};
 }
 
 }  // namespace af::analysis

@@ -76,6 +76,13 @@ class FingerSpectrum {
   // Rows j in [j_begin, j_end) count (clamped to [0, ny)). Returns 0 when the rows hold no
   // variation or the range is empty. Throws std::invalid_argument when density.nx != nx.
   double k_mean(const Field2D& density, int j_begin, int j_end);
+  // <k> and the peak of the same S(k): k_peak = 2 pi m* / (nx dx) with m* the bin of largest
+  // power (the lowest such m on a tie). The peak follows the finger spacing alone; <k> also
+  // takes the harmonics of narrow fingers. Both 0 where k_mean returns 0.
+  struct Stats {
+    double k_mean = 0.0, k_peak = 0.0;  // rad/m
+  };
+  Stats stats(const Field2D& density, int j_begin, int j_end);
 
   int nx() const;
 

@@ -159,6 +159,7 @@ void Simulation::update_volumes() {
   const auto& r = grains_.store().radius;
   const double h = scene_.cell.gap;
   volume_.resize(r.size());
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = grain_volume(r[i], h);
 }
 

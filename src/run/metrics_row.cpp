@@ -26,6 +26,7 @@ constexpr MetricsColumn kMetricsColumns[] = {
     {"solver_residual", "1", "{:.3e}", &S::solver_residual},
     {"tip_y", "m", "{:.6g}", &S::tip_y},
     {"k_mean", "1/m", "{:.6g}", &S::k_mean},
+    {"k_peak", "1/m", "{:.6g}", &S::k_peak},
     {"finger_count", "1", "{:.4g}", &S::finger_count},
     {"finger_width", "m", "{:.4g}", &S::finger_width},
     {"rebuilds", "1", "{}", &S::rebuilds},
@@ -41,8 +42,10 @@ std::span<const MetricsColumn> metrics_columns() {
 const std::string& metrics_header() {
   static const std::string header = [] {
     std::string h;
-    for (const MetricsColumn& c : kMetricsColumns)
-      h += (h.empty() ? "" : ",") + std::string(c.name);
+    for (const MetricsColumn& c : kMetricsColumns) {
+      if (!h.empty()) h += ',';
+      h += c.name;
+    }
     return h + "\n";
   }();
   return header;

@@ -18,7 +18,7 @@ struct MetricsSample {
   double p_max = 0.0, p_mean = 0.0;
   std::int64_t gas_substeps = 0, solver_iterations = 0;
   double solver_residual = 0.0;
-  double tip_y = 0.0, k_mean = 0.0, finger_count = 0.0, finger_width = 0.0;
+  double tip_y = 0.0, k_mean = 0.0, k_peak = 0.0, finger_count = 0.0, finger_width = 0.0;
   std::int64_t rebuilds = 0;
   double wall_s = 0.0;
 };

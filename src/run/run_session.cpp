@@ -249,7 +249,10 @@ MetricsSample RunSession::measure() {
   if (ls_.tip > ls_.stall_tip + scene_.grains.diameter)
     ls_.stall_tip = ls_.tip, ls_.stall_since = sim_.time();
   const int tip_rows = analysis::rows_to_tip(region);
-  m.k_mean = tip_rows > 0 ? spectrum_.k_mean(rho, 0, tip_rows) : 0.0;
+  if (tip_rows > 0) {
+    const analysis::FingerSpectrum::Stats k = spectrum_.stats(rho, 0, tip_rows);
+    m.k_mean = k.k_mean, m.k_peak = k.k_peak;
+  }
   const analysis::FingerRows fingers = analysis::finger_rows_outer_half(region, rho);
   m.finger_count = fingers.count, m.finger_width = fingers.width;
   m.rebuilds = gs.rebuilds();

@@ -188,6 +188,37 @@ TEST(FingerSpectrum, OnlyTheGivenRowsCount) {
   EXPECT_NEAR(both, (20 * 5.0 + 40 * 30.0) / 60.0 * bin, 1e-9 * bin);
 }
 
+// Fingers of spacing lambda and width w (square pulses, density 0 inside, rho0 outside): the
+// peak stays at 2 pi / lambda whatever the width, while <k> climbs with the harmonics of narrow
+// fingers, which is why the two are reported side by side (issue J: <k> mixes spacing and width).
+TEST(FingerSpectrum, PeakFollowsTheSpacingWhileTheMeanFollowsTheWidth) {
+  const int nx = 240, ny = 12, fingers = 8;  // spacing 30 cells
+  FingerSpectrum spec(nx);
+  const double bin = 2 * std::numbers::pi / (nx * kDx);
+  double previous_mean = 0.0;
+  for (int width : {15, 9, 5, 3}) {  // cells, wide to narrow
+    Field2D f(nx, ny, kDx, kDx, kRho0);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (i % (nx / fingers) < width) f(i, j) = 0.0;
+    const FingerSpectrum::Stats s = spec.stats(f, 0, ny);
+    EXPECT_NEAR(s.k_peak, fingers * bin, 1e-9 * bin) << "width " << width;
+    EXPECT_EQ(s.k_mean, spec.k_mean(f, 0, ny));
+    EXPECT_GT(s.k_mean, previous_mean) << "width " << width;  // narrower: more harmonic power
+    previous_mean = s.k_mean;
+  }
+  EXPECT_GT(previous_mean, 2.0 * fingers * bin);  // narrow fingers: <k> far above the spacing's
+  // Two spacings in two bands of rows, the finer one with more rows: the peak is its k.
+  Field2D f(nx, 30, kDx, kDx, kRho0);
+  for (int j = 0; j < 30; ++j)
+    for (int i = 0; i < nx; ++i)
+      if (i % (j < 10 ? 60 : 20) < 6) f(i, j) = 0.0;
+  EXPECT_NEAR(spec.stats(f, 0, 30).k_peak, 12 * bin, 1e-9 * bin);
+  EXPECT_NEAR(spec.stats(f, 0, 10).k_peak, 4 * bin, 1e-9 * bin);
+  Field2D flat(nx, 4, kDx, kDx, kRho0);
+  EXPECT_EQ(spec.stats(flat, 0, 4).k_peak, 0.0);
+}
+
 TEST(FingerSpectrum, NoVariationGivesZero) {
   FingerSpectrum spec(64);
   Field2D flat(64, 10, kDx, kDx, kRho0);

@@ -22,7 +22,8 @@ MetricsSample known_sample() {
   s.gas_mass = 1.234567890123456e-7, s.gas_mass_in = 2.5e-9, s.gas_mass_out = 1.0 / 3.0 * 1e-9;
   s.mass_balance_rel = -1.5e-12, s.p_max = 101325.0 + 1e5, s.p_mean = 150000.123456789;
   s.gas_substeps = 17, s.solver_iterations = 123456, s.solver_residual = 9.87654e-11;
-  s.tip_y = 0.0123456, s.k_mean = 1234.5678, s.finger_count = 2.5, s.finger_width = 1.234567e-3;
+  s.tip_y = 0.0123456, s.k_mean = 1234.5678, s.k_peak = 987.654321, s.finger_count = 2.5,
+  s.finger_width = 1.234567e-3;
   s.rebuilds = 99, s.wall_s = 12.3456;
   return s;
 }
@@ -31,9 +32,9 @@ TEST(MetricsRow, HeaderIsTheDocumentedColumnList) {
   EXPECT_EQ(metrics_header(),
             "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
             "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
-            "solver_residual,tip_y,k_mean,finger_count,finger_width,rebuilds,wall_s\n");
-  EXPECT_EQ(columns(metrics_header()), 20);
-  EXPECT_EQ(metrics_columns().size(), 20u);
+            "solver_residual,tip_y,k_mean,k_peak,finger_count,finger_width,rebuilds,wall_s\n");
+  EXPECT_EQ(columns(metrics_header()), 21);
+  EXPECT_EQ(metrics_columns().size(), 21u);
 }
 
 TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
@@ -43,7 +44,7 @@ TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
   EXPECT_EQ(row,
             "0.00125,4200,3.14159265e-09,0.0123457,3.9876,1.23456789012e-07,2.5e-09,"
             "3.33333333e-10,-1.500e-12,201325,150000.123,17,123456,9.877e-11,0.0123456,1234.57,"
-            "2.5,0.001235,99,12.346\n");
+            "987.654,2.5,0.001235,99,12.346\n");
 }
 
 TEST(MetricsRow, RowIsBitwiseTheFormatStringOfTheOldRunLoop) {
@@ -53,11 +54,11 @@ TEST(MetricsRow, RowIsBitwiseTheFormatStringOfTheOldRunLoop) {
     s.step += 97, s.rebuilds += 3, s.wall_s += 0.0105;
     const std::string old = fmt::format(
         "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
-        "{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
+        "{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
         s.t, s.step, s.kinetic_energy, s.max_overlap_rel, s.contacts_per_grain, s.gas_mass,
         s.gas_mass_in, s.gas_mass_out, s.mass_balance_rel, s.p_max, s.p_mean, s.gas_substeps,
-        s.solver_iterations, s.solver_residual, s.tip_y, s.k_mean, s.finger_count, s.finger_width,
-        s.rebuilds, s.wall_s);
+        s.solver_iterations, s.solver_residual, s.tip_y, s.k_mean, s.k_peak, s.finger_count,
+        s.finger_width, s.rebuilds, s.wall_s);
     ASSERT_EQ(metrics_row(s), old) << i;
   }
 }
