@@ -108,7 +108,7 @@ void decode_run_state(std::string_view payload, const std::string& name, Simulat
   get_loop(r, l);
   r.expect_tag("END.");
   if (!r.at_end()) r.fail("bytes after the end marker");
-  if (l.metrics.rfind(metrics_header(), 0) != 0) r.fail("the metrics table has another header");
+  if (!upgrade_metrics_table(l.metrics)) r.fail("the metrics table has another header");
   if (l.output_index < 0 || l.last_output_step > s.steps) r.fail("output counters out of range");
 }
 

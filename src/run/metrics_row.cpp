@@ -51,6 +51,33 @@ const std::string& metrics_header() {
   return header;
 }
 
+bool upgrade_metrics_table(std::string& table) {
+  const std::string& now = metrics_header();
+  if (table.rfind(now, 0) == 0) return true;
+  // Until k_peak came, after k_mean (the 16th column).
+  static const std::string before_k_peak = [] {
+    std::string h = metrics_header();
+    h.erase(h.find(",k_peak"), 7);
+    return h;
+  }();
+  if (table.rfind(before_k_peak, 0) != 0) return false;
+  std::string out = now;
+  std::size_t at = before_k_peak.size();
+  while (at < table.size()) {
+    std::size_t end = table.find('\n', at);
+    end = end == std::string::npos ? table.size() : end + 1;
+    std::string row = table.substr(at, end - at);
+    std::size_t comma = 0;
+    for (int k = 0; k < 16 && comma != std::string::npos; ++k) comma = row.find(',', comma + 1);
+    if (comma == std::string::npos) return false;
+    row.insert(comma, ",nan");
+    out += row;
+    at = end;
+  }
+  table = std::move(out);
+  return true;
+}
+
 std::string metrics_row(const MetricsSample& s) {
   std::string row;
   for (const MetricsColumn& c : kMetricsColumns) {

@@ -38,4 +38,10 @@ const std::string& metrics_header();
 // One row, "\n"-terminated, in the columns of metrics_header().
 std::string metrics_row(const MetricsSample& s);
 
+// A metrics table (header and rows, as a checkpoint keeps it) written before a column was added,
+// brought to today's columns so that the run resumes: each added column reads "nan" in the rows
+// from before it existed. Returns false, leaving the table alone, for a header that is neither
+// today's nor an earlier one.
+bool upgrade_metrics_table(std::string& table);
+
 }  // namespace af::run

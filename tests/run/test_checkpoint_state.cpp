@@ -99,11 +99,12 @@ TEST(CheckpointState, TheLoopSectionHasTheVersion3Layout) {
   const std::size_t simulation_part =
       4 + 11 * 24 + 16 + 8 + 5 * 24 + 4 + 5 * 80 + 4 + 1 + 3 * 80 + 16 + 32 + 4 + 72;
   EXPECT_EQ(bytes.size(), simulation_part + want.size());
-  // Pinned (written by the run loop before the move to src/run/ too): a change of the layout
+  // Pinned (written by the run loop before the move to src/run/ too, 418845fcac2e94f2 until the
+  // metrics header gained k_peak: the table's text, not the layout): a change of the layout
   // needs a new kCheckpointVersion.
   Hasher h;
   h.add_bytes(bytes.data(), bytes.size());
-  EXPECT_EQ(Hasher::to_hex(h.value()), "418845fcac2e94f2");
+  EXPECT_EQ(Hasher::to_hex(h.value()), "37ee4e7b97d54768");
 }
 
 TEST(CheckpointState, EveryTruncationIsAClearError) {

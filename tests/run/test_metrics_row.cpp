@@ -71,5 +71,40 @@ TEST(MetricsRow, EveryColumnHasANameAUnitAndAFormat) {
   }
 }
 
+TEST(MetricsRow, ATableFromBeforeKPeakIsUpgradedAndAnotherHeaderRefused) {
+  const std::string old_header =
+      "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
+      "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
+      "solver_residual,tip_y,k_mean,finger_count,finger_width,rebuilds,wall_s\n";
+  const std::string row1 =
+      "0,0,0,0.002,0.95,0.28,0,0,0.000e+00,100000,100000,0,0,0.000e+00,0,0,0,0,1,1.4\n";
+  const std::string row2 =
+      "0.001,14939,0.0018,0.018,0.94,0.34,0.056,3.9e-09,-8.6e-15,304468,116811,51198,0,0.000e+00,"
+      "0.0051,2080.98,13,0.00066,601,418.1\n";
+  std::string table = old_header + row1 + row2;
+  ASSERT_TRUE(upgrade_metrics_table(table));
+  EXPECT_EQ(table,
+            metrics_header() +
+                "0,0,0,0.002,0.95,0.28,0,0,0.000e+00,100000,100000,0,0,0.000e+00,0,0,nan,0,0,"
+                "1,1.4\n"
+                "0.001,14939,0.0018,0.018,0.94,0.34,0.056,3.9e-09,-8.6e-15,304468,116811,51198,"
+                "0,0.000e+00,0.0051,2080.98,nan,13,0.00066,601,418.1\n");
+  // Every row has the header's columns again.
+  for (std::size_t at = 0; at < table.size();) {
+    const std::size_t end = table.find('\n', at) + 1;
+    EXPECT_EQ(columns(table.substr(at, end - at)), 21);
+    at = end;
+  }
+  std::string now = metrics_header() + metrics_row(known_sample());
+  const std::string kept = now;
+  EXPECT_TRUE(upgrade_metrics_table(now));
+  EXPECT_EQ(now, kept);
+  std::string other = "t,step,something_else\n1,2,3\n";
+  EXPECT_FALSE(upgrade_metrics_table(other));
+  EXPECT_EQ(other, "t,step,something_else\n1,2,3\n");
+  std::string short_row = old_header + "1,2,3\n";
+  EXPECT_FALSE(upgrade_metrics_table(short_row));
+}
+
 }  // namespace
 }  // namespace af::run
