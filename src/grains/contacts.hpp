@@ -37,6 +37,10 @@ struct PairScratch {
 inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
                            const std::uint32_t* off, const std::uint8_t* quiet, std::size_t nt,
                            std::size_t t) {
+  if (nt == 1) {  // one share: no weights to add up
+    s.bounds.assign({0, n});
+    return;
+  }
   const std::size_t nb = (n + block - 1) / block;
 #pragma omp single
   s.block_work.resize(nb), s.bounds.resize(nt + 1);
