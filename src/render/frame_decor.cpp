@@ -51,8 +51,16 @@ void draw_y_ticks(Image& img, Font& font, Rect plot, double extent_cm,
   }
 }
 
-void draw_colour_bar(Image& img, Font& font, Rect bar, Scale s, double top, const AxisStyle& st,
+BarScale bar_scale(Scale s, bool from_grains, double rho_s0) {
+  if (s == Scale::pressure) return {s, 1.0, scale_label(s)};
+  if (from_grains) return {s, 1.0, "grain cover of a pixel"};
+  return {s, density_top(rho_s0), scale_label(s)};
+}
+
+void draw_colour_bar(Image& img, Font& font, Rect bar, const BarScale& b, const AxisStyle& st,
                      int label_cx) {
+  const Scale s = b.scale;
+  const double top = b.top;
   // Value 0 at the bottom; each row shows the colour at its centre.
   for (int y = 0; y < bar.h; ++y) {
     const Rgb c = scale_colour(s, 1.0 - (y + 0.5) / bar.h);
@@ -67,10 +75,10 @@ void draw_colour_bar(Image& img, Font& font, Rect bar, Scale s, double top, cons
     font.draw(img, tick_text(t, step), st.font_px, x0 + st.tick_px + st.gap_px, y, HAlign::left,
               VAlign::centre);
   }
-  font.draw_vertical(img, scale_label(s), st.label_px, label_cx, bar.y + bar.h / 2);
+  font.draw_vertical(img, b.label, st.label_px, label_cx, bar.y + bar.h / 2);
 }
 
-void decorate_frame(Image& frame, Font& font, const FrameLayout& l, Scale s, double top,
+void decorate_frame(Image& frame, Font& font, const FrameLayout& l, const BarScale& b,
                     double width_m, double length_m, double time_s, double injection_pressure) {
   const AxisStyle st = axis_style(l);
   const Rect& p = l.plot;
@@ -88,7 +96,7 @@ void decorate_frame(Image& frame, Font& font, const FrameLayout& l, Scale s, dou
                      p.y + p.h / 2);
 
   // Colour bar, its label against the right margin.
-  draw_colour_bar(frame, font, l.bar, s, top, st, l.width - l.margin_px - text_line / 2);
+  draw_colour_bar(frame, font, l.bar, b, st, l.width - l.margin_px - text_line / 2);
 
   // Title line: simulated time on the left, the injection pressure on the right.
   const int title_y = p.y - l.line_px - l.gap_px;

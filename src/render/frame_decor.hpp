@@ -32,12 +32,23 @@ void draw_x_ticks(Image& img, Font& font, Rect plot, double extent_cm,
 void draw_y_ticks(Image& img, Font& font, Rect plot, double extent_cm,
                   const std::vector<double>& ticks, double step, const AxisStyle& st, bool labels,
                   bool label_far_end = true);
+// What a colour bar shows: the scale's colours from 0 at the bottom to `top`, under `label`.
+struct BarScale {
+  Scale scale = Scale::pressure;
+  double top = 1.0;
+  std::string label;  // Font markup
+};
+// Pressure: (P - P0) / P_I from 0 to 1. Density drawn from the gas grid's rho_s: rho_s / rho_s0
+// up to density_top(rho_s0). Density drawn from the grains: the share of each pixel the grains'
+// disks cover, 0 to 1; that is what the grey of such a frame is, not the model's averaged rho_s,
+// so the bar says so.
+BarScale bar_scale(Scale s, bool from_grains, double rho_s0);
 // Gradient, box, ticks and numbers to the right; the label is centred on x = label_cx.
-void draw_colour_bar(Image& img, Font& font, Rect bar, Scale s, double top, const AxisStyle& st,
+void draw_colour_bar(Image& img, Font& font, Rect bar, const BarScale& b, const AxisStyle& st,
                      int label_cx);
 
 // Everything but the plot's pixels: box, ticks, axis labels, colour bar, time and P_I.
-void decorate_frame(Image& frame, Font& font, const FrameLayout& l, Scale s, double top,
+void decorate_frame(Image& frame, Font& font, const FrameLayout& l, const BarScale& b,
                     double width_m, double length_m, double time_s, double injection_pressure);
 
 }  // namespace af::render

@@ -73,9 +73,8 @@ struct FrameSeries::Impl {
     timing.draw_ms += ms_since(t);
     gl.read_into(frame, l.plot.x, l.plot.y);
     timing.readback_ms += ms_since(t);
-    const double top = s == Scale::pressure ? 1.0 : density_top(in.rho_s0);
-    decorate_frame(frame, font, l, s, top, in.width_m, in.length_m, in.time_s,
-                   in.injection_pressure);
+    decorate_frame(frame, font, l, bar_scale(s, !grid, in.rho_s0), in.width_m, in.length_m,
+                   in.time_s, in.injection_pressure);
     timing.decorate_ms += ms_since(t);
 
     const char* kind = s == Scale::pressure ? "pressure" : "density";

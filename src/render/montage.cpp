@@ -109,7 +109,8 @@ struct Row {
   fs::path run;
   double injection_pressure = 0.0;
   double width_m = 0.0, length_m = 0.0;
-  double rho_s0 = 0.0;  // from the frames; sets the density scale's top
+  double rho_s0 = 0.0;         // from the frames; sets the density scale's top
+  std::string density_source;  // "grains" or "grid", from the frames (what the grey means)
   std::vector<Panel> panels;
 };
 
@@ -218,6 +219,7 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
     if (!(w > 0) || !(l > 0)) throw Failure{f.string() + ": no aerofrac:cell_m record"};
     if (row.width_m == 0.0) row.width_m = w, row.length_m = l;
     if (row.rho_s0 == 0.0) row.rho_s0 = number(text, "aerofrac:rho_s0", f);
+    if (row.density_source.empty()) row.density_source = find_text(text, "aerofrac:density_source");
     if (!have_pi) {
       row.injection_pressure = number(text, "aerofrac:injection_pressure_pa", f);
       have_pi = true;
@@ -333,8 +335,8 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
             HAlign::centre, VAlign::bottom);
   font.draw_vertical(canvas, "distance from inlet (cm)", st.label_px, margin + text_line / 2,
                      top + grid_h / 2);
-  const double bar_top = scale == Scale::pressure ? 1.0 : density_top(rows[0].rho_s0);
-  draw_colour_bar(canvas, font, bar, scale, bar_top, st, canvas.width - margin - text_line / 2);
+  const BarScale b = bar_scale(scale, rows[0].density_source != "grid", rows[0].rho_s0);
+  draw_colour_bar(canvas, font, bar, b, st, canvas.width - margin - text_line / 2);
   return canvas;
 }
 
@@ -368,9 +370,11 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
         return fail("montage: " + r.run.string() + " has a different cell size from " +
                     rows[0].run.string() + "; shared axes need one size");
     for (const auto& r : rows)
-      if (kind == "density" && !same(r.rho_s0, rows[0].rho_s0))
-        return fail("montage: " + r.run.string() + " has a different rho_s0 from " +
-                    rows[0].run.string() + "; one colour bar needs one density scale");
+      if (kind == "density" &&
+          (!same(r.rho_s0, rows[0].rho_s0) || r.density_source != rows[0].density_source))
+        return fail("montage: " + r.run.string() + " has a different rho_s0 or density source " +
+                    "(grains or grid) from " + rows[0].run.string() +
+                    "; one colour bar needs one density scale");
 
     // Step 2: highest P_I on top, as in the paper; runs of equal P_I keep their order.
     std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {

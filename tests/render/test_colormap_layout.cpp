@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "render/colormap.hpp"
+#include "render/frame_decor.hpp"
 #include "render/layout.hpp"
 #include "test_util.hpp"
 
@@ -32,6 +33,20 @@ TEST(Colormap, DensityWhiteEmptyBlackCompacted) {
   // A fully covered pixel is black; the initial packing (area fraction 0.63) a mid grey.
   EXPECT_NEAR(density_top(0.42), 1.587, 1e-3);
   EXPECT_NEAR(scale_colour(Scale::density, 1.0 / density_top(0.42)).r, 94, 1);
+}
+
+// A frame drawn from the grains is grey by the share of each pixel under a disk; its bar says
+// that and runs 0 to 1. Only a frame from the grid's rho_s gets the rho_s / rho_s0 scale.
+TEST(Colormap, TheDensityBarSaysWhatTheGreyIs) {
+  const BarScale grains = bar_scale(Scale::density, true, 0.42);
+  EXPECT_EQ(grains.top, 1.0);
+  EXPECT_EQ(grains.label, "grain cover of a pixel");
+  const BarScale grid = bar_scale(Scale::density, false, 0.42);
+  EXPECT_EQ(grid.top, density_top(0.42));
+  EXPECT_EQ(grid.label, scale_label(Scale::density));
+  const BarScale p = bar_scale(Scale::pressure, true, 0.42);
+  EXPECT_EQ(p.top, 1.0);
+  EXPECT_EQ(p.label, scale_label(Scale::pressure));
 }
 
 TEST(Layout, NiceTicks) {
