@@ -1,95 +1,25 @@
 #include "analysis/run_summary.hpp"
 
-#include <cctype>
-#include <charconv>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 namespace af::analysis {
 
 namespace {
 
-// A small reader of the JSON the run loop writes: objects, arrays, strings, numbers, literals.
-class Scanner {
- public:
-  explicit Scanner(std::string_view s) : s_(s) {}
-  // top: record this object's numbers and strings, nested objects' under "outer.inner" keys.
-  bool object(RunSummary* top, const std::string& prefix = "");
-
- private:
-  void space() {
-    while (at_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[at_]))) ++at_;
-  }
-  bool eat(char c) {
-    space();
-    if (at_ < s_.size() && s_[at_] == c) return ++at_, true;
-    return false;
-  }
-  bool string(std::string* out);
-  bool value(double* number, bool* is_number, RunSummary* top = nullptr,
-             const std::string& key = "");
-  bool array();
-
-  std::string_view s_;
-  std::size_t at_ = 0;
-};
-
-bool Scanner::string(std::string* out) {
-  if (!eat('"')) return false;
-  for (; at_ < s_.size(); ++at_) {
-    const char c = s_[at_];
-    if (c == '"') return ++at_, true;
-    if (c == '\\') ++at_;  // the escaped character is kept as it is: keys here have none
-    if (out && at_ < s_.size()) out->push_back(s_[at_]);
-  }
-  return false;
-}
-
-bool Scanner::array() {
-  if (eat(']')) return true;
-  do {
-    double v;
-    bool n;
-    if (!value(&v, &n)) return false;
-  } while (eat(','));
-  return eat(']');
-}
-
-bool Scanner::value(double* number, bool* is_number, RunSummary* top, const std::string& key) {
-  *is_number = false;
-  space();
-  if (at_ >= s_.size()) return false;
-  const char c = s_[at_];
-  if (c == '{') return ++at_, object(top, key);
-  if (c == '[') return ++at_, array();
-  if (c == '"') {
-    std::string text;
-    if (!string(&text)) return false;
-    if (top) top->texts[key] = std::move(text);
-    return true;
-  }
-  for (std::string_view lit : {"true", "false", "null"})
-    if (s_.substr(at_, lit.size()) == lit) return at_ += lit.size(), true;
-  const char* b = s_.data() + at_;
-  auto [p, ec] = std::from_chars(b, s_.data() + s_.size(), *number);
-  if (ec != std::errc()) return false;
-  at_ += static_cast<std::size_t>(p - b);
-  *is_number = true;
-  return true;
-}
-
-bool Scanner::object(RunSummary* top, const std::string& prefix) {
-  if (eat('}')) return true;
-  do {
-    std::string key;
-    if (!string(&key) || !eat(':')) return false;
+// Numbers and strings of an object, nested objects' under "outer.inner"; arrays, booleans and
+// nulls are not kept.
+void flatten(const nlohmann::json& object, const std::string& prefix, RunSummary& s) {
+  for (const auto& [key, v] : object.items()) {
     const std::string full = prefix.empty() ? key : prefix + "." + key;
-    double v;
-    bool is_number;
-    if (!value(&v, &is_number, top, full)) return false;
-    if (top && is_number) top->numbers[full] = v;
-  } while (eat(','));
-  return eat('}');
+    if (v.is_object())
+      flatten(v, full, s);
+    else if (v.is_number())
+      s.numbers[full] = v.get<double>();
+    else if (v.is_string())
+      s.texts[full] = v.get<std::string>();
+  }
 }
 
 }  // namespace
@@ -108,12 +38,14 @@ std::optional<std::string> RunSummary::text(std::string_view key) const {
 
 std::optional<RunSummary> parse_summary(std::string_view json, const std::string& name,
                                         std::string* error) {
-  RunSummary s;
-  const std::size_t b = json.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos || json[b] != '{' || !Scanner(json.substr(b + 1)).object(&s)) {
+  // nlohmann-json reads it (no exceptions: a bad text comes back discarded).
+  const nlohmann::json j = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
     if (error) *error = name + ": not a JSON object (malformed or cut short)";
     return std::nullopt;
   }
+  RunSummary s;
+  flatten(j, "", s);
   return s;
 }
 

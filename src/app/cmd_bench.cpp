@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include "analysis/run_summary.hpp"
 #include "app/bench_scenes.hpp"
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
@@ -31,21 +32,19 @@ std::string read_text(const std::filesystem::path& file) {
   return ss.str();
 }
 
-// A value of a run folder's summary.json by its key (the run loop writes each key once); a
-// quoted value is returned without its quotes.
-std::string summary_value(const std::filesystem::path& file, const std::string& key) {
-  const std::string text = read_text(file);
-  const std::string pat = "\"" + key + "\": ";
-  const std::size_t at = text.find(pat);
-  if (at == std::string::npos)
-    throw std::runtime_error(file.string() + ": no \"" + key + "\" in the summary");
-  std::size_t from = at + pat.size();
-  if (text[from] == '"') return text.substr(from + 1, text.find('"', from + 1) - from - 1);
-  return text.substr(from, text.find_first_of(",}\n", from) - from);
+// A run's summary.json (a copy of it may sit under another name), read by the one JSON reader.
+analysis::RunSummary summary_of(const std::filesystem::path& file) {
+  std::string error;
+  std::optional<analysis::RunSummary> s =
+      analysis::parse_summary(read_text(file), file.string(), &error);
+  if (!s) throw std::runtime_error(error);
+  return *s;
 }
 
-double summary_number(const std::filesystem::path& file, const std::string& key) {
-  return std::strtod(summary_value(file, key).c_str(), nullptr);
+double summary_number(const analysis::RunSummary& s, const std::string& key,
+                      const std::filesystem::path& file) {
+  if (const auto v = s.number(key)) return *v;
+  throw std::runtime_error(file.string() + ": no number \"" + key + "\" in the summary");
 }
 
 // The rebuild counter of a metrics.csv's last row (the column before wall_s, cumulative).
@@ -118,26 +117,32 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
   const long rebuilds0 = last_rebuilds(work / "metrics.csv");
   const RunResult res =
       run_scene(scene_until(static_cast<double>(head.step + 2 + steps) * dt), opt);
-  const fs::path after = work / "summary.json";
+  const fs::path after_file = work / "summary.json";
+  const analysis::RunSummary after = summary_of(after_file), before = summary_of(base);
+  auto number = [&](const analysis::RunSummary& s, const std::string& key) {
+    return summary_number(s, key, &s == &after ? after_file : base);
+  };
   const long n = res.steps - res.resumed_from_step;
   double total = 0.0;
   std::string split;
   for (const char* k : kTimerKeys) {
-    const double ms = 1e3 * (summary_number(after, k) - summary_number(base, k)) / n;
+    const std::string key = std::string("timers_s.") + k;
+    const double ms = 1e3 * (number(after, key) - number(before, key)) / n;
     total += ms;
     char buf[96];
     std::snprintf(buf, sizeof buf, "\"%s\": %.3f, ", k, ms);
     split += buf;
   }
-  const double grains = summary_number(after, "grains");
+  const double grains = number(after, "grains");
   std::printf(
       "{\"bench\": \"coupled-late\", \"from\": \"%s\", \"t0\": %.6g, \"steps\": %ld, "
       "\"grains\": %.0f, \"threads\": %d, \"ms_per_step\": {%s\"total\": %.3f}, "
       "\"session_wall_ms_per_step\": %.3f, \"grain_steps_per_s\": %.4g, \"rebuilds\": %ld, "
       "\"state_hash\": \"%s\"}\n",
       cache.string().c_str(), head.time, n, grains, max_threads(), split.c_str(), total,
-      1e3 * summary_number(after, "step_wall_s") / n, grains * 1e3 / total,
-      last_rebuilds(work / "metrics.csv") - rebuilds0, summary_value(after, "state_hash").c_str());
+      1e3 * number(after, "step_wall_s") / n, grains * 1e3 / total,
+      last_rebuilds(work / "metrics.csv") - rebuilds0,
+      after.text("state_hash").value_or("").c_str());
   fs::remove_all(work);
   fs::remove(base);
   return 0;

@@ -1,7 +1,8 @@
-# The standard library and POSIX only: fields, random numbers, hashes, threads, signals.
+# The standard library, POSIX and nlohmann-json only: fields, random numbers, hashes, threads,
+# signals, JSON text.
 add_library(af_core STATIC signal_guard.cpp)
 target_include_directories(af_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(af_core PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(af_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 
 # Provenance: regenerated at every build (cmake/version.cmake), rewritten only when it changed.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" af_type)

@@ -1,39 +1,16 @@
 #pragma once
-// JSON string literals for the files aerofrac writes (summary.json, figures.json, sweep plans):
-// quotes, backslashes and control characters escaped, everything else as it is (UTF-8 passes).
-#include <cstdio>
+// JSON string literals for the files aerofrac writes (summary.json, figures.json, sweep plans),
+// escaped by nlohmann-json: quotes, backslashes and control characters escaped, UTF-8 kept
+// as it is, invalid UTF-8 replaced (U+FFFD) instead of written out.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
 namespace af {
 
 inline std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char u[8];
-          std::snprintf(u, sizeof u, "\\u%04x", static_cast<int>(c));
-          out += u;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+  return nlohmann::json(std::string(s))
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace af

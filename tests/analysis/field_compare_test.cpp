@@ -13,6 +13,7 @@
 #include "analysis/gnuplot.hpp"
 #include "analysis/run_summary.hpp"
 #include "analysis_test_util.hpp"
+#include "core/json_text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
 
@@ -127,6 +128,28 @@ TEST(Npy, ReadsWhatNpyBytesWritesAndRefusesOtherFiles) {
   EXPECT_EQ(error_of(f4), "b.npy: not a 2-D float64 .npy file: dtype is not '<f8'");
   TempDir tmp("npy");
   EXPECT_THROW((void)read_npy(tmp.path() / "missing.npy"), IoError);
+}
+
+// What json_string writes, the reader (both nlohmann-json) gives back: quotes, backslashes,
+// control characters and UTF-8 in a path or a warning, nested keys under dotted names.
+TEST(RunSummary, EscapedStringsAndNestedKeysRoundTrip) {
+  const std::string odd = "runs/a \"b\"\\c\n\t\x01 \xc3\xa9t\xc3\xa9";
+  const std::string text = "{\"from\": {\"path\": " + json_string(odd) +
+                           ", \"kind\": \"csv\"}, \"warnings\": [" + json_string("w") +
+                           "], \"steps\": 3e2, \"neg\": -1.5e-3}";
+  std::string error;
+  auto s = parse_summary(text, "x.json", &error);
+  ASSERT_TRUE(s) << error << "\n" << text;
+  EXPECT_EQ(s->text("from.path"), odd);
+  EXPECT_EQ(s->text("from.kind"), "csv");
+  EXPECT_EQ(s->number("steps"), 300.0);
+  EXPECT_EQ(s->number("neg"), -1.5e-3);
+  EXPECT_FALSE(s->text("warnings"));  // arrays are not kept
+  EXPECT_EQ(json_string("a\x1f"), "\"a\\u001f\"");
+  EXPECT_EQ(json_string("\xff"), "\"\xef\xbf\xbd\"");  // invalid UTF-8: U+FFFD, valid JSON
+  EXPECT_FALSE(parse_summary("{\"a\": 1} trailing", "t.json", &error));
+  EXPECT_FALSE(parse_summary("[1, 2]", "arr.json", &error));
+  EXPECT_EQ(error, "arr.json: not a JSON object (malformed or cut short)");
 }
 
 TEST(RunSummary, TopLevelNumbersOnly) {
