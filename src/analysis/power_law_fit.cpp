@@ -226,4 +226,35 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
   return out;
 }
 
+SeedBetas fit_beta_by_seed(std::span<const TipCurve> curves, std::span<const std::uint64_t> seed_of,
+                           const EarlyWindow& window) {
+  SeedBetas out;
+  std::vector<std::uint64_t> seeds(
+      seed_of.begin(),
+      seed_of.begin() + static_cast<std::ptrdiff_t>(std::min(seed_of.size(), curves.size())));
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  for (std::uint64_t s : seeds) {
+    std::vector<TipCurve> mine;
+    for (std::size_t r = 0; r < curves.size() && r < seed_of.size(); ++r)
+      if (seed_of[r] == s) mine.push_back(curves[r]);
+    const BetaFit f = fit_beta_early(mine, window);
+    if (!f.ok) {
+      out.unfitted.push_back(s);
+      continue;
+    }
+    out.seeds.push_back(s);
+    out.betas.push_back(f.beta);
+  }
+  const std::size_t n = out.betas.size();
+  if (n == 0) return out;
+  double sum = 0.0;
+  for (double b : out.betas) sum += b;
+  out.mean = sum / static_cast<double>(n);
+  double ss = 0.0;
+  for (double b : out.betas) ss += (b - out.mean) * (b - out.mean);
+  out.stddev = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
+  return out;
+}
+
 }  // namespace af::analysis

@@ -85,6 +85,21 @@ struct BetaFit {
 
 BetaFit fit_beta_early(std::span<const TipCurve> curves, const EarlyWindow& window = {});
 
+// beta seed by seed: the runs of each seed (seed_of[r] for curves[r]; across the pressures)
+// fitted alone by fit_beta_early over `window` (give it the ensemble fit's [t_begin, t_end] so
+// that every seed is fitted over the same times), then the mean and the sample standard
+// deviation over the seeds that could be fitted. That spread is how much beta moves from one
+// packing to another, which the ensemble fit's uncertainty (the scatter at each time about one
+// power law) does not say. Seeds in increasing order.
+struct SeedBetas {
+  std::vector<std::uint64_t> seeds;  // the seeds fitted
+  std::vector<double> betas;
+  double mean = 0.0, stddev = 0.0;      // stddev with n - 1; 0 for one seed
+  std::vector<std::uint64_t> unfitted;  // seeds whose runs gave no fit (fewer than 2 P_I, ...)
+};
+SeedBetas fit_beta_by_seed(std::span<const TipCurve> curves, std::span<const std::uint64_t> seed_of,
+                           const EarlyWindow& window);
+
 // Linear interpolation of (t, v) at time x; NaN outside [t.front() - tolerance,
 // t.back() + tolerance], the end values within `tolerance` beyond the ends.
 double interpolate(std::span<const double> t, std::span<const double> v, double x,

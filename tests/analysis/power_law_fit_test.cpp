@@ -180,5 +180,36 @@ TEST(Interpolate, LinearInsideNanOutside) {
   EXPECT_EQ(time_tolerance(std::vector<double>{1.0}), 0.0);
 }
 
+// Three packings with exponents 0.4, 0.5 and 0.6 (noiseless): each seed's own fit finds its
+// exponent, their mean is 0.5 and their spread 0.1; a seed run at one pressure only is reported
+// as unfitted, not averaged in.
+TEST(BetaFit, SeedBySeedFitsGiveTheSpreadOverPackings) {
+  std::vector<TipCurve> curves;
+  std::vector<std::uint64_t> seed_of;
+  const double exponents[] = {0.4, 0.5, 0.6};
+  for (int s = 0; s < 3; ++s)
+    for (TipCurve& c : synthetic_runs(exponents[s], 1, 0.0, 1.0, 1)) {
+      curves.push_back(c);
+      seed_of.push_back(static_cast<std::uint64_t>(7 - s));  // 7, 6, 5: out of order
+    }
+  curves.push_back(synthetic_runs(0.9, 1, 0.0, 1.0, 1).front());
+  seed_of.push_back(9);
+  const BetaFit all = fit_beta_early(curves);
+  ASSERT_TRUE(all.ok) << all.reason;
+  EarlyWindow w;
+  w.t_min = all.t_begin, w.t_max = all.t_end;
+  const SeedBetas sb = fit_beta_by_seed(curves, seed_of, w);
+  ASSERT_EQ(sb.seeds, (std::vector<std::uint64_t>{5, 6, 7}));
+  EXPECT_NEAR(sb.betas[0], 0.6, 1e-10);
+  EXPECT_NEAR(sb.betas[1], 0.5, 1e-10);
+  EXPECT_NEAR(sb.betas[2], 0.4, 1e-10);
+  EXPECT_NEAR(sb.mean, 0.5, 1e-10);
+  EXPECT_NEAR(sb.stddev, 0.1, 1e-10);
+  EXPECT_EQ(sb.unfitted, (std::vector<std::uint64_t>{9}));
+  const SeedBetas one = fit_beta_by_seed(std::span(curves).first(6), seed_of, w);
+  ASSERT_EQ(one.betas.size(), 1u);
+  EXPECT_EQ(one.stddev, 0.0);
+}
+
 }  // namespace
 }  // namespace af::analysis
