@@ -1,6 +1,9 @@
 // aerofrac: gas injected into a confined granular layer. The command line.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <string>
@@ -13,6 +16,14 @@
 #include "scene/scene_parser.hpp"
 
 int main(int argc, char** argv) {
+  // OpenMP threads wait at barriers by spinning unless told otherwise, and libgomp reads
+  // OMP_WAIT_POLICY when it loads, before main. Beside one other busy process, a spinning thread
+  // holds the core its partner needs: the paper run's late step at 2 threads took 27.5 ms instead
+  // of 12.4 with passive waiting, while on an idle machine the two were the same within noise
+  // (9.2 and 9.3 ms; bench/RESULTS.md). So unless the user chose a policy, start again with
+  // passive waiting (the same process: exec keeps the pid). If the exec fails, go on as is.
+  if (!std::getenv("OMP_WAIT_POLICY") && ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0)
+    ::execv("/proc/self/exe", argv);
   CLI::App app{"aerofrac: aerofractures in a Hele-Shaw cell (grains + compressible gas)"};
   app.require_subcommand(1);
   const std::string version = std::string("aerofrac ") + af::version() + " (" + af::commit() +
