@@ -12,3 +12,11 @@ gtest_discover_tests(analysis_tests
   TEST_PREFIX "analysis."
   PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true"
   DISCOVERY_TIMEOUT 60)
+# scripts/finger_metrics (the ensemble's finger metrics, issue J) on synthetic run folders.
+# python3 comes with scripts/install-deps --with-tests (the README's test command).
+find_program(AF_PYTHON3 python3)
+if(AF_PYTHON3)
+  add_test(NAME analysis.finger_metrics_script
+           COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/finger_metrics_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/finger_metrics)
+endif()

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""scripts/finger_metrics on synthetic run folders whose answers are known: straight fingers
+from the inlet, 4 of them at 100 kPa and 8 at 200 kPa, two seeds each, reaching past the fixed
+band (3 to 8 mm) from the second output on, and metrics.csv rows with a known fall of <k>.
+Checks the fixed-band count, the falls, the seed spread and the verdict; and that an unfinished
+run is left out and named. Usage: finger_metrics_test.py SCRIPT"""
+import csv
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+script = sys.argv[1]
+NX, NY, DX = 64, 40, 5e-4  # 3.2 cm x 2 cm
+RHO0 = 0.42
+COLS = ["t", "step", "tip_y", "k_mean", "k_peak", "finger_count", "finger_width", "wall_s"]
+
+
+def npy(path, rows):
+    header = "{'descr': '<f8', 'fortran_order': False, 'shape': (%d, %d), }" % (NY, NX)
+    header += " " * (117 - len(header)) + "\n"
+    with open(path, "wb") as f:
+        f.write(b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode())
+        f.write(struct.pack(f"<{NX * NY}d", *[v for r in rows for v in r]))
+
+
+def make_run(root, name, pi, seed, fingers, k_fall, finished=True):
+    d = os.path.join(root, name)
+    os.makedirs(os.path.join(d, "fields"))
+    open(os.path.join(d, "scene.toml"), "w").write(
+        f"[grains]\nrho_s0 = {RHO0}  # note\n[gas]\ninjection_pressure = {pi}  # Pa\n"
+        f"[run]\nseed = {seed}\n")
+    with open(os.path.join(d, "metrics.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLS)
+        for k, t in enumerate((0.0, 1e-3, 2e-3, 3e-3)):
+            k_mean = 0.0 if k == 0 else 2000.0 * (1.0 - k_fall * (k - 1) / 2)
+            w.writerow([t, 100 * k, 0.01 * k, k_mean, 0.9 * k_mean, fingers if k else 0,
+                        1e-3 if k else 0, 1.0 * k])
+            # Fingers (rho_s = 0) two cells wide, evenly spaced, as deep as 10 mm from output 1.
+            depth = 0 if k == 0 else 20
+            rows = [[0.0 if (j < depth and i % (NX // fingers) < 2) else 0.6 for i in range(NX)]
+                    for j in range(NY)]
+            npy(os.path.join(d, "fields", f"solid_fraction_{k:05d}.npy"), rows)
+            json.dump({"t": t, "spacing": [DX, DX], "shape": [NY, NX]},
+                      open(os.path.join(d, "fields", f"fields_{k:05d}.json"), "w"))
+    if finished:
+        open(os.path.join(d, "summary.json"), "w").write("{}")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    runs, out = os.path.join(tmp, "runs"), os.path.join(tmp, "out")
+    # <k> falls by 10% per ms at 100 kPa and 30% at 200 kPa: faster at the higher pressure.
+    for seed in (1, 2):
+        make_run(runs, f"PI100kPa-s{seed}", 100000.0, seed, 4, 0.2)
+        make_run(runs, f"PI200kPa-s{seed}", 200000.0, seed, 8, 0.6)
+    make_run(runs, "PI300kPa-s1", 300000.0, 1, 5, 0.0, finished=False)
+    r = subprocess.run([script, runs, out, "--gnuplot", ""], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "left out (not finished): PI300kPa-s1" in r.stdout, r.stdout
+    rows = list(csv.DictReader(open(os.path.join(out, "finger_metrics.csv"))))
+    by = {(float(x["injection_pressure_pa"]), float(x["t_s"])): x for x in rows}
+    assert len(rows) == 8, len(rows)  # 2 pressures x 4 outputs
+    assert by[(1e5, 0.002)]["band_count_mean"] == "4", by[(1e5, 0.002)]
+    assert by[(2e5, 0.003)]["band_count_mean"] == "8", by[(2e5, 0.003)]
+    assert by[(2e5, 0.003)]["band_count_std"] == "0"
+    assert by[(1e5, 0.0)]["band_count_mean"] == "nan"  # no finger reaches the band yet
+    falls = {(float(x["injection_pressure_pa"]), x["metric"]): x
+             for x in csv.DictReader(open(os.path.join(out, "finger_falls.csv")))}
+    assert abs(float(falls[(1e5, "k_mean")]["ratio_t1_over_t0"]) - 0.8) < 1e-6
+    assert abs(float(falls[(2e5, "k_mean")]["ratio_t1_over_t0"]) - 0.4) < 1e-6
+    v = json.load(open(os.path.join(out, "finger_metrics.json")))
+    assert v["metrics"]["k_mean"]["falls_faster_at_higher_pressure"] is True, v
+    assert v["metrics"]["band_count"]["falls_faster_at_higher_pressure"] is False  # no fall
+    assert abs(v["metrics"]["k_mean"]["d_ratio_d_log_pressure"] + 0.4 / 0.693147) < 1e-5
+    assert v["seeds_per_pressure"] == {"100000": 2, "200000": 2}, v
+    assert os.path.exists(os.path.join(out, "finger_metrics.gp"))
+print("finger_metrics_test: ok")
