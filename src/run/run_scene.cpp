@@ -20,6 +20,15 @@ void check_output_count(const SceneDef& scene) {
         "least {:.6g} s",
         scene.run.output_interval, outputs, scene.run.end_time, kMaxOutputs,
         scene.run.end_time / (kMaxOutputs - 1.0)));
+  const double rows = scene.run.metrics_interval > 0.0
+                          ? std::floor(scene.run.end_time / scene.run.metrics_interval) + outputs
+                          : 0.0;
+  if (rows > kMaxOutputs)
+    throw SceneError(fmt::format(
+        "run.metrics_interval = {} s makes {:.0f} metrics rows to run.end_time = {} s, more than "
+        "the limit of {:.0f}: set run.metrics_interval to at least {:.6g} s (or 0)",
+        scene.run.metrics_interval, rows, scene.run.end_time, kMaxOutputs,
+        scene.run.end_time / (kMaxOutputs - outputs - 1.0)));
 }
 
 RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
@@ -37,6 +46,8 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     if (run.output_due()) {
       run.output();
       if ((stalled = run.stalled_at_output())) break;
+    } else if (run.metrics_due()) {
+      run.metrics_only();
     }
     const bool due = run.checkpoint_due();
     const int sig = signals.signal();

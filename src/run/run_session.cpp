@@ -74,6 +74,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
       info_(sim_.info()),
       end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
+      metrics_(scene.run.metrics_interval, info_.dt, 0),
       spectrum_(info_.nx),
       sim_checkpoints_(0.0, info_.dt, 0),
       wall_checkpoints_(scene.run.checkpoint_wall_minutes, 0.0) {
@@ -86,6 +87,8 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
   tty_ = opt.progress && ::isatty(2);
   wall_before_ = ls_.wall_s;
   have_checkpoint_ = opt.resume;
+  // Every row up to the checkpoint's step is in its table: the next is the first after it.
+  metrics_ = MetricsTrigger(scene.run.metrics_interval, info_.dt, sim_.steps());
   ck_time_ = opt.resume ? claim.checkpoint.header.time : 0.0;
   ck_step_ = opt.resume ? claim.checkpoint.header.step : 0;
   wall_checkpoints_.reset(omp_get_wtime());
@@ -224,6 +227,16 @@ void RunSession::write_output_now() {
   guarded([&] { write_output(); });
 }
 
+void RunSession::metrics_only() {
+  if (sim_.grains_move() && !sim_.has_gas()) sim_.refresh_medium();
+  guarded([&] {
+    const std::string row = metrics_row(measure());
+    append_file(opt_.out_dir / "metrics.csv", row);
+    ls_.metrics += row;
+  });
+  metrics_.due(sim_.steps());
+}
+
 MetricsSample RunSession::measure() {
   const GrainSystem& gs = sim_.grains();
   const Simulation::GasCounters gc = sim_.take_gas_counters();
@@ -267,6 +280,7 @@ void RunSession::write_output() {
   const std::string row = metrics_row(measure());
   append_file(opt_.out_dir / "metrics.csv", row);
   ls_.metrics += row;
+  metrics_.due(sim_.steps());  // a row due at this step too is this one
   write_frames_and_fields();
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);

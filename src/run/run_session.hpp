@@ -53,6 +53,12 @@ class RunSession {
   // One step, with the gas window cut at the next output, and the on_step hook.
   void step();
   bool output_due() const { return OutputTrigger::due(sim_.steps(), ls_.next_output); }
+  // run.metrics_interval: a metrics row between outputs is due (never when it is 0).
+  bool metrics_due() const {
+    return metrics_.next_step() >= 0 && sim_.steps() >= metrics_.next_step();
+  }
+  // A metrics row alone (no frames, fields or grain dumps).
+  void metrics_only();
   // The output of this step: watchdog, metrics row, frames, fields; the state is then the last
   // good one.
   void output();
@@ -93,6 +99,7 @@ class RunSession {
   const SimulationInfo& info_;
   const EndTrigger end_;
   const OutputTrigger outputs_;
+  MetricsTrigger metrics_;
   LoopState ls_ = initial_loop_state();
   RunResult res_;
   bool dump_ = false;

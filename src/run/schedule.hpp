@@ -56,6 +56,11 @@ class SimTimeCheckpointTrigger {
   long next_;
 };
 
+// Metrics rows between outputs (run.metrics_interval): the rule of the simulated-time
+// checkpoints, rows at steps lround(k interval / dt), the next one the first after the step the
+// trigger was made or last fired at (next_step() -1 when the interval is 0).
+using MetricsTrigger = SimTimeCheckpointTrigger;
+
 // Checkpoints every `minutes` wall minutes (0: none), counted from the last checkpoint.
 class WallClockCheckpointTrigger {
  public:

@@ -61,8 +61,11 @@ struct GasDef {
 };
 
 struct RunDef {
-  double end_time = 0.003;           // s, simulated time (choice: the default scene stops by then)
-  double output_interval = 1.5e-4;   // s, simulated time between outputs (metrics row, frames)
+  double end_time = 0.003;          // s, simulated time (choice: the default scene stops by then)
+  double output_interval = 1.5e-4;  // s, simulated time between outputs (metrics row, frames)
+  // s, simulated time between metrics rows when they should be denser than the outputs (rows at
+  // its multiples and at every output); 0 = a row at each output only
+  double metrics_interval = 0.0;
   std::uint64_t seed = 1;            // packing and initial-velocity seed
   bool dump_fields = false;          // write fields/*.npy at each output time
   bool dump_grains = false;          // write grains/grains_NNNNN.afg (every grain) at each output

@@ -102,6 +102,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("run.end_time", &d.run.end_time, 0, 1e3, "s", "simulated time", true),
       num("run.output_interval", &d.run.output_interval, 0, 1e3, "s",
           "simulated time between outputs", true),
+      num("run.metrics_interval", &d.run.metrics_interval, 0, 1e3, "s",
+          "simulated time between metrics rows, when they should be denser than the outputs "
+          "(rows at its multiples and at every output; frames, fields and grain dumps stay at "
+          "the outputs); 0 = a row at each output only"),
       SceneKey{"run.seed", &d.run.seed, 0, 0, false, {}, "", "random seed (packing, velocities)"},
       flag("run.dump_fields", &d.run.dump_fields, "write fields/*.npy at every output"),
       flag("run.dump_grains", &d.run.dump_grains,

@@ -460,6 +460,7 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     // Keys added after checkpoint format 3 leave the canonical text (the checkpoints' scene
     // hash) while at their default, so that runs made before them still resume.
     if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
+    if (!readable && k.name == "run.metrics_interval" && def.run.metrics_interval == 0.0) continue;
     const auto dot = k.name.find('.');
     const std::string sec = k.name.substr(0, dot), key = k.name.substr(dot + 1);
     if (sec != section) {

@@ -79,5 +79,38 @@ TEST(RunScene, ANanFromTheHookStopsTheRunWithTheLastGoodStateAsCheckpoint) {
   fs::remove_all(opt.out_dir);
 }
 
+// run.metrics_interval: rows at its multiples and at every output, the state untouched, and a
+// run stopped half-way and resumed writes the same rows (but the wall times) as one that was not.
+TEST(RunScene, DenserMetricsRowsKeepTheStateAndSurviveAResume) {
+  auto scene = [](double end) {
+    return load_scene(std::nullopt, {"cell.width=0.004", "cell.length=0.004",
+                                     "run.end_time=" + std::to_string(end),
+                                     "run.output_interval=1e-4", "run.metrics_interval=2.5e-5",
+                                     "render.enabled=false", "render.movie=false"});
+  };
+  auto rows_but_wall = [](const std::string& csv) {
+    std::vector<std::string> rows;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
+    return rows;
+  };
+  RunOptions whole = options("-dense");
+  const RunResult a = run_scene(scene(1e-4), whole);
+  EXPECT_EQ(a.state_hash, 0x1a0599ea4f436f51ULL);  // the rows do not touch the physics
+  const std::vector<std::string> rows = rows_but_wall(read(whole.out_dir / "metrics.csv"));
+  ASSERT_EQ(rows.size(), 1u + 5u) << read(whole.out_dir / "metrics.csv");  // t = 0 .. 1e-4
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    EXPECT_NEAR(std::stod(rows[k]), 2.5e-5 * static_cast<double>(k - 1), 1e-7) << rows[k];
+  RunOptions parts = options("-dense-resumed");
+  run_scene(scene(6e-5), parts);
+  parts.resume = true;
+  const RunResult b = run_scene(scene(1e-4), parts);
+  EXPECT_EQ(b.state_hash, a.state_hash);
+  // The end at 6e-5 is off both grids: its own row; the resumed run drops it (as for outputs).
+  EXPECT_EQ(rows_but_wall(read(parts.out_dir / "metrics.csv")), rows);
+  fs::remove_all(whole.out_dir);
+  fs::remove_all(parts.out_dir);
+}
+
 }  // namespace
 }  // namespace af::run
