@@ -1,8 +1,9 @@
-// `aerofrac export RUN [--format vtk|lammps-dump|lammps-data] [--out DIR] [--checkpoint]`: a run's
-// grain dumps (run.dump_grains), fields (--dump-fields) and checkpoint as files other tools read:
-// VTK XML for ParaView (grains_NNNNN.vtp, fields_NNNNN.vti with origin and spacing, grains.pvd
-// and fields.pvd with each output's time), a LAMMPS `dump custom` trajectory (OVITO, read_dump),
-// or a LAMMPS data file (read_data, atom_style sphere) of the last state.
+// `aerofrac export RUN [--format vtk|lammps-dump|lammps-data|csv] [--out DIR] [--checkpoint]`: a
+// run's grain dumps (run.dump_grains), fields (--dump-fields) and checkpoint as files other tools
+// read: VTK XML for ParaView (grains_NNNNN.vtp, fields_NNNNN.vti with origin and spacing,
+// grains.pvd and fields.pvd with each output's time), a LAMMPS `dump custom` trajectory (OVITO,
+// read_dump), or a LAMMPS data file (read_data, atom_style sphere) or a CSV (io/grain_files.hpp) of
+// the last state.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -19,6 +20,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/grain_dump.hpp"
+#include "io/grain_files.hpp"
 #include "io/lammps_writer.hpp"
 #include "io/npy.hpp"
 #include "io/vtk_writer.hpp"
@@ -125,6 +127,9 @@ int run_export(const ExportArgs& a) {
     for (const GrainFrame& f : frames) text += lammps_dump_block(f);
     write_file_atomic(out / "grains.dump", text);
     std::printf("export: %s (%zu outputs)\n", (out / "grains.dump").c_str(), frames.size());
+  } else if (a.format == "csv") {
+    write_file_atomic(out / "grains.csv", grain_csv(frames.back()));
+    std::printf("export: %s (t = %g s)\n", (out / "grains.csv").c_str(), frames.back().time);
   } else {
     write_file_atomic(out / "grains.data", lammps_data_file(frames.back()));
     std::printf("export: %s (t = %g s)\n", (out / "grains.data").c_str(), frames.back().time);
@@ -141,8 +146,10 @@ void register_export_command(CLI::App& app, int& exit_code) {
       "Write a run's grains (grain dumps of run.dump_grains, or its checkpoint) and fields as VTK "
       "(ParaView: .vtp, .vti, .pvd), a LAMMPS dump (OVITO, read_dump) or a LAMMPS data file");
   cmd->add_option("run", args->run, "Run folder")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--format", args->format, "vtk, lammps-dump or lammps-data")
-      ->check(CLI::IsMember({"vtk", "lammps-dump", "lammps-data"}))
+  cmd->add_option("--format", args->format,
+                  "vtk, lammps-dump, lammps-data or csv (the last state; `run --from` reads the "
+                  "last two)")
+      ->check(CLI::IsMember({"vtk", "lammps-dump", "lammps-data", "csv"}))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Folder for the files (default RUN/export)");
   cmd->add_flag("--checkpoint", args->checkpoint,

@@ -8,6 +8,7 @@
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
+#include "run/start_grains.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -24,6 +25,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     bool restart = false;
     std::string resume;
     std::string preset;
+    std::string from;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)");
@@ -40,6 +42,11 @@ void register_run_command(CLI::App& app, int& exit_code) {
                 "Start the run over in a folder whose checkpoint.bin is of an interrupted run or "
                 "cannot be read (it is removed); without it such a checkpoint is never "
                 "overwritten");
+  cmd->add_option("--from", args->from,
+                  "Start from the grains of FILE instead of the generated packing (grains.from): "
+                  "a LAMMPS data file (atom_style sphere), a CSV of x, y, radius (optional id, vx, "
+                  "vy), a grain dump (.afg), or another run's checkpoint.bin or run folder (a new "
+                  "run, not a resume: any key may change); SI units, the cell is the scene's");
   cmd->add_option("--resume", args->resume,
                   "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
                   "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
@@ -59,6 +66,11 @@ void register_run_command(CLI::App& app, int& exit_code) {
         if (args->restart)
           throw SceneError("--resume " + args->resume +
                            " with --restart: give one (--restart starts the run over)");
+        if (!args->from.empty())
+          throw SceneError("--resume " + args->resume + " with --from " + args->from +
+                           ": a resume continues from its checkpoint (to branch a new run from "
+                           "it, give --from " +
+                           args->resume + " --out NEW)");
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
@@ -85,7 +97,15 @@ void register_run_command(CLI::App& app, int& exit_code) {
         sets = preset_overrides(args->preset);
       }
       sets.insert(sets.end(), args->sets.begin(), args->sets.end());
+      if (!args->from.empty()) {
+        for (const auto& kv : args->sets)
+          if (kv.starts_with("grains.from="))
+            throw SceneError("--from " + args->from + " with --set " + clip_for_message(kv) +
+                             ": give one");
+        sets.push_back("grains.from=" + args->from);
+      }
       scene = load_scene(file, sets);
+      if (!resume) run::resolve_start_file(scene);
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;

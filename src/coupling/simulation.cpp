@@ -42,13 +42,15 @@ double grain_volume(double a, double h) {
 
 }  // namespace
 
-Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
+Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains* start)
+    : scene_(scene) {
   const auto& cg = scene_.grains;
   const double h = scene_.cell.gap;
   grains_move_ = cg.mode == "moving";
 
   // Grains: packing, masses (m = rho_m V), solid volumes.
   GrainStore g;
+  if (start) g = start->grains, info_.packing = start->report;
   PackingDef pd;
   pd.width = scene_.cell.width;
   pd.length = scene_.cell.length;
@@ -57,8 +59,8 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
   pd.area_fraction = 1.5 * cg.rho_s0;
   pd.tolerance = cg.packing_tolerance;
   pd.seed = scene_.run.seed;
-  info_.packing = make_packing(pd, g);
-  if (info_.packing.worst_overlap_rel > 10.0 * pd.tolerance)
+  if (!start) info_.packing = make_packing(pd, g);
+  if (!start && info_.packing.worst_overlap_rel > 10.0 * pd.tolerance)
     throw std::runtime_error("grains.rho_s0 = " + std::to_string(cg.rho_s0) +
                              ": the packing did not relax (worst overlap " +
                              std::to_string(info_.packing.worst_overlap_rel) + " d)");
@@ -81,7 +83,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb) : scene_(scene) {
     r2 += a * a, r3 += a * a * a;
   }
   info_.grain_a = r3 / r2;
-  if (cg.initial_speed > 0.0) {
+  if (cg.initial_speed > 0.0 && !start) {
     Rng rng(scene_.run.seed ^ 0xA5A5A5A5ULL);
     for (std::size_t i = 0; i < n; ++i) {
       g.vx[i] = cg.initial_speed * (2.0 * rng.uniform() - 1.0);

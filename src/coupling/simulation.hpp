@@ -35,13 +35,24 @@ struct StepTimers {
   double neighbors = 0, contacts = 0, deposit = 0, gas = 0, interpolation = 0, integration = 0;
 };
 
+// Grains to start from instead of the generated packing (`run --from`): positions, radii and
+// velocities in `grains` (masses follow from grains.density and the gap, as for a packing), and
+// the report of that packing.
+struct StartGrains {
+  GrainStore grains;
+  PackingReport report;
+};
+
 // The coupled grain-gas step of docs/model.md section 5. Only the physics the scene asks for is
 // built: with gas off there is no grid, with grains frozen there is no grain step.
 class Simulation {
  public:
   // `perturb` (m, default 0) moves every grain of the packing by up to that much in x and y
   // before anything else: `aerofrac tradeoff` measures the chaos floor with a rounding-size one.
-  explicit Simulation(const SceneDef& scene, double perturb = 0.0);
+  // `start` (default none) replaces the generated packing; grains.initial_speed applies to a
+  // generated packing only.
+  explicit Simulation(const SceneDef& scene, double perturb = 0.0,
+                      const StartGrains* start = nullptr);
 
   // One grain step (or, with grains frozen, one gas step of the same dt).
   void step();

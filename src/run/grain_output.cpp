@@ -1,9 +1,11 @@
 #include "run/grain_output.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "io/checkpoint.hpp"
 #include "run/checkpoint_state.hpp"
+#include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::run {
@@ -54,10 +56,13 @@ std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir
   if (ck.header.scene_hash != checkpoint_scene_hash(scene))
     throw CheckpointError((run_dir / "checkpoint.bin").string() +
                           ": the checkpoint is of another scene than " + scene_file.string());
-  auto sim = std::make_unique<Simulation>(scene);
   Simulation::State state;
   LoopState loop;
   decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop);
+  // A run started from a file is built from its checkpoint's grains: the file is not needed.
+  std::optional<StartGrains> start;
+  if (!scene.grains.from.empty()) start = start_from_state(state, scene);
+  auto sim = std::make_unique<Simulation>(scene, 0.0, start ? &*start : nullptr);
   sim->restore(state);
   return sim;
 }

@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "run/preflight.hpp"
 #include "run/run_claim.hpp"
+#include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::run {
@@ -33,7 +34,7 @@ std::string read_text(const fs::path& p) {
 }
 
 // --resume: every check that can refuse the checkpoint comes before anything is written.
-void claim_for_resume(const RunOptions& opt, RunClaim& c) {
+void claim_for_resume(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
   if (!fs::is_directory(opt.out_dir))
     throw CheckpointError(opt.out_dir.string() + ": no such run folder to resume");
   c.lock.emplace(opt.out_dir);
@@ -49,6 +50,12 @@ void claim_for_resume(const RunOptions& opt, RunClaim& c) {
                           (opt.out_dir / "scene.toml").string() + " (scene hash " +
                           Hasher::to_hex(c.checkpoint.header.scene_hash) + ", the folder's scene " +
                           Hasher::to_hex(c.scene_hash) + ")");
+  if (!scene.grains.from.empty()) {
+    Simulation::State st;
+    LoopState loop;
+    decode_run_state(c.checkpoint.payload(), c.checkpoint_path.string(), st, loop);
+    c.start = start_from_state(st, scene);
+  }
 }
 
 }  // namespace
@@ -59,10 +66,13 @@ void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
   c.scene_text = resolved_scene_toml(scene, SceneText::readable);
   c.checkpoint_path = opt.out_dir / "checkpoint.bin";
   c.scene_hash = checkpoint_scene_hash(scene);
-  if (opt.resume)
-    claim_for_resume(opt, c);
-  else
+  if (opt.resume) {
+    claim_for_resume(scene, opt, c);
+  } else {
+    // The start file is read and checked before the folder is touched: a bad one writes nothing.
+    if (!scene.grains.from.empty()) c.start = load_start_grains(scene);
     claim_run_dir(opt.out_dir, c.scene_text, opt.restart, c.lock);
+  }
 }
 
 RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunClaim& claim)
@@ -70,7 +80,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
       opt_(opt),
       claim_(claim),
       wall0_(omp_get_wtime()),
-      sim_(scene, opt.resume ? 0.0 : opt.perturb),
+      sim_(scene, opt.resume ? 0.0 : opt.perturb, claim.start ? &*claim.start : nullptr),
       info_(sim_.info()),
       end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
@@ -427,6 +437,8 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
   s.info = info_;
   s.timers = sim_.timers();
   s.warnings = scene_warnings(scene_);
+  s.from_path = scene_.grains.from, s.from_kind = scene_.grains.from_kind;
+  s.from_hash = scene_.grains.from_hash;
   // Of this session's grain-steps, the share whose contact force sleeping kept.
   const GrainSystem& gs = sim_.grains();
   s.sleeping_skipped_fraction =

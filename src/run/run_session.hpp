@@ -31,7 +31,10 @@ struct RunClaim {
   std::string scene_text;  // the resolved scene
   std::uint64_t scene_hash = 0;
   std::filesystem::path checkpoint_path;
-  LoadedCheckpoint checkpoint;        // on --resume
+  LoadedCheckpoint checkpoint;  // on --resume
+  // The grains to start from (grains.from): the file's on a new run, the checkpoint's own (in id
+  // order) on a resume, which needs no file.
+  std::optional<StartGrains> start;
   std::optional<RunFolderLock> lock;  // held to the end of the run
 };
 // Preflight (memory, frame layout), the output count, then the folder's rules under its lock.

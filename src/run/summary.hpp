@@ -26,6 +26,8 @@ struct RunSummary {
   StepTimers timers;
   double sleeping_skipped_fraction = 0.0;  // this session's grain-steps whose force sleeping kept
   std::vector<std::string> warnings;       // scene_warnings of the scene
+  // grains.from: the file the grains started from (empty: a generated packing), its kind, hash.
+  std::string from_path, from_kind, from_hash;
 };
 
 // The JSON text, "\n"-terminated.

@@ -27,6 +27,12 @@ struct GrainsDef {
   double packing_tolerance = 2e-3;  // worst overlap of the initial packing / mean diameter (choice)
   double initial_speed = 0.0;  // m/s, amplitude of random initial velocities (tests; default rest)
   bool sleeping = true;  // reuse the contact force of grains at rest among grains at rest (exact)
+  // Grains to start from instead of the generated packing (`run --from FILE`): a path; empty =
+  // generate. The run fills in from_kind (auto = by content) and from_hash (the file's FNV-1a
+  // 64, hex), so that scene.toml and the checkpoint's scene hash say which file it was.
+  std::string from;
+  std::string from_kind = "auto";  // auto | lammps-data | csv | grain-dump | checkpoint
+  std::string from_hash;           // empty: not checked; else the file must have this hash
 };
 
 struct PlatesDef {

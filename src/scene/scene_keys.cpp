@@ -68,6 +68,16 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
            "skip the contact loop of grains at rest among grains at rest (exact: same results)"),
       num("grains.initial_speed", &d.grains.initial_speed, 0, 100, "m/s",
           "amplitude of random initial velocities"),
+      pick("grains.from", &d.grains.from, {},
+           "start from the grains of this file instead of the generated packing (`run --from`): "
+           "a LAMMPS data file, a CSV of x, y, radius, a grain dump (.afg), a checkpoint.bin or "
+           "run folder; empty = generate"),
+      pick("grains.from_kind", &d.grains.from_kind,
+           {"auto", "lammps-data", "csv", "grain-dump", "checkpoint"},
+           "the kind of grains.from; auto = by its content (the run writes the kind it read)"),
+      pick("grains.from_hash", &d.grains.from_hash, {},
+           "FNV-1a 64 of grains.from (16 hex digits); empty = the run writes the file's; given, "
+           "a file with another hash is refused"),
 
       flag("plates.friction", &d.plates.friction, "Janssen + Coulomb plate friction"),
       num("plates.gamma", &d.plates.gamma, 0, 10, "", "Coulomb coefficient with the plates"),

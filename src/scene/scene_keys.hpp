@@ -16,7 +16,7 @@ struct SceneKey {
   double min = 0.0;  // inclusive bounds for numbers
   double max = 0.0;
   bool min_exclusive = false;
-  std::vector<std::string> choices;  // allowed strings
+  std::vector<std::string> choices;  // allowed strings; empty: any text (a path)
   std::string unit;
   std::string doc;
 };

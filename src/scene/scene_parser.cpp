@@ -38,6 +38,8 @@ std::string describe_allowed(const SceneKey& key) {
     os << "true or false";
   } else if (std::holds_alternative<std::uint64_t*>(key.target)) {
     os << "a non-negative integer";
+  } else if (key.choices.empty()) {
+    os << "a string of printable ASCII without \" or \\";
   } else {
     os << "one of";
     for (const auto& c : key.choices) os << " \"" << c << "\"";
@@ -88,8 +90,12 @@ void assign(const SceneKey& k, const toml::node& node, const std::string& at) {
         } else {
           auto s = node.as_string();
           if (!s) fail(at, k.name, "wrong type, expected a string", &k);
-          bool ok = false;
+          bool ok = k.choices.empty();
           for (const auto& c : k.choices) ok = ok || c == s->get();
+          // Free text (a path) is written back between quotes as it is: nothing to escape.
+          for (const char ch : s->get())
+            ok = ok && static_cast<unsigned char>(ch) >= 0x20 &&
+                 static_cast<unsigned char>(ch) < 0x7f && ch != '"' && ch != '\\';
           if (!ok) fail(at, k.name, "value \"" + clip_for_message(s->get()) + "\" not allowed", &k);
           *p = s->get();
         }
@@ -283,6 +289,14 @@ void validate(const SceneDef& d, const Origins& o) {
       bad("grains.stiffness", buf);
     }
   }
+  if (d.grains.from.empty() && (d.grains.from_kind != "auto" || !d.grains.from_hash.empty()))
+    bad(d.grains.from_hash.empty() ? "grains.from_kind" : "grains.from_hash",
+        "is given without grains.from (the file to start from)");
+  if (!d.grains.from_hash.empty() &&
+      (d.grains.from_hash.size() != 16 ||
+       d.grains.from_hash.find_first_not_of("0123456789abcdef") != std::string::npos))
+    bad("grains.from_hash", "\"" + clip_for_message(d.grains.from_hash) +
+                                "\" is not 16 lower-case hex digits (an FNV-1a 64 hash)");
   const double n_grains = (1.5 * d.grains.rho_s0) * d.cell.width * d.cell.length /
                           (M_PI * 0.25 * d.grains.diameter * d.grains.diameter);
   // Whether they fit in memory is the run's preflight to say (it knows the machine); here only
@@ -460,6 +474,8 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     // Keys added after checkpoint format 3 leave the canonical text (the checkpoints' scene
     // hash) while at their default, so that runs made before them still resume.
     if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
+    // A generated packing (no grains.from) writes none of the start-file keys, in either style.
+    if (k.name.starts_with("grains.from") && def.grains.from.empty()) continue;
     const auto dot = k.name.find('.');
     const std::string sec = k.name.substr(0, dot), key = k.name.substr(dot + 1);
     if (sec != section) {

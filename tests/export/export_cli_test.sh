@@ -3,13 +3,7 @@
 # readers: VTK's Python readers count the points and cells and read the times; LAMMPS reads the
 # data file and the dump with the run's grain count and the first grain where the run put it.
 # Usage: export_cli_test.sh AEROFRAC
-set -u
-bin=$(realpath "$1")
-py=/usr/bin/python3; [[ -x $py ]] || py=python3
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail=0
-no() { echo "FAIL $*"; fail=$((fail + 1)); }
-cd "$tmp"
+source "$(dirname "$0")/test_lib.sh"
 "$bin" run --set cell.width=0.003 --set cell.length=0.003 --set run.end_time=2e-5 \
   --set run.output_interval=1e-5 --set render.enabled=false --set run.dump_grains=true \
   --dump-fields --out run --threads 1 > run.log 2>&1 || { no "run failed"; cat run.log; exit 1; }

@@ -1,0 +1,210 @@
+#include "run/start_grains.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <set>
+
+#include "core/hash.hpp"
+#include "io/checkpoint.hpp"
+#include "io/grain_dump.hpp"
+#include "io/grain_files.hpp"
+#include "run/checkpoint_state.hpp"
+#include "scene/scene_parser.hpp"
+
+namespace af::run {
+namespace fs = std::filesystem;
+namespace {
+
+// The file grains.from names: a run folder stands for its checkpoint.
+fs::path start_file(const SceneDef& scene) {
+  const fs::path p(scene.grains.from);
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? p / "checkpoint.bin" : p;
+}
+
+std::string read_bytes(const fs::path& file) {
+  try {
+    return read_grain_file_bytes(file);
+  } catch (const GrainFileError& e) {
+    throw SceneError(std::string(e.what()) + " (grains.from)");
+  }
+}
+
+// The grains of a binary file (a dump, a checkpoint), in id order, as a table.
+GrainTable table_of(const std::vector<std::uint32_t>& id, const std::vector<double>& x,
+                    const std::vector<double>& y, const std::vector<double>& r,
+                    const std::vector<double>& vx, const std::vector<double>& vy) {
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return id[a] < id[b]; });
+  GrainTable t;
+  for (const std::size_t i : order) {
+    t.id.push_back(id[i]);
+    t.x.push_back(x[i]), t.y.push_back(y[i]), t.radius.push_back(r[i]);
+    t.vx.push_back(vx[i]), t.vy.push_back(vy[i]);
+  }
+  return t;
+}
+
+GrainTable read_table(const fs::path& file, const std::string& kind, const std::string& bytes) {
+  const std::string name = file.string();
+  try {
+    if (kind == "lammps-data") return read_lammps_data(name, bytes);
+    if (kind == "csv") return read_grain_csv(name, bytes);
+    if (kind == "grain-dump") {
+      const GrainFrame f = read_grain_dump(file);
+      return table_of(f.id, f.x, f.y, f.radius, f.vx, f.vy);
+    }
+    CheckpointHeader head = parse_checkpoint(bytes, name);
+    (void)head;
+    Simulation::State st;
+    LoopState loop;
+    decode_run_state(std::string_view(bytes).substr(kCheckpointHeaderSize), name, st, loop);
+    const GrainStore& g = st.grains;
+    return table_of(g.id, g.x, g.y, g.radius, g.vx, g.vy);
+  } catch (const GrainFileError& e) {
+    throw SceneError(e.what());
+  } catch (const CheckpointError& e) {
+    throw SceneError(std::string(e.what()) + " (grains.from)");
+  } catch (const std::runtime_error& e) {  // the grain dump's reader
+    throw SceneError(e.what());
+  }
+}
+
+// The packing report of given grains: their area fraction and worst overlap (pairs and walls,
+// over the mean diameter); calls `bad_pair(i, j, overlap / (r_i + r_j))` (j = -1: a wall) for
+// each overlap, pairs found by a grid of cells 2 r_max wide.
+template <class F>
+PackingReport report_of(const GrainStore& g, double width, double length, F&& overlap) {
+  const std::size_t n = g.size();
+  PackingReport rep;
+  rep.grains = n;
+  double area = 0.0, r_max = 0.0, r_sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    area += M_PI * g.radius[i] * g.radius[i];
+    r_max = std::max(r_max, g.radius[i]);
+    r_sum += g.radius[i];
+  }
+  rep.area_fraction = area / (width * length);
+  // Cells at least 2 r_max wide (a pair's overlap is then within the 3 x 3 around each grain),
+  // and about a grain each at most (a few grains in a wide cell make no billion cells).
+  const double cell = std::max(2.0 * r_max, std::sqrt(width * length / static_cast<double>(n)));
+  const long nx = std::max(1L, static_cast<long>(width / cell));
+  const long ny = std::max(1L, static_cast<long>(length / cell));
+  auto bin = [&](double v, double extent, long m) {
+    return std::clamp(static_cast<long>(v / extent * static_cast<double>(m)), 0L, m - 1);
+  };
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
+  for (std::size_t i = 0; i < n; ++i)
+    cells[bin(g.y[i], length, ny) * nx + bin(g.x[i], width, nx)].push_back(i);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = g.radius[i];
+    const double walls =
+        std::max({r - g.x[i], g.x[i] + r - width, r - g.y[i], g.y[i] + r - length});
+    if (walls > 0.0) worst = std::max(worst, walls), overlap(i, -1L, walls / (2.0 * r));
+    const long bx = bin(g.x[i], width, nx), by = bin(g.y[i], length, ny);
+    for (long cy = std::max(0L, by - 1); cy <= std::min(ny - 1, by + 1); ++cy)
+      for (long cx = std::max(0L, bx - 1); cx <= std::min(nx - 1, bx + 1); ++cx)
+        for (const std::size_t j : cells[cy * nx + cx]) {
+          if (j <= i) continue;
+          const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], rs = r + g.radius[j];
+          const double d2 = dx * dx + dy * dy;
+          if (d2 >= rs * rs) continue;
+          const double ov = rs - std::sqrt(d2);
+          worst = std::max(worst, ov);
+          overlap(i, static_cast<long>(j), ov / rs);
+        }
+  }
+  rep.worst_overlap_rel = n > 0 ? worst / (2.0 * r_sum / static_cast<double>(n)) : 0.0;
+  return rep;
+}
+
+}  // namespace
+
+void resolve_start_file(SceneDef& scene) {
+  if (scene.grains.from.empty()) return;
+  // Absolute: the run's scene.toml must name the file wherever the run is continued from.
+  scene.grains.from = fs::absolute(scene.grains.from).lexically_normal().string();
+  if (scene.grains.from.size() > 1 && scene.grains.from.back() == '/') scene.grains.from.pop_back();
+  const fs::path file = start_file(scene);
+  const std::string bytes = read_bytes(file);
+  if (scene.grains.from_kind == "auto")
+    scene.grains.from_kind = grain_file_kind(scene.grains.from, bytes);
+  Hasher h;
+  h.add_bytes(bytes.data(), bytes.size());
+  if (!scene.grains.from_hash.empty() && scene.grains.from_hash != h.hex())
+    throw SceneError("key 'grains.from_hash': " + file.string() + " has the hash " + h.hex() +
+                     ", the scene says " + scene.grains.from_hash +
+                     " (the file changed since; give grains.from_hash = \"\" to take it as it is)");
+  scene.grains.from_hash = h.hex();
+}
+
+StartGrains load_start_grains(const SceneDef& scene_in) {
+  SceneDef scene = scene_in;
+  resolve_start_file(scene);  // the hash of the bytes read here, against the scene's
+  const fs::path file = start_file(scene);
+  const std::string name = file.string();
+  if (scene.grains.initial_speed > 0.0)
+    throw SceneError("key 'grains.initial_speed': must be 0 with grains.from (" + name +
+                     "): the grains start with the file's velocities");
+  const std::string bytes = read_bytes(file);
+  const GrainTable t = read_table(file, scene.grains.from_kind, bytes);
+  const std::size_t n = t.x.size();
+  // Where grain i came from, for the messages.
+  auto at = [&](std::size_t i) {
+    if (!t.line.empty()) return name + ":" + std::to_string(t.line[i]);
+    return name + ": grain id " + std::to_string(t.id[i]);
+  };
+  if (n == 0) throw SceneError(name + ": no grains (grains.from)");
+  if (n > 0xFFFFFFFFULL) throw SceneError(name + ": more grains than grain ids count (4e9)");
+  if (t.line.empty()) {  // a binary file: its ids must be distinct, its numbers finite
+    for (std::size_t i = 1; i < n; ++i)
+      if (t.id[i] == t.id[i - 1]) throw SceneError(at(i) + ": the id is listed twice");
+  }
+  const double w = scene.cell.width, l = scene.cell.length;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const double v : {t.x[i], t.y[i], t.radius[i], t.vx[i], t.vy[i]})
+      if (!std::isfinite(v))
+        throw SceneError(at(i) + ": a position, radius or velocity that is not a finite number");
+    if (!(t.radius[i] > 0.0))
+      throw SceneError(at(i) + ": radius " + number_for_message(t.radius[i]) +
+                       " m: a radius must be positive");
+    if (t.x[i] < 0.0 || t.x[i] > w || t.y[i] < 0.0 || t.y[i] > l)
+      throw SceneError(at(i) + ": the grain at (" + number_for_message(t.x[i]) + ", " +
+                       number_for_message(t.y[i]) +
+                       ") m is outside the cell, 0 <= x <= " + number_for_message(w) +
+                       " (cell.width), 0 <= y <= " + number_for_message(l) + " (cell.length)");
+  }
+  StartGrains s;
+  GrainStore& g = s.grains;
+  g.resize(n);  // ids 0..n-1 in file order
+  g.x = t.x, g.y = t.y, g.radius = t.radius, g.vx = t.vx, g.vy = t.vy;
+  s.report = report_of(g, w, l, [&](std::size_t i, long j, double rel) {
+    if (rel <= kMaxStartOverlap) return;
+    // The later grain of the pair in file order, against the earlier one.
+    throw SceneError(
+        (j < 0 ? at(i) + ": the grain overlaps a wall"
+               : at(static_cast<std::size_t>(j)) + ": the grain overlaps the one of " + at(i)) +
+        fmt::format(" by {:.3g}% of their mean diameter; the limit is {:g}%", 100.0 * rel,
+                    100.0 * kMaxStartOverlap));
+  });
+  return s;
+}
+
+StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene) {
+  const GrainStore& c = state.grains;
+  const GrainTable t = table_of(c.id, c.x, c.y, c.radius, c.vx, c.vy);
+  StartGrains s;
+  s.grains.resize(t.x.size());
+  s.grains.x = t.x, s.grains.y = t.y, s.grains.radius = t.radius;
+  s.grains.vx = t.vx, s.grains.vy = t.vy;
+  s.report = report_of(s.grains, scene.cell.width, scene.cell.length, [](auto, auto, auto) {});
+  return s;
+}
+
+}  // namespace af::run

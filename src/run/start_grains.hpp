@@ -1,0 +1,34 @@
+#pragma once
+// run/: the grains a run starts from instead of the generated packing (grains.from, `run
+// --from FILE`): a LAMMPS data file or a CSV (io/grain_files.hpp), another run's grain dump
+// (io/grain_dump.hpp), or a checkpoint (a run folder or its checkpoint.bin: the grains at the
+// checkpoint, in id order; the gas is not taken). Positions, radii and velocities are kept,
+// masses follow from the scene (grains.density, the gap), ids are renumbered 0..n-1 in file
+// order. Refused, naming the file, the line (or the grain id of a binary file) and what is
+// wrong: no grain, a radius <= 0, a number that is not finite, a centre outside the cell, two
+// grains (or a grain and a wall) overlapping by more than kMaxStartOverlap of their mean
+// diameter, an id listed twice, grains.initial_speed > 0 (the velocities are the file's).
+#include <string>
+
+#include "coupling/simulation.hpp"
+#include "scene/scene_def.hpp"
+
+namespace af::run {
+
+inline constexpr double kMaxStartOverlap = 0.10;
+
+// Fills grains.from_kind (auto: by the content) and grains.from_hash (the file's FNV-1a 64) of a
+// scene that has grains.from; a given from_hash must be the file's. Nothing without grains.from.
+// Throws SceneError naming the file.
+void resolve_start_file(SceneDef& scene);
+
+// The grains of scene.grains.from, checked against the scene (its cell; its from_hash, when
+// given, must still be the file's). Throws SceneError naming the file, line and what is wrong.
+StartGrains load_start_grains(const SceneDef& scene);
+
+// The grains of a checkpoint's state in id order: how a resumed (or exported) run that started
+// from a file is built again without that file. The physics of the restored run is bitwise that
+// of the uninterrupted one (the grains' order at the start was their id order).
+StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene);
+
+}  // namespace af::run

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# `run --from FILE` end to end: a tiny run is exported to a LAMMPS data file and a CSV, LAMMPS
+# itself reads that data file and writes its own with write_data, and runs started from each of
+# those, from the run's last grain dump, its checkpoint.bin and its folder (at another
+# gas.injection_pressure: a branch, not a resume) begin with the source's last grains: positions,
+# radii and velocities bitwise (every digit is printed). A run started from a file resumes
+# without it to the uninterrupted run's state hash; bad files are refused with exit 2, their
+# message, and no run folder.
+# Usage: run_from_test.sh AEROFRAC
+source "$(dirname "$0")/test_lib.sh"
+tiny=(--set cell.width=0.003 --set cell.length=0.003 --set render.enabled=false --threads 1
+      --set run.output_interval=1e-5)
+"$bin" run "${tiny[@]}" --set run.end_time=2e-5 --set run.dump_grains=true --out src \
+  > src.log 2>&1 || { no "source run failed"; cat src.log; exit 1; }
+"$bin" export src --format lammps-data --out ex > /dev/null 2>&1 || no "export lammps-data"
+"$bin" export src --format csv --out ex > /dev/null 2>&1 || no "export csv"
+cat > in.write << 'LMP'
+units si
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+read_data ex/grains.data
+write_data lammps.data
+LMP
+lmp -in in.write -log none -echo none -nocite > lmp.log 2>&1 || no "lmp write_data: $(cat lmp.log)"
+grep -q "^Atoms # sphere" lammps.data || no "LAMMPS's write_data wrote no Atoms # sphere section"
+
+# Grains of two dumps: positions, radii and velocities, in id order, bitwise.
+same_grains() {
+  "$py" - "$1" "$2" << 'PY'
+import struct, sys
+def read(p):
+    b = open(p, "rb").read(); n = struct.unpack_from("<Q", b, 16)[0]; at = 72
+    ids = struct.unpack_from("<%dI" % n, b, at); at += 4 * n
+    a = {}
+    for k in ("x", "y", "radius", "mass", "vx", "vy"):
+        a[k] = struct.unpack_from("<%dd" % n, b, at); at += 8 * n
+    return ids, a
+(ia, a), (ib, b) = read(sys.argv[1]), read(sys.argv[2])
+bad = [k for k in ("x", "y", "radius", "vx", "vy") if a[k] != b[k]]
+if ia != ib or bad or len(ia) == 0:
+    print(len(ia), len(ib), "grains; differ in", bad); sys.exit(1)
+PY
+}
+last=src/grains/grains_00002.afg
+for case in ex/grains.data:lammps-data ex/grains.csv:csv lammps.data:lammps-data \
+            $last:grain-dump src:checkpoint src/checkpoint.bin:checkpoint; do
+  f=${case%%:*} kind=${case##*:} out=from_$(tr '/.' '__' <<< "$f")
+  "$bin" run "${tiny[@]}" --set run.end_time=1e-5 --set run.dump_grains=true \
+    --set gas.injection_pressure=1e5 --from "$f" --out "$out" > "$out.log" 2>&1 ||
+    { no "run --from $f: $(tail -3 "$out.log")"; continue; }
+  same_grains $last "$out/grains/grains_00000.afg" || no "run --from $f: first grains differ"
+  grep -q "\"from\": {\"path\": \"$tmp/$f\", \"kind\": \"$kind\", \"fnv1a64\": \"[0-9a-f]\{16\}\"}" \
+    "$out/summary.json" || no "$out/summary.json from: $(grep '"from"' "$out/summary.json")"
+  grep -q "^from_kind = \"$kind\"" "$out/scene.toml" || no "$out/scene.toml: no from_kind $kind"
+done
+
+# Resume without the file: the state hash of the uninterrupted run.
+cp ex/grains.csv p.csv
+"$bin" run "${tiny[@]}" --set run.end_time=2e-5 --from p.csv --out whole > /dev/null 2>&1 || no "whole"
+"$bin" run "${tiny[@]}" --set run.end_time=1e-5 --from p.csv --out part > /dev/null 2>&1 || no "part"
+mv p.csv gone.csv
+"$bin" run --resume part --set run.end_time=2e-5 --threads 1 > resume.log 2>&1 ||
+  no "resume without the file: $(tail -2 resume.log)"
+hash() { sed -n 's/.*"state_hash": "\([0-9a-f]*\)".*/\1/p' "$1/summary.json"; }
+[[ -n $(hash whole) && $(hash whole) == $(hash part) ]] ||
+  no "resumed --from run: state hash $(hash part), uninterrupted $(hash whole)"
+"$bin" export part --format csv --out part_ex > /dev/null 2>&1 || no "export of a resumed --from run"
+
+# Refusals: exit 2, the message, nothing written.
+refused() {  # FILE EXPECTED-MESSAGE [more run options]
+  local f=$1 want=$2; shift 2
+  "$bin" run "${tiny[@]}" --set run.end_time=1e-5 --from "$f" --out bad "$@" > bad.log 2>&1
+  local rc=$?
+  [[ $rc -eq 2 ]] || no "--from $f: exit $rc, want 2"
+  grep -qF -- "$want" bad.log || no "--from $f: message $(cat bad.log), want $want"
+  [[ ! -e bad ]] || no "--from $f: a run folder was written"
+  rm -rf bad
+}
+printf 'x,y,radius\n0.001,0.001,7e-5\n0.004,0.001,7e-5\n' > outside.csv
+refused outside.csv "aerofrac: $tmp/outside.csv:3: the grain at (0.004, 0.001) m is outside the cell"
+printf 'x,y,radius\n0.001,0.001,7e-5\n0.002,1e-3x,7e-5\n' > number.csv
+refused number.csv "aerofrac: $tmp/number.csv:3:7: y: '1e-3x' is not a number"
+: > empty.csv
+refused empty.csv "aerofrac: $tmp/empty.csv: empty file (no header, no grains)"
+refused missing.csv "aerofrac: $tmp/missing.csv: cannot open the grain file: No such file"
+refused ex/grains.csv "with --set grains.from=x.csv: give one" --set grains.from=x.csv
+refused ex/grains.csv "key 'grains.initial_speed': must be 0 with grains.from" \
+  --set grains.initial_speed=0.1
+"$bin" run --resume part --from ex/grains.csv > bad.log 2>&1
+[[ $? -eq 2 ]] && grep -qF "a resume continues from its checkpoint" bad.log ||
+  no "--resume with --from: $(cat bad.log)"
+((fail)) && exit 1
+echo "run --from: LAMMPS data (ours and write_data's), CSV, grain dump, checkpoint, folder"
