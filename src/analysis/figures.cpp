@@ -108,28 +108,78 @@ std::optional<std::vector<RunData>> load_runs(const std::vector<fs::path>& dirs,
   return runs;
 }
 
-std::vector<PressureGroup> group_by_pressure(const std::vector<RunData>& runs) {
-  std::vector<PressureGroup> groups;
+namespace {
+
+// Keys that do not make a point: how long a run goes and what it writes, and what follows
+// grains.from.
+bool point_key(const std::string& key) {
+  static const char* const kNot[] = {"run.seed",
+                                     "run.end_time",
+                                     "run.output_interval",
+                                     "run.stop_after_tip_stall",
+                                     "run.checkpoint_interval",
+                                     "run.checkpoint_wall_minutes",
+                                     "run.dump_fields",
+                                     "run.dump_grains",
+                                     "grains.from_kind",
+                                     "grains.from_hash"};
+  if (key.starts_with("render.")) return false;
+  return std::none_of(std::begin(kNot), std::end(kNot), [&](const char* k) { return key == k; });
+}
+
+std::string value_of(const RunData& r, const std::string& key) {
+  for (const auto& [k, v] : r.keys)
+    if (k == key) return v;
+  return "(none)";
+}
+
+}  // namespace
+
+std::vector<RunGroup> group_runs(const std::vector<RunData>& runs) {
+  // The varied keys: those whose value differs between the runs (or that some lack).
+  std::vector<std::string> varied;
+  for (const RunData& r : runs)
+    for (const auto& [k, v] : r.keys)
+      if (k != "gas.injection_pressure" && point_key(k) &&
+          std::find(varied.begin(), varied.end(), k) == varied.end() &&
+          std::any_of(runs.begin(), runs.end(),
+                      [&](const RunData& o) { return value_of(o, k) != v; }))
+        varied.push_back(k);
+  std::sort(varied.begin(), varied.end());
+  bool pressures_vary = false;
+  for (const RunData& r : runs)
+    pressures_vary =
+        pressures_vary || !same_pressure(r.injection_pressure, runs.front().injection_pressure);
+  std::vector<RunGroup> groups;
   for (const RunData& r : runs) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const PressureGroup& g) {
-      return same_pressure(g.injection_pressure, r.injection_pressure);
+    std::vector<std::pair<std::string, std::string>> point;
+    for (const std::string& k : varied) point.emplace_back(k, value_of(r, k));
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const RunGroup& g) {
+      return same_pressure(g.injection_pressure, r.injection_pressure) && g.point == point;
     });
     if (it == groups.end()) {
-      groups.push_back(PressureGroup{r.injection_pressure, {}});
+      RunGroup g{r.injection_pressure, point, "", {}};
+      // The label: P_I (when it varies, or when nothing else does), then each other key by
+      // its name after the section.
+      if (pressures_vary || point.empty())
+        g.label = "P_I = " + pressure_label(r.injection_pressure);
+      for (const auto& [k, v] : point)
+        g.label += (g.label.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + " = " + v;
+      groups.push_back(std::move(g));
       it = groups.end() - 1;
     }
     it->runs.push_back(&r);
   }
-  std::sort(groups.begin(), groups.end(), [](const PressureGroup& a, const PressureGroup& b) {
+  std::stable_sort(groups.begin(), groups.end(), [](const RunGroup& a, const RunGroup& b) {
     return a.injection_pressure < b.injection_pressure;
   });
-  for (PressureGroup& g : groups)
+  for (RunGroup& g : groups)
     std::stable_sort(g.runs.begin(), g.runs.end(),
                      [](const RunData* a, const RunData* b) { return a->seed < b->seed; });
   return groups;
 }
 
-SeedStats seed_stats(const PressureGroup& g, Metric m) {
+SeedStats seed_stats(const RunGroup& g, Metric m) {
   SeedStats s;
   s.seeds = static_cast<int>(g.runs.size());
   if (g.runs.empty()) return s;
@@ -219,13 +269,13 @@ struct PlotOutcome {
   bool plot_failed = false;
 };
 
-// A line figure's CSV: one block of rows per P_I with data; *labels gets the key of each block.
-std::string plot_csv(const LinePlot& lp, const std::vector<PressureGroup>& groups,
+// A line figure's CSV: one block of rows per group with data; *labels gets the key of each block.
+std::string plot_csv(const LinePlot& lp, const std::vector<RunGroup>& groups,
                      std::vector<std::string>* labels_out) {
   std::vector<std::string>& labels = *labels_out;
   std::string csv =
       fmt::format("group,P_I_Pa,t_ms,{0}_mean,{0}_min,{0}_max,{0}_std,seeds\n", lp.column);
-  for (const PressureGroup& g : groups) {
+  for (const RunGroup& g : groups) {
     if (!(lp.scale(g.injection_pressure) > 0.0 && std::isfinite(lp.scale(g.injection_pressure))))
       continue;
     SeedStats s = seed_stats(g, lp.metric);
@@ -236,7 +286,7 @@ std::string plot_csv(const LinePlot& lp, const std::vector<PressureGroup>& group
       csv += fmt::format("{},{:.10g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", gi,
                          g.injection_pressure, s.t[i] * 1e3, s.mean[i] * f, s.min[i] * f,
                          s.max[i] * f, s.stddev[i] * f, s.seeds);
-    std::string label = "P_I = " + pressure_label(g.injection_pressure);
+    std::string label = g.label;
     if (s.seeds > 1) label += fmt::format(" ({} seeds)", s.seeds);
     labels.push_back(label);
   }
@@ -250,7 +300,8 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   gp += fmt::format(
       "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
       "#   gnuplot {0}.gp\n"
-      "# Data: {0}.csv, one block of rows per injection pressure (column 'group'): the mean over\n"
+      "# Data: {0}.csv, one block of rows per group of runs (column 'group': a P_I, or a point of\n"
+      "# the varied keys; the key names it): the mean over\n"
       "# seeds (line) and, where there are several seeds, their min-max band.\n",
       lp.stem);
   gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.png\"\n", lp.stem);
@@ -293,7 +344,7 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   return gp;
 }
 
-PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<PressureGroup>& groups,
+PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& groups,
                            const BetaFit& beta, const FiguresOptions& opt,
                            const std::string& gnuplot, std::ostream& log) {
   PlotOutcome o;
@@ -342,25 +393,25 @@ namespace {
 // The warnings of the runs themselves, and of the groups: a seed given twice, a seed that ends
 // before the others of its P_I.
 std::vector<std::string> group_warnings(const std::vector<RunData>& runs,
-                                        const std::vector<PressureGroup>& groups) {
+                                        const std::vector<RunGroup>& groups) {
   std::vector<std::string> warnings;
   for (const RunData& r : runs)
     for (const std::string& w : r.warnings) warnings.push_back(w);
-  for (const PressureGroup& g : groups) {
+  for (const RunGroup& g : groups) {
     for (std::size_t i = 1; i < g.runs.size(); ++i)
       if (g.runs[i]->seed == g.runs[i - 1]->seed)
-        warnings.push_back(fmt::format("{} and {} have the same P_I and seed {}: both counted",
+        warnings.push_back(fmt::format("{} and {} are of one point ({}) and seed {}: both counted",
                                        g.runs[i - 1]->dir.string(), g.runs[i]->dir.string(),
-                                       g.runs[i]->seed));
+                                       g.label, g.runs[i]->seed));
     double end = 0.0;
     for (const RunData* r : g.runs) end = std::max(end, r->t.back());
     const double tol = time_tolerance(g.runs.front()->t);
     for (const RunData* r : g.runs)
       if (r->t.back() < end - tol)
         warnings.push_back(fmt::format(
-            "{} ends at t = {:g} s, before other seeds of P_I = {}: the mean over seeds stops "
+            "{} ends at t = {:g} s, before other seeds of {}: the mean over seeds stops "
             "there",
-            r->dir.string(), r->t.back(), pressure_label(g.injection_pressure)));
+            r->dir.string(), r->t.back(), g.label));
   }
 
   return warnings;
@@ -371,7 +422,8 @@ std::vector<LinePlot> line_plots() {
   return {
       {"fig4", "fig4_tip", "Most advanced finger tip", "Y_t (cm)", "tip_cm", Metric::tip_y,
        [](double) { return 100.0; }, true,
-       "Y_t(t), the most advanced finger tip, for each P_I (mean over seeds, min-max band)"},
+       "Y_t(t), the most advanced finger tip, for each group of runs (a P_I, or a point of the "
+       "varied keys: mean over seeds, min-max band)"},
       {"fig5", "fig5_tip_scaled", "Finger tip rescaled by sqrt(P_I / 100 kPa)",
        "Y_t / (P_I / 100 kPa)^{1/2} (cm)", "tip_scaled_cm", Metric::tip_y,
        [](double p) { return p > 0.0 ? 100.0 / std::sqrt(p / kPressureRef) : kNaN; }, true,
@@ -437,18 +489,25 @@ std::string beta_json(const BetaFit& b, const EarlyWindow& w) {
   return j;
 }
 
-// figures.json's "pressures" list: per P_I, its seeds and the final tip over them.
-std::string pressures_json(const std::vector<PressureGroup>& groups) {
+// figures.json's "groups" list: per group (one curve of the line figures: a point of the
+// varied keys), its label, its point, P_I, its seeds and runs, and the final tip over them.
+std::string groups_json(const std::vector<RunGroup>& groups) {
   std::string j;
-  j += "  \"pressures\": [";
+  j += "  \"groups\": [";
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-    const PressureGroup& g = groups[gi];
+    const RunGroup& g = groups[gi];
     SeedStats s = seed_stats(g, Metric::tip_y);
-    j += fmt::format("{}\n    {{\"injection_pressure_Pa\": {}, \"seeds\": [", gi ? "," : "",
-                     json_number(g.injection_pressure));
-    for (std::size_t i = 0; i < g.runs.size(); ++i)
-      j += fmt::format("{}{}", i ? ", " : "", g.runs[i]->seed);
-    j += "]";
+    std::string point, seeds, dirs;
+    for (const auto& [k, v] : g.point)
+      point += (point.empty() ? "" : ", ") + json_string(k) + ": " + json_string(v);
+    for (std::size_t i = 0; i < g.runs.size(); ++i) {
+      seeds += fmt::format("{}{}", i ? ", " : "", g.runs[i]->seed);
+      dirs += (i ? ", " : "") + json_string(g.runs[i]->dir.string());
+    }
+    j += fmt::format(
+        "{}\n    {{\"label\": {}, \"point\": {{{}}}, \"injection_pressure_Pa\": {}, \"seeds\": "
+        "[{}], \"runs\": [{}]",
+        gi ? "," : "", json_string(g.label), point, json_number(g.injection_pressure), seeds, dirs);
     if (!s.t.empty()) {
       j += fmt::format(
           ", \"t_end_s\": {}, \"final_tip_y_m\": {{\"mean\": {}, \"min\": {}, \"max\": {}, "
@@ -521,7 +580,7 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
     res.exit_code = 1;
     return res;
   }
-  const std::vector<PressureGroup> groups = group_by_pressure(runs);
+  const std::vector<RunGroup> groups = group_runs(runs);
   std::vector<std::string> warnings = group_warnings(runs, groups);
   std::vector<TipCurve> curves;
   for (const RunData& r : runs)
@@ -553,7 +612,7 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
             [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
 
   const BetaFit& b = res.beta;
-  const std::string j = beta_json(b, opt.window) + pressures_json(groups) + runs_json(runs) +
+  const std::string j = beta_json(b, opt.window) + groups_json(groups) + runs_json(runs) +
                         figure_list_json(all, warnings);
   if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
 

@@ -17,12 +17,22 @@ namespace af::analysis {
 std::optional<std::vector<RunData>> load_runs(const std::vector<std::filesystem::path>& dirs,
                                               std::string* error);
 
-// Runs with the same P_I (relative difference below 1e-9) and different seeds: one scene.
-struct PressureGroup {
-  double injection_pressure = 0.0;   // Pa
+// The runs of one point: the same value of every varied key (a key whose value differs between
+// the runs given), and different seeds. What is not a point's key: run.seed, the length and
+// output grid of a run (run.end_time, run.output_interval, run.stop_after_tip_stall), its
+// checkpoints, dumps and frames (run.checkpoint_*, run.dump_*, render.*) and grains.from_kind
+// and grains.from_hash (they follow grains.from). P_I compares with a relative tolerance of 1e-9.
+// A sweep of P_I alone gives one group per P_I, as before grids; seeds of a point are averaged,
+// other points are separate curves.
+struct RunGroup {
+  double injection_pressure = 0.0;  // Pa
+  // The varied keys other than gas.injection_pressure, with this group's values.
+  std::vector<std::pair<std::string, std::string>> point;
+  std::string label;                 // "P_I = 200 kPa, viscosity = 0.018"
   std::vector<const RunData*> runs;  // by seed
 };
-std::vector<PressureGroup> group_by_pressure(const std::vector<RunData>& runs);
+// Groups in the order of load_runs (P_I, then seed and folder name of their first run).
+std::vector<RunGroup> group_runs(const std::vector<RunData>& runs);
 
 // The mean and spread over a group's seeds of one metric. The time grid is the output times of
 // the group's first seed inside the range every seed covers, the others interpolated linearly
@@ -33,7 +43,7 @@ struct SeedStats {
   int seeds = 0;
 };
 enum class Metric { tip_y, k_mean };
-SeedStats seed_stats(const PressureGroup& g, Metric m);
+SeedStats seed_stats(const RunGroup& g, Metric m);
 
 // One figure the command produced or tried to produce.
 struct FigureRecord {
@@ -62,8 +72,9 @@ struct FiguresResult {
   std::vector<FigureRecord> figures;
 };
 
-// Writes, in out_dir, figs. 4 to 6 (PNG, CSV and gnuplot script each) and figures.json (beta, its
-// window and uncertainty, per-run and per-P_I summaries, the figure list). Every file goes to a
+// Writes, in out_dir, figs. 4 to 6 (PNG, CSV and gnuplot script each; one curve per group) and
+// figures.json (beta, its window and uncertainty, per-run and per-group summaries, the figure
+// list). Every file goes to a
 // temporary name first and is renamed. Messages go to `log`.
 FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
                             std::ostream& log);

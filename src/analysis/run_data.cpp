@@ -1,5 +1,6 @@
 #include "analysis/run_data.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <charconv>
@@ -66,6 +67,20 @@ bool read_scene(const std::filesystem::path& file, RunData& run, std::string* er
   } else {
     run.warnings.push_back(file.string() + ": no run.seed; taken as 0");
   }
+  for (const auto& [section, node] : tbl)
+    if (const auto* t = node.as_table())
+      for (const auto& [key, value] : *t) {
+        std::string text;
+        if (auto f = value.as_floating_point())
+          text = fmt::format("{}", f->get());
+        else if (auto i = value.as_integer())
+          text = std::to_string(i->get());
+        else if (auto b = value.as_boolean())
+          text = b->get() ? "true" : "false";
+        else if (auto v = value.as_string())
+          text = v->get();
+        run.keys.emplace_back(std::string(section.str()) + "." + std::string(key.str()), text);
+      }
   if (auto l = number("cell", "length")) run.length = *l;
   if (auto w = number("cell", "width")) run.width = *w;
   return true;

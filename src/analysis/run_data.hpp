@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace af::analysis {
@@ -20,6 +21,9 @@ struct RunData {
   std::vector<double> tip_y;         // m
   std::vector<double> k_mean;        // rad/m; 0 where there were no fingers
   std::vector<double> mass_balance;  // mass_balance_rel, when the file has that column
+  // Every key of scene.toml ("section.key") with its value as text (a number as the shortest
+  // text that reads back the same), in key order: what tells the runs of one point apart.
+  std::vector<std::pair<std::string, std::string>> keys;
   std::vector<std::string> warnings;
 };
 

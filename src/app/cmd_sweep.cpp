@@ -1,7 +1,7 @@
-// `aerofrac sweep SWEEP.toml [--jobs N] [--threads N] [--out DIR]`: a set of scenes, each over a
-// list of seeds, with the sweep's overrides (cell size, end time, any scene key), run one after
-// another or N at a time into DIR/<scene>-s<seed>/, resumable, then the paper's figures of all
-// runs into DIR/figures/.
+// `aerofrac sweep SWEEP.toml [--jobs N] [--threads N] [--out DIR]`: a set of scenes, each over the
+// points of a grid of scene keys (and explicit points) and a list of seeds, with the sweep's
+// overrides (cell size, end time, any scene key), run one after another or N at a time into
+// DIR/<name>/, resumable, then the paper's figures of all runs into DIR/figures/.
 //
 // The sweep file's format (sweep/sweep_file.hpp), its plan of runs (sweep/sweep_plan.hpp) and
 // what each run folder's state means (sweep/run_state.hpp) are library code; this file parses
@@ -43,6 +43,7 @@
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
 #include "run/preflight.hpp"
+#include "run/start_grains.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
 #include "sweep/run_state.hpp"
@@ -76,8 +77,9 @@ int run_child(const PlannedRun& r, int threads, RunState state) {
     opt.threads = threads;
     opt.progress = false;
     opt.resume = resume;
-    std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(), r.scene_file.c_str(),
-                threads, resume ? ", resuming from its checkpoint" : "");
+    std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(),
+                r.scene_file.empty() ? "the built-in scene" : r.scene_file.c_str(), threads,
+                resume ? ", resuming from its checkpoint" : "");
     std::fflush(stdout);
     // A checkpoint that cannot be resumed is not started over here (nothing is deleted that
     // the sweep did not look at): the run fails with the reason, exit 2.
@@ -179,11 +181,14 @@ void report_plan(const Plan& p) {
   for (RunState s : p.states) ++count[s];
   const std::size_t n_scenes = p.def.scenes.size();
   const std::size_t n_seeds = std::max<std::size_t>(1, p.def.seeds.size());
+  const std::size_t n_points = p.def.points.size();
+  const std::string points =
+      n_points ? fmt::format(" x {} point{}", n_points, n_points == 1 ? "" : "s") : "";
   say(fmt::format(
-      "{} runs into {} ({} scene{} x {} seed{}): {} finished, {} to resume, {} to "
+      "{} runs into {} ({} scene{}{} x {} seed{}): {} finished, {} to resume, {} to "
       "extend, {} to restart, {} changed, {} new, {} with an unreadable checkpoint; {} at a "
       "time, {} thread{} each",
-      p.runs.size(), p.out.string(), n_scenes, n_scenes == 1 ? "" : "s", n_seeds,
+      p.runs.size(), p.out.string(), n_scenes, n_scenes == 1 ? "" : "s", points, n_seeds,
       n_seeds == 1 ? "" : "s", count[RunState::finished], count[RunState::resume],
       count[RunState::extend], count[RunState::restart], count[RunState::changed],
       count[RunState::fresh], count[RunState::unreadable], p.jobs, p.threads,
@@ -413,7 +418,12 @@ int run_sweep(const SweepArgs& a) {
   p.out = a.out.empty() ? fs::path("runs") / fs::path(a.file).stem() : fs::path(a.out);
   try {
     p.def = sweep::parse_sweep(a.file);
-    p.runs = sweep::plan_runs(p.def, p.out, a.preset, check_output_count);
+    // Each run's scene as `run` completes it: the start file's kind and hash (grains.from) are
+    // part of the scene, so that a changed file is a changed run.
+    p.runs = sweep::plan_runs(p.def, p.out, a.preset, [](SceneDef& s) {
+      run::resolve_start_file(s);
+      check_output_count(s);
+    });
   } catch (const sweep::SweepError& e) {
     std::fprintf(stderr, "aerofrac sweep: %s\n", e.what());
     return 2;
@@ -449,8 +459,9 @@ int run_sweep(const SweepArgs& a) {
   if (!a.only.empty()) return run_only(p, a.only, total_threads);
   if (a.dry_run) {
     for (std::size_t i = 0; i < p.runs.size(); ++i)
-      say(fmt::format("{}: {} ({})", p.runs[i].name, sweep::state_text(p.states[i]),
-                      p.runs[i].scene_file.string()));
+      say(fmt::format(
+          "{}: {} ({})", p.runs[i].name, sweep::state_text(p.states[i]),
+          p.runs[i].scene_file.empty() ? "the built-in scene" : p.runs[i].scene_file.string()));
     return 0;
   }
   std::error_code ec;
@@ -472,9 +483,31 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
-      "Run a sweep file's scenes over its seeds (default: the six of configs/paper/) into "
-      "DIR/<scene>-s<seed>/, skipping finished runs and restarting unfinished ones, then the "
-      "paper's figures of all runs into DIR/figures/");
+      "Run a sweep file's scenes over its grid points and seeds into DIR/<name>/, skipping "
+      "finished runs and restarting unfinished ones, then the paper's figures of all runs into "
+      "DIR/figures/ (one curve per point, its seeds averaged)");
+  cmd->footer(R"(The sweep file (TOML; every key optional; paths relative to the file):
+  scenes = ["../paper/PI50kPa.toml", ...]  scene files (default: with [grid] or [[points]] the
+                                 built-in scene, without them the six of configs/paper/)
+  cell = 0.025                   m: cell.width and cell.length (or width = ..., length = ...)
+  end_time = 0.0025              s: run.end_time
+  output_interval = 1.25e-4      s: run.output_interval
+  seeds = 3                      seeds 1, 2, 3 (or a list: seeds = [1, 7]): run.seed
+  set = ["render.movie=false"]   any scene key, as with `aerofrac run --set`
+  [grid]                         any scene keys over lists; every combination is a point
+  "gas.viscosity" = [0.018, 0.036]        (or [grid.gas] viscosity = [...])
+  "gas.injection_pressure" = [1e5, 2e5]
+  [[points]]                     explicit points, one table each, run after the grid's
+  "gas.viscosity" = 1.8e-5
+  [figures]                      montage_times = [5e-4, 1e-3], fit_t_min, fit_t_max,
+                                 fit_y_max, fit_stall: the options of `aerofrac figures`
+The runs are scenes x points x seeds, each into DIR/<name>: <scene>-s<seed> without varied keys,
+else <scene>-<key>=<value>,...-s<seed> (the key after its section, the whole key where two
+varied keys share that name; the built-in scene adds no <scene>; keys in name order), e.g.
+injection_pressure=100000,viscosity=0.018-s1. A key may be set in one place only; run.seed is
+`seeds`. Errors name FILE:LINE and the key. Example: configs/sweeps/grid-example.toml.
+sweep.csv (--summary): per run its name, scene, seed, a column per varied key, P_I, cell, end
+time, steps, stop time and reason, final Y_t, wall time and state hash.)");
   cmd->add_option("sweep", args->file, "Sweep file (TOML; see configs/sweeps/)")->required();
   cmd->add_option("--out", args->out, "Sweep folder (default runs/<sweep file name>)");
   cmd->add_option("--jobs", args->jobs, "Runs at a time")

@@ -15,8 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Figs. 2 and 3 from the frames the runs wrote (the renderer's montage). One row per P_I: the
-// first seed of each, since a montage of every seed would bury the pressure trend. Columns:
+// Figs. 2 and 3 from the frames the runs wrote (the renderer's montage). One row per group (a P_I
+// or a point of the varied keys): the first seed of each, since a montage of every seed would
+// bury the trend. Columns:
 // the given times, else five frames on the output grid evenly spread up to the end of the
 // shortest run (the montage's own default); each panel is labelled, and the note lists, the
 // time of the frame shown. A time with no frame within half an output interval leaves the
@@ -26,7 +27,7 @@ std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::Ru
                                                   const std::vector<double>& times,
                                                   const fs::path& out_dir, std::ostream& log) {
   std::vector<fs::path> dirs;
-  for (const analysis::PressureGroup& g : analysis::group_by_pressure(runs))
+  for (const analysis::RunGroup& g : analysis::group_runs(runs))
     dirs.push_back(g.runs.front()->dir);
   std::vector<analysis::FigureRecord> out;
   for (auto [id, kind, png] : {std::tuple{"fig2", "density", "fig2_density.png"},
@@ -48,7 +49,9 @@ std::vector<analysis::FigureRecord> make_montages(const std::vector<analysis::Ru
     for (double t : shown) when += (when.empty() ? "" : ", ") + fmt::format("{:g}", t * 1e3);
     if (r.drawn) {
       r.note = std::string(kind) +
-               " montage: one row per P_I (first seed), columns at t = " + when + " ms";
+               " montage: one row per group of runs (a P_I or a point; its first seed), columns at "
+               "t = " +
+               when + " ms";
     } else {
       r.png.clear();
       r.note = std::string(kind) + " montage not made: " + error;

@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* const kSweepKeys =
-    "scenes, cell, width, length, end_time, output_interval, seeds, set, [figures]";
+    "scenes, cell, width, length, end_time, output_interval, seeds, set, [grid], [[points]], "
+    "[figures]";
 
 [[noreturn]] void bad(const std::string& at, const std::string& key, const std::string& what) {
   throw SweepError(at + ": key '" + key + "': " + what);
@@ -72,6 +73,9 @@ class Parser {
   void seeds(const toml::node& node);
   void set(const toml::node& node);
   void figures(const toml::node& node);
+  void grid(const toml::node& node);
+  void points(const toml::node& node);
+  std::string assignment(const std::string& key, const toml::node& n, const std::string& where);
   void finish(const toml::table& root);
 
   fs::path file_;
@@ -79,7 +83,22 @@ class Parser {
   std::string cell_at_;              // the line of `cell`, empty when not given
   std::set<std::string> dedicated_;  // scene keys set by the dedicated sweep keys
   std::vector<std::pair<std::string, std::string>> sets_;  // key=value, file:line
+  std::vector<Point> grid_points_, explicit_points_;
 };
+
+// The scene keys of a [grid] or [[points]] table, flattened: "gas.viscosity" = ... and
+// [grid.gas] viscosity = ... both give gas.viscosity.
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, node] : t) {
+    const std::string name =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table())
+      flatten(*sub, name, out);
+    else
+      out.emplace_back(name, &node);
+  }
+}
 
 SweepDef Parser::run() {
   // The scene files' rules: a readable regular file (a folder, a device, a FIFO are refused
@@ -123,6 +142,10 @@ void Parser::key(const std::string& key, const toml::node& node) {
     set(node);
   } else if (key == "figures") {
     figures(node);
+  } else if (key == "grid") {
+    grid(node);
+  } else if (key == "points") {
+    points(node);
   } else {
     throw SweepError(at(node) + ": unknown key '" + key + "' (sweep keys: " + kSweepKeys + ")");
   }
@@ -216,6 +239,62 @@ void Parser::figures(const toml::node& node) {
     bad(at(node), "figures", "the fit window: " + *e);
 }
 
+// key=value for --set from one TOML value of [grid] or [[points]]: a number, a boolean or a
+// string (the scene parser checks it against the key).
+std::string Parser::assignment(const std::string& key, const toml::node& n,
+                               const std::string& where) {
+  if (n.is_integer() || n.is_floating_point()) return key + "=" + number_text(number(where, n));
+  if (auto b = n.as_boolean()) return key + "=" + (b->get() ? "true" : "false");
+  if (auto t = n.as_string()) return key + "=" + t->get();
+  bad(at(n), where, "wrong type, expected a number, a boolean or a string");
+}
+
+void Parser::grid(const toml::node& node) {
+  const auto* t = node.as_table();
+  if (!t || t->empty())
+    bad(at(node), "grid",
+        "expected a table of scene keys over lists, e.g. [grid] \"gas.viscosity\" = [1.8e-5, "
+        "1.8e-2]");
+  std::vector<std::pair<std::string, const toml::node*>> keys;
+  flatten(*t, "", keys);
+  // The product, the first key slowest: points are listed as nested loops read.
+  grid_points_ = {Point{}};
+  for (const auto& [key, n] : keys) {
+    const std::string where = "grid." + key;
+    const auto* arr = n->as_array();
+    if (!arr || arr->empty())
+      bad(at(*n), where, "expected a non-empty list of values, e.g. [1e5, 2e5]");
+    def_.varied.push_back(key);
+    std::vector<Point> next;
+    for (const Point& p : grid_points_)
+      for (const auto& v : *arr) {
+        Point q = p;
+        q.values.push_back({assignment(key, v, where), at(v), where});
+        next.push_back(std::move(q));
+      }
+    grid_points_ = std::move(next);
+  }
+}
+
+void Parser::points(const toml::node& node) {
+  const auto* arr = node.as_array();
+  if (!arr || arr->empty() || !arr->is_array_of_tables())
+    bad(at(node), "points",
+        "expected tables [[points]], each with scene keys, e.g. \"gas.viscosity\" = 1.8e-5");
+  for (const auto& e : *arr) {
+    std::vector<std::pair<std::string, const toml::node*>> keys;
+    flatten(*e.as_table(), "", keys);
+    if (keys.empty()) bad(at(e), "points", "a point without keys");
+    Point p;
+    for (const auto& [key, n] : keys) {
+      if (n->is_array() || n->is_table())
+        bad(at(*n), "points." + key, "expected one value (lists go in [grid])");
+      p.values.push_back({assignment(key, *n, "points." + key), at(*n), "points." + key});
+    }
+    explicit_points_.push_back(std::move(p));
+  }
+}
+
 void Parser::finish(const toml::table& root) {
   if (!cell_at_.empty() && (root.contains("width") || root.contains("length")))
     bad(cell_at_, "cell", "give either cell (a square cell) or width and length, not both");
@@ -229,6 +308,37 @@ void Parser::finish(const toml::table& root) {
               "end_time, output_interval, seeds)");
     def_.overrides.push_back({assignment, line, "set"});
   }
+  // The keys of the points: every point of the grid has them all; an explicit point gives its
+  // own, which join the varied keys. None may be set elsewhere in the file, or be run.seed.
+  for (const Point& p : explicit_points_)
+    for (const Override& v : p.values) {
+      const std::string k = v.assignment.substr(0, v.assignment.find('='));
+      if (std::find(def_.varied.begin(), def_.varied.end(), k) == def_.varied.end())
+        def_.varied.push_back(k);
+    }
+  std::set<std::string> set_keys(dedicated_);
+  for (const auto& [assignment, line] : sets_)
+    set_keys.insert(assignment.substr(0, assignment.find('=')));
+  def_.points = std::move(grid_points_);
+  def_.points.insert(def_.points.end(), explicit_points_.begin(), explicit_points_.end());
+  std::set<std::string> seen;
+  for (const Point& p : def_.points)
+    for (const Override& v : p.values) {
+      const std::string k = v.assignment.substr(0, v.assignment.find('='));
+      if (k == "run.seed")
+        bad(v.at, v.sweep_key, "the seeds are the sweep key seeds (seeds = [1, 2]), not a point's");
+      if (set_keys.count(k))
+        bad(v.at, v.sweep_key,
+            "'" + k +
+                "' is also set by another sweep key (set, cell, width, length, end_time, "
+                "output_interval): give it in one place");
+      if (!seen.insert(v.at + " " + v.assignment).second) continue;
+      try {  // each value on its own against the built-in scene, at its line
+        (void)load_scene(std::nullopt, {v.assignment});
+      } catch (const SceneError& e) {
+        bad(v.at, v.sweep_key, e.what());
+      }
+    }
   // Each override on its own against the built-in scene: a bad value is reported at its line.
   for (const Override& o : def_.overrides) {
     try {
@@ -238,7 +348,9 @@ void Parser::finish(const toml::table& root) {
     }
   }
   const std::string file_at = file_.string() + ":1";
-  if (def_.scenes.empty())
+  if (def_.scenes.empty() && !def_.points.empty())
+    def_.scenes.push_back({fs::path(), file_at});  // the built-in default scene
+  else if (def_.scenes.empty())
     for (const fs::path& p : default_scenes(file_, file_at)) def_.scenes.push_back({p, file_at});
 }
 

@@ -8,9 +8,19 @@
 //   output_interval = 1.25e-4   # s, run.output_interval
 //   seeds = 3                   # seeds 1, 2, 3 (or a list: seeds = [1, 7]); run.seed
 //   set = ["render.movie=false"]  # any scene key, as with `aerofrac run --set`
+//   [grid]                      # any scene keys over lists: every combination is a point
+//   "gas.viscosity" = [1.8e-5, 1.8e-2]      # (or [grid.gas] viscosity = [...])
+//   "gas.injection_pressure" = [1e5, 2e5]
+//   [[points]]                  # explicit points, each a table of scene keys, after the grid's
+//   "gas.viscosity" = 1.8e-5
+//   "gas.injection_pressure" = 3e5
 //   [figures]                   # the options of `aerofrac figures`
 //   montage_times = [5e-4, 1e-3]   fit_t_min = 0.0   fit_t_max = 0.01   fit_y_max = 0.8
 //   fit_stall = 0.9
+// The runs are scenes x points x seeds. Without `scenes`, a sweep with [grid] or [[points]] runs
+// the built-in default scene, one without them the six paper scenes. Keys within a table are
+// read in name order (TOML tables are not ordered): the grid's first key by name varies slowest.
+// `aerofrac sweep --help` and the README's "Parameter sweeps" say the same for users.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -43,15 +53,25 @@ struct FigureKeys {
   analysis::EarlyWindow window() const;
 };
 
+// One point of the grid or of [[points]]: a value for each varied key (an override each).
+struct Point {
+  std::vector<Override> values;
+};
+
 struct SweepDef {
   std::filesystem::path file;
   struct SceneRef {
-    std::filesystem::path path;
-    std::string at;  // file:line of its entry (line 1 for the default scenes)
+    std::filesystem::path path;  // empty: the built-in default scene
+    std::string at;              // file:line of its entry (line 1 for the default scenes)
   };
   std::vector<SceneRef> scenes;
   std::vector<Override> overrides;   // cell, width, length, end_time, output_interval, set
   std::vector<std::uint64_t> seeds;  // empty: each scene's own run.seed
+  // The scene keys [grid] and [[points]] vary (the grid's by name, then those only explicit
+  // points give) and their points: the grid's (its first key slowest), then the explicit ones.
+  // Empty: one point, no key varied.
+  std::vector<std::string> varied;
+  std::vector<Point> points;
   FigureKeys figures;
 };
 

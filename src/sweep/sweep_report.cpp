@@ -31,6 +31,28 @@ std::string num(double v) {
   return std::isfinite(v) ? fmt::format("{}", v) : "null";
 }
 
+// The varied keys of the runs' points, in the order they first appear.
+std::vector<std::string> varied_keys(const std::vector<PlannedRun>& runs) {
+  std::vector<std::string> keys;
+  for (const PlannedRun& r : runs)
+    for (const auto& [k, v] : r.point)
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  return keys;
+}
+
+// A run's value of a varied key, as the sweep file gave it; empty when its point has none.
+std::string point_value(const PlannedRun& r, const std::string& key) {
+  for (const auto& [k, v] : r.point)
+    if (k == key) return v;
+  return "";
+}
+
+std::string scene_file_json(const PlannedRun& r) {
+  return r.scene_file.empty()
+             ? std::string("null")
+             : json_string(std::filesystem::absolute(r.scene_file).lexically_normal().string());
+}
+
 }  // namespace
 
 double estimated_dt(const SceneDef& s) {
@@ -66,14 +88,19 @@ std::string plan_json(const SweepDef& def, const std::filesystem::path& out,
   std::string names;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PlannedRun& r = runs[i];
+    // A sweep without varied keys keeps the plan it had before [grid] and [[points]].
+    std::string point;
+    for (const auto& [k, v] : r.point)
+      point += (point.empty() ? "" : ", ") + json_string(k) + ": " + json_string(v);
     j += fmt::format(
         "{}\n    {{\"name\": {}, \"dir\": {}, \"scene_file\": {}, \"seed\": {}, "
-        "\"injection_pressure\": {}, \"state\": {}, \"threads\": {}, \"grains\": {:.0f}, "
+        "\"injection_pressure\": {}, {}\"state\": {}, \"threads\": {}, \"grains\": {:.0f}, "
         "\"steps\": {:.0f}, \"mem_mb\": {:.0f}, \"minutes\": {:.1f}}}",
         i ? "," : "", json_string(r.name), json_string((abs_out / r.dir.filename()).string()),
-        json_string(std::filesystem::absolute(r.scene_file).lexically_normal().string()),
-        r.scene.run.seed, num(r.scene.gas.injection_pressure), json_string(state_text(states[i])),
-        res[i].threads, res[i].grains, res[i].steps, res[i].mem_mb, res[i].minutes);
+        scene_file_json(r), r.scene.run.seed, num(r.scene.gas.injection_pressure),
+        r.point.empty() ? std::string() : "\"point\": {" + point + "}, ",
+        json_string(state_text(states[i])), res[i].threads, res[i].grains, res[i].steps,
+        res[i].mem_mb, res[i].minutes);
     names += (i ? ", " : "") + json_string(r.name);
   }
   j += "\n  ],\n  \"groups\": [\n    {\"name\": \"all\", \"dir\": " +
@@ -83,13 +110,18 @@ std::string plan_json(const SweepDef& def, const std::filesystem::path& out,
 
 std::string sweep_csv(const std::vector<PlannedRun>& runs,
                       const std::vector<std::optional<analysis::RunSummary>>& summaries) {
-  std::string c =
-      "run,scene,seed,injection_pressure_pa,cell_width_m,cell_length_m,end_time_s,steps,"
-      "sim_time_s,stop_reason,final_tip_y_m,wall_s,state_hash\n";
+  const std::vector<std::string> varied = varied_keys(runs);
+  std::string c = "run,scene,seed,";
+  for (const std::string& k : varied) c += csv_cell(k) + ",";
+  c += "injection_pressure_pa,cell_width_m,cell_length_m,end_time_s,steps,"
+       "sim_time_s,stop_reason,final_tip_y_m,wall_s,state_hash\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PlannedRun& r = runs[i];
-    c += fmt::format("{},{},{},{},{},{},{}", csv_cell(r.name), csv_cell(r.scene_file.string()),
-                     r.scene.run.seed, r.scene.gas.injection_pressure, r.scene.cell.width,
+    c += fmt::format("{},{},{},", csv_cell(r.name),
+                     csv_cell(r.scene_file.empty() ? "(built-in)" : r.scene_file.string()),
+                     r.scene.run.seed);
+    for (const std::string& k : varied) c += csv_cell(point_value(r, k)) + ",";
+    c += fmt::format("{},{},{},{}", r.scene.gas.injection_pressure, r.scene.cell.width,
                      r.scene.cell.length, r.scene.run.end_time);
     const auto& s = summaries[i];
     auto number = [&](const char* key) {

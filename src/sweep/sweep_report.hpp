@@ -33,16 +33,19 @@ double estimated_dt(const SceneDef& s);
 // bench/RESULTS.md) over Amdahl's speed-up with the measured serial fraction 0.39.
 RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes);
 
-// The plan as JSON: {"sweep", "out", "runs": [{name, dir, scene_file, seed, injection_pressure,
-// state, threads, grains, steps, mem_mb, minutes}], "groups": [{name, dir, runs}]}. One figure
-// group today: "all", every run, figures into OUT/figures (what `aerofrac sweep` makes).
+// The plan as JSON: {"sweep", "out", "runs": [{name, dir, scene_file (null: the built-in
+// scene), seed, injection_pressure, point (with varied keys: {key: value}), state, threads,
+// grains, steps, mem_mb, minutes}], "groups": [{name, dir, runs}]}. One figure group today:
+// "all", every run, figures into OUT/figures (what `aerofrac sweep` makes; the figures draw one
+// curve per point).
 std::string plan_json(const SweepDef& def, const std::filesystem::path& out,
                       const std::vector<PlannedRun>& runs, const std::vector<RunState>& states,
                       const std::vector<RunResources>& res);
 
-// sweep.csv: a header, then per run its name, scene file, seed, injection pressure, cell size,
-// end time, then from its summary.json (empty columns for a run without one) the steps, the
-// simulated time reached, why it stopped, Y_t at the end, the wall time and the state hash.
+// sweep.csv: a header, then per run its name, scene file ("(built-in)" for the built-in scene),
+// seed, each varied key's value (a column per key, named by the key), injection pressure, cell
+// size, end time, then from its summary.json (empty columns for a run without one) the steps,
+// the simulated time reached, why it stopped, Y_t at the end, the wall time and the state hash.
 std::string sweep_csv(const std::vector<PlannedRun>& runs,
                       const std::vector<std::optional<analysis::RunSummary>>& summaries);
 

@@ -158,7 +158,7 @@ TEST(SeedStats, MeanAndSpreadOverSeeds) {
   std::string error;
   auto runs = load_runs(dirs, &error);
   ASSERT_TRUE(runs) << error;
-  auto groups = group_by_pressure(*runs);
+  auto groups = group_runs(*runs);
   ASSERT_EQ(groups.size(), 2u);
   ASSERT_EQ(groups[0].runs.size(), 3u);
   SeedStats s = seed_stats(groups[0], Metric::tip_y);
@@ -174,6 +174,56 @@ TEST(SeedStats, MeanAndSpreadOverSeeds) {
   EXPECT_DOUBLE_EQ(k.t.front(), 7.5e-4);
 }
 
+// A viscosity sweep at one P_I (issue K): its points are separate curves, not seeds of one; a
+// seed run longer (run.end_time) stays with its point.
+TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
+  TempDir tmp("varied");
+  std::vector<fs::path> dirs;
+  for (const char* mu : {"0.018", "0.036"})
+    for (int seed : {1, 2}) {
+      const fs::path d = make_run(tmp.path() / (std::string("mu") + mu), 1e5, seed);
+      std::string scene = read_text(d / "scene.toml");
+      scene.replace(scene.find("ramp_time"), 0, std::string("viscosity = ") + mu + "\n");
+      if (seed == 2) scene.replace(scene.find("end_time = 0.01"), 15, "end_time = 0.02");
+      write_text(d / "scene.toml", scene);
+      dirs.push_back(d);
+    }
+  std::string error;
+  auto runs = load_runs(dirs, &error);
+  ASSERT_TRUE(runs) << error;
+  const auto groups = group_runs(*runs);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].label, "viscosity = 0.018");  // P_I does not vary: not in the label
+  EXPECT_EQ(groups[1].label, "viscosity = 0.036");
+  ASSERT_EQ(groups[1].runs.size(), 2u);
+  EXPECT_EQ(groups[1].runs[0]->seed, 1u);
+  EXPECT_EQ(groups[1].runs[1]->seed, 2u);
+  EXPECT_EQ(groups[1].point,
+            (std::vector<std::pair<std::string, std::string>>{{"gas.viscosity", "0.036"}}));
+  FiguresOptions opt;
+  opt.out_dir = tmp.path() / "figs";
+  opt.gnuplot = "";
+  std::ostringstream log;
+  write_figures(*runs, opt, log);
+  const std::string json = read_text(opt.out_dir / "figures.json");
+  EXPECT_NE(json.find("{\"label\": \"viscosity = 0.036\", \"point\": {\"gas.viscosity\": "
+                      "\"0.036\"}, \"injection_pressure_Pa\": 100000, \"seeds\": [1, 2]"),
+            std::string::npos)
+      << json;
+  const std::string csv = read_text(opt.out_dir / "fig4_tip.csv");
+  EXPECT_NE(csv.find("\n1,100000,"), std::string::npos);  // a second curve
+  EXPECT_EQ(csv.find("\n2,"), std::string::npos);         // and no third
+  // P_I alone varies: one group per P_I, labelled by it, as before grids.
+  const std::vector<fs::path> by_p = {make_run(tmp.path() / "p", 1e5, 1),
+                                      make_run(tmp.path() / "p", 2e5, 1)};
+  auto pr = load_runs(by_p, &error);
+  ASSERT_TRUE(pr) << error;
+  const auto pg = group_runs(*pr);
+  ASSERT_EQ(pg.size(), 2u);
+  EXPECT_EQ(pg[1].label, "P_I = 200 kPa");
+  EXPECT_TRUE(pg[1].point.empty());
+}
+
 TEST(SeedStats, SeedsWhoseOutputTimesDifferByAStepStillAlign) {
   TempDir tmp("jitter");
   std::vector<fs::path> dirs = {make_run(tmp.path(), 1e5, 0, 0.03, 41, 0.0),
@@ -182,7 +232,7 @@ TEST(SeedStats, SeedsWhoseOutputTimesDifferByAStepStillAlign) {
   std::string error;
   auto runs = load_runs(dirs, &error);
   ASSERT_TRUE(runs) << error;
-  auto groups = group_by_pressure(*runs);
+  auto groups = group_runs(*runs);
   SeedStats s = seed_stats(groups[0], Metric::tip_y);
   EXPECT_EQ(s.t.size(), 41u);  // the last time too, though one seed ends 6e-8 s earlier
   EXPECT_NEAR(s.mean.back(), 2.0 * 9.5e-3, 1e-6);  // one seed clamped to its last output

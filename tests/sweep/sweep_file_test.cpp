@@ -157,5 +157,91 @@ TEST(SweepPlan, RefusesSharedFoldersReservedNamesAndFailedChecks) {
                    " with the sweep's overrides: too many outputs");
 }
 
+TEST(SweepFile, GridAndPointsErrorsNameFileLineAndKey) {
+  TempDir tmp("griderrors");
+  const std::string f = (tmp.path() / "s.toml").string();
+  struct Case {
+    const char* text;
+    std::string want;
+  } cases[] = {
+      {"[grid]\n\"gas.viscoity\" = [1, 2]\n",
+       f + ":2: key 'grid.gas.viscoity': --set gas.viscoity=1: unknown key 'gas.viscoity'"},
+      {"[grid]\n\"gas.viscosity\" = [0.01, -1]\n",
+       f + ":2: key 'grid.gas.viscosity': --set gas.viscosity=-1: key 'gas.viscosity': value -1 "
+           "out of range"},
+      {"[grid]\n\"gas.viscosity\" = 0.01\n",
+       f + ":2: key 'grid.gas.viscosity': expected a non-empty list of values"},
+      {"[grid]\n[grid.gas]\nviscosity = []\n",
+       f + ":3: key 'grid.gas.viscosity': expected a non-empty list of values"},
+      {"[grid]\n\"run.seed\" = [1, 2]\n",
+       f + ":2: key 'grid.run.seed': the seeds are the sweep key seeds"},
+      {"set = [\"gas.viscosity=0.02\"]\n[grid]\n\"gas.viscosity\" = [0.01]\n",
+       f + ":3: key 'grid.gas.viscosity': 'gas.viscosity' is also set by another sweep key"},
+      {"cell = 0.003\n[[points]]\n\"cell.width\" = 0.004\n",
+       f + ":3: key 'points.cell.width': 'cell.width' is also set by another sweep key"},
+      {"[[points]]\n\"gas.solver\" = \"fast\"\n",
+       f + ":2: key 'points.gas.solver': --set gas.solver=fast: key 'gas.solver': value \"fast\" "
+           "not allowed"},
+      {"[[points]]\n\"gas.viscosity\" = [1, 2]\n",
+       f + ":2: key 'points.gas.viscosity': expected one value (lists go in [grid])"},
+      {"points = 3\n", f + ":1: key 'points': expected tables [[points]]"},
+      {"grid = 3\n", f + ":1: key 'grid': expected a table of scene keys over lists"},
+      {"[grid]\n\"gas.viscosity\" = [[1]]\n",
+       f + ":2: key 'grid.gas.viscosity': wrong type, expected a number, a boolean or a string"},
+  };
+  for (const Case& c : cases) {
+    const std::string got = error_of(tmp, c.text);
+    EXPECT_EQ(got.rfind(c.want, 0), 0u) << c.text << "\n got: " << got;
+  }
+}
+
+TEST(SweepPlan, GridTimesPointsTimesSeedsNamedAfterTheirValues) {
+  TempDir tmp("grid");
+  const fs::path f = tmp.path() / "s.toml";
+  write_text(f,
+             "cell = 0.003\nseeds = 2\n[grid]\n\"gas.viscosity\" = [0.018, 0.036]\n"
+             "[grid.gas]\ninjection_pressure = [1e5, 2e5]\n[[points]]\n\"gas.viscosity\" = "
+             "1.8e-5\n\"gas.solver\" = \"implicit\"\n\"grains.mode\" = \"frozen\"\n"
+             "\"gas.mode\" = \"linear\"\n");
+  const SweepDef d = parse_sweep(f);
+  ASSERT_EQ(d.scenes.size(), 1u);
+  EXPECT_TRUE(d.scenes[0].path.empty());  // no scenes with a grid: the built-in scene
+  EXPECT_EQ(d.varied, (std::vector<std::string>{"gas.injection_pressure", "gas.viscosity",
+                                                "gas.mode", "gas.solver", "grains.mode"}));
+  const auto runs = plan_runs(d, tmp.path() / "out", "");
+  ASSERT_EQ(runs.size(), 10u);  // (2 x 2 + 1) points x 2 seeds
+  const char* names[] = {"injection_pressure=100000,viscosity=0.018-s1",
+                         "injection_pressure=100000,viscosity=0.018-s2",
+                         "injection_pressure=100000,viscosity=0.036-s1",
+                         "injection_pressure=100000,viscosity=0.036-s2",
+                         "injection_pressure=200000,viscosity=0.018-s1",
+                         "injection_pressure=200000,viscosity=0.018-s2",
+                         "injection_pressure=200000,viscosity=0.036-s1",
+                         "injection_pressure=200000,viscosity=0.036-s2",
+                         // two keys named mode: their whole names
+                         "gas.mode=linear,solver=implicit,viscosity=1.8e-05,grains.mode=frozen-s1",
+                         "gas.mode=linear,solver=implicit,viscosity=1.8e-05,grains.mode=frozen-s2"};
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].name, names[i]);
+  EXPECT_EQ(runs[5].scene.gas.injection_pressure, 2e5);
+  EXPECT_EQ(runs[5].scene.gas.viscosity, 0.018);
+  EXPECT_EQ(runs[5].scene.run.seed, 2u);
+  EXPECT_EQ(runs[5].scene.cell.width, 0.003);
+  EXPECT_EQ(runs[8].scene.gas.solver, "implicit");
+  EXPECT_EQ(runs[8].scene.gas.injection_pressure, 2e5);  // the built-in scene's own
+  EXPECT_EQ(runs[4].point, (std::vector<std::pair<std::string, std::string>>{
+                               {"gas.injection_pressure", "200000"}, {"gas.viscosity", "0.018"}}));
+  // The same point twice shares a folder: refused at the point's line.
+  write_text(f, "[[points]]\n\"gas.p0\" = 1e5\n[[points]]\n\"gas.p0\" = 100000.0\n");
+  try {
+    (void)plan_runs(parse_sweep(f), tmp.path() / "out", "");
+    ADD_FAILURE();
+  } catch (const SweepError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  f.string() + ":4: key 'points': two runs would share the folder p0=100000-s1", 0),
+              0u)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace af::sweep
