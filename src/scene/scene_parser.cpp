@@ -127,6 +127,12 @@ void apply_table(SceneDef& def, const toml::table& root, const std::string& file
                          "' (see `aerofrac keys` for every key)");
       }
       assign(*k, value, where(file, value.source()));
+      // A start file named in a scene file is found beside it, as a sweep file's scenes are.
+      if (full == "grains.from" && !def.grains.from.empty() &&
+          std::filesystem::path(def.grains.from).is_relative())
+        def.grains.from = (std::filesystem::path(file).parent_path() / def.grains.from)
+                              .lexically_normal()
+                              .string();
       origins[full] = where(file, value.source());
     }
   }

@@ -245,7 +245,13 @@ std::string Parser::assignment(const std::string& key, const toml::node& n,
                                const std::string& where) {
   if (n.is_integer() || n.is_floating_point()) return key + "=" + number_text(number(where, n));
   if (auto b = n.as_boolean()) return key + "=" + (b->get() ? "true" : "false");
-  if (auto t = n.as_string()) return key + "=" + t->get();
+  if (auto t = n.as_string()) {
+    // A start file (grains.from) is found beside the sweep file, as its scenes are.
+    fs::path p(t->get());
+    if (key == "grains.from" && !t->get().empty() && p.is_relative())
+      return key + "=" + (file_.parent_path() / p).lexically_normal().string();
+    return key + "=" + t->get();
+  }
   bad(at(n), where, "wrong type, expected a number, a boolean or a string");
 }
 
@@ -306,7 +312,15 @@ void Parser::finish(const toml::table& root) {
           "'" + scene_key +
               "' is already set by another sweep key (cell, width, length, "
               "end_time, output_interval, seeds)");
-    def_.overrides.push_back({assignment, line, "set"});
+    // A start file (grains.from) is found beside the sweep file, as its scenes are.
+    const std::string value =
+        assignment.substr(eq == std::string::npos ? assignment.size() : eq + 1);
+    if (scene_key == "grains.from" && !value.empty() && fs::path(value).is_relative())
+      def_.overrides.push_back(
+          {scene_key + "=" + (file_.parent_path() / value).lexically_normal().string(), line,
+           "set"});
+    else
+      def_.overrides.push_back({assignment, line, "set"});
   }
   // The keys of the points: every point of the grid has them all; an explicit point gives its
   // own, which join the varied keys. None may be set elsewhere in the file, or be run.seed.

@@ -197,6 +197,10 @@ TEST(StartGrains, SceneKeysCheckTheirValues) {
   EXPECT_THROW((void)load_scene(std::nullopt, {"grains.from_kind=csv"}), SceneError);
   EXPECT_THROW((void)load_scene(std::nullopt, {"grains.from=a\"b"}), SceneError);
   // A generated packing writes no start-file key: the scenes of older runs read the same.
+  // In a scene file, a relative start file is beside the scene; with --set, in the working folder.
+  EXPECT_EQ(load_scene_text("[grains]\nfrom = \"p.csv\"\n", "/data/scenes/a.toml").grains.from,
+            "/data/scenes/p.csv");
+  EXPECT_EQ(load_scene(std::nullopt, {"grains.from=p.csv"}).grains.from, "p.csv");
   const std::string text = resolved_scene_toml(load_scene(std::nullopt, {}));
   EXPECT_EQ(text.find("\nfrom"), std::string::npos);
   EXPECT_NE(resolved_scene_toml(load_scene(std::nullopt, {"grains.from=p.csv"}))

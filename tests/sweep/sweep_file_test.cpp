@@ -243,5 +243,19 @@ TEST(SweepPlan, GridTimesPointsTimesSeedsNamedAfterTheirValues) {
   }
 }
 
+TEST(SweepPlan, StartFilesAreFoundBesideTheSweepFile) {
+  TempDir tmp("from");
+  const fs::path f = tmp.path() / "s.toml";
+  write_text(f, "set = [\"grains.from=c.csv\"]\n");
+  EXPECT_EQ(parse_sweep(f).overrides[0].assignment,
+            "grains.from=" + (tmp.path() / "c.csv").string());
+  write_text(f, "[grid]\n\"grains.from\" = [\"p/a.csv\", \"b.csv\"]\n");
+  const auto runs = plan_runs(parse_sweep(f), tmp.path() / "out", "");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].scene.grains.from, (tmp.path() / "p" / "a.csv").string());
+  EXPECT_EQ(runs[0].name, "from=a-s1");  // a path by its file name's stem
+  EXPECT_EQ(runs[1].name, "from=b-s1");
+}
+
 }  // namespace
 }  // namespace af::sweep
