@@ -160,6 +160,18 @@ void RunSession::print_intro() const {
       info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx);
   for (const std::string& w : scene_warnings(scene_))
     std::fprintf(stderr, "aerofrac: warning: %s\n", w.c_str());
+  if (claim_.start && !opt_.resume) {
+    // The kernel width and the skin follow grains.diameter, not the file's grains.
+    double d = 0.0;
+    for (double r : claim_.start->grains.radius) d += 2.0 * r;
+    d /= static_cast<double>(claim_.start->grains.size());
+    if (std::abs(d / scene_.grains.diameter - 1.0) > 0.1)
+      std::fprintf(stderr,
+                   "aerofrac: warning: the grains of %s have a mean diameter of %.4g m, "
+                   "grains.diameter is %.4g m: the kernel width (3 d by default) and the skin "
+                   "follow grains.diameter; give the file's\n",
+                   scene_.grains.from.c_str(), d, scene_.grains.diameter);
+  }
   if (opt_.resume)
     std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
                 opt_.out_dir.c_str(), sim_.time(), sim_.steps(), end_.step(), ls_.output_index);

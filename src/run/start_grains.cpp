@@ -59,8 +59,7 @@ GrainTable read_table(const fs::path& file, const std::string& kind, const std::
       const GrainFrame f = read_grain_dump(file);
       return table_of(f.id, f.x, f.y, f.radius, f.vx, f.vy);
     }
-    CheckpointHeader head = parse_checkpoint(bytes, name);
-    (void)head;
+    (void)parse_checkpoint(bytes, name);  // magic, version, checksums
     Simulation::State st;
     LoopState loop;
     decode_run_state(std::string_view(bytes).substr(kCheckpointHeaderSize), name, st, loop);

@@ -88,6 +88,12 @@ refused missing.csv "aerofrac: $tmp/missing.csv: cannot open the grain file: No 
 refused ex/grains.csv "with --set grains.from=x.csv: give one" --set grains.from=x.csv
 refused ex/grains.csv "key 'grains.initial_speed': must be 0 with grains.from" \
   --set grains.initial_speed=0.1
+# Grains twice grains.diameter run, with a warning that the kernel follows the key.
+printf 'x,y,radius\n0.001,0.001,1.4e-4\n0.002,0.002,1.4e-4\n' > big.csv
+"$bin" run "${tiny[@]}" --set run.end_time=1e-5 --from big.csv --out big > big.log 2>&1 ||
+  no "--from big.csv: $(tail -2 big.log)"
+grep -qF "warning: the grains of $tmp/big.csv have a mean diameter of 0.00028 m, grains.diameter is 0.00014 m" big.log ||
+  no "no diameter warning: $(cat big.log)"
 "$bin" run --resume part --from ex/grains.csv > bad.log 2>&1
 [[ $? -eq 2 ]] && grep -qF "a resume continues from its checkpoint" bad.log ||
   no "--resume with --from: $(cat bad.log)"

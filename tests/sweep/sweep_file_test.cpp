@@ -246,7 +246,8 @@ TEST(SweepPlan, GridTimesPointsTimesSeedsNamedAfterTheirValues) {
 TEST(SweepPlan, StartFilesAreFoundBesideTheSweepFile) {
   TempDir tmp("from");
   const fs::path f = tmp.path() / "s.toml";
-  write_text(f, "set = [\"grains.from=c.csv\"]\n");
+  write_text(tmp.path() / "a.toml", "[gas]\ninjection_pressure = 1e5\n");
+  write_text(f, "scenes = [\"a.toml\"]\nset = [\"grains.from=c.csv\"]\n");
   EXPECT_EQ(parse_sweep(f).overrides[0].assignment,
             "grains.from=" + (tmp.path() / "c.csv").string());
   write_text(f, "[grid]\n\"grains.from\" = [\"p/a.csv\", \"b.csv\"]\n");
