@@ -26,6 +26,7 @@ constexpr MetricsColumn kMetricsColumns[] = {
     {"solver_residual", "1", "{:.3e}", &S::solver_residual},
     {"tip_y", "m", "{:.6g}", &S::tip_y},
     {"k_mean", "1/m", "{:.6g}", &S::k_mean},
+    {"k_peak", "1/m", "{:.6g}", &S::k_peak},
     {"finger_count", "1", "{:.4g}", &S::finger_count},
     {"finger_width", "m", "{:.4g}", &S::finger_width},
     {"rebuilds", "1", "{}", &S::rebuilds},
@@ -41,11 +42,40 @@ std::span<const MetricsColumn> metrics_columns() {
 const std::string& metrics_header() {
   static const std::string header = [] {
     std::string h;
-    for (const MetricsColumn& c : kMetricsColumns)
-      h += (h.empty() ? "" : ",") + std::string(c.name);
+    for (const MetricsColumn& c : kMetricsColumns) {
+      if (!h.empty()) h += ',';
+      h += c.name;
+    }
     return h + "\n";
   }();
   return header;
+}
+
+bool upgrade_metrics_table(std::string& table) {
+  const std::string& now = metrics_header();
+  if (table.rfind(now, 0) == 0) return true;
+  // Until k_peak came, after k_mean (the 16th column).
+  static const std::string before_k_peak = [] {
+    std::string h = metrics_header();
+    h.erase(h.find(",k_peak"), 7);
+    return h;
+  }();
+  if (table.rfind(before_k_peak, 0) != 0) return false;
+  std::string out = now;
+  std::size_t at = before_k_peak.size();
+  while (at < table.size()) {
+    std::size_t end = table.find('\n', at);
+    end = end == std::string::npos ? table.size() : end + 1;
+    std::string row = table.substr(at, end - at);
+    std::size_t comma = 0;
+    for (int k = 0; k < 16 && comma != std::string::npos; ++k) comma = row.find(',', comma + 1);
+    if (comma == std::string::npos) return false;
+    row.insert(comma, ",nan");
+    out += row;
+    at = end;
+  }
+  table = std::move(out);
+  return true;
 }
 
 std::string metrics_row(const MetricsSample& s) {

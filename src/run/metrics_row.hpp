@@ -18,7 +18,7 @@ struct MetricsSample {
   double p_max = 0.0, p_mean = 0.0;
   std::int64_t gas_substeps = 0, solver_iterations = 0;
   double solver_residual = 0.0;
-  double tip_y = 0.0, k_mean = 0.0, finger_count = 0.0, finger_width = 0.0;
+  double tip_y = 0.0, k_mean = 0.0, k_peak = 0.0, finger_count = 0.0, finger_width = 0.0;
   std::int64_t rebuilds = 0;
   double wall_s = 0.0;
 };
@@ -37,5 +37,11 @@ const std::string& metrics_header();
 
 // One row, "\n"-terminated, in the columns of metrics_header().
 std::string metrics_row(const MetricsSample& s);
+
+// A metrics table (header and rows, as a checkpoint keeps it) written before a column was added,
+// brought to today's columns so that the run resumes: each added column reads "nan" in the rows
+// from before it existed. Returns false, leaving the table alone, for a header that is neither
+// today's nor an earlier one.
+bool upgrade_metrics_table(std::string& table);
 
 }  // namespace af::run
