@@ -437,8 +437,28 @@ std::vector<LinePlot> line_plots() {
 }
 
 // figures.json's "beta_fit" object: the fit, its method and its window.
-std::string beta_json(const BetaFit& b, const EarlyWindow& w) {
-  std::string j = "{\n";
+// figures.json's beta_fit.by_seed: each seed's own fit over the ensemble fit's window.
+std::string seed_betas_json(const SeedBetas& s) {
+  auto list = [](const auto& v) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out += (i ? ", " : "") + json_number(static_cast<double>(v[i]));
+    return out + "]";
+  };
+  const bool any = !s.betas.empty();
+  return fmt::format(
+      "    \"by_seed\": {{\n      \"method\": {},\n      \"seeds\": {},\n      \"betas\": {},\n"
+      "      \"mean\": {},\n      \"stddev\": {},\n      \"unfitted_seeds\": {}\n    }},\n",
+      json_string("the runs of each seed (across P_I) fitted alone as above, over the window "
+                  "below; mean and sample standard deviation over the seeds: how much beta moves "
+                  "from one packing to another"),
+      list(s.seeds), list(s.betas), any ? json_number(s.mean) : "null",
+      any ? json_number(s.stddev) : "null", list(s.unfitted));
+}
+
+std::string beta_json(const BetaFit& b, const SeedBetas& sb, const EarlyWindow& w,
+                      const std::string& provenance) {
+  std::string j = "{\n  \"aerofrac\": " + provenance + ",\n";
   j += "  \"beta_fit\": {\n";
   j += fmt::format("    \"ok\": {},\n", b.ok ? "true" : "false");
   if (!b.ok) j += "    \"reason\": " + json_string(b.reason) + ",\n";
@@ -461,6 +481,7 @@ std::string beta_json(const BetaFit& b, const EarlyWindow& w) {
                    b.ok ? json_number(b.beta_stderr_mean) : "null");
   j += fmt::format("    \"pooled_beta\": {},\n", b.ok ? json_number(b.pooled_beta) : "null");
   j += fmt::format("    \"pooled_stderr\": {},\n", b.ok ? json_number(b.pooled_stderr) : "null");
+  j += seed_betas_json(sb);
   j += "    \"window\": {\n";
   j += "      \"rule\": " +
        json_string(fmt::format(
@@ -587,6 +608,13 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
     curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
   res.beta = fit_beta_early(curves, opt.window);
   if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
+  if (res.beta.ok) {
+    std::vector<std::uint64_t> seeds;
+    for (const RunData& r : runs) seeds.push_back(r.seed);
+    EarlyWindow same = opt.window;
+    same.t_min = res.beta.t_begin, same.t_max = res.beta.t_end;
+    res.seed_betas = fit_beta_by_seed(curves, seeds, same);
+  }
   for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
 
   std::string gnuplot = find_program(opt.gnuplot);
@@ -612,8 +640,8 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
             [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
 
   const BetaFit& b = res.beta;
-  const std::string j = beta_json(b, opt.window) + groups_json(groups) + runs_json(runs) +
-                        figure_list_json(all, warnings);
+  const std::string j = beta_json(b, res.seed_betas, opt.window, opt.provenance) +
+                        groups_json(groups) + runs_json(runs) + figure_list_json(all, warnings);
   if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
 
   if (b.ok)
@@ -622,6 +650,11 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
         "t in [{:g}, {:g}] ms, {} times)\n",
         b.beta, b.beta_uncertainty, b.runs, b.pressures, b.t_begin * 1e3, b.t_end * 1e3,
         b.times.size());
+  if (res.seed_betas.betas.size() > 1)
+    log << fmt::format(
+        "aerofrac figures: seed by seed, beta = {:.4f} +- {:.4f} (mean and standard deviation "
+        "over {} seeds)\n",
+        res.seed_betas.mean, res.seed_betas.stddev, res.seed_betas.betas.size());
   res.exit_code = (write_failed || plot_failed) ? 1 : 0;
   return res;
 }

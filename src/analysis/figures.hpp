@@ -57,6 +57,9 @@ struct FigureRecord {
 
 struct FiguresOptions {
   std::filesystem::path out_dir;
+  // figures.json's "aerofrac": what made the figures (a JSON object's text; the caller's
+  // provenance_json()); "null" when not given.
+  std::string provenance = "null";
   EarlyWindow window;
   // The gnuplot program: a name looked up in PATH or a path. Empty: write the CSVs and scripts
   // but do not draw.
@@ -69,6 +72,7 @@ struct FiguresResult {
   int exit_code =
       0;  // 0 ok; 1 when a file could not be written or a gnuplot asked for is missing or failed
   BetaFit beta;
+  SeedBetas seed_betas;  // beta seed by seed over beta's window (empty unless beta.ok)
   std::vector<FigureRecord> figures;
 };
 

@@ -18,6 +18,15 @@ add_custom_target(af_version_gen
           -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${af_version_cpp}
   COMMENT "aerofrac provenance")
-add_library(af_version STATIC ${af_version_cpp})
+add_library(af_version STATIC ${af_version_cpp} provenance.cpp)
 add_dependencies(af_version af_version_gen)
 target_include_directories(af_version PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The libraries whose versions provenance.cpp records (from their headers; FFTW's is the
+# linked library's own string).
+target_link_libraries(af_version PUBLIC nlohmann_json::nlohmann_json)
+foreach(lib fmt::fmt Eigen3::Eigen tomlplusplus::tomlplusplus PNG::PNG CLI11::CLI11
+            Freetype::Freetype PkgConfig::FFTW3 PkgConfig::OSMESA)
+  if(TARGET ${lib})
+    target_link_libraries(af_version PRIVATE ${lib})
+  endif()
+endforeach()

@@ -3,10 +3,17 @@
 // the implicit gas depend on -march (the vector width changes Eigen's sums), so a result is
 // reproducible only with the same commit and flags.
 
+#include <string>
+
 namespace af {
 
 const char* version();      // the project's version, "0.1.0"
 const char* commit();       // git describe of the source tree ("...-dirty" with local changes)
 const char* build_flags();  // compiler, build type, the flags that change results
+// The versions of the libraries compiled against (fmt, nlohmann-json, Eigen, toml++, libpng,
+// CLI11, FFTW, FreeType, OSMesa where present) and the compiler, as a JSON object's text.
+std::string library_versions_json();
+// {"version", "commit", "build", "libraries"}: what summary.json and figures.json record.
+std::string provenance_json();
 
 }  // namespace af

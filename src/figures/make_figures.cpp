@@ -7,6 +7,7 @@
 #include <ostream>
 #include <tuple>
 
+#include "core/version.hpp"
 #include "render/montage.hpp"
 
 namespace af::figures {
@@ -80,6 +81,7 @@ int make_figures(const FiguresRequest& req, std::ostream& log) {
   opt.window = req.window;
   opt.gnuplot = req.gnuplot;
   opt.extra = make_montages(*runs, req.montage_times, opt.out_dir, log);
+  opt.provenance = provenance_json();
   return analysis::write_figures(*runs, opt, log).exit_code;
 }
 

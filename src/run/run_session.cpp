@@ -299,7 +299,8 @@ void RunSession::write_output() {
   // One metrics row, the frames and the fields of this output time. One row appended, not the
   // table rewritten: a crash can leave a torn last row, which a resume replaces with the
   // checkpoint's rows.
-  const std::string row = metrics_row(measure());
+  last_sample_ = measure();
+  const std::string row = metrics_row(last_sample_);
   append_file(opt_.out_dir / "metrics.csv", row);
   ls_.metrics += row;
   metrics_.due(sim_.steps());  // a row due at this step too is this one
@@ -307,25 +308,36 @@ void RunSession::write_output() {
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);
   ls_.last_output_step = sim_.steps();
+  last_log_ = omp_get_wtime();  // the between-outputs line counts from here
   log_output();
 }
 
-// Without a terminal (a batch job, a log file) the progress line is not drawn; one line per
-// output instead says where the run is, so that a scheduler's log shows a live run.
-void RunSession::log_output() const {
-  if (tty_ || !opt_.progress) return;
+// Where the run is, for a log: t, step, percentage, then what the last row measured, the speed
+// of this session and its ETA.
+std::string RunSession::log_line(double now) const {
   std::string when;
   if (sim_.steps() > first_step_ && run_wall0_ > 0.0) {
-    const double now = omp_get_wtime();
     const double frac =
         static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
-    when = fmt::format(", {:.0f} s so far, ETA {:.0f} s", now - run_wall0_,
-                       (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
+    const double gs = sim_.grains_move() ? static_cast<double>(info_.grains) *
+                                               static_cast<double>(sim_.steps() - first_step_) /
+                                               std::max(now - run_wall0_, 1e-9)
+                                         : 0.0;
+    when = fmt::format(", {:.3g} grain-steps/s, {:.0f} s so far, ETA {:.0f} s", gs,
+                       now - run_wall0_, (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
   }
-  std::fprintf(
-      stderr, "aerofrac: output %d at t = %.6g s, step %ld of %ld (%.1f%%), Y_t = %.4g m%s\n",
-      ls_.output_index - 1, sim_.time(), sim_.steps(), end_.step(),
-      100.0 * static_cast<double>(sim_.steps()) / std::max(1L, end_.step()), ls_.tip, when.c_str());
+  return fmt::format(
+      "t = {:.6g} s, step {} of {} ({:.1f}%), Y_t = {:.4g} m, p_max = {:.6g} Pa, KE = {:.3g} J{}",
+      sim_.time(), sim_.steps(), end_.step(),
+      100.0 * static_cast<double>(sim_.steps()) / std::max(1L, end_.step()), ls_.tip,
+      last_sample_.p_max, last_sample_.kinetic_energy, when);
+}
+
+void RunSession::log_output() const {
+  if (tty_ || !opt_.progress) return;
+  std::printf("aerofrac: output %d at %s\n", ls_.output_index - 1,
+              log_line(omp_get_wtime()).c_str());
+  std::fflush(stdout);
 }
 
 void RunSession::write_frames_and_fields() {
@@ -436,7 +448,16 @@ RunResult RunSession::stopped_by(int sig) {
 }
 
 void RunSession::progress() {
-  if (!tty_) return;
+  if (!tty_) {
+    if (!opt_.progress) return;
+    const double now = omp_get_wtime();
+    if (last_log_ == 0.0) last_log_ = now;
+    if (now - last_log_ < kLogSeconds) return;
+    last_log_ = now;
+    std::printf("aerofrac: at %s\n", log_line(now).c_str());
+    std::fflush(stdout);
+    return;
+  }
   const double now = omp_get_wtime();
   if (now - last_progress_ <= 0.5) return;
   last_progress_ = now;

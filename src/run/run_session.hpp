@@ -71,8 +71,14 @@ class RunSession {
   void checkpoint_now();
   // The run stopped on `sig` after its checkpoint: says so on stderr.
   RunResult stopped_by(int sig);
+  // With a terminal, the progress line on stderr; without one (a batch job, a log file), a log
+  // line on stdout every kLogSeconds of wall time between outputs.
   void progress();
+  // Without a terminal: one line on stdout per output (t, step, Y_t, p_max, kinetic energy,
+  // grain-steps/s, ETA), so that a scheduler's log shows a live run.
   void log_output() const;
+  static constexpr double kLogSeconds = 60.0;
+  std::string log_line(double now) const;
   // The end: the final checkpoint and output, summary.json, the movies.
   RunResult finish(bool stalled, const SignalGuard& signals);
 
@@ -110,7 +116,9 @@ class RunSession {
   analysis::FingerSpectrum spectrum_;
   bool tty_ = false;
   double last_progress_ = 0.0;
-  double wall_before_ = 0.0;  // earlier sessions
+  double last_log_ = 0.0;      // wall time of the last log line (no terminal)
+  MetricsSample last_sample_;  // the last metrics row's numbers, for the log lines
+  double wall_before_ = 0.0;   // earlier sessions
   // Where the last good checkpoint is, for the messages.
   bool have_checkpoint_ = false;
   double ck_time_ = 0.0;

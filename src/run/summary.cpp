@@ -23,7 +23,7 @@ std::string summary_json(const RunSummary& s) {
           : fmt::format("{{\"path\": {}, \"kind\": {}, \"fnv1a64\": {}}}", json_string(s.from_path),
                         json_string(s.from_kind), json_string(s.from_hash));
   return fmt::format(
-      "{{\n  \"aerofrac\": {{\"version\": {}, \"commit\": {}, \"build\": {}}},\n"
+      "{{\n  \"aerofrac\": {},\n"
       "  \"warnings\": {},\n  \"from\": {},\n  \"steps\": {},\n  \"sim_time_s\": {:.9g},\n  "
       "\"wall_s\": {:.3f},\n"
       "  \"step_wall_s\": {:.3f},\n  \"grain_steps_per_s\": {:.4g},\n  \"threads\": {},\n"
@@ -40,10 +40,9 @@ std::string summary_json(const RunSummary& s) {
       "  \"timers_s\": {{\"neighbors\": {:.3f}, \"contacts\": {:.3f}, \"deposit\": {:.3f}, "
       "\"gas\": {:.3f}, \"interpolation\": {:.3f}, \"integration_and_plate_friction\": {:.3f}}},\n"
       "  \"sleeping_skipped_fraction\": {:.4g}\n}}\n",
-      json_string(version()), json_string(commit()), json_string(build_flags()), warnings, from,
-      s.steps, s.sim_time, s.wall_s, s.step_wall_s, s.grain_steps_per_s, s.threads,
-      Hasher::to_hex(s.state_hash), Hasher::to_hex(s.gas_hash), info.grains, info.dt,
-      info.contact_time, info.stiffness, s.final_tip_y, s.resumed_from_step,
+      provenance_json(), warnings, from, s.steps, s.sim_time, s.wall_s, s.step_wall_s,
+      s.grain_steps_per_s, s.threads, Hasher::to_hex(s.state_hash), Hasher::to_hex(s.gas_hash),
+      info.grains, info.dt, info.contact_time, info.stiffness, s.final_tip_y, s.resumed_from_step,
       s.wall_s_earlier_sessions, s.stop_reason, s.sim_time, s.tip_last_grew_at_s, info.kernel_width,
       info.packing.area_fraction, info.rho_s_mean, info.packing.worst_overlap_rel,
       info.rho_s_fluctuation, info.rho_s_fluctuation_interior, info.packing.iterations, info.nx,

@@ -1,7 +1,9 @@
 #include "analysis/figures.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "analysis_test_util.hpp"
+#include "core/version.hpp"
 #include "figures/make_figures.hpp"
 #include "render/frame_series.hpp"
 
@@ -274,6 +277,17 @@ TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
   EXPECT_GT(json_value(json, "t_begin_s"), 5e-4);
   EXPECT_NEAR(json_value(json, "t_end_s"), 7.0e-3, 1e-9);
   EXPECT_NE(json.find("\"seeds\": [1, 2, 3]"), std::string::npos);
+  // Seed by seed: each seed's factor scales all its pressures alike, so every seed alone gives
+  // 0.5 too, over the same window; figures.json is valid JSON (nlohmann reads it).
+  const nlohmann::json doc = nlohmann::json::parse(json);
+  const nlohmann::json& by_seed = doc.at("beta_fit").at("by_seed");
+  ASSERT_EQ(by_seed.at("seeds"), nlohmann::json::parse("[1, 2, 3]"));
+  for (const auto& b : by_seed.at("betas")) EXPECT_NEAR(b.get<double>(), 0.5, 1e-6);
+  EXPECT_NEAR(by_seed.at("mean").get<double>(), 0.5, 1e-6);
+  EXPECT_LT(by_seed.at("stddev").get<double>(), 1e-6);
+  EXPECT_TRUE(by_seed.at("unfitted_seeds").empty());
+  EXPECT_EQ(doc.at("aerofrac").at("version"), version());  // what made the figures
+  EXPECT_TRUE(doc.at("aerofrac").at("libraries").contains("fftw"));
   // No frames in these runs: the montages are recorded as not drawn, which is not an error.
   EXPECT_NE(json.find("\"id\": \"fig2\""), std::string::npos);
   EXPECT_NE(json.find("density montage not made"), std::string::npos);

@@ -1,8 +1,11 @@
 // summary.json from a known state: every key the README and the tools read, with its value.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/version.hpp"
 #include "run/summary.hpp"
 
 namespace af::run {
@@ -59,6 +62,27 @@ TEST(Summary, EveryKeyHasTheValueOfTheState) {
     EXPECT_NE(js.find(kv), std::string::npos) << "missing " << kv << " in\n" << js;
   EXPECT_EQ(js.front(), '{');
   EXPECT_EQ(js.substr(js.size() - 2), "}\n");
+}
+
+// The provenance: version, commit, build flags, and the libraries compiled against, each a
+// version string; the whole summary is valid JSON.
+TEST(Summary, RecordsWhatBuiltIt) {
+  const nlohmann::json j = nlohmann::json::parse(summary_json(known_summary()));
+  const nlohmann::json& a = j.at("aerofrac");
+  EXPECT_EQ(a.at("version"), version());
+  EXPECT_EQ(a.at("commit"), commit());
+  EXPECT_NE(a.at("build").get<std::string>().find("-march"), std::string::npos);
+  const nlohmann::json& lib = a.at("libraries");
+  for (const char* name :
+       {"fmt", "nlohmann_json", "eigen", "tomlplusplus", "libpng", "cli11", "freetype", "osmesa"}) {
+    ASSERT_TRUE(lib.contains(name)) << name << " in " << lib.dump();
+    const std::string v = lib.at(name);
+    EXPECT_TRUE(v.size() >= 5 && std::isdigit(static_cast<unsigned char>(v[0])) &&
+                v.find('.') != std::string::npos)
+        << name << " = " << v;
+  }
+  EXPECT_EQ(lib.at("fftw").get<std::string>().rfind("fftw-3.", 0), 0u) << lib.dump();
+  EXPECT_EQ(nlohmann::json::parse(provenance_json()), a);
 }
 
 TEST(Summary, AFreshRunSaysSoAndEndsAtItsEndTime) {
