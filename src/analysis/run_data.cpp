@@ -8,36 +8,11 @@
 #include <sstream>
 #include <system_error>
 
+#include "io/csv.hpp"
+
 namespace af::analysis {
 
 namespace {
-
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r' || s[b] == '"')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r' || s[e - 1] == '"')) --e;
-  return std::string(s.substr(b, e - b));
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    std::size_t comma = line.find(',', start);
-    out.push_back(trim(std::string_view(line).substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-bool parse_double(const std::string& s, double* v) {
-  const char* b = s.data();
-  const char* e = b + s.size();
-  if (b != e && *b == '+') ++b;  // from_chars refuses a leading '+'
-  auto [p, ec] = std::from_chars(b, e, *v);
-  return ec == std::errc() && p == e;
-}
 
 bool fail(std::string* error, std::string msg) {
   if (error) *error = std::move(msg);
@@ -98,7 +73,7 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
     while (std::getline(ss, line)) lines.push_back(line);
   }
   if (lines.empty()) return fail(error, file.string() + ": empty, expected a header row");
-  std::vector<std::string> header = split_csv(lines[0]);
+  std::vector<std::string> header = split_csv_line(lines[0]);
   auto column = [&](const std::string& name) -> int {
     for (std::size_t c = 0; c < header.size(); ++c)
       if (header[c] == name) return static_cast<int>(c);
@@ -112,8 +87,8 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
                   file.string() + ": no column '" + name + "' in the header (" + lines[0] + ")");
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const std::string& line = lines[l];
-    if (trim(line).empty()) continue;
-    std::vector<std::string> f = split_csv(line);
+    if (line.find_first_not_of(" \t\r\"") == std::string::npos) continue;
+    std::vector<std::string> f = split_csv_line(line);
     const std::string where = file.string() + ":" + std::to_string(l + 1);
     if (f.size() != header.size()) {
       if (l + 1 == lines.size() && !ends_with_newline && f.size() < header.size()) {
@@ -124,9 +99,10 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
                              std::to_string(header.size()));
     }
     double t, y, k, b = 0.0;
-    if (!parse_double(f[ct], &t) || !parse_double(f[cy], &y) || !parse_double(f[ck], &k))
+    if (!parse_csv_number(f[ct], &t) || !parse_csv_number(f[cy], &y) ||
+        !parse_csv_number(f[ck], &k))
       return fail(error, where + ": t, tip_y or k_mean is not a number");
-    if (cb >= 0 && !parse_double(f[cb], &b))
+    if (cb >= 0 && !parse_csv_number(f[cb], &b))
       return fail(error, where + ": mass_balance_rel is not a number");
     if (!run.t.empty() && !(t > run.t.back()))
       return fail(error, where + ": t = " + f[ct] + " does not increase");

@@ -20,6 +20,7 @@
 #include "gas/pressure_solver.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/csv.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::app {
@@ -47,15 +48,20 @@ double summary_number(const analysis::RunSummary& s, const std::string& key,
   throw std::runtime_error(file.string() + ": no number \"" + key + "\" in the summary");
 }
 
-// The rebuild counter of a metrics.csv's last row (the column before wall_s, cumulative).
+// The rebuild counter (cumulative) of a metrics.csv's last row; -1 when it cannot be read.
 long last_rebuilds(const std::filesystem::path& file) {
   std::stringstream in(read_text(file));
-  std::string line, last;
+  std::string line, header, last;
+  std::getline(in, header);
   while (std::getline(in, line))
     if (!line.empty()) last = line;
-  const std::size_t b = last.rfind(',');
-  const std::size_t a = b == std::string::npos ? b : last.rfind(',', b - 1);
-  return a == std::string::npos ? -1 : std::atol(last.c_str() + a + 1);
+  const int col = csv_column(split_csv_line(header), "rebuilds");
+  const std::vector<std::string> f = split_csv_line(last);
+  double v = -1.0;
+  if (col < 0 || static_cast<std::size_t>(col) >= f.size() ||
+      !parse_csv_number(f[static_cast<std::size_t>(col)], &v))
+    return -1;
+  return static_cast<long>(v);
 }
 
 constexpr const char* kTimerKeys[] = {

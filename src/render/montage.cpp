@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/csv.hpp"
 #include "render/colormap.hpp"
 #include "render/font.hpp"
 #include "render/frame_decor.hpp"
@@ -32,42 +33,21 @@ struct Failure {
   std::string message;
 };
 
-std::string trim(std::string s) {
-  auto keep = [](unsigned char c) { return !std::isspace(c) && c != '"'; };
-  s.erase(s.begin(), std::find_if(s.begin(), s.end(), keep));
-  s.erase(std::find_if(s.rbegin(), s.rend(), keep).base(), s.end());
-  return s;
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  return out;
-}
-
 // Output index -> time (s) from RUN/metrics.csv; empty when the file or its column t is absent.
 std::map<int, double> metrics_times(const fs::path& run) {
   std::map<int, double> times;
   std::ifstream in(run / "metrics.csv");
   std::string line;
   if (!in || !std::getline(in, line)) return times;
-  const auto header = split_csv(line);
-  const auto it = std::find(header.begin(), header.end(), "t");
-  if (it == header.end()) return times;
-  const std::size_t col = static_cast<std::size_t>(it - header.begin());
+  const int col = csv_column(split_csv_line(line), "t");
+  if (col < 0) return times;
   for (int row = 0; std::getline(in, line);) {
-    if (trim(line).empty() || line[0] == '#') continue;
-    const auto cells = split_csv(line);
-    if (col < cells.size()) {
-      try {
-        times[row] = std::stod(cells[col]);
-      } catch (const std::exception&) {
-        throw Failure{(run / "metrics.csv").string() + ": row " + std::to_string(row + 1) +
-                      " has no number in column t"};
-      }
-    }
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto cells = split_csv_line(line);
+    if (static_cast<std::size_t>(col) < cells.size() &&
+        !parse_csv_number(cells[static_cast<std::size_t>(col)], &times[row]))
+      throw Failure{(run / "metrics.csv").string() + ": row " + std::to_string(row + 1) +
+                    " has no number in column t"};
     ++row;
   }
   return times;
@@ -92,12 +72,10 @@ std::vector<int> frame_indices(const fs::path& run, const std::string& kind) {
 }
 
 double number(const PngText& text, const std::string& key, const fs::path& file) {
-  const std::string v = find_text(text, key);
-  try {
-    return std::stod(v);
-  } catch (const std::exception&) {
+  double v = 0.0;
+  if (!parse_csv_number(find_text(text, key), &v))
     throw Failure{file.string() + ": no " + key + " record; was it written by aerofrac?"};
-  }
+  return v;
 }
 
 struct Panel {

@@ -15,6 +15,7 @@
 #include "analysis_test_util.hpp"
 #include "core/json_text.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "io/npy.hpp"
 
 namespace af::analysis {
@@ -150,6 +151,24 @@ TEST(RunSummary, EscapedStringsAndNestedKeysRoundTrip) {
   EXPECT_FALSE(parse_summary("{\"a\": 1} trailing", "t.json", &error));
   EXPECT_FALSE(parse_summary("[1, 2]", "arr.json", &error));
   EXPECT_EQ(error, "arr.json: not a JSON object (malformed or cut short)");
+}
+
+// The one CSV reader's rules: trimmed fields, strict numbers (a bad number is an error, never
+// a silent 0), columns by name.
+TEST(Csv, FieldsAreTrimmedAndNumbersStrict) {
+  EXPECT_EQ(split_csv_line(" t , \"x\",,3\r"), (std::vector<std::string>{"t", "x", "", "3"}));
+  EXPECT_EQ(split_csv_line(""), std::vector<std::string>{""});
+  double v = 7.0;
+  for (const char* bad : {"", "1.5abc", "abc", "1,5", " 2", "--1", "0x10"}) {
+    EXPECT_FALSE(parse_csv_number(bad, &v)) << bad;
+    EXPECT_EQ(v, 7.0) << bad;  // untouched
+  }
+  ASSERT_TRUE(parse_csv_number("+1.25e-3", &v));
+  EXPECT_EQ(v, 1.25e-3);
+  ASSERT_TRUE(parse_csv_number("nan", &v));
+  EXPECT_TRUE(std::isnan(v));
+  EXPECT_EQ(csv_column({"t", "step", "k_peak"}, "k_peak"), 2);
+  EXPECT_EQ(csv_column({"t", "step"}, "k_peak"), -1);
 }
 
 TEST(RunSummary, TopLevelNumbersOnly) {
