@@ -12,6 +12,7 @@
 #include "core/rng.hpp"
 #include "grains/packing.hpp"
 #include "io/atomic_file.hpp"
+#include "io/grain_files.hpp"
 
 namespace af::app {
 namespace {
@@ -31,72 +32,18 @@ BenchScene finish(GrainStore g, double width, double length) {
 }
 }  // namespace
 
+// The peer's state (LAMMPS write_data, atom_style sphere), through the reader `run --from` uses.
 BenchScene read_lammps_dense(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open the LAMMPS data file");
-  std::string line;
-  long n = -1, lineno = 0;
-  double xhi = 0, yhi = 0;
+  const GrainTable t = read_lammps_data(path, read_grain_file_bytes(path));
+  if (t.x.empty()) throw GrainFileError(path + ": no atoms");
+  if (!(t.xhi > 0.0) || !(t.yhi > 0.0))
+    throw GrainFileError(path + ": no xlo xhi / ylo yhi box lines");
   GrainStore g;
-  auto fail = [&](const std::string& why) {
-    return std::runtime_error(path + ":" + std::to_string(lineno) + ": " + why);
-  };
-  // Header lines until "Atoms"; then n rows; a "Velocities" section sets v by id.
-  std::vector<long> ids;
-  while (std::getline(f, line)) {
-    ++lineno;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    std::string w1, w2;
-    if (line.find(" atoms") != std::string::npos && (ss >> n)) continue;
-    if (line.find("xlo xhi") != std::string::npos && (ss >> a >> b)) {
-      xhi = b;
-      continue;
-    }
-    if (line.find("ylo yhi") != std::string::npos && (ss >> a >> b)) {
-      yhi = b;
-      continue;
-    }
-    if (line.rfind("Atoms", 0) == 0) {
-      if (n <= 0) throw fail("no atom count before the Atoms section");
-      if (line.find("sphere") == std::string::npos)
-        throw fail("the Atoms section must be atom_style sphere");
-      g.resize(static_cast<std::size_t>(n));
-      ids.resize(static_cast<std::size_t>(n));
-      for (long i = 0; i < n;) {
-        if (!std::getline(f, line)) throw fail("the file ends inside the Atoms section");
-        ++lineno;
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        std::istringstream r(line);
-        long id, type;
-        double d, rho, x, y;
-        if (!(r >> id >> type >> d >> rho >> x >> y))
-          throw fail("expected: id type diameter density x y ...");
-        ids[i] = id, g.radius[i] = 0.5 * d, g.x[i] = x, g.y[i] = y;
-        ++i;
-      }
-      continue;
-    }
-    if (line.rfind("Velocities", 0) == 0) {
-      std::unordered_map<long, std::size_t> at;
-      for (std::size_t i = 0; i < ids.size(); ++i) at[ids[i]] = i;
-      for (long i = 0; i < n;) {
-        if (!std::getline(f, line)) throw fail("the file ends inside the Velocities section");
-        ++lineno;
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        std::istringstream r(line);
-        long id;
-        double vx, vy;
-        if (!(r >> id >> vx >> vy) || !at.count(id))
-          throw fail("expected: id vx vy ... of a known atom");
-        g.vx[at[id]] = vx, g.vy[at[id]] = vy;
-        ++i;
-      }
-    }
-  }
-  if (g.size() == 0) throw fail("no Atoms section");
-  if (xhi <= 0 || yhi <= 0) throw fail("no xlo xhi / ylo yhi box lines");
-  return finish(std::move(g), xhi, yhi);
+  g.resize(t.x.size());
+  for (std::size_t i = 0; i < t.x.size(); ++i)
+    g.x[i] = t.x[i], g.y[i] = t.y[i], g.radius[i] = t.radius[i], g.vx[i] = t.vx[i],
+    g.vy[i] = t.vy[i];
+  return finish(std::move(g), t.xhi, t.yhi);
 }
 
 BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t seed) {

@@ -184,8 +184,12 @@ GrainTable read_lammps_data(const std::string& name, std::string_view text) {
       }
       return;
     }
-    if (!header_done) {  // "N atoms", "xlo xhi", ...: only the atom count matters here
+    if (!header_done) {  // "N atoms", "xlo xhi", "ylo yhi", ...
       if (f.size() == 2 && f[1].text == "atoms") atoms = integer(name, ln, f[0], "atoms");
+      if (f.size() == 4 && f[2].text == "xlo" && f[3].text == "xhi")
+        t.xlo = number(name, ln, f[0], "xlo"), t.xhi = number(name, ln, f[1], "xhi");
+      if (f.size() == 4 && f[2].text == "ylo" && f[3].text == "yhi")
+        t.ylo = number(name, ln, f[0], "ylo"), t.yhi = number(name, ln, f[1], "yhi");
       return;
     }
     if (section == "Atoms") {
