@@ -23,7 +23,7 @@ namespace {
 // resumes of the finished run). Their delays are fractions of the uninterrupted run's wall
 // time, so that a faster step (or a quieter machine) does not make them land after the end.
 const std::string kEnd = "1.2e-4";
-const std::vector<std::string> kMore = {"--set", "run.checkpoint_interval=5e-6"};
+const std::vector<std::string> kMore = {"--set", "run.checkpoint_interval=2.5e-6"};
 constexpr int kInterruptions = 30;
 
 // The step of RUN/checkpoint.bin, or -1 while there is none (or it is being replaced).
@@ -108,13 +108,22 @@ TEST(Soak, ThirtyRandomKillsAndResumesEndAsTheUninterruptedRun) {
                                                     "--threads", std::to_string(threads)}
                          : fresh_args(run_dir, threads),
                   log)};
+    // A segment never gets past its second new checkpoint, whatever the wall times: on a machine
+    // whose speed changes between the reference run and the segments, delays in seconds alone let
+    // the run reach its end in a few segments, and the rest would soak nothing.
+    long first_new = -1;
+    auto second_new_checkpoint = [&] {
+      const long s = checkpoint_step(run_dir);
+      if (s > step_before && first_new < 0) first_new = s;
+      return first_new >= 0 && s > first_new;
+    };
     if (!anywhere) {
       const auto t0 = Clock::now();
       while (!c.poll() && checkpoint_step(run_dir) <= step_before && seconds_since(t0) < 30)
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     const auto t1 = Clock::now();
-    while (!c.poll() && seconds_since(t1) < delay)
+    while (!c.poll() && seconds_since(t1) < delay && !second_new_checkpoint())
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const bool was_running = !c.poll();
     if (was_running) ::kill(c.p.pid, sig);
