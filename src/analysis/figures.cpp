@@ -611,8 +611,11 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   if (res.beta.ok) {
     std::vector<std::uint64_t> seeds;
     for (const RunData& r : runs) seeds.push_back(r.seed);
+    // The ensemble's window times, give or take the step by which seeds' output times differ
+    // (each seed's own time grid is its first run's).
+    const double tol = time_tolerance(curves.front().t);
     EarlyWindow same = opt.window;
-    same.t_min = res.beta.t_begin, same.t_max = res.beta.t_end;
+    same.t_min = res.beta.t_begin - tol, same.t_max = res.beta.t_end + tol;
     res.seed_betas = fit_beta_by_seed(curves, seeds, same);
   }
   for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";

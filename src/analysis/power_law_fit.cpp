@@ -93,6 +93,14 @@ double interpolate(std::span<const double> t, std::span<const double> v, double 
 
 namespace {
 
+// The value at the output nearest to x.
+double nearest_value(std::span<const double> t, std::span<const double> v, double x) {
+  auto it = std::lower_bound(t.begin(), t.end(), x);
+  std::size_t k = static_cast<std::size_t>(it - t.begin());
+  if (k == t.size() || (k > 0 && x - t[k - 1] < t[k] - x)) --k;
+  return v[k];
+}
+
 // beta as the mean of beta(t) over the window, its spread and mean standard error.
 void slope_statistics(BetaFit& out) {
   const std::size_t nt = out.times.size();
@@ -196,7 +204,11 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
     for (std::size_t r = 0; r < curves.size() && usable; ++r) {
       const TipCurve& c = *curves[r];
       y[r] = interpolate(c.t, c.tip_y, t, tol);
-      usable = std::isfinite(y[r]) && y[r] > 0.0 &&
+      // A run with no finger yet at its own output of this time is not usable there, even if
+      // interpolating towards its next output gives a sliver of a tip (seeds write their
+      // outputs a step apart: a grid time just after a run's Y_t = 0 output gave Y_t of 1e-9 m,
+      // and beta(t) = 1.45 from the logarithm of it).
+      usable = std::isfinite(y[r]) && y[r] > 0.0 && nearest_value(c.t, c.tip_y, t) > 0.0 &&
                (c.length <= 0.0 || y[r] < window.y_max_fraction * c.length) &&
                y[r] < window.stall_fraction * y_top[r];
     }

@@ -211,5 +211,22 @@ TEST(BetaFit, SeedBySeedFitsGiveTheSpreadOverPackings) {
   EXPECT_EQ(one.stddev, 0.0);
 }
 
+// A run whose finger starts late writes Y_t = 0 at an output a hair before the first run's
+// (seeds' outputs are a step apart): the window must not start there, where interpolating to
+// its next output would give a sliver of a tip and a wild log.
+TEST(BetaFit, ARunWithoutAFingerAtItsNearestOutputIsNotUsedThere) {
+  std::vector<TipCurve> runs = synthetic_runs(0.5, 1, 0.0, 1.0, 1);
+  TipCurve& late = runs[1];  // 100 kPa: no tip yet at 0.75 ms, its outputs 1e-9 s early
+  for (std::size_t k = 0; k < late.t.size(); ++k) {
+    if (late.t[k] <= 7.5e-4) late.tip_y[k] = 0.0;
+    if (k > 0) late.t[k] -= 1e-9;
+  }
+  const BetaFit fit = fit_beta_early(runs);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.t_begin, 1e-3, 1e-12);  // the first output where every run has a tip
+  for (double b : fit.slopes) EXPECT_NEAR(b, 0.5, 1e-6);
+  EXPECT_NEAR(fit.beta, 0.5, 1e-6);
+}
+
 }  // namespace
 }  // namespace af::analysis
