@@ -125,28 +125,26 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
       run_scene(scene_until(static_cast<double>(head.step + 2 + steps) * dt), opt);
   const fs::path after_file = work / "summary.json";
   const analysis::RunSummary after = summary_of(after_file), before = summary_of(base);
-  auto number = [&](const analysis::RunSummary& s, const std::string& key) {
-    return summary_number(s, key, &s == &after ? after_file : base);
-  };
+  auto number = [&](const std::string& key) { return summary_number(after, key, after_file); };
   const long n = res.steps - res.resumed_from_step;
   double total = 0.0;
   std::string split;
   for (const char* k : kTimerKeys) {
     const std::string key = std::string("timers_s.") + k;
-    const double ms = 1e3 * (number(after, key) - number(before, key)) / n;
+    const double ms = 1e3 * (number(key) - summary_number(before, key, base)) / n;
     total += ms;
     char buf[96];
     std::snprintf(buf, sizeof buf, "\"%s\": %.3f, ", k, ms);
     split += buf;
   }
-  const double grains = number(after, "grains");
+  const double grains = number("grains");
   std::printf(
       "{\"bench\": \"coupled-late\", \"from\": \"%s\", \"t0\": %.6g, \"steps\": %ld, "
       "\"grains\": %.0f, \"threads\": %d, \"ms_per_step\": {%s\"total\": %.3f}, "
       "\"session_wall_ms_per_step\": %.3f, \"grain_steps_per_s\": %.4g, \"rebuilds\": %ld, "
       "\"state_hash\": \"%s\"}\n",
       cache.string().c_str(), head.time, n, grains, max_threads(), split.c_str(), total,
-      1e3 * number(after, "step_wall_s") / n, grains * 1e3 / total,
+      1e3 * number("step_wall_s") / n, grains * 1e3 / total,
       last_rebuilds(work / "metrics.csv") - rebuilds0,
       after.text("state_hash").value_or("").c_str());
   fs::remove_all(work);

@@ -251,11 +251,16 @@ void RunSession::write_output_now() {
 
 void RunSession::metrics_only() {
   if (sim_.grains_move() && !sim_.has_gas()) sim_.refresh_medium();
-  guarded([&] {
-    const std::string row = metrics_row(measure());
-    append_file(opt_.out_dir / "metrics.csv", row);
-    ls_.metrics += row;
-  });
+  guarded([&] { append_metrics_row(); });
+}
+
+// One row appended, not the table rewritten: a crash can leave a torn last row, which a resume
+// replaces with the checkpoint's rows. A metrics row due at this step too is this one.
+void RunSession::append_metrics_row() {
+  last_sample_ = measure();
+  const std::string row = metrics_row(last_sample_);
+  append_file(opt_.out_dir / "metrics.csv", row);
+  ls_.metrics += row;
   metrics_.due(sim_.steps());
 }
 
@@ -296,14 +301,8 @@ MetricsSample RunSession::measure() {
 }
 
 void RunSession::write_output() {
-  // One metrics row, the frames and the fields of this output time. One row appended, not the
-  // table rewritten: a crash can leave a torn last row, which a resume replaces with the
-  // checkpoint's rows.
-  last_sample_ = measure();
-  const std::string row = metrics_row(last_sample_);
-  append_file(opt_.out_dir / "metrics.csv", row);
-  ls_.metrics += row;
-  metrics_.due(sim_.steps());  // a row due at this step too is this one
+  // One metrics row, the frames and the fields of this output time.
+  append_metrics_row();
   write_frames_and_fields();
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);

@@ -79,6 +79,7 @@ class RunSession {
   void log_output() const;
   static constexpr double kLogSeconds = 60.0;
   std::string log_line(double now) const;
+  void append_metrics_row();
   // The end: the final checkpoint and output, summary.json, the movies.
   RunResult finish(bool stalled, const SignalGuard& signals);
 
