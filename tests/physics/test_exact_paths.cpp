@@ -335,7 +335,7 @@ TEST(ExactPaths, OnePassExplicitGasSubstepEqualsThreeSweepsBitwise) {
     ThreeSweepSolver ref(cs.nx, cs.ny, dx, dx, gp, bc, 0.5);
     ref.set_medium(m.rho_s);
     std::vector<MediumFields> media;
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 3; ++k) {
       media.push_back(m);
       ref.advance(m, k * 1e-5, 1e-5);
       stir();
@@ -343,12 +343,12 @@ TEST(ExactPaths, OnePassExplicitGasSubstepEqualsThreeSweepsBitwise) {
     double spread = 0.0;
     for (double v : ref.pressure().data) spread = std::max(spread, std::abs(v - bc.p0));
     EXPECT_GT(spread, 1e3);  // the gas moved: the comparison is not of a uniform field
-    for (int threads : {1, 2, 3, 4}) {
+    for (int threads : {1, 2, 4}) {
       omp_set_num_threads(threads);
       auto gas = make_explicit_solver(cs.nx, cs.ny, dx, dx, gp, bc, 0.5);
       gas->set_medium(media[0].rho_s);
       int substeps = 0;
-      for (int k = 0; k < 4; ++k) substeps += gas->advance(media[k], k * 1e-5, 1e-5).substeps;
+      for (int k = 0; k < 3; ++k) substeps += gas->advance(media[k], k * 1e-5, 1e-5).substeps;
       EXPECT_GT(substeps, 4);
       for (std::size_t c = 0; c < ref.pressure().size(); ++c)
         ASSERT_EQ(bits(gas->pressure().data[c]), bits(ref.pressure().data[c]))

@@ -265,4 +265,20 @@ inline bool wait_rows(const Proc& p, const fs::path& run, std::size_t rows, doub
   return false;
 }
 
+// Keeps a spawned run stopped (SIGSTOP) while it lives, so that what a test does "while the run
+// runs" cannot race with the run's end: a tiny run finishes in 0.4 s on a fast machine. The run
+// goes on (SIGCONT) when this ends. `stopped` is false if the run had already ended (reaped!).
+struct Paused {
+  explicit Paused(const Proc& p) : pid(p.pid) {
+    ::kill(pid, SIGSTOP);
+    int status = 0;
+    stopped = ::waitpid(pid, &status, WUNTRACED) == pid && WIFSTOPPED(status);
+  }
+  ~Paused() { ::kill(pid, SIGCONT); }
+  Paused(const Paused&) = delete;
+  Paused& operator=(const Paused&) = delete;
+  pid_t pid;
+  bool stopped = false;
+};
+
 }  // namespace af::test

@@ -144,8 +144,12 @@ TEST_F(MovieFolder, AMovieWhileARunWritesTheFolderIsRefused) {
   const fs::path dir = tmp / "running";
   const Proc p = spawn(cat(tiny("1e-4"), {"--threads", "1", "--out", dir.string()}), tmp / "r.log");
   ASSERT_TRUE(wait_rows(p, dir, 1)) << read_file(tmp / "r.log");
-  const Outcome o = run_bounded({"movie", dir.string()}, tmp / "m.log");
-  expect_says(o, 2, "(pid " + std::to_string(p.pid) + ", lock ");
+  {
+    const Paused held(p);  // still running, whatever the machine's speed
+    ASSERT_TRUE(held.stopped) << read_file(tmp / "r.log");
+    const Outcome o = run_bounded({"movie", dir.string()}, tmp / "m.log");
+    expect_says(o, 2, "(pid " + std::to_string(p.pid) + ", lock ");
+  }
   EXPECT_EQ(wait_for(p).code, 0);
   EXPECT_FALSE(fs::exists(dir / "density.mp4"));
 }

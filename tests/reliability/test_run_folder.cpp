@@ -53,12 +53,17 @@ TEST(RunFolderLock, TwoRunsIntoOneFolderAtOnceOneIsRefused) {
   const auto args = cat(tiny("1e-4"), {"--threads", "1", "--out", dir.string()});
   const Proc first = spawn(args, tmp / "first.log");
   ASSERT_TRUE(wait_rows(first, dir, 1)) << read_file(tmp / "first.log");
-  const Outcome same = run(args, tmp / "same.log");
-  EXPECT_EQ(same.code, 2) << same.out;
-  EXPECT_NE(same.out.find("(pid " + std::to_string(first.pid) + ", lock "), std::string::npos)
-      << same.out;
-  const Outcome other = run(cat(args, {"--set", "gas.injection_pressure=1e5"}), tmp / "other.log");
-  EXPECT_EQ(other.code, 2) << other.out;
+  {
+    const Paused held(first);  // still running, whatever the machine's speed
+    ASSERT_TRUE(held.stopped) << read_file(tmp / "first.log");
+    const Outcome same = run(args, tmp / "same.log");
+    EXPECT_EQ(same.code, 2) << same.out;
+    EXPECT_NE(same.out.find("(pid " + std::to_string(first.pid) + ", lock "), std::string::npos)
+        << same.out;
+    const Outcome other =
+        run(cat(args, {"--set", "gas.injection_pressure=1e5"}), tmp / "other.log");
+    EXPECT_EQ(other.code, 2) << other.out;
+  }
   const Outcome a = wait_for(first);
   EXPECT_EQ(a.code, 0) << a.out;
   EXPECT_NE(read_file(dir / "scene.toml").find("injection_pressure = 200000"), std::string::npos);
