@@ -56,6 +56,26 @@ std::string gnuplot_string(std::string_view s) {
   return out + "\"";
 }
 
+// Text for gnuplot's enhanced mode: its markup characters printed as themselves.
+std::string enhanced_literal(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// A curve's label as a paper prints it: P_I with its subscript, the rest literally.
+std::string typeset_label(const std::string& label) {
+  std::string out = enhanced_literal(label);
+  const std::string plain = enhanced_literal("P_I");
+  for (std::size_t at = out.find(plain); at != std::string::npos; at = out.find(plain, at))
+    out.replace(at, plain.size(), "{/:Italic P}_{I}");
+  return out;
+}
+
 std::string pressure_label(double p) {
   return fmt::format("{:g} kPa", p / 1e3);
 }
@@ -86,7 +106,7 @@ struct LinePlot {
   std::function<double(double p)> scale;  // SI value -> plotted value, for a P_I
   bool window_lines = false;
   std::string note;
-  std::string key = "top left";  // where the curves are not
+  bool y_from_zero = true;  // the values are never negative: the y axis starts at 0
 };
 
 }  // namespace
@@ -226,10 +246,11 @@ SeedStats seed_stats(const RunGroup& g, Metric m) {
 
 namespace {
 
-// Draws `script` in `dir` into `png` through a temporary file. False, with a message, on failure.
+// Draws `script` in `dir` into `image` (its format: "png" or "pdf") through a temporary file.
+// False, with a message, on failure.
 bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& script,
-          const std::string& png, std::ostream& log) {
-  const fs::path final_png = dir / png;
+          const std::string& image, const std::string& format, std::ostream& log) {
+  const fs::path final_png = dir / image;
   const std::string tmp = temp_path(final_png).filename().string();
   std::error_code ec;
   const fs::path tmp_path = dir / tmp;
@@ -242,7 +263,8 @@ bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& sc
     return false;
   }
   log.flush();
-  const int status = run_gnuplot(gnuplot, dir, {"-e", "outfile='" + tmp + "'", script});
+  const int status =
+      run_gnuplot(gnuplot, dir, {"-e", "outfile='" + tmp + "'; format='" + format + "'", script});
   if (status != 0) {
     log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (exit " << status
         << ")\n";
@@ -293,28 +315,46 @@ std::string plot_csv(const LinePlot& lp, const std::vector<RunGroup>& groups,
   return csv;
 }
 
-// A line figure's gnuplot script, drawing its CSV into `outfile` (default STEM.png).
+// A line figure's gnuplot script, drawing its CSV into `outfile` (default STEM.FORMAT) as a PNG
+// or (format = "pdf") a PDF. Typeset for a paper: enhanced text (P_I, Y_t with subscripts, beta
+// and +- as symbols), no title inside the plot (what it shows goes in the key's heading and in
+// figures.json), the key outside the axes so that it never crosses a curve, and the time axis
+// ending where the data end.
 std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labels,
                         const BetaFit& beta) {
   std::string gp;
   gp += fmt::format(
       "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
-      "#   gnuplot {0}.gp\n"
+      "#   gnuplot {0}.gp                                         (the PNG)\n"
+      "#   gnuplot -e \"format='pdf'\" {0}.gp                      (the PDF)\n"
       "# Data: {0}.csv, one block of rows per group of runs (column 'group': a P_I, or a point of\n"
       "# the varied keys; the key names it): the mean over\n"
       "# seeds (line) and, where there are several seeds, their min-max band.\n",
       lp.stem);
-  gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.png\"\n", lp.stem);
-  gp += "set terminal pngcairo size 1000,700 enhanced font \"DejaVu Sans,12\"\n";
+  gp += "if (!exists(\"format\")) format = \"png\"\n";
+  gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.\" . format\n", lp.stem);
+  gp += "set encoding utf8\n";
+  gp +=
+      "if (format eq \"pdf\") {\n"
+      "  set terminal pdfcairo size 17cm,9cm enhanced font \"DejaVu Sans,9\"\n"
+      "} else {\n"
+      "  set terminal pngcairo size 1200,640 enhanced font \"DejaVu Sans,12\"\n"
+      "}\n";
   gp += "set output outfile\n";
   gp += "set datafile separator comma\n";
-  gp += "set grid\nset key " + lp.key + "\n";
-  gp += "set xlabel \"t (ms)\"\n";
+  gp += "set grid\n";
+  gp += "set key outside right top Left reverse samplen 2\n";
+  gp += "set autoscale xfix\n";
+  if (lp.y_from_zero) gp += "set yrange [0:*]\n";
+  gp += "set xlabel \"{/:Italic t} (ms)\"\n";
   gp += "set ylabel " + gnuplot_string(lp.ylabel) + "\n";
-  std::string title = lp.title;
+  std::string heading;
   if (lp.window_lines && beta.ok) {
-    title += fmt::format("\nbeta = {:.3f} +- {:.3f} (Y_t ~ P_I^beta, fitted over dashed window)",
-                         beta.beta, beta.beta_uncertainty);
+    heading = fmt::format(
+        "{{/:Italic Y}}_{{t}} ∝ {{/:Italic P}}_{{I}}^{{β}}: β = {:.3f} ± {:.3f}\n(fitted between "
+        "the "
+        "dashed lines)",
+        beta.beta, beta.beta_uncertainty);
     gp += fmt::format("# The window of the fit of beta (figures.json).\n");
     gp += fmt::format(
         "set arrow 1 from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc "
@@ -325,12 +365,13 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
         "rgb \"gray40\"\n",
         beta.t_end * 1e3, beta.t_end * 1e3);
   }
-  gp += "set title " + gnuplot_string(title) + " noenhanced\n";
+  gp += "# What it shows: " + lp.title + "\n";
+  if (!heading.empty()) gp += "set key title " + gnuplot_string(heading) + " left\n";
   gp += fmt::format("ngroups = {}\n", labels.size());
   if (!labels.empty()) {
     gp += fmt::format("array label[{}] = [", labels.size());
     for (std::size_t i = 0; i < labels.size(); ++i)
-      gp += (i ? ", " : "") + gnuplot_string(labels[i]);
+      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
     gp += "]\n";
     // Rows of other groups evaluate to NaN, which gnuplot skips.
     gp += fmt::format(
@@ -338,7 +379,7 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
         "(column(1)==g ? column(6) : NaN) \\\n"
         "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
         "     for [g=0:ngroups-1] \"{0}.csv\" skip 1 using 3:(column(1)==g ? column(4) : NaN) \\\n"
-        "       with lines lw 2 lc g+1 title label[g+1] noenhanced\n",
+        "       with lines lw 2 lc g+1 title label[g+1]\n",
         lp.stem);
   }
   return gp;
@@ -350,6 +391,7 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& grou
   PlotOutcome o;
   o.record.id = lp.id;
   o.record.png = lp.stem + ".png";
+  o.record.pdf = lp.stem + ".pdf";
   o.record.csv = lp.stem + ".csv";
   o.record.script = lp.stem + ".gp";
   o.record.note = lp.note;
@@ -377,13 +419,56 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& grou
                     ": run `gnuplot " + o.record.script + "` in this folder";
     return o;
   }
-  if (!draw(gnuplot, dir, o.record.script, o.record.png, log)) {
+  if (!draw(gnuplot, dir, o.record.script, o.record.png, "png", log) ||
+      !draw(gnuplot, dir, o.record.script, o.record.pdf, "pdf", log)) {
     o.plot_failed = true;
     o.record.note = "gnuplot failed: " + lp.note;
     return o;
   }
   o.record.drawn = true;
   return o;
+}
+
+// The pixel size of a PNG (its IHDR), or {0, 0}.
+std::pair<unsigned, unsigned> png_size(const fs::path& png) {
+  std::ifstream in(png, std::ios::binary);
+  unsigned char h[24] = {};
+  if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return {0, 0};
+  auto be = [&](int at) {
+    return (unsigned{h[at]} << 24) | (unsigned{h[at + 1]} << 16) | (unsigned{h[at + 2]} << 8) |
+           unsigned{h[at + 3]};
+  };
+  return {be(16), be(20)};
+}
+
+// A raster figure (a montage) as a PDF too: the PNG at its own aspect, 17 cm wide, through a
+// script beside it. The image stays raster; the PDF is for a paper's toolchain.
+bool image_pdf(FigureRecord& r, const fs::path& dir, const std::string& gnuplot,
+               std::ostream& log) {
+  const auto [w, h] = png_size(dir / r.png);
+  if (w == 0 || h == 0) {
+    log << "aerofrac figures: " << (dir / r.png).string() << ": not a readable PNG\n";
+    return false;
+  }
+  const std::string stem = r.png.substr(0, r.png.rfind('.'));
+  const std::string gp = fmt::format(
+      "# {0}.gp, written by `aerofrac figures`: {0}.png as a PDF (17 cm wide), for a paper.\n"
+      "#   gnuplot {0}.gp\n"
+      "if (!exists(\"outfile\")) outfile = \"{0}.pdf\"\n"
+      "set terminal pdfcairo size 17cm,{1:.4f}cm\n"
+      "set output outfile\n"
+      "unset border\nunset tics\nunset key\nset margins 0, 0, 0, 0\nset size ratio -1\n"
+      "set xrange [-0.5:{2}-0.5]\nset yrange [-0.5:{3}-0.5]\n"
+      "plot \"{0}.png\" binary filetype=png with rgbimage\n",
+      stem, 17.0 * h / w, w, h);
+  r.script = stem + ".gp";
+  if (!write_atomic(dir / r.script, gp, log)) return false;
+  r.pdf = stem + ".pdf";
+  if (!draw(gnuplot, dir, r.script, r.pdf, "pdf", log)) {
+    r.pdf.clear();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -420,19 +505,19 @@ std::vector<std::string> group_warnings(const std::vector<RunData>& runs,
 // The three line figures: what each shows and how.
 std::vector<LinePlot> line_plots() {
   return {
-      {"fig4", "fig4_tip", "Most advanced finger tip", "Y_t (cm)", "tip_cm", Metric::tip_y,
-       [](double) { return 100.0; }, true,
+      {"fig4", "fig4_tip", "Most advanced finger tip", "{/:Italic Y}_{t} (cm)", "tip_cm",
+       Metric::tip_y, [](double) { return 100.0; }, true,
        "Y_t(t), the most advanced finger tip, for each group of runs (a P_I, or a point of the "
        "varied keys: mean over seeds, min-max band)"},
       {"fig5", "fig5_tip_scaled", "Finger tip rescaled by sqrt(P_I / 100 kPa)",
-       "Y_t / (P_I / 100 kPa)^{1/2} (cm)", "tip_scaled_cm", Metric::tip_y,
+       "{/:Italic Y}_{t} / ({/:Italic P}_{I} / 100 kPa)^{1/2} (cm)", "tip_scaled_cm", Metric::tip_y,
        [](double p) { return p > 0.0 ? 100.0 / std::sqrt(p / kPressureRef) : kNaN; }, true,
        "Y_t / sqrt(P_I / 1e5 Pa) against t: the curves collapse when Y_t = sqrt(P_I) f(t)"},
-      {"fig6", "fig6_k_mean", "Mean finger wavenumber <k> (Eq. 4)", "<k> (rad/mm)",
+      {"fig6", "fig6_k_mean", "Mean finger wavenumber <k> (Eq. 4)", "⟨{/:Italic k}⟩ (rad/mm)",
        "k_mean_rad_per_mm", Metric::k_mean, [](double) { return 1e-3; }, false,
        "<k>(t) = sum k S(k) / sum S(k) over the rows between the inlet and the tip; times "
        "without fingers (k_mean = 0) left out",
-       "top right"},
+       false},
   };
 }
 
@@ -573,10 +658,10 @@ std::string figure_list_json(const std::vector<FigureRecord>& all,
   for (std::size_t i = 0; i < all.size(); ++i) {
     const FigureRecord& f = all[i];
     j += fmt::format(
-        "{}\n    {{\"id\": {}, \"png\": {}, \"csv\": {}, \"script\": {}, \"drawn\": {}, "
-        "\"note\": {}}}",
+        "{}\n    {{\"id\": {}, \"png\": {}, \"pdf\": {}, \"csv\": {}, \"script\": {}, "
+        "\"drawn\": {}, \"note\": {}}}",
         i ? "," : "", json_string(f.id), f.png.empty() ? "null" : json_string(f.png),
-        f.csv.empty() ? "null" : json_string(f.csv),
+        f.pdf.empty() ? "null" : json_string(f.pdf), f.csv.empty() ? "null" : json_string(f.csv),
         f.script.empty() ? "null" : json_string(f.script), f.drawn ? "true" : "false",
         json_string(f.note));
   }
@@ -638,6 +723,9 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
     res.figures.push_back(std::move(o.record));
   }
   std::vector<FigureRecord> all = opt.extra;
+  for (FigureRecord& r : all)
+    if (r.drawn && !r.png.empty() && !gnuplot.empty())
+      plot_failed = !image_pdf(r, opt.out_dir, gnuplot, log) || plot_failed;
   all.insert(all.end(), res.figures.begin(), res.figures.end());
   std::sort(all.begin(), all.end(),
             [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });

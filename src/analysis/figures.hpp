@@ -49,6 +49,7 @@ SeedStats seed_stats(const RunGroup& g, Metric m);
 struct FigureRecord {
   std::string id;   // "fig4", ...
   std::string png;  // file names inside the output folder; empty when not applicable
+  std::string pdf;  // the same figure for a paper (vector where gnuplot draws it)
   std::string csv;
   std::string script;
   bool drawn = false;  // the PNG exists

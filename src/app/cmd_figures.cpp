@@ -16,9 +16,10 @@ void register_figures_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "figures",
       "Make the paper's figures from run folders: fig4_tip.png (Y_t(t) per P_I), "
-      "fig5_tip_scaled.png (Y_t / sqrt(P_I)), fig6_k_mean.png (<k>(t)), each with its CSV and "
-      "gnuplot script, and figures.json with the fitted beta of Y_t ~ P_I^beta. Runs with the "
-      "same gas.injection_pressure are seeds of one scene: their mean and min-max band are drawn.");
+      "fig5_tip_scaled.png (Y_t / sqrt(P_I)), fig6_k_mean.png (<k>(t)), each with a PDF beside "
+      "it, its CSV and gnuplot script, the montages fig2_density and fig3_pressure (PNG and PDF) "
+      "from the runs' frames, and figures.json with the fitted beta of Y_t ~ P_I^beta. Runs that "
+      "differ only in run.seed are seeds of one point: their mean and min-max band are drawn.");
   cmd->add_option("runs", *runs, "Run folders (each holds scene.toml and metrics.csv)")->required();
   cmd->add_option("--out", *out, "Output folder (made if missing)")->required();
   cmd->add_option("--fit-t-min", args->window.t_min, "Earliest time (s) of the beta fit window")

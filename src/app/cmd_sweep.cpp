@@ -75,7 +75,8 @@ int run_child(const PlannedRun& r, int threads, RunState state) {
     RunOptions opt;
     opt.out_dir = r.dir;
     opt.threads = threads;
-    opt.progress = false;
+    // The run's log lines (each output, and every minute between) go to its log file.
+    opt.progress = true;
     opt.resume = resume;
     std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(),
                 r.scene_file.empty() ? "the built-in scene" : r.scene_file.c_str(), threads,

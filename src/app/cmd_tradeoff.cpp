@@ -2,7 +2,7 @@
 // at a converged setting, a finer check of it, and a ladder of cheaper settings of the same
 // scene; compares each with the reference in Y_t(t), the pressure field and the solid fraction at
 // the output times, and the gas mass balance (analysis/field_compare.hpp); writes tradeoff.csv,
-// tradeoff.md and tradeoff.png.
+// tradeoff.md, tradeoff.png and tradeoff.pdf.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -407,15 +407,24 @@ std::string convergence_text(const std::vector<Row>& rows, double ref_wall) {
 // tradeoff.gp` redraws it wherever the folder is copied.
 std::string plot_script(const std::vector<Row>& rows, double ref_wall, std::size_t seeds) {
   const std::string gp = fmt::format(
-      "set terminal pngcairo size 1000,700\nset output 'tradeoff.png'\nset logscale xy\n"
-      "set xlabel 'wall time (s)'\nset ylabel 'error against the reference (relative L2)'\n"
-      "set title 'aerofrac tradeoff: error against time (reference wall {:.1f} s)'\nset key top "
-      "right\nset grid\n"
-      "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t 'Y_t(t) error', '' u 1:2:4 w labels offset "
-      "0,1 font ',8' noenhanced notitle, "
-      "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t 'Y_t(t) "
-      "bias (seed ensemble)', "
-      "'' u 1:6 w p pt 4 ps 1.2 t 'P(y) bias (seed ensemble)'\n",
+      "# tradeoff.gp, written by `aerofrac tradeoff`: `gnuplot tradeoff.gp` draws tradeoff.png,\n"
+      "# `gnuplot -e \"format='pdf'\" tradeoff.gp` tradeoff.pdf.\n"
+      "if (!exists(\"format\")) format = \"png\"\n"
+      "set encoding utf8\n"
+      "if (format eq \"pdf\") {{\n"
+      "  set terminal pdfcairo size 17cm,10cm enhanced font 'DejaVu Sans,9'\n"
+      "}} else {{\n"
+      "  set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\n"
+      "}}\n"
+      "set output 'tradeoff.' . format\nset logscale xy\n"
+      "set xlabel 'wall time (s; the reference: {:.1f} s)'\n"
+      "set ylabel 'error against the reference (relative L2)'\n"
+      "set key outside right top Left reverse\nset grid\n"
+      "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t '{{/:Italic Y}}_{{t}}({{/:Italic t}}) error', "
+      "'' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
+      "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t "
+      "'{{/:Italic Y}}_{{t}}({{/:Italic t}}) bias (seed ensemble)', "
+      "'' u 1:6 w p pt 4 ps 1.2 t '{{/:Italic P}}({{/:Italic y}}) bias (seed ensemble)'\n",
       ref_wall);
   std::string floor_lines;
   for (const Row& r : rows)
@@ -423,7 +432,8 @@ std::string plot_script(const std::vector<Row>& rows, double ref_wall, std::size
       floor_lines = fmt::format(
           "set arrow from graph 0, first {0:.4g} to graph 1, first {0:.4g} nohead dt 2 lc rgb "
           "'#e69f00'\n"
-          "set label 'Y_t bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 font "
+          "set label 'Y_{{t}} bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 "
+          "font "
           "',8' tc rgb '#e69f00'\n"
           "set arrow from graph 0, first {1:.4g} to graph 1, first {1:.4g} nohead dt 2 lc rgb "
           "'#c8b400'\n"
@@ -481,8 +491,14 @@ void Tradeoff::write_report(const std::vector<Row>& rows) const {
   const std::string gnuplot = analysis::find_program("gnuplot");
   if (gnuplot.empty())
     std::fprintf(stderr, "aerofrac tradeoff: gnuplot not found; the table is written\n");
-  else if (const int rc = analysis::run_gnuplot(gnuplot, out_, {"tradeoff.gp"}); rc != 0)
-    std::fprintf(stderr, "aerofrac tradeoff: gnuplot failed (exit %d); the table is written\n", rc);
+  else
+    for (const char* format : {"png", "pdf"})
+      if (const int rc = analysis::run_gnuplot(
+              gnuplot, out_, {"-e", std::string("format='") + format + "'", "tradeoff.gp"});
+          rc != 0)
+        std::fprintf(
+            stderr, "aerofrac tradeoff: gnuplot failed on the %s (exit %d); the table is written\n",
+            format, rc);
   std::fputs(md.c_str(), stdout);
 }
 
@@ -495,7 +511,7 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("scene", a->scene, "Scene file (TOML; default: the built-in default scene)");
   cmd->add_option("--set", a->sets, "Override a scene key for every setting")->take_all();
   cmd->add_option("--out", a->out,
-                  "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png, runs/)");
+                  "Output folder (tradeoff.csv, tradeoff.md, tradeoff.png and .pdf, runs/)");
   cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)")
       ->check(positive_finite());
   cmd->add_option("--end-time", a->end_time, "Simulated time, s")->check(positive_finite());

@@ -262,8 +262,13 @@ TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
     EXPECT_GT(fs::file_size(out / (std::string(stem) + ".csv")), 100u) << stem;
     std::string gp = read_text(out / (std::string(stem) + ".gp"));
     EXPECT_NE(gp.find(std::string(stem) + ".csv"), std::string::npos) << stem;
+    // Typeset for a paper: no title inside the plot, the key outside the axes, subscripts.
+    EXPECT_EQ(gp.find("set title"), std::string::npos) << stem;
+    EXPECT_NE(gp.find("set key outside"), std::string::npos) << stem;
+    EXPECT_NE(gp.find("{/:Italic P}_{I} = 50 kPa (3 seeds)"), std::string::npos) << stem;
     if (have_gnuplot) {
       EXPECT_TRUE(is_png(out / (std::string(stem) + ".png"))) << stem;
+      EXPECT_EQ(read_text(out / (std::string(stem) + ".pdf")).substr(0, 5), "%PDF-") << stem;
     }
   }
   for (const auto& e : fs::directory_iterator(out))
@@ -271,6 +276,8 @@ TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
 
   std::string json = read_text(out / "figures.json");
   EXPECT_NEAR(json_value(json, "beta"), 0.5, 1e-6) << json.substr(0, 2000);
+  // The fitted beta heads fig. 4's key, typeset.
+  EXPECT_NE(read_text(out / "fig4_tip.gp").find(": β = 0.500 ± 0.0"), std::string::npos);
   EXPECT_LT(json_value(json, "beta_uncertainty"), 0.05);
   // Window: after the 0.5 ms delay, and before the fastest run (P_I = 3e5 Pa, seed factor 1.04:
   // Y = 2 sqrt(3) 1.04 (t - 0.5 ms)) reaches 0.8 x 3 cm at 7.16 ms; outputs every 0.25 ms.
@@ -361,6 +368,15 @@ TEST(MakeFigures, DrawsTheMontagesFromTheRunsFrames) {
   std::string json = read_text(out / "figures.json");
   EXPECT_NE(json.find("\"png\": \"fig2_density.png\""), std::string::npos) << json;
   EXPECT_NE(json.find("columns at t = 0.5, 1, 2 ms"), std::string::npos) << json;
+  if (!find_program("gnuplot").empty()) {
+    // Beside each montage a PDF of it, at the image's own aspect, and its script.
+    for (const char* stem : {"fig2_density", "fig3_pressure"}) {
+      EXPECT_EQ(read_text(out / (std::string(stem) + ".pdf")).substr(0, 5), "%PDF-") << stem;
+      EXPECT_NE(json.find(std::string("\"pdf\": \"") + stem + ".pdf\""), std::string::npos);
+      EXPECT_NE(read_text(out / (std::string(stem) + ".gp")).find("set size ratio -1"),
+                std::string::npos);
+    }
+  }
 }
 
 TEST(MakeFigures, WithoutGnuplotStillWritesDataAndScripts) {

@@ -205,6 +205,7 @@ TEST(TradeoffOut, AQuoteInTheFolderNameIsNoCommand) {
   EXPECT_TRUE(fs::exists(out / "tradeoff.csv")) << o.out;
   if (fs::exists("/usr/bin/gnuplot")) {
     EXPECT_TRUE(fs::exists(out / "tradeoff.png")) << o.out;
+    EXPECT_TRUE(fs::exists(out / "tradeoff.pdf")) << o.out;
   }
 }
 
