@@ -136,6 +136,7 @@ bool point_key(const std::string& key) {
   static const char* const kNot[] = {"run.seed",
                                      "run.end_time",
                                      "run.output_interval",
+                                     "run.metrics_interval",
                                      "run.stop_after_tip_stall",
                                      "run.checkpoint_interval",
                                      "run.checkpoint_wall_minutes",

@@ -187,7 +187,10 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
       const fs::path d = make_run(tmp.path() / (std::string("mu") + mu), 1e5, seed);
       std::string scene = read_text(d / "scene.toml");
       scene.replace(scene.find("ramp_time"), 0, std::string("viscosity = ") + mu + "\n");
-      if (seed == 2) scene.replace(scene.find("end_time = 0.01"), 15, "end_time = 0.02");
+      // How long a run goes and how densely it writes rows do not make a point.
+      if (seed == 2)
+        scene.replace(scene.find("end_time = 0.01"), 15,
+                      "end_time = 0.02\nmetrics_interval = 0.0001");
       write_text(d / "scene.toml", scene);
       dirs.push_back(d);
     }
