@@ -191,8 +191,21 @@ std::vector<RunGroup> group_runs(const std::vector<RunData>& runs) {
     }
     it->runs.push_back(&r);
   }
+  // By P_I, then by the varied keys' values (as numbers where both are: p0 = 50000 before
+  // p0 = 100000), so that the curves and the key run in the order of the values.
   std::stable_sort(groups.begin(), groups.end(), [](const RunGroup& a, const RunGroup& b) {
-    return a.injection_pressure < b.injection_pressure;
+    if (!same_pressure(a.injection_pressure, b.injection_pressure))
+      return a.injection_pressure < b.injection_pressure;
+    for (std::size_t i = 0; i < a.point.size() && i < b.point.size(); ++i) {
+      const std::string &va = a.point[i].second, &vb = b.point[i].second;
+      if (va == vb) continue;
+      char* ea = nullptr;
+      char* eb = nullptr;
+      const double na = std::strtod(va.c_str(), &ea), nb = std::strtod(vb.c_str(), &eb);
+      if (!va.empty() && !vb.empty() && *ea == '\0' && *eb == '\0' && na != nb) return na < nb;
+      return va < vb;
+    }
+    return false;
   });
   for (RunGroup& g : groups)
     std::stable_sort(g.runs.begin(), g.runs.end(),

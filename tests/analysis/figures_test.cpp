@@ -230,6 +230,28 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
   EXPECT_TRUE(pg[1].point.empty());
 }
 
+// The curves run in the order of the varied values as numbers: p0 = 50000 before 100000
+// (as text it would come after).
+TEST(RunGroups, OrderedByTheValuesAsNumbers) {
+  TempDir tmp("order");
+  std::vector<fs::path> dirs;
+  for (const char* p0 : {"400000.0", "100000.0", "50000.0"}) {
+    const fs::path d = make_run(tmp.path() / (std::string("p") + p0), 2e5, 1);
+    std::string scene = read_text(d / "scene.toml");
+    scene.replace(scene.find("p0 = 100000.0"), 13, std::string("p0 = ") + p0);
+    write_text(d / "scene.toml", scene);
+    dirs.push_back(d);
+  }
+  std::string error;
+  auto runs = load_runs(dirs, &error);
+  ASSERT_TRUE(runs) << error;
+  const auto groups = group_runs(*runs);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0].label, "p0 = 50000");
+  EXPECT_EQ(groups[1].label, "p0 = 100000");
+  EXPECT_EQ(groups[2].label, "p0 = 400000");
+}
+
 TEST(SeedStats, SeedsWhoseOutputTimesDifferByAStepStillAlign) {
   TempDir tmp("jitter");
   std::vector<fs::path> dirs = {make_run(tmp.path(), 1e5, 0, 0.03, 41, 0.0),
