@@ -234,18 +234,18 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
 // (as text it would come after).
 TEST(RunGroups, OrderedByTheValuesAsNumbers) {
   TempDir tmp("order");
-  std::vector<fs::path> dirs;
+  std::vector<RunData> runs;
   for (const char* p0 : {"400000.0", "100000.0", "50000.0"}) {
     const fs::path d = make_run(tmp.path() / (std::string("p") + p0), 2e5, 1);
     std::string scene = read_text(d / "scene.toml");
-    scene.replace(scene.find("p0 = 100000.0"), 13, std::string("p0 = ") + p0);
-    write_text(d / "scene.toml", scene);
-    dirs.push_back(d);
+    write_text(d / "scene.toml",
+               scene.replace(scene.find("p0 = 100000.0"), 13, std::string("p0 = ") + p0));
+    std::string error;
+    auto r = read_run(d, &error);
+    ASSERT_TRUE(r) << error;
+    runs.push_back(std::move(*r));
   }
-  std::string error;
-  auto runs = load_runs(dirs, &error);
-  ASSERT_TRUE(runs) << error;
-  const auto groups = group_runs(*runs);
+  const auto groups = group_runs(runs);
   ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].label, "p0 = 50000");
   EXPECT_EQ(groups[1].label, "p0 = 100000");
