@@ -11,8 +11,10 @@
 namespace af::sweep {
 namespace {
 
-constexpr double kSecondsPerGrainStep = 89e-9;  // late phase, 1 thread (bench/RESULTS.md)
-constexpr double kSerialFraction = 0.39;        // 2 / S(2) - 1 with S(2) = 1.44 (docs/scaling.md)
+// Late phase, 1 thread: 12.89 ms a step at 199,869 grains; the serial fraction is 2 / S(2) - 1
+// with the 2-thread speed-up S(2) = 1.50 (bench/RESULTS.md, third session).
+constexpr double kSecondsPerGrainStep = 64e-9;
+constexpr double kSerialFraction = 0.33;
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
