@@ -102,8 +102,10 @@ void register_montage_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--times", args->times,
                   "Times, comma-separated, in s or with ms: 5ms,10ms; each panel shows the frame "
                   "nearest its time (refused with no frame within half an output interval) and "
-                  "is labelled with that frame's time. Default: five frames evenly spread up to "
-                  "the end of the shortest run")
+                  "is labelled with that frame's time; a run that ended because its fingers "
+                  "stopped (run.stop_after_tip_stall) shows its last frame for later times, "
+                  "labelled \"stopped\". Default: five frames evenly spread up to the end of the "
+                  "shortest run (runs that stopped so do not count)")
       ->delimiter(',');
   cmd->add_option("--out", args->out, "Output PNG")->required();
   cmd->add_option("--kind", args->kind, "density or pressure (default density)")

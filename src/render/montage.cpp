@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "io/csv.hpp"
@@ -79,8 +80,9 @@ double number(const PngText& text, const std::string& key, const fs::path& file)
 }
 
 struct Panel {
-  Image plot;     // the cropped plot area at the frame's resolution
-  double time_s;  // the frame's time
+  Image plot;            // the cropped plot area at the frame's resolution
+  double time_s;         // the frame's time
+  bool stopped = false;  // the run had stopped (its fingers had) before the column's time
 };
 
 struct Row {
@@ -96,11 +98,22 @@ struct Row {
 struct FrameTimes {
   std::vector<std::pair<int, double>> frames;
   double interval = 0.0;  // s; run.output_interval of the scene, else the frames' median spacing
+  bool stalled = false;   // the run ended on run.stop_after_tip_stall: its last frame is its end
 };
+
+// Whether the run ended because its fingers had stopped (summary.json: stop_reason tip_stall).
+// Its last frame is then the state it ends in, and stands for any later time.
+bool ended_on_stall(const fs::path& run) {
+  std::ifstream in(run / "summary.json");
+  if (!in) return false;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.value("stop_reason", std::string()) == "tip_stall";
+}
 
 // The frame shown for time t: the nearest, if it lies within half an output interval (the
 // frames are the output grid: anything farther is a time the run has no picture of). Past the
-// last frame, and before the first, is refused with what the run does have.
+// last frame, and before the first, is refused with what the run does have, except past the end
+// of a run that stopped because its fingers had (the last frame, labelled so).
 const std::pair<int, double>& frame_for(const FrameTimes& ft, double t, const fs::path& run) {
   const auto& c = ft.frames;
   const auto best = std::min_element(c.begin(), c.end(), [t](const auto& a, const auto& b) {
@@ -109,6 +122,7 @@ const std::pair<int, double>& frame_for(const FrameTimes& ft, double t, const fs
   // A single frame has no spacing: it must be the time asked for (to rounding).
   const double tol = ft.interval > 0.0 ? 0.5 * ft.interval * (1.0 + 1e-9) : 1e-9 * std::abs(t);
   if (std::abs(best->second - t) <= tol) return *best;
+  if (ft.stalled && t > c.back().second) return c.back();
   const std::string have = "its frames run from " + time_text(c.front().second) + " to " +
                            time_text(c.back().second) + " every " +
                            time_text(ft.interval).substr(4);
@@ -141,6 +155,7 @@ FrameTimes frame_times(const fs::path& run, const std::string& kind, double inte
     }
   }
   ft.interval = interval;
+  ft.stalled = ended_on_stall(run);
   if (!(ft.interval > 0.0) && ft.frames.size() > 1) {
     std::vector<double> gaps;
     for (std::size_t i = 1; i < ft.frames.size(); ++i)
@@ -174,15 +189,26 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
   const FrameTimes ft = frame_times(run, kind, interval);
 
   std::map<int, double> shown;  // frame index -> the first time that chose it
+  std::map<int, Image> loaded;  // frame index -> its plot (a stopped run's last frame, again)
   for (double t : times) {
     const auto& [index, t_frame] = frame_for(ft, t, run);
-    if (auto [it, fresh] = shown.emplace(index, t); !fresh)
+    const bool stopped = ft.stalled && t > t_frame + 0.5 * ft.interval;
+    if (stopped) {
+      std::cerr << "montage: " << run.string() << ": its fingers had stopped by "
+                << time_text(t_frame) << ", its end; showing that frame for " << time_text(t)
+                << ", labelled so\n";
+    } else if (auto [it, fresh] = shown.emplace(index, t); !fresh) {
       throw Failure{run.string() + ": " + time_text(it->second) + " and " + time_text(t) +
                     " would both show the frame at " + time_text(t_frame) +
                     "; give times one output interval apart or more"};
-    if (std::abs(t_frame - t) > 1e-3 * ft.interval)
+    } else if (std::abs(t_frame - t) > 1e-3 * ft.interval) {
       std::cerr << "montage: " << run.string() << ": no frame at " << time_text(t)
                 << "; showing the nearest, " << time_text(t_frame) << ", labelled so\n";
+    }
+    if (auto it = loaded.find(index); it != loaded.end()) {
+      row.panels.push_back({it->second, t_frame, stopped});
+      continue;
+    }
     const fs::path f = frame_path(run / "frames", kind, index);
     Image frame;
     PngText text;
@@ -202,20 +228,25 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
       row.injection_pressure = number(text, "aerofrac:injection_pressure_pa", f);
       have_pi = true;
     }
-    row.panels.push_back({crop(frame, r), t_frame});
+    row.panels.push_back({crop(frame, r), t_frame, stopped});
+    loaded.emplace(index, row.panels.back().plot);
   }
   return row;
 }
 
-// Five columns on the output grid: frames of the first run evenly spread by index, up to the
-// last frame every run has.
+// Five columns on the output grid: frames of the longest run evenly spread by index, up to the
+// last frame every run has, where a run that stopped on its fingers' stall has them all (its
+// last frame stands for later times).
 std::vector<double> default_times(const std::vector<fs::path>& runs, const std::string& kind) {
-  double t_end = std::numeric_limits<double>::infinity();
+  double t_end = std::numeric_limits<double>::infinity(), t_longest = 0.0;
   std::vector<std::pair<int, double>> first;
   for (const auto& run : runs) {
     FrameTimes ft = frame_times(run, kind, 0.0);
-    t_end = std::min(t_end, ft.frames.back().second);
-    if (first.empty()) first = std::move(ft.frames);
+    if (!ft.stalled) t_end = std::min(t_end, ft.frames.back().second);
+    if (first.empty() || ft.frames.back().second > t_longest) {
+      t_longest = ft.frames.back().second;
+      first = std::move(ft.frames);
+    }
   }
   while (first.size() > 1 && first.back().second > t_end) first.pop_back();
   std::vector<double> out;
@@ -227,6 +258,19 @@ std::vector<double> default_times(const std::vector<fs::path>& runs, const std::
 
 bool same(double a, double b) {
   return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b));
+}
+
+// The time each column shows: its first row whose run was still going then (every row's, when
+// all had stopped: the time asked for).
+std::vector<double> column_times(const std::vector<Row>& rows, const std::vector<double>& times) {
+  std::vector<double> out = times;
+  for (std::size_t c = 0; c < out.size(); ++c)
+    for (const Row& r : rows)
+      if (!r.panels[c].stopped) {
+        out[c] = r.panels[c].time_s;
+        break;
+      }
+  return out;
 }
 
 // rects receives the panels' rectangles, row-major, top row first.
@@ -273,14 +317,17 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   // its top row's frame; a panel whose run has its frame at another time as printed (another
   // output grid; runs at other pressures have another dt, so their frames differ below the
   // printed digits) carries its own label in its top left corner.
-  std::vector<double> shown;
-  for (const Panel& p : rows[0].panels) shown.push_back(p.time_s);
+  // A panel of a run that had stopped before its column's time (its last frame) carries
+  // "stopped" and its own time; the heading is the first running row's.
+  const std::vector<double> shown = column_times(rows, times);
   const std::vector<std::string> headings = time_texts(shown);
   for (int r = 0; r < n_rows; ++r) {
     const int y = top + r * (ph + space);
     std::vector<double> own;
     for (const Panel& p : rows[r].panels) own.push_back(p.time_s);
-    const std::vector<std::string> own_text = time_texts(own);
+    std::vector<std::string> own_text = time_texts(own);
+    for (int c = 0; c < n_cols; ++c)
+      if (rows[r].panels[c].stopped) own_text[c] = "stopped: " + own_text[c];
     for (int c = 0; c < n_cols; ++c) {
       const Rect p{left + c * (pw + space), y, pw, ph};
       rects->push_back(p);
@@ -377,10 +424,7 @@ bool make_montage(const std::vector<fs::path>& runs, const std::vector<double>& 
                {"aerofrac:kind", "montage-" + kind},
                {"aerofrac:panels", panels.str()},
                {"aerofrac:rows", order.str()}});
-    if (shown) {
-      shown->clear();
-      for (const Panel& p : rows[0].panels) shown->push_back(p.time_s);
-    }
+    if (shown) *shown = column_times(rows, columns);
   } catch (const Failure& e) {
     return fail("montage: " + e.message);
   } catch (const std::exception& e) {

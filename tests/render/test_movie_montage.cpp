@@ -208,6 +208,34 @@ TEST(MontageTimes, RefusesTimesWithNoFrame) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
+// A run that ended because its fingers stopped (run.stop_after_tip_stall) shows its last frame,
+// labelled so, for later columns; the column's heading is a running row's time; the default
+// times reach the end of the runs still going. Any other run's end is still refused.
+TEST(MontageTimes, ARunWhoseFingersStoppedShowsItsLastFrameLater) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "stalled", 3e5, 3, flat);  // 0 .. 2 ms; the top row (highest P_I)
+  make_run(dir / "going", 1e5, 6, flat);    // 0 .. 5 ms
+  std::string err;
+  EXPECT_FALSE(make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure",
+                            dir / "x.png", &err));
+  EXPECT_NE(err.find("past the end"), std::string::npos) << err;
+  std::ofstream(dir / "stalled" / "summary.json") << "{\"stop_reason\": \"tip_stall\"}\n";
+  std::vector<double> shown;
+  ASSERT_TRUE(make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure",
+                           dir / "m.png", &err, {}, &shown))
+      << err;
+  EXPECT_EQ(shown, (std::vector<double>{1e-3, 4e-3}));  // not the stopped row's 2 ms
+  ASSERT_TRUE(make_montage({dir / "stalled", dir / "going"}, {}, "pressure", dir / "d.png", &err,
+                           {}, &shown))
+      << err;
+  ASSERT_FALSE(shown.empty());
+  EXPECT_DOUBLE_EQ(shown.back(), 5e-3);
+  // A time past the end of the run still going is refused as before.
+  EXPECT_FALSE(
+      make_montage({dir / "stalled", dir / "going"}, {6e-3}, "pressure", dir / "x.png", &err));
+  EXPECT_NE(err.find("going: t = 6.00 ms is past the end"), std::string::npos) << err;
+}
+
 TEST(MontageTimes, DefaultTimesLieOnTheOutputGrid) {
   const auto dir = test::fresh_dir();
   make_run(dir / "long", 2e5, 11, flat);  // 0 .. 10 ms
