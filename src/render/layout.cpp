@@ -71,11 +71,13 @@ std::vector<std::string> time_texts(const std::vector<double>& t_s) {
   double t_max = 0.0;
   for (double t : t_s) t_max = std::max(t_max, t);
   const bool seconds = t_max >= 1.0;
+  // A frame's time is a whole number of steps, a few microseconds off the output grid's round
+  // value (0.499997 ms for 0.5 ms): digits below 0.1 us (0.1 ms in seconds) are not shown.
   int decimals = 0;
   for (double t : t_s) {
     const double v = seconds ? t : t * 1e3;
     while (decimals < 3 &&
-           std::abs(v * std::pow(10.0, decimals) - std::round(v * std::pow(10.0, decimals))) > 1e-6)
+           std::abs(v - std::round(v * std::pow(10.0, decimals)) / std::pow(10.0, decimals)) > 1e-4)
       ++decimals;
   }
   std::vector<std::string> out;

@@ -69,6 +69,10 @@ TEST(Layout, TextFormats) {
             (std::vector<std::string>{"t = 5 ms", "t = 10 ms", "t = 20 ms"}));
   EXPECT_EQ(time_texts({0.0025, 0.01}), (std::vector<std::string>{"t = 2.5 ms", "t = 10.0 ms"}));
   EXPECT_EQ(time_texts({0.5, 1.25}), (std::vector<std::string>{"t = 0.50 s", "t = 1.25 s"}));
+  // Frame times a step off the output grid print as the grid's value; a real 0.01 ms does not.
+  EXPECT_EQ(time_texts({4.99997e-4, 1.04997e-3}),
+            (std::vector<std::string>{"t = 0.50 ms", "t = 1.05 ms"}));
+  EXPECT_EQ(time_texts({5e-4, 1.01e-3}), (std::vector<std::string>{"t = 0.50 ms", "t = 1.01 ms"}));
   EXPECT_EQ(injection_text(2.0e5), "P_{I} = 200 kPa");
   EXPECT_EQ(injection_text(1.25e5), "P_{I} = 125 kPa");
   EXPECT_EQ(injection_text(5.5e3), "P_{I} = 5.5 kPa");

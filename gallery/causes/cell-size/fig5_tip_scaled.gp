@@ -1,0 +1,29 @@
+# fig5_tip_scaled.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:
+#   gnuplot fig5_tip_scaled.gp                                         (the PNG)
+#   gnuplot -e "format='pdf'" fig5_tip_scaled.gp                      (the PDF)
+# Data: fig5_tip_scaled.csv, one block of rows per group of runs (column 'group': a P_I, or a point of
+# the varied keys; the key names it): the mean over
+# seeds (line) and, where there are several seeds, their min-max band.
+if (!exists("format")) format = "png"
+if (!exists("outfile")) outfile = "fig5_tip_scaled." . format
+set encoding utf8
+if (format eq "pdf") {
+  set terminal pdfcairo size 17cm,9cm enhanced font "DejaVu Sans,9"
+} else {
+  set terminal pngcairo size 1200,640 enhanced font "DejaVu Sans,12"
+}
+set output outfile
+set datafile separator comma
+set grid
+set key outside right top Left reverse samplen 2
+set autoscale xfix
+set yrange [0:*]
+set xlabel "{/:Italic t} (ms)"
+set ylabel "{/:Italic Y}_{t} / ({/:Italic P}_{I} / 100 kPa)^{1/2} (cm)"
+# What it shows: Finger tip rescaled by sqrt(P_I / 100 kPa)
+ngroups = 4
+array label[4] = ["length = 0.03, width = 0.03 (2 seeds)", "length = 0.04, width = 0.04 (2 seeds)", "length = 0.05, width = 0.05 (2 seeds)", "length = 0.07, width = 0.07 (2 seeds)"]
+plot for [g=0:ngroups-1] "fig5_tip_scaled.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \
+       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \
+     for [g=0:ngroups-1] "fig5_tip_scaled.csv" skip 1 using 3:(column(1)==g ? column(4) : NaN) \
+       with lines lw 2 lc g+1 title label[g+1]
