@@ -264,13 +264,13 @@ namespace {
 // False, with a message, on failure.
 bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& script,
           const std::string& image, const std::string& format, std::ostream& log) {
-  const fs::path final_png = dir / image;
-  const std::string tmp = temp_path(final_png).filename().string();
+  const fs::path final_image = dir / image;
+  const std::string tmp = temp_path(final_image).filename().string();
   std::error_code ec;
   const fs::path tmp_path = dir / tmp;
   // gnuplot opens its output following links: only a fresh name, and only over a regular file.
   try {
-    check_regular_target(final_png);
+    check_regular_target(final_image);
     if (fs::is_symlink(tmp_path, ec) || fs::exists(tmp_path, ec)) fs::remove(tmp_path, ec);
   } catch (const IoError& e) {
     log << "aerofrac figures: " << e.what() << "\n";
@@ -290,7 +290,7 @@ bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& sc
     fs::remove(tmp_path, ec);
     return false;
   }
-  fs::rename(tmp_path, final_png, ec);
+  fs::rename(tmp_path, final_image, ec);
   if (ec) {
     log << "aerofrac figures: cannot rename " << tmp_path.string() << ": " << ec.message() << "\n";
     fs::remove(tmp_path, ec);
@@ -345,15 +345,8 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
       "# the varied keys; the key names it): the mean over\n"
       "# seeds (line) and, where there are several seeds, their min-max band.\n",
       lp.stem);
-  gp += "if (!exists(\"format\")) format = \"png\"\n";
+  gp += format_terminals("1200,640", 12, "17cm,9cm", 9);
   gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.\" . format\n", lp.stem);
-  gp += "set encoding utf8\n";
-  gp +=
-      "if (format eq \"pdf\") {\n"
-      "  set terminal pdfcairo size 17cm,9cm enhanced font \"DejaVu Sans,9\"\n"
-      "} else {\n"
-      "  set terminal pngcairo size 1200,640 enhanced font \"DejaVu Sans,12\"\n"
-      "}\n";
   gp += "set output outfile\n";
   gp += "set datafile separator comma\n";
   gp += "set grid\n";
@@ -365,9 +358,8 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   std::string heading;
   if (lp.window_lines && beta.ok) {
     heading = fmt::format(
-        "{{/:Italic Y}}_{{t}} ∝ {{/:Italic P}}_{{I}}^{{β}}: β = {:.3f} ± {:.3f}\n(fitted between "
-        "the "
-        "dashed lines)",
+        "{{/:Italic Y}}_{{t}} ∝ {{/:Italic P}}_{{I}}^{{β}}: β = {:.3f} ± {:.3f}\n"
+        "(fitted between the dashed lines)",
         beta.beta, beta.beta_uncertainty);
     gp += fmt::format("# The window of the fit of beta (figures.json).\n");
     gp += fmt::format(

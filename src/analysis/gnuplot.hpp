@@ -17,4 +17,10 @@ std::string find_program(const std::string& name);
 int run_gnuplot(const std::string& program, const std::filesystem::path& dir,
                 const std::vector<std::string>& args);
 
+// The opening of a script that draws a PNG, or a PDF when run as `gnuplot -e "format='pdf'"`:
+// sets `format` ("png" unless given), UTF-8 text and the terminal, enhanced text in DejaVu Sans.
+// Sizes as gnuplot takes them ("1200,640" pixels, "17cm,9cm"), fonts in points.
+std::string format_terminals(const std::string& png_size, int png_font_pt,
+                             const std::string& pdf_size, int pdf_font_pt);
+
 }  // namespace af::analysis

@@ -406,26 +406,22 @@ std::string convergence_text(const std::vector<Row>& rows, double ref_wall) {
 // dashed lines (bias below them is not resolved). Relative paths: `cd DIR && gnuplot
 // tradeoff.gp` redraws it wherever the folder is copied.
 std::string plot_script(const std::vector<Row>& rows, double ref_wall, std::size_t seeds) {
-  const std::string gp = fmt::format(
+  const std::string gp =
       "# tradeoff.gp, written by `aerofrac tradeoff`: `gnuplot tradeoff.gp` draws tradeoff.png,\n"
-      "# `gnuplot -e \"format='pdf'\" tradeoff.gp` tradeoff.pdf.\n"
-      "if (!exists(\"format\")) format = \"png\"\n"
-      "set encoding utf8\n"
-      "if (format eq \"pdf\") {{\n"
-      "  set terminal pdfcairo size 17cm,10cm enhanced font 'DejaVu Sans,9'\n"
-      "}} else {{\n"
-      "  set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\n"
-      "}}\n"
-      "set output 'tradeoff.' . format\nset logscale xy\n"
-      "set xlabel 'wall time (s; the reference: {:.1f} s)'\n"
-      "set ylabel 'error against the reference (relative L2)'\n"
-      "set key outside right top Left reverse\nset grid\n"
-      "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t '{{/:Italic Y}}_{{t}}({{/:Italic t}}) error', "
-      "'' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
-      "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t "
-      "'{{/:Italic Y}}_{{t}}({{/:Italic t}}) bias (seed ensemble)', "
-      "'' u 1:6 w p pt 4 ps 1.2 t '{{/:Italic P}}({{/:Italic y}}) bias (seed ensemble)'\n",
-      ref_wall);
+      "# `gnuplot -e \"format='pdf'\" tradeoff.gp` tradeoff.pdf.\n" +
+      analysis::format_terminals("1200,700", 12, "17cm,10cm", 9) +
+      fmt::format(
+          "set output 'tradeoff.' . format\nset logscale xy\n"
+          "set xlabel 'wall time (s; the reference: {:.1f} s)'\n"
+          "set ylabel 'error against the reference (relative L2)'\n"
+          "set key outside right top Left reverse\nset grid\n"
+          "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t '{{/:Italic Y}}_{{t}}({{/:Italic t}}) "
+          "error', "
+          "'' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
+          "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t "
+          "'{{/:Italic Y}}_{{t}}({{/:Italic t}}) bias (seed ensemble)', "
+          "'' u 1:6 w p pt 4 ps 1.2 t '{{/:Italic P}}({{/:Italic y}}) bias (seed ensemble)'\n",
+          ref_wall);
   std::string floor_lines;
   for (const Row& r : rows)
     if (r.rung.name == "perturbed" && seeds > 1)

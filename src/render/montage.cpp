@@ -114,15 +114,21 @@ bool ended_on_stall(const fs::path& run) {
 // frames are the output grid: anything farther is a time the run has no picture of). Past the
 // last frame, and before the first, is refused with what the run does have, except past the end
 // of a run that stopped because its fingers had (the last frame, labelled so).
-const std::pair<int, double>& frame_for(const FrameTimes& ft, double t, const fs::path& run) {
+struct FrameChoice {
+  int index;
+  double time_s;
+  bool stopped;  // the run had ended on its tip stall before t: its last frame stands for t
+};
+
+FrameChoice frame_for(const FrameTimes& ft, double t, const fs::path& run) {
   const auto& c = ft.frames;
   const auto best = std::min_element(c.begin(), c.end(), [t](const auto& a, const auto& b) {
     return std::abs(a.second - t) < std::abs(b.second - t);
   });
   // A single frame has no spacing: it must be the time asked for (to rounding).
   const double tol = ft.interval > 0.0 ? 0.5 * ft.interval * (1.0 + 1e-9) : 1e-9 * std::abs(t);
-  if (std::abs(best->second - t) <= tol) return *best;
-  if (ft.stalled && t > c.back().second) return c.back();
+  if (std::abs(best->second - t) <= tol) return {best->first, best->second, false};
+  if (ft.stalled && t > c.back().second) return {c.back().first, c.back().second, true};
   const std::string have = "its frames run from " + time_text(c.front().second) + " to " +
                            time_text(c.back().second) + " every " +
                            time_text(ft.interval).substr(4);
@@ -191,8 +197,7 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
   std::map<int, double> shown;  // frame index -> the first time that chose it
   std::map<int, Image> loaded;  // frame index -> its plot (a stopped run's last frame, again)
   for (double t : times) {
-    const auto& [index, t_frame] = frame_for(ft, t, run);
-    const bool stopped = ft.stalled && t > t_frame + 0.5 * ft.interval;
+    const auto [index, t_frame, stopped] = frame_for(ft, t, run);
     if (stopped) {
       std::cerr << "montage: " << run.string() << ": its fingers had stopped by "
                 << time_text(t_frame) << ", its end; showing that frame for " << time_text(t)

@@ -5,13 +5,13 @@
 # the varied keys; the key names it): the mean over
 # seeds (line) and, where there are several seeds, their min-max band.
 if (!exists("format")) format = "png"
-if (!exists("outfile")) outfile = "fig4_tip." . format
 set encoding utf8
 if (format eq "pdf") {
   set terminal pdfcairo size 17cm,9cm enhanced font "DejaVu Sans,9"
 } else {
   set terminal pngcairo size 1200,640 enhanced font "DejaVu Sans,12"
 }
+if (!exists("outfile")) outfile = "fig4_tip." . format
 set output outfile
 set datafile separator comma
 set grid
