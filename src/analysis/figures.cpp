@@ -138,6 +138,7 @@ bool point_key(const std::string& key) {
                                      "run.output_interval",
                                      "run.metrics_interval",
                                      "run.stop_after_tip_stall",
+                                     "run.tip_stall_fraction",
                                      "run.checkpoint_interval",
                                      "run.checkpoint_wall_minutes",
                                      "run.dump_fields",

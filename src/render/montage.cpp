@@ -98,16 +98,19 @@ struct Row {
 struct FrameTimes {
   std::vector<std::pair<int, double>> frames;
   double interval = 0.0;  // s; run.output_interval of the scene, else the frames' median spacing
-  bool stalled = false;   // the run ended on run.stop_after_tip_stall: its last frame is its end
+  bool stalled = false;   // the run ended on a tip stop rule: its last frame is its end
 };
 
-// Whether the run ended because its fingers had stopped (summary.json: stop_reason tip_stall).
-// Its last frame is then the state it ends in, and stands for any later time.
+// Whether the run ended because its fingers had stopped or only crept (summary.json: stop.reason
+// tip_stall or tip_slowed). Its last frame is then the state it ends in, and stands for any
+// later time.
 bool ended_on_stall(const fs::path& run) {
   std::ifstream in(run / "summary.json");
   if (!in) return false;
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() && j.value("stop_reason", std::string()) == "tip_stall";
+  if (!j.is_object() || !j.contains("stop") || !j["stop"].is_object()) return false;
+  const std::string why = j["stop"].value("reason", std::string());
+  return why == "tip_stall" || why == "tip_slowed";
 }
 
 // The frame shown for time t: the nearest, if it lies within half an output interval (the

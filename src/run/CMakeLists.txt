@@ -10,5 +10,6 @@ add_library(af_run STATIC
   run_session.cpp
   schedule.cpp
   start_grains.cpp
-  summary.cpp)
+  summary.cpp
+  tip_growth.cpp)
 target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE af_version fmt::fmt)

@@ -118,6 +118,7 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& s) {
   d.run.checkpoint_interval = 0.0;
   d.run.checkpoint_wall_minutes = 0.0;
   d.run.stop_after_tip_stall = 0.0;
+  d.run.tip_stall_fraction = 0.0;
   const std::string text = resolved_scene_toml(d);
   Hasher h;
   h.add_bytes(text.data(), text.size());
@@ -126,7 +127,8 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& s) {
 
 bool resume_may_change(const std::string& key) {
   return key == "run.end_time" || key == "run.checkpoint_interval" ||
-         key == "run.checkpoint_wall_minutes" || key == "run.stop_after_tip_stall";
+         key == "run.checkpoint_wall_minutes" || key == "run.stop_after_tip_stall" ||
+         key == "run.tip_stall_fraction";
 }
 
 }  // namespace af::run

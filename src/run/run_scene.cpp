@@ -40,12 +40,12 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   set_threads(opt.threads);
   RunSession run(scene, opt, claim);
   run.start();
-  bool stalled = run.stalled_at_output();
-  while (!stalled && !run.at_end()) {
+  std::string stop = run.stop_rule_at_output();
+  while (stop.empty() && !run.at_end()) {
     run.step();
     if (run.output_due()) {
       run.output();
-      if ((stalled = run.stalled_at_output())) break;
+      if (!(stop = run.stop_rule_at_output()).empty()) break;
     } else if (run.metrics_due()) {
       run.metrics_only();
     }
@@ -56,7 +56,7 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
     if (sig && !run.at_end()) return run.stopped_by(sig);
     run.progress();
   }
-  return run.finish(stalled, signals);
+  return run.finish(stop, signals);
 }
 
 }  // namespace af::run

@@ -40,8 +40,9 @@ struct RunResult {
   double final_tip_y = 0.0;
   int stop_signal = 0;          // SIGINT or SIGTERM when the run stopped on a signal, else 0
   long resumed_from_step = -1;  // the checkpoint's step on --resume, else -1
-  // Why a completed run ended: "end_time" (run.end_time reached) or "tip_stall"
-  // (run.stop_after_tip_stall); empty when it stopped on a signal.
+  // Why a completed run ended: "end_time" (run.end_time reached), "tip_stall"
+  // (run.stop_after_tip_stall) or "tip_slowed" (run.tip_stall_fraction); empty when it stopped
+  // on a signal.
   std::string stop_reason;
   // The run is complete but its movies (render.movie) failed, with a message on stderr; not set
   // when a signal stopped the encoding (then render::last_movie_stop_signal() says which).

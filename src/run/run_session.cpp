@@ -85,6 +85,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
       end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
       metrics_(scene.run.metrics_interval, info_.dt, 0),
+      growth_(scene.run.stop_after_tip_stall, 0.5 * info_.dt),
       spectrum_(info_.nx),
       sim_checkpoints_(0.0, info_.dt, 0),
       wall_checkpoints_(scene.run.checkpoint_wall_minutes, 0.0) {
@@ -129,6 +130,11 @@ void RunSession::resume_from_checkpoint() {
   if (read_text(opt_.out_dir / "scene.toml") != claim_.scene_text)
     write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
   write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
+  try {
+    growth_.add_table(ls_.metrics);
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(name + ": " + e.what());
+  }
 }
 
 void RunSession::start_new_folder() {
@@ -220,15 +226,19 @@ void RunSession::start() {
       SimTimeCheckpointTrigger(scene_.run.checkpoint_interval, info_.dt, sim_.steps());
 }
 
-bool RunSession::stalled_at_output() const {
+std::string RunSession::stop_rule_at_output() const {
   // run.stop_after_tip_stall: the run ends at the output where Y_t has not grown by more than a
   // mean grain diameter for that long (the fingers have stopped); run.end_time stays a ceiling.
   // Only at an output: a checkpoint between outputs (a signal) must go on to the next one, as
   // the uninterrupted run does. Half a step of slack: output times sit on whole steps, within
   // dt / 2 of the asked time.
   const double stall = scene_.run.stop_after_tip_stall;
-  return ls_.last_output_step == sim_.steps() && stall > 0.0 &&
-         sim_.time() - ls_.stall_since >= stall - 0.5 * info_.dt;
+  if (ls_.last_output_step != sim_.steps() || stall <= 0.0) return "";
+  if (sim_.time() - ls_.stall_since >= stall - 0.5 * info_.dt) return "tip_stall";
+  // run.tip_stall_fraction: the tips still grow, but only creep against their fastest window.
+  const double f = scene_.run.tip_stall_fraction;
+  if (f > 0.0 && growth_.slowed(f)) return "tip_slowed";
+  return "";
 }
 
 void RunSession::step() {
@@ -261,6 +271,7 @@ void RunSession::append_metrics_row() {
   const std::string row = metrics_row(last_sample_);
   append_file(opt_.out_dir / "metrics.csv", row);
   ls_.metrics += row;
+  growth_.add(last_sample_.t, last_sample_.tip_y);
   metrics_.due(sim_.steps());
 }
 
@@ -495,7 +506,7 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
   return s;
 }
 
-RunResult RunSession::finish(bool stalled, const SignalGuard& signals) {
+RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& signals) {
   if (tty_) std::fprintf(stderr, "\n");
   // The end: a checkpoint of the state an uninterrupted longer run would also have here (so that
   // `--resume RUN --set run.end_time=...` can extend the run), then the end's own output when
@@ -510,7 +521,7 @@ RunResult RunSession::finish(bool stalled, const SignalGuard& signals) {
   res.sim_time = sim_.time();
   res.state_hash = sim_.state_hash();
   res.final_tip_y = ls_.tip;
-  res.stop_reason = stalled ? "tip_stall" : "end_time";
+  res.stop_reason = stop_rule.empty() ? "end_time" : stop_rule;
   const RunSummary s = summary(res, run_wall);
   guarded([&] { write_file_atomic(opt_.out_dir / "summary.json", summary_json(s)); });
   if (signals.signal()) {

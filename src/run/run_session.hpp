@@ -18,6 +18,7 @@
 #include "run/run_scene.hpp"
 #include "run/schedule.hpp"
 #include "run/summary.hpp"
+#include "run/tip_growth.hpp"
 
 namespace af {
 class SignalGuard;
@@ -50,9 +51,10 @@ class RunSession {
   // Checks the starting state and makes the first output (not on a resume: it has it).
   void start();
   bool at_end() const { return end_.reached(sim_.steps()); }
-  // Whether the run stopped by run.stop_after_tip_stall (checked at outputs, where Y_t is
-  // measured; a resumed run that had stalled ends at once).
-  bool stalled_at_output() const;
+  // The stop rule that ends the run at this step: "tip_stall" (run.stop_after_tip_stall),
+  // "tip_slowed" (run.tip_stall_fraction), or empty. Checked at outputs, where Y_t is measured;
+  // a resumed run that had stopped ends at once.
+  std::string stop_rule_at_output() const;
   // One step, with the gas window cut at the next output, and the on_step hook.
   void step();
   bool output_due() const { return OutputTrigger::due(sim_.steps(), ls_.next_output); }
@@ -81,7 +83,8 @@ class RunSession {
   std::string log_line(double now) const;
   void append_metrics_row();
   // The end: the final checkpoint and output, summary.json, the movies.
-  RunResult finish(bool stalled, const SignalGuard& signals);
+  // stop_rule: stop_rule_at_output()'s, empty when the run reached run.end_time.
+  RunResult finish(const std::string& stop_rule, const SignalGuard& signals);
 
  private:
   void resume_from_checkpoint();
@@ -111,6 +114,7 @@ class RunSession {
   const OutputTrigger outputs_;
   MetricsTrigger metrics_;
   LoopState ls_ = initial_loop_state();
+  TipGrowth growth_;  // every metrics row's Y_t, for run.tip_stall_fraction
   RunResult res_;
   bool dump_ = false;
   std::unique_ptr<render::FrameSeries> frames_;

@@ -20,7 +20,7 @@ struct RunSummary {
   double final_tip_y = 0.0;
   long resumed_from_step = -1;
   double wall_s_earlier_sessions = 0.0;
-  std::string stop_reason;          // "end_time" or "tip_stall"
+  std::string stop_reason;          // "end_time", "tip_stall" or "tip_slowed"
   double tip_last_grew_at_s = 0.0;  // run.stop_after_tip_stall's reference time
   SimulationInfo info;
   StepTimers timers;

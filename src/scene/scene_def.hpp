@@ -80,6 +80,10 @@ struct RunDef {
   // s, end the run once the finger tip Y_t has not grown by more than a mean grain diameter for
   // this long (checked at outputs); run.end_time stays the ceiling; 0 = off
   double stop_after_tip_stall = 0.0;
+  // 1, with run.stop_after_tip_stall = W: also end the run at the output where Y_t grew over
+  // the last W by less than this fraction of the most it grew over any W before (the tips only
+  // creep); 0 = off (choice: ours, not the paper's)
+  double tip_stall_fraction = 0.0;
 };
 
 struct RenderSceneDef {

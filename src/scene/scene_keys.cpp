@@ -130,6 +130,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("run.stop_after_tip_stall", &d.run.stop_after_tip_stall, 0, 1e3, "s",
           "end the run once Y_t has not grown by more than a mean grain diameter for this long "
           "(checked at outputs; run.end_time stays the ceiling); 0 = off"),
+      num("run.tip_stall_fraction", &d.run.tip_stall_fraction, 0, 1, "",
+          "with run.stop_after_tip_stall = W: also end the run at the output where Y_t grew over "
+          "the last W by less than this fraction of the most it grew over any W before (the "
+          "tips only creep on); 0 = off"),
 
       flag("render.enabled", &d.render.enabled, "write density and pressure frames"),
       in("render.long_side_px", &d.render.long_side_px, 256, 8192, "px", "frame long side"),

@@ -295,6 +295,10 @@ void validate(const SceneDef& d, const Origins& o) {
       bad("grains.stiffness", buf);
     }
   }
+  if (d.run.tip_stall_fraction > 0.0 && d.run.stop_after_tip_stall <= 0.0)
+    bad("run.tip_stall_fraction",
+        "is a fraction of the tip's growth over run.stop_after_tip_stall, which is 0 (off): set "
+        "run.stop_after_tip_stall to the window (s), or this key to 0");
   if (d.grains.from.empty() && (d.grains.from_kind != "auto" || !d.grains.from_hash.empty()))
     bad(d.grains.from_hash.empty() ? "grains.from_kind" : "grains.from_hash",
         "is given without grains.from (the file to start from)");
@@ -481,6 +485,8 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     // hash) while at their default, so that runs made before them still resume.
     if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
     if (!readable && k.name == "run.metrics_interval" && def.run.metrics_interval == 0.0) continue;
+    if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
+      continue;
     // A generated packing (no grains.from) writes none of the start-file keys, in either style.
     if (k.name.starts_with("grains.from") && def.grains.from.empty()) continue;
     const auto dot = k.name.find('.');

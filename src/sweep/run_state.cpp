@@ -53,12 +53,14 @@ RunState inspect(const PlannedRun& r) {
   same.run.checkpoint_interval = r.scene.run.checkpoint_interval;
   same.run.checkpoint_wall_minutes = r.scene.run.checkpoint_wall_minutes;
   same.run.stop_after_tip_stall = r.scene.run.stop_after_tip_stall;
+  same.run.tip_stall_fraction = r.scene.run.tip_stall_fraction;
   if (resolved_scene_toml(same) != r.scene_text)
     return summary ? RunState::changed : RunState::restart;
   const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
   // Another stall rule on a finished run: go on from its end checkpoint under the new rule (a
   // run still stalled ends at once; one the rule stopped early goes on).
-  const bool stall_changed = done->run.stop_after_tip_stall != r.scene.run.stop_after_tip_stall;
+  const bool stall_changed = done->run.stop_after_tip_stall != r.scene.run.stop_after_tip_stall ||
+                             done->run.tip_stall_fraction != r.scene.run.tip_stall_fraction;
   if (t_done == t_want && summary && stall_changed && checkpoint)
     return readable() ? RunState::extend : RunState::unreadable;
   if (t_done == t_want) {

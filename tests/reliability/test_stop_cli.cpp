@@ -70,5 +70,53 @@ TEST(TipStall, AResumeFromBetweenOutputsStopsWhereTheUninterruptedRunStops) {
   EXPECT_EQ(summary_value(d / "parts", "state_hash"), summary_value(d / "whole", "state_hash"));
 }
 
+// run.tip_stall_fraction: at 3e5 Pa the tiny scene's tip grows 0.437 mm in its fastest 0.1 ms
+// (0.08 to 0.18 ms), then creeps: over 0.16 to 0.26 ms it grew 0.103 mm, under 0.3 of that
+// peak, while the grain-diameter rule waits to 0.28 ms (no growth by 0.14 mm since 0.18 ms).
+std::vector<std::string> creeping(const std::string& fraction, const std::string& end,
+                                  const fs::path& out) {
+  return tiny(end, {"--set", "gas.injection_pressure=3e5", "--set", "render.enabled=false", "--set",
+                    "run.output_interval=2e-5", "--set", "run.stop_after_tip_stall=1e-4", "--set",
+                    "run.tip_stall_fraction=" + fraction, "--out", out.string()});
+}
+
+TEST(TipStall, ACreepingTipEndsTheRunBeforeTheGrainDiameterRuleDoes) {
+  TempDir d;
+  const Outcome slowed = run(creeping("0.3", "6e-4", d / "slowed"), d / "log");
+  ASSERT_EQ(slowed.code, 0) << slowed.out;
+  const Outcome stall = run(creeping("0", "6e-4", d / "stall"), d / "log2");
+  ASSERT_EQ(stall.code, 0) << stall.out;
+  EXPECT_NE(read_file(d / "slowed" / "summary.json").find("\"tip_slowed\""), std::string::npos);
+  EXPECT_NE(read_file(d / "stall" / "summary.json").find("\"tip_stall\""), std::string::npos);
+  const double t_slowed = std::stod(summary_value(d / "slowed", "sim_time_s"));
+  const double t_stall = std::stod(summary_value(d / "stall", "sim_time_s"));
+  EXPECT_NEAR(t_slowed, 2.6e-4, 1e-6);
+  EXPECT_NEAR(t_stall, 2.8e-4, 1e-6);
+  // Up to the earlier stop the two runs are the same run.
+  const auto a = metrics_rows(d / "slowed"), b = metrics_rows(d / "stall");
+  ASSERT_LT(a.size(), b.size());
+  EXPECT_TRUE(std::equal(a.begin(), a.end() - 1, b.begin()));
+
+  // A resume rebuilds the tip's history from the checkpoint's metrics table, and stops where
+  // the uninterrupted run stopped.
+  ASSERT_EQ(run(creeping("0.3", "1.5e-4", d / "parts"), d / "log3").code, 0);
+  const Outcome r =
+      run({"run", "--resume", (d / "parts").string(), "--set", "run.end_time=6e-4"}, d / "log4");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(metrics_rows(d / "parts"), metrics_rows(d / "slowed"));
+  EXPECT_EQ(summary_value(d / "parts", "state_hash"), summary_value(d / "slowed", "state_hash"));
+}
+
+TEST(TipStall, AFractionWithoutAWindowIsRefused) {
+  TempDir d;
+  const Outcome o =
+      run(tiny("1e-4", {"--set", "run.tip_stall_fraction=0.1", "--out", (d / "run").string()}),
+          d / "log");
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("key 'run.tip_stall_fraction'"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("run.stop_after_tip_stall, which is 0"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(d / "run" / "metrics.csv"));
+}
+
 }  // namespace
 }  // namespace af::test

@@ -5,7 +5,7 @@ add_executable(render_tests
   test_frames.cpp
   test_png.cpp
   test_movie_montage.cpp)
-target_link_libraries(render_tests PRIVATE af_render GTest::gtest_main)
+target_link_libraries(render_tests PRIVATE af_render af_run GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE
   AF_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 include(GoogleTest)

@@ -10,6 +10,7 @@
 #include "render/frame_series.hpp"
 #include "render/montage.hpp"
 #include "render/png_io.hpp"
+#include "run/summary.hpp"
 #include "test_util.hpp"
 
 namespace af::render {
@@ -219,7 +220,10 @@ TEST(MontageTimes, ARunWhoseFingersStoppedShowsItsLastFrameLater) {
   EXPECT_FALSE(make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure",
                             dir / "x.png", &err));
   EXPECT_NE(err.find("past the end"), std::string::npos) << err;
-  std::ofstream(dir / "stalled" / "summary.json") << "{\"stop_reason\": \"tip_stall\"}\n";
+  // The summary as a run writes it (the stop rule's name nested under "stop").
+  af::run::RunSummary sum;
+  sum.stop_reason = "tip_stall";
+  std::ofstream(dir / "stalled" / "summary.json") << af::run::summary_json(sum);
   std::vector<double> shown;
   ASSERT_TRUE(make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure",
                            dir / "m.png", &err, {}, &shown))
@@ -234,6 +238,18 @@ TEST(MontageTimes, ARunWhoseFingersStoppedShowsItsLastFrameLater) {
   EXPECT_FALSE(
       make_montage({dir / "stalled", dir / "going"}, {6e-3}, "pressure", dir / "x.png", &err));
   EXPECT_NE(err.find("going: t = 6.00 ms is past the end"), std::string::npos) << err;
+  // A run the relative rule ended (its tips only crept) counts the same; one that reached its
+  // run.end_time does not.
+  sum.stop_reason = "tip_slowed";
+  std::ofstream(dir / "stalled" / "summary.json") << af::run::summary_json(sum);
+  EXPECT_TRUE(
+      make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure", dir / "m.png", &err))
+      << err;
+  sum.stop_reason = "end_time";
+  std::ofstream(dir / "stalled" / "summary.json") << af::run::summary_json(sum);
+  EXPECT_FALSE(make_montage({dir / "stalled", dir / "going"}, {1e-3, 4e-3}, "pressure",
+                            dir / "x.png", &err));
+  EXPECT_NE(err.find("past the end"), std::string::npos) << err;
 }
 
 TEST(MontageTimes, DefaultTimesLieOnTheOutputGrid) {

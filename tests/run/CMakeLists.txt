@@ -2,7 +2,7 @@
 # checkpoint state codec, summary, the on_step hook through a tiny run.
 add_executable(run_tests test_schedule.cpp test_metrics_row.cpp test_checkpoint_state.cpp
                test_summary.cpp test_signal_guard.cpp test_run_scene.cpp
-               test_start_grains.cpp)
+               test_start_grains.cpp test_tip_growth.cpp)
 target_link_libraries(run_tests PRIVATE af_run GTest::gtest_main)
 target_compile_definitions(run_tests PRIVATE AF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)

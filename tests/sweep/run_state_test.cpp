@@ -96,6 +96,10 @@ TEST(RunState, ALongerEndTimeOrAnotherStallRuleExtends) {
   EXPECT_EQ(inspect(longer), RunState::extend);
   const PlannedRun stall = planned(tmp, {"run.stop_after_tip_stall=1e-3"});
   EXPECT_EQ(inspect(stall), RunState::extend);
+  // The relative rule too (a run the creep would have ended early goes on, or ends at once).
+  const PlannedRun slowed =
+      planned(tmp, {"run.stop_after_tip_stall=1e-3", "run.tip_stall_fraction=0.05"});
+  EXPECT_EQ(inspect(slowed), RunState::extend);
   // A shorter end time cannot be continued to: run again.
   const PlannedRun shorter = planned(tmp, {"run.end_time=0.0015"});
   EXPECT_EQ(inspect(shorter), RunState::changed);
