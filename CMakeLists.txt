@@ -39,7 +39,7 @@ endif()
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
-find_package(nlohmann_json 3.2 REQUIRED CONFIG)
+find_package(nlohmann_json 3.9 REQUIRED CONFIG)  # ordered_json
 if(NOT AEROFRAC_LIBS_ONLY)
   find_package(PNG REQUIRED)
   find_package(CLI11 REQUIRED CONFIG)

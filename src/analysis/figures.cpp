@@ -38,11 +38,6 @@ bool write_atomic(const fs::path& path, const std::string& text, std::ostream& l
   return true;
 }
 
-// Shortest text that reads back to the same double; JSON has no NaN, so null.
-std::string json_number(double v) {
-  return std::isfinite(v) ? fmt::format("{}", v) : "null";
-}
-
 std::string gnuplot_string(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
@@ -527,157 +522,155 @@ std::vector<LinePlot> line_plots() {
   };
 }
 
-// figures.json's "beta_fit" object: the fit, its method and its window.
-// figures.json's beta_fit.by_seed: each seed's own fit over the ensemble fit's window.
-std::string seed_betas_json(const SeedBetas& s) {
-  auto list = [](const auto& v) {
-    std::string out = "[";
-    for (std::size_t i = 0; i < v.size(); ++i)
-      out += (i ? ", " : "") + json_number(static_cast<double>(v[i]));
-    return out + "]";
-  };
-  const bool any = !s.betas.empty();
-  return fmt::format(
-      "    \"by_seed\": {{\n      \"method\": {},\n      \"seeds\": {},\n      \"betas\": {},\n"
-      "      \"mean\": {},\n      \"stddev\": {},\n      \"unfitted_seeds\": {}\n    }},\n",
-      json_string("the runs of each seed (across P_I) fitted alone as above, over the window "
-                  "below; mean and sample standard deviation over the seeds: how much beta moves "
-                  "from one packing to another"),
-      list(s.seeds), list(s.betas), any ? json_number(s.mean) : "null",
-      any ? json_number(s.stddev) : "null", list(s.unfitted));
+using nlohmann::ordered_json;
+
+// v when it applies (the fit succeeded, the scene gave the size), else null.
+ordered_json or_null(bool applies, double v) {
+  return applies ? ordered_json(v) : ordered_json(nullptr);
 }
 
-std::string beta_json(const BetaFit& b, const SeedBetas& sb, const EarlyWindow& w,
-                      const std::string& provenance) {
-  std::string j = "{\n  \"aerofrac\": " + provenance + ",\n";
-  j += "  \"beta_fit\": {\n";
-  j += fmt::format("    \"ok\": {},\n", b.ok ? "true" : "false");
-  if (!b.ok) j += "    \"reason\": " + json_string(b.reason) + ",\n";
-  j += "    \"model\": \"Y_t = A P_I^beta f(t)\",\n";
-  j += "    \"method\": " +
-       json_string(
-           "at each window time, a least-squares line through (log P_I, log Y_t) of every run "
-           "(seeds as separate points) gives beta(t) and its standard error; beta is the mean of "
-           "beta(t) over the window; beta_uncertainty = sqrt(beta_spread^2 + beta_stderr_mean^2), "
-           "beta_spread the standard deviation of beta(t) over the window, beta_stderr_mean the "
-           "mean standard error of beta(t). pooled_beta: one least-squares fit of log Y_t = beta "
-           "log P_I + c(t) over all window times (its stderr ignores the correlation between "
-           "times, so it is too small)") +
-       ",\n";
-  j += fmt::format("    \"beta\": {},\n", b.ok ? json_number(b.beta) : "null");
-  j += fmt::format("    \"beta_uncertainty\": {},\n",
-                   b.ok ? json_number(b.beta_uncertainty) : "null");
-  j += fmt::format("    \"beta_spread\": {},\n", b.ok ? json_number(b.beta_spread) : "null");
-  j += fmt::format("    \"beta_stderr_mean\": {},\n",
-                   b.ok ? json_number(b.beta_stderr_mean) : "null");
-  j += fmt::format("    \"pooled_beta\": {},\n", b.ok ? json_number(b.pooled_beta) : "null");
-  j += fmt::format("    \"pooled_stderr\": {},\n", b.ok ? json_number(b.pooled_stderr) : "null");
-  j += seed_betas_json(sb);
-  j += "    \"window\": {\n";
-  j += "      \"rule\": " +
-       json_string(fmt::format(
+// A file name inside the output folder; null when not applicable.
+ordered_json file_or_null(const std::string& name) {
+  return name.empty() ? ordered_json(nullptr) : ordered_json(name);
+}
+
+// figures.json's beta_fit.by_seed: each seed's own fit over the ensemble fit's window.
+ordered_json seed_betas_json(const SeedBetas& s) {
+  const bool any = !s.betas.empty();
+  return {{"method",
+           "the runs of each seed (across P_I) fitted alone as above, over the window below; "
+           "mean and sample standard deviation over the seeds: how much beta moves from one "
+           "packing to another"},
+          {"seeds", s.seeds},
+          {"betas", s.betas},
+          {"mean", or_null(any, s.mean)},
+          {"stddev", or_null(any, s.stddev)},
+          {"unfitted_seeds", s.unfitted}};
+}
+
+// figures.json's "beta_fit" object: the fit, its method and its window.
+ordered_json beta_json(const BetaFit& b, const SeedBetas& sb, const EarlyWindow& w) {
+  ordered_json j;
+  j["ok"] = b.ok;
+  if (!b.ok) j["reason"] = b.reason;
+  j["model"] = "Y_t = A P_I^beta f(t)";
+  j["method"] =
+      "at each window time, a least-squares line through (log P_I, log Y_t) of every run "
+      "(seeds as separate points) gives beta(t) and its standard error; beta is the mean of "
+      "beta(t) over the window; beta_uncertainty = sqrt(beta_spread^2 + beta_stderr_mean^2), "
+      "beta_spread the standard deviation of beta(t) over the window, beta_stderr_mean the "
+      "mean standard error of beta(t). pooled_beta: one least-squares fit of log Y_t = beta "
+      "log P_I + c(t) over all window times (its stderr ignores the correlation between "
+      "times, so it is too small)";
+  j["beta"] = or_null(b.ok, b.beta);
+  j["beta_uncertainty"] = or_null(b.ok, b.beta_uncertainty);
+  j["beta_spread"] = or_null(b.ok, b.beta_spread);
+  j["beta_stderr_mean"] = or_null(b.ok, b.beta_stderr_mean);
+  j["pooled_beta"] = or_null(b.ok, b.pooled_beta);
+  j["pooled_stderr"] = or_null(b.ok, b.pooled_stderr);
+  j["by_seed"] = seed_betas_json(sb);
+  j["window"] = {
+      {"rule",
+       fmt::format(
            "the first unbroken stretch of output times t (the first run's, others interpolated) "
            "with {} s <= t <= {} s, inside every run's time range, where every run has 0 < Y_t "
            "< {} L (L = cell.length of its scene) and Y_t < {} of its own largest Y_t (its "
            "fingers have not yet stopped)",
-           w.t_min, w.t_max, w.y_max_fraction, w.stall_fraction)) +
-       ",\n";
-  j += fmt::format("      \"t_min_s\": {},\n", json_number(w.t_min));
-  j += fmt::format("      \"t_max_s\": {},\n", json_number(w.t_max));
-  j += fmt::format("      \"y_max_fraction_of_L\": {},\n", json_number(w.y_max_fraction));
-  j += fmt::format("      \"stall_fraction\": {},\n", json_number(w.stall_fraction));
-  j += fmt::format("      \"t_begin_s\": {},\n", b.ok ? json_number(b.t_begin) : "null");
-  j += fmt::format("      \"t_end_s\": {},\n", b.ok ? json_number(b.t_end) : "null");
-  j += fmt::format("      \"times\": {}\n", b.times.size());
-  j += "    },\n";
-  j += fmt::format("    \"runs\": {},\n    \"pressures\": {},\n", b.runs, b.pressures);
-  j += "    \"per_time\": [";
+           w.t_min, w.t_max, w.y_max_fraction, w.stall_fraction)},
+      {"t_min_s", w.t_min},
+      {"t_max_s", w.t_max},
+      {"y_max_fraction_of_L", w.y_max_fraction},
+      {"stall_fraction", w.stall_fraction},
+      {"t_begin_s", or_null(b.ok, b.t_begin)},
+      {"t_end_s", or_null(b.ok, b.t_end)},
+      {"times", b.times.size()}};
+  j["runs"] = b.runs;
+  j["pressures"] = b.pressures;
+  j["per_time"] = ordered_json::array();
   for (std::size_t i = 0; i < b.times.size(); ++i)
-    j += fmt::format("{}\n      {{\"t_s\": {}, \"beta\": {}, \"stderr\": {}}}", i ? "," : "",
-                     json_number(b.times[i]), json_number(b.slopes[i]), json_number(b.stderrs[i]));
-  j += b.times.empty() ? "]\n" : "\n    ]\n";
-  j += "  },\n";
-
+    j["per_time"].push_back({{"t_s", b.times[i]}, {"beta", b.slopes[i]}, {"stderr", b.stderrs[i]}});
   return j;
 }
 
 // figures.json's "groups" list: per group (one curve of the line figures: a point of the
 // varied keys), its label, its point, P_I, its seeds and runs, and the final tip over them.
-std::string groups_json(const std::vector<RunGroup>& groups) {
-  std::string j;
-  j += "  \"groups\": [";
-  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-    const RunGroup& g = groups[gi];
-    SeedStats s = seed_stats(g, Metric::tip_y);
-    std::string point, seeds, dirs;
-    for (const auto& [k, v] : g.point)
-      point += (point.empty() ? "" : ", ") + json_string(k) + ": " + json_string(v);
-    for (std::size_t i = 0; i < g.runs.size(); ++i) {
-      seeds += fmt::format("{}{}", i ? ", " : "", g.runs[i]->seed);
-      dirs += (i ? ", " : "") + json_string(g.runs[i]->dir.string());
+ordered_json groups_json(const std::vector<RunGroup>& groups) {
+  ordered_json list = ordered_json::array();
+  for (const RunGroup& g : groups) {
+    const SeedStats s = seed_stats(g, Metric::tip_y);
+    ordered_json point = ordered_json::object(), seeds = ordered_json::array(),
+                 dirs = ordered_json::array();
+    for (const auto& [k, v] : g.point) point[k] = v;
+    for (const RunData* r : g.runs) {
+      seeds.push_back(r->seed);
+      dirs.push_back(r->dir.string());
     }
-    j += fmt::format(
-        "{}\n    {{\"label\": {}, \"point\": {{{}}}, \"injection_pressure_Pa\": {}, \"seeds\": "
-        "[{}], \"runs\": [{}]",
-        gi ? "," : "", json_string(g.label), point, json_number(g.injection_pressure), seeds, dirs);
+    ordered_json j = {{"label", g.label},
+                      {"point", point},
+                      {"injection_pressure_Pa", g.injection_pressure},
+                      {"seeds", seeds},
+                      {"runs", dirs}};
     if (!s.t.empty()) {
-      j += fmt::format(
-          ", \"t_end_s\": {}, \"final_tip_y_m\": {{\"mean\": {}, \"min\": {}, \"max\": {}, "
-          "\"std\": {}}}",
-          json_number(s.t.back()), json_number(s.mean.back()), json_number(s.min.back()),
-          json_number(s.max.back()), json_number(s.stddev.back()));
+      j["t_end_s"] = s.t.back();
+      j["final_tip_y_m"] = {{"mean", s.mean.back()},
+                            {"min", s.min.back()},
+                            {"max", s.max.back()},
+                            {"std", s.stddev.back()}};
     }
-    j += "}";
+    list.push_back(std::move(j));
   }
-  j += groups.empty() ? "],\n" : "\n  ],\n";
-
-  return j;
+  return list;
 }
 
 // figures.json's "runs" list: per run folder, its scene and final values.
-std::string runs_json(const std::vector<RunData>& runs) {
-  std::string j;
-  j += "  \"runs\": [";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunData& r = runs[i];
-    double tip_max = *std::max_element(r.tip_y.begin(), r.tip_y.end());
-    j += fmt::format(
-        "{}\n    {{\"dir\": {}, \"injection_pressure_Pa\": {}, \"seed\": {}, \"cell_length_m\": "
-        "{}, \"cell_width_m\": {}, \"rows\": {}, \"t_end_s\": {}, \"final_tip_y_m\": {}, "
-        "\"max_tip_y_m\": {}, \"final_tip_fraction_of_L\": {}, \"final_k_mean_rad_per_m\": {}}}",
-        i ? "," : "", json_string(r.dir.string()), json_number(r.injection_pressure), r.seed,
-        r.length > 0 ? json_number(r.length) : "null", r.width > 0 ? json_number(r.width) : "null",
-        r.t.size(), json_number(r.t.back()), json_number(r.tip_y.back()), json_number(tip_max),
-        r.length > 0 ? json_number(r.tip_y.back() / r.length) : "null",
-        json_number(r.k_mean.back()));
+ordered_json runs_json(const std::vector<RunData>& runs) {
+  ordered_json list = ordered_json::array();
+  for (const RunData& r : runs) {
+    const double tip_max = *std::max_element(r.tip_y.begin(), r.tip_y.end());
+    const bool has_length = r.length > 0;
+    list.push_back({{"dir", r.dir.string()},
+                    {"injection_pressure_Pa", r.injection_pressure},
+                    {"seed", r.seed},
+                    {"cell_length_m", or_null(has_length, r.length)},
+                    {"cell_width_m", or_null(r.width > 0, r.width)},
+                    {"rows", r.t.size()},
+                    {"t_end_s", r.t.back()},
+                    {"final_tip_y_m", r.tip_y.back()},
+                    {"max_tip_y_m", tip_max},
+                    {"final_tip_fraction_of_L", or_null(has_length, r.tip_y.back() / r.length)},
+                    {"final_k_mean_rad_per_m", r.k_mean.back()}});
   }
-  j += runs.empty() ? "],\n" : "\n  ],\n";
-
-  return j;
+  return list;
 }
 
-// figures.json's "figures" and "warnings" lists and its closing brace.
-std::string figure_list_json(const std::vector<FigureRecord>& all,
-                             const std::vector<std::string>& warnings) {
-  std::string j;
-  j += "  \"figures\": [";
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const FigureRecord& f = all[i];
-    j += fmt::format(
-        "{}\n    {{\"id\": {}, \"png\": {}, \"pdf\": {}, \"csv\": {}, \"script\": {}, "
-        "\"drawn\": {}, \"note\": {}}}",
-        i ? "," : "", json_string(f.id), f.png.empty() ? "null" : json_string(f.png),
-        f.pdf.empty() ? "null" : json_string(f.pdf), f.csv.empty() ? "null" : json_string(f.csv),
-        f.script.empty() ? "null" : json_string(f.script), f.drawn ? "true" : "false",
-        json_string(f.note));
-  }
-  j += all.empty() ? "],\n" : "\n  ],\n";
-  j += "  \"warnings\": [";
-  for (std::size_t i = 0; i < warnings.size(); ++i)
-    j += (i ? ",\n    " : "\n    ") + json_string(warnings[i]);
-  j += warnings.empty() ? "]\n" : "\n  ]\n";
-  j += "}\n";
-  return j;
+// figures.json's "figures" list.
+ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
+  ordered_json list = ordered_json::array();
+  for (const FigureRecord& f : all)
+    list.push_back({{"id", f.id},
+                    {"png", file_or_null(f.png)},
+                    {"pdf", file_or_null(f.pdf)},
+                    {"csv", file_or_null(f.csv)},
+                    {"script", file_or_null(f.script)},
+                    {"drawn", f.drawn},
+                    {"note", f.note}});
+  return list;
+}
+
+// figures.json: what made it, the fit, the groups, the runs, the figures, the warnings.
+std::string figures_json(const ordered_json& provenance, const BetaFit& b, const SeedBetas& sb,
+                         const EarlyWindow& w, const std::vector<RunGroup>& groups,
+                         const std::vector<RunData>& runs, const std::vector<FigureRecord>& all,
+                         const std::vector<std::string>& warnings) {
+  ordered_json j;
+  j["aerofrac"] = provenance;
+  j["beta_fit"] = beta_json(b, sb, w);
+  j["groups"] = groups_json(groups);
+  j["runs"] = runs_json(runs);
+  j["figures"] = figure_list_json(all);
+  j["warnings"] = ordered_json::array();
+  for (const std::string& text : warnings) j["warnings"].push_back(text);
+  return json_file_text(j);
 }
 
 }  // namespace
@@ -737,8 +730,8 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
             [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
 
   const BetaFit& b = res.beta;
-  const std::string j = beta_json(b, res.seed_betas, opt.window, opt.provenance) +
-                        groups_json(groups) + runs_json(runs) + figure_list_json(all, warnings);
+  const std::string j =
+      figures_json(opt.provenance, b, res.seed_betas, opt.window, groups, runs, all, warnings);
   if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
 
   if (b.ok)

@@ -2,6 +2,7 @@
 // analysis/ may include core/, io/ and its own headers only.
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,9 +59,9 @@ struct FigureRecord {
 
 struct FiguresOptions {
   std::filesystem::path out_dir;
-  // figures.json's "aerofrac": what made the figures (a JSON object's text; the caller's
-  // provenance_json()); "null" when not given.
-  std::string provenance = "null";
+  // figures.json's "aerofrac": what made the figures (the caller's provenance_object()); null
+  // when not given.
+  nlohmann::ordered_json provenance;
   EarlyWindow window;
   // The gnuplot program: a name looked up in PATH or a path. Empty: write the CSVs and scripts
   // but do not draw.

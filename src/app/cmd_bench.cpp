@@ -15,6 +15,7 @@
 #include "app/bench_scenes.hpp"
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
+#include "core/json_text.hpp"
 #include "core/parallel.hpp"
 #include "coupling/simulation.hpp"
 #include "gas/pressure_solver.hpp"
@@ -62,6 +63,14 @@ long last_rebuilds(const std::filesystem::path& file) {
       !parse_csv_number(f[static_cast<std::size_t>(col)], &v))
     return -1;
   return static_cast<long>(v);
+}
+
+// v at the precision printf's `format` gives it (what a bench line has always shown: timings
+// are not worth 17 digits), back as a double for the JSON line; not finite stays so (null).
+double printed(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return std::strtod(buf, nullptr);
 }
 
 constexpr const char* kTimerKeys[] = {
@@ -128,25 +137,28 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
   auto number = [&](const std::string& key) { return summary_number(after, key, after_file); };
   const long n = res.steps - res.resumed_from_step;
   double total = 0.0;
-  std::string split;
+  nlohmann::ordered_json split;
   for (const char* k : kTimerKeys) {
     const std::string key = std::string("timers_s.") + k;
     const double ms = 1e3 * (number(key) - summary_number(before, key, base)) / n;
     total += ms;
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "\"%s\": %.3f, ", k, ms);
-    split += buf;
+    split[k] = printed("%.3f", ms);
   }
+  split["total"] = printed("%.3f", total);
   const double grains = number("grains");
-  std::printf(
-      "{\"bench\": \"coupled-late\", \"from\": \"%s\", \"t0\": %.6g, \"steps\": %ld, "
-      "\"grains\": %.0f, \"threads\": %d, \"ms_per_step\": {%s\"total\": %.3f}, "
-      "\"session_wall_ms_per_step\": %.3f, \"grain_steps_per_s\": %.4g, \"rebuilds\": %ld, "
-      "\"state_hash\": \"%s\"}\n",
-      cache.string().c_str(), head.time, n, grains, max_threads(), split.c_str(), total,
-      1e3 * number("step_wall_s") / n, grains * 1e3 / total,
-      last_rebuilds(work / "metrics.csv") - rebuilds0,
-      after.text("state_hash").value_or("").c_str());
+  const nlohmann::ordered_json line = {
+      {"bench", "coupled-late"},
+      {"from", cache.string()},
+      {"t0", printed("%.6g", head.time)},
+      {"steps", n},
+      {"grains", std::llround(grains)},
+      {"threads", max_threads()},
+      {"ms_per_step", split},
+      {"session_wall_ms_per_step", printed("%.3f", 1e3 * number("step_wall_s") / n)},
+      {"grain_steps_per_s", printed("%.4g", grains * 1e3 / total)},
+      {"rebuilds", last_rebuilds(work / "metrics.csv") - rebuilds0},
+      {"state_hash", after.text("state_hash").value_or("")}};
+  std::printf("%s\n", json_line(line).c_str());
   fs::remove_all(work);
   fs::remove(base);
   return 0;
@@ -204,15 +216,20 @@ void register_bench_grains(CLI::App* bench, int& exit_code) {
     const double t0 = omp_get_wtime();
     for (long i = 0; i < a->steps; ++i) step();
     const double wall = omp_get_wtime() - t0;
-    const double n = static_cast<double>(s.system.store().size());
-    std::printf(
-        "{\"bench\": \"grains\", \"scene\": \"%s\", \"grains\": %.0f, \"steps\": %ld, "
-        "\"threads\": %d, \"box\": [%.6g, %.6g], \"contacts_per_grain\": %.3f, "
-        "\"kinetic_energy\": [%.3g, %.3g], \"rebuilds\": %ld, \"wall_s\": %.4f, "
-        "\"grain_steps_per_s\": %.4g}\n",
-        a->data.empty() ? a->scene.c_str() : "dense-peer-data", n, a->steps, max_threads(),
-        s.box_width, s.box_length, z, ke0, s.system.kinetic_energy(),
-        s.system.rebuilds() - rebuilds0, wall, n * a->steps / wall);
+    const std::size_t n = s.system.store().size();
+    const nlohmann::ordered_json line = {
+        {"bench", "grains"},
+        {"scene", a->data.empty() ? a->scene : std::string("dense-peer-data")},
+        {"grains", n},
+        {"steps", a->steps},
+        {"threads", max_threads()},
+        {"box", {printed("%.6g", s.box_width), printed("%.6g", s.box_length)}},
+        {"contacts_per_grain", printed("%.3f", z)},
+        {"kinetic_energy", {printed("%.3g", ke0), printed("%.3g", s.system.kinetic_energy())}},
+        {"rebuilds", s.system.rebuilds() - rebuilds0},
+        {"wall_s", printed("%.4f", wall)},
+        {"grain_steps_per_s", printed("%.4g", static_cast<double>(n) * a->steps / wall)}};
+    std::printf("%s\n", json_line(line).c_str());
     exit_code = 0;
   });
 }
@@ -297,14 +314,20 @@ void register_bench_gas(CLI::App* bench, int& exit_code) {
       solve_big.push_back(omp_get_wtime() - t0);
       iters_big = st.iterations;
     }
-    std::printf(
-        "{\"bench\": \"gas\", \"grid\": [%d, %d], \"threads\": %d, \"stream_triad_GBps\": %.3f, "
-        "\"explicit_substeps\": %ld, \"explicit_cell_updates_per_s\": %.4g, "
-        "\"explicit_GBps_at_80B\": %.3f, \"explicit_fraction_of_triad\": %.3f, "
-        "\"implicit_step_s\": %.4g, \"implicit_iterations\": %d, \"implicit_step_1e-5s_s\": %.4g, "
-        "\"implicit_iterations_1e-5s\": %d}\n",
-        n, n, max_threads(), stream / 1e9, substeps, cups, cups * bytes / 1e9,
-        cups * bytes / stream, median(solve), iters, median(solve_big), iters_big);
+    const nlohmann::ordered_json line = {
+        {"bench", "gas"},
+        {"grid", {n, n}},
+        {"threads", max_threads()},
+        {"stream_triad_GBps", printed("%.3f", stream / 1e9)},
+        {"explicit_substeps", substeps},
+        {"explicit_cell_updates_per_s", printed("%.4g", cups)},
+        {"explicit_GBps_at_80B", printed("%.3f", cups * bytes / 1e9)},
+        {"explicit_fraction_of_triad", printed("%.3f", cups * bytes / stream)},
+        {"implicit_step_s", printed("%.4g", median(solve))},
+        {"implicit_iterations", iters},
+        {"implicit_step_1e-5s_s", printed("%.4g", median(solve_big))},
+        {"implicit_iterations_1e-5s", iters_big}};
+    std::printf("%s\n", json_line(line).c_str());
     exit_code = 0;
   });
 }
@@ -372,18 +395,25 @@ void register_bench_coupled(CLI::App* bench, int& exit_code) {
     for (long k = 0; k < ca->steps; ++k) sim.step();
     const double wall = omp_get_wtime() - w0;
     const StepTimers t1 = sim.timers();
-    const double n = static_cast<double>(sim.info().grains);
-    auto ms = [&](double a, double b) { return 1e3 * (b - a) / ca->steps; };
-    std::printf(
-        "{\"bench\": \"coupled\", \"grains\": %.0f, \"grid\": [%d, %d], \"threads\": %d, "
-        "\"solver\": \"%s\", \"ms_per_step\": {\"neighbors\": %.3f, \"contacts\": %.3f, "
-        "\"deposit\": %.3f, \"gas\": %.3f, \"interpolation\": %.3f, "
-        "\"integration_and_plate_friction\": %.3f, \"total\": %.3f}, \"grain_steps_per_s\": "
-        "%.4g}\n",
-        n, sim.info().nx, sim.info().ny, max_threads(), sc.gas.solver.c_str(),
-        ms(t0.neighbors, t1.neighbors), ms(t0.contacts, t1.contacts), ms(t0.deposit, t1.deposit),
-        ms(t0.gas, t1.gas), ms(t0.interpolation, t1.interpolation),
-        ms(t0.integration, t1.integration), 1e3 * wall / ca->steps, n * ca->steps / wall);
+    const std::size_t n = sim.info().grains;
+    auto ms = [&](double a, double b) { return printed("%.3f", 1e3 * (b - a) / ca->steps); };
+    const nlohmann::ordered_json split = {
+        {"neighbors", ms(t0.neighbors, t1.neighbors)},
+        {"contacts", ms(t0.contacts, t1.contacts)},
+        {"deposit", ms(t0.deposit, t1.deposit)},
+        {"gas", ms(t0.gas, t1.gas)},
+        {"interpolation", ms(t0.interpolation, t1.interpolation)},
+        {"integration_and_plate_friction", ms(t0.integration, t1.integration)},
+        {"total", printed("%.3f", 1e3 * wall / ca->steps)}};
+    const nlohmann::ordered_json line = {
+        {"bench", "coupled"},
+        {"grains", n},
+        {"grid", {sim.info().nx, sim.info().ny}},
+        {"threads", max_threads()},
+        {"solver", sc.gas.solver},
+        {"ms_per_step", split},
+        {"grain_steps_per_s", printed("%.4g", static_cast<double>(n) * ca->steps / wall)}};
+    std::printf("%s\n", json_line(line).c_str());
     exit_code = 0;
   });
 }

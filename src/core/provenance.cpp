@@ -1,5 +1,6 @@
-// What built this binary, as JSON: the project's version, commit and build flags (version.cpp,
-// generated) and the versions of the libraries it was compiled against, from their headers.
+// What built this binary, as a JSON object: the project's version, commit and build flags
+// (version.cpp, generated) and the versions of the libraries it was compiled against, from their
+// headers.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -41,8 +42,8 @@ std::string dotted(long a, long b, long c) {
 
 }  // namespace
 
-std::string library_versions_json() {
-  nlohmann::ordered_json j;
+nlohmann::ordered_json library_versions() {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
 #ifdef FMT_VERSION
   j["fmt"] = dotted(FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100);
 #endif
@@ -71,13 +72,18 @@ std::string library_versions_json() {
   j["osmesa"] = dotted(OSMESA_MAJOR_VERSION, OSMESA_MINOR_VERSION, OSMESA_PATCH_VERSION);
 #endif
   j["compiler"] = __VERSION__;
-  return j.dump();
+  return j;
+}
+
+nlohmann::ordered_json provenance_object() {
+  return {{"version", version()},
+          {"commit", commit()},
+          {"build", build_flags()},
+          {"libraries", library_versions()}};
 }
 
 std::string provenance_json() {
-  return "{\"version\": " + json_string(version()) + ", \"commit\": " + json_string(commit()) +
-         ", \"build\": " + json_string(build_flags()) +
-         ", \"libraries\": " + library_versions_json() + "}";
+  return json_line(provenance_object());
 }
 
 }  // namespace af

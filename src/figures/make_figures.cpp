@@ -81,7 +81,7 @@ int make_figures(const FiguresRequest& req, std::ostream& log) {
   opt.window = req.window;
   opt.gnuplot = req.gnuplot;
   opt.extra = make_montages(*runs, req.montage_times, opt.out_dir, log);
-  opt.provenance = provenance_json();
+  opt.provenance = provenance_object();
   return analysis::write_figures(*runs, opt, log).exit_code;
 }
 

@@ -30,7 +30,8 @@ struct RunSummary {
   std::string from_path, from_kind, from_hash;
 };
 
-// The JSON text, "\n"-terminated.
+// The JSON text (nlohmann-json, indented by 2; a number that is not finite is null),
+// "\n"-terminated.
 std::string summary_json(const RunSummary& s);
 
 }  // namespace af::run

@@ -29,8 +29,11 @@ std::string csv_cell(const std::string& s) {
   return q;
 }
 
-std::string num(double v) {
-  return std::isfinite(v) ? fmt::format("{}", v) : "null";
+// An estimate that is a count (grains, steps, megabytes) as a JSON integer; null when it is not
+// finite.
+nlohmann::ordered_json whole(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(std::llround(v))
+                          : nlohmann::ordered_json(nullptr);
 }
 
 // The varied keys of the runs' points, in the order they first appear.
@@ -49,10 +52,9 @@ std::string point_value(const PlannedRun& r, const std::string& key) {
   return "";
 }
 
-std::string scene_file_json(const PlannedRun& r) {
-  return r.scene_file.empty()
-             ? std::string("null")
-             : json_string(std::filesystem::absolute(r.scene_file).lexically_normal().string());
+nlohmann::ordered_json scene_file_json(const PlannedRun& r) {
+  if (r.scene_file.empty()) return nullptr;
+  return std::filesystem::absolute(r.scene_file).lexically_normal().string();
 }
 
 }  // namespace
@@ -83,31 +85,42 @@ RunResources estimate_resources(const SceneDef& s, int threads, double resident_
 std::string plan_json(const SweepDef& def, const std::filesystem::path& out,
                       const std::vector<PlannedRun>& runs, const std::vector<RunState>& states,
                       const std::vector<RunResources>& res) {
+  using nlohmann::ordered_json;
   const std::filesystem::path abs_out = std::filesystem::absolute(out).lexically_normal();
-  std::string j = "{\n  \"sweep\": " +
-                  json_string(std::filesystem::absolute(def.file).lexically_normal().string()) +
-                  ",\n  \"out\": " + json_string(abs_out.string()) + ",\n  \"runs\": [";
-  std::string names;
+  ordered_json j;
+  j["sweep"] = std::filesystem::absolute(def.file).lexically_normal().string();
+  j["out"] = abs_out.string();
+  j["runs"] = ordered_json::array();
+  ordered_json names = ordered_json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PlannedRun& r = runs[i];
+    ordered_json run = {{"name", r.name},
+                        {"dir", (abs_out / r.dir.filename()).string()},
+                        {"scene_file", scene_file_json(r)},
+                        {"seed", r.scene.run.seed},
+                        {"injection_pressure", r.scene.gas.injection_pressure}};
     // A sweep without varied keys keeps the plan it had before [grid] and [[points]].
-    std::string point;
-    for (const auto& [k, v] : r.point)
-      point += (point.empty() ? "" : ", ") + json_string(k) + ": " + json_string(v);
-    j += fmt::format(
-        "{}\n    {{\"name\": {}, \"dir\": {}, \"scene_file\": {}, \"seed\": {}, "
-        "\"injection_pressure\": {}, {}\"state\": {}, \"threads\": {}, \"grains\": {:.0f}, "
-        "\"steps\": {:.0f}, \"mem_mb\": {:.0f}, \"minutes\": {:.1f}}}",
-        i ? "," : "", json_string(r.name), json_string((abs_out / r.dir.filename()).string()),
-        scene_file_json(r), r.scene.run.seed, num(r.scene.gas.injection_pressure),
-        r.point.empty() ? std::string() : "\"point\": {" + point + "}, ",
-        json_string(state_text(states[i])), res[i].threads, res[i].grains, res[i].steps,
-        res[i].mem_mb, res[i].minutes);
-    names += (i ? ", " : "") + json_string(r.name);
+    if (!r.point.empty()) {
+      ordered_json point = ordered_json::object();
+      for (const auto& [k, v] : r.point) point[k] = v;
+      run["point"] = std::move(point);
+    }
+    run["state"] = state_text(states[i]);
+    run["threads"] = res[i].threads;
+    run["grains"] = whole(res[i].grains);
+    run["steps"] = whole(res[i].steps);
+    run["mem_mb"] = whole(res[i].mem_mb);
+    // An estimate: to a tenth of a minute.
+    run["minutes"] = std::round(res[i].minutes * 10.0) / 10.0;
+    j["runs"].push_back(std::move(run));
+    names.push_back(r.name);
   }
-  j += "\n  ],\n  \"groups\": [\n    {\"name\": \"all\", \"dir\": " +
-       json_string((abs_out / "figures").string()) + ", \"runs\": [" + names + "]}\n  ]\n}\n";
-  return j;
+  // One figure group: every run, figures into OUT/figures.
+  const ordered_json all = {
+      {"name", "all"}, {"dir", (abs_out / "figures").string()}, {"runs", names}};
+  j["groups"] = ordered_json::array();
+  j["groups"].push_back(all);
+  return json_file_text(j);
 }
 
 std::string sweep_csv(const std::vector<PlannedRun>& runs,

@@ -131,13 +131,18 @@ TEST(Npy, ReadsWhatNpyBytesWritesAndRefusesOtherFiles) {
   EXPECT_THROW((void)read_npy(tmp.path() / "missing.npy"), IoError);
 }
 
-// What json_string writes, the reader (both nlohmann-json) gives back: quotes, backslashes,
-// control characters and UTF-8 in a path or a warning, nested keys under dotted names.
+// What the writers write (json_file_text), the reader (both nlohmann-json) gives back: quotes,
+// backslashes, control characters and UTF-8 in a path or a warning, nested keys under dotted
+// names; invalid UTF-8 comes back as U+FFFD and a number that is not finite as null (not kept).
 TEST(RunSummary, EscapedStringsAndNestedKeysRoundTrip) {
   const std::string odd = "runs/a \"b\"\\c\n\t\x01 \xc3\xa9t\xc3\xa9";
-  const std::string text = "{\"from\": {\"path\": " + json_string(odd) +
-                           ", \"kind\": \"csv\"}, \"warnings\": [" + json_string("w") +
-                           "], \"steps\": 3e2, \"neg\": -1.5e-3}";
+  const nlohmann::ordered_json j = {{"from", {{"path", odd}, {"kind", "csv"}}},
+                                    {"warnings", nlohmann::ordered_json::array({"w"})},
+                                    {"steps", 3e2},
+                                    {"neg", -1.5e-3},
+                                    {"bad", "\xff"},
+                                    {"nan", std::numeric_limits<double>::quiet_NaN()}};
+  const std::string text = json_file_text(j);
   std::string error;
   auto s = parse_summary(text, "x.json", &error);
   ASSERT_TRUE(s) << error << "\n" << text;
@@ -145,9 +150,11 @@ TEST(RunSummary, EscapedStringsAndNestedKeysRoundTrip) {
   EXPECT_EQ(s->text("from.kind"), "csv");
   EXPECT_EQ(s->number("steps"), 300.0);
   EXPECT_EQ(s->number("neg"), -1.5e-3);
-  EXPECT_FALSE(s->text("warnings"));  // arrays are not kept
-  EXPECT_EQ(json_string("a\x1f"), "\"a\\u001f\"");
-  EXPECT_EQ(json_string("\xff"), "\"\xef\xbf\xbd\"");  // invalid UTF-8: U+FFFD, valid JSON
+  EXPECT_FALSE(s->text("warnings"));          // arrays are not kept
+  EXPECT_EQ(s->text("bad"), "\xef\xbf\xbd");  // invalid UTF-8: U+FFFD, valid JSON
+  EXPECT_FALSE(s->number("nan"));             // null: not a number
+  EXPECT_NE(text.find("\"nan\": null"), std::string::npos) << text;
+  EXPECT_EQ(json_line({{"a", "a\x1f"}}), "{\"a\":\"a\\u001f\"}");
   EXPECT_FALSE(parse_summary("{\"a\": 1} trailing", "t.json", &error));
   EXPECT_FALSE(parse_summary("[1, 2]", "arr.json", &error));
   EXPECT_EQ(error, "arr.json: not a JSON object (malformed or cut short)");

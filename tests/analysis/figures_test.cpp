@@ -60,11 +60,12 @@ fs::path make_run(const fs::path& root, double p, int seed, double length = 0.03
   return dir;
 }
 
-// The number after `"key": ` at its first occurrence.
-double json_value(const std::string& json, const std::string& key) {
-  auto pos = json.find("\"" + key + "\": ");
-  if (pos == std::string::npos) return std::nan("");
-  return std::stod(json.substr(pos + key.size() + 4));
+// figures.json's beta_fit.KEY (or beta_fit.window.KEY for a key of the window), read by
+// nlohmann-json; NaN when it is missing or not a number.
+double fit_value(const std::string& json, const std::string& key) {
+  const nlohmann::json fit = nlohmann::json::parse(json).at("beta_fit");
+  const nlohmann::json& at = fit.contains(key) ? fit : fit.at("window");
+  return at.contains(key) && at.at(key).is_number() ? at.at(key).get<double>() : std::nan("");
 }
 
 bool is_png(const fs::path& p) {
@@ -212,10 +213,11 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
   std::ostringstream log;
   write_figures(*runs, opt, log);
   const std::string json = read_text(opt.out_dir / "figures.json");
-  EXPECT_NE(json.find("{\"label\": \"viscosity = 0.036\", \"point\": {\"gas.viscosity\": "
-                      "\"0.036\"}, \"injection_pressure_Pa\": 100000, \"seeds\": [1, 2]"),
-            std::string::npos)
-      << json;
+  const nlohmann::ordered_json g1 = nlohmann::ordered_json::parse(json).at("groups").at(1);
+  EXPECT_EQ(g1.at("label"), "viscosity = 0.036") << json;
+  EXPECT_EQ(g1.at("point"), nlohmann::ordered_json::parse(R"({"gas.viscosity": "0.036"})"));
+  EXPECT_EQ(g1.at("injection_pressure_Pa"), 100000.0);
+  EXPECT_EQ(g1.at("seeds"), nlohmann::ordered_json::parse("[1, 2]"));
   const std::string csv = read_text(opt.out_dir / "fig4_tip.csv");
   EXPECT_NE(csv.find("\n1,100000,"), std::string::npos);  // a second curve
   EXPECT_EQ(csv.find("\n2,"), std::string::npos);         // and no third
@@ -300,15 +302,14 @@ TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 
   std::string json = read_text(out / "figures.json");
-  EXPECT_NEAR(json_value(json, "beta"), 0.5, 1e-6) << json.substr(0, 2000);
+  EXPECT_NEAR(fit_value(json, "beta"), 0.5, 1e-6) << json.substr(0, 2000);
   // The fitted beta heads fig. 4's key, typeset.
   EXPECT_NE(read_text(out / "fig4_tip.gp").find(": β = 0.500 ± 0.0"), std::string::npos);
-  EXPECT_LT(json_value(json, "beta_uncertainty"), 0.05);
+  EXPECT_LT(fit_value(json, "beta_uncertainty"), 0.05);
   // Window: after the 0.5 ms delay, and before the fastest run (P_I = 3e5 Pa, seed factor 1.04:
   // Y = 2 sqrt(3) 1.04 (t - 0.5 ms)) reaches 0.8 x 3 cm at 7.16 ms; outputs every 0.25 ms.
-  EXPECT_GT(json_value(json, "t_begin_s"), 5e-4);
-  EXPECT_NEAR(json_value(json, "t_end_s"), 7.0e-3, 1e-9);
-  EXPECT_NE(json.find("\"seeds\": [1, 2, 3]"), std::string::npos);
+  EXPECT_GT(fit_value(json, "t_begin_s"), 5e-4);
+  EXPECT_NEAR(fit_value(json, "t_end_s"), 7.0e-3, 1e-9);
   // Seed by seed: each seed's factor scales all its pressures alike, so every seed alone gives
   // 0.5 too, over the same window; figures.json is valid JSON (nlohmann reads it).
   const nlohmann::json doc = nlohmann::json::parse(json);
@@ -319,6 +320,8 @@ TEST(MakeFigures, WritesFiguresAndTheFittedBeta) {
   EXPECT_LT(by_seed.at("stddev").get<double>(), 1e-6);
   EXPECT_TRUE(by_seed.at("unfitted_seeds").empty());
   EXPECT_EQ(doc.at("aerofrac").at("version"), version());  // what made the figures
+  for (const auto& g : doc.at("groups"))  // one group per P_I, each of the three seeds
+    EXPECT_EQ(g.at("seeds"), nlohmann::json::parse("[1, 2, 3]")) << g.dump();
   EXPECT_TRUE(doc.at("aerofrac").at("libraries").contains("fftw"));
   // No frames in these runs: the montages are recorded as not drawn, which is not an error.
   EXPECT_NE(json.find("\"id\": \"fig2\""), std::string::npos);
@@ -416,7 +419,7 @@ TEST(MakeFigures, WithoutGnuplotStillWritesDataAndScripts) {
   EXPECT_TRUE(fs::exists(tmp.path() / "figs" / "fig4_tip.gp"));
   EXPECT_FALSE(fs::exists(tmp.path() / "figs" / "fig4_tip.png"));
   std::string json = read_text(tmp.path() / "figs" / "figures.json");
-  EXPECT_NEAR(json_value(json, "beta"), 0.5, 1e-6);
+  EXPECT_NEAR(fit_value(json, "beta"), 0.5, 1e-6);
   EXPECT_NE(json.find("\"drawn\": false"), std::string::npos);
 }
 

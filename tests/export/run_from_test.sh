@@ -51,8 +51,13 @@ for case in ex/grains.data:lammps-data ex/grains.csv:csv lammps.data:lammps-data
     --set gas.injection_pressure=1e5 --from "$f" --out "$out" > "$out.log" 2>&1 ||
     { no "run --from $f: $(tail -3 "$out.log")"; continue; }
   same_grains $last "$out/grains/grains_00000.afg" || no "run --from $f: first grains differ"
-  grep -q "\"from\": {\"path\": \"$tmp/$f\", \"kind\": \"$kind\", \"fnv1a64\": \"[0-9a-f]\{16\}\"}" \
-    "$out/summary.json" || no "$out/summary.json from: $(grep '"from"' "$out/summary.json")"
+  "$py" - "$out/summary.json" "$tmp/$f" "$kind" << 'PY' || no "$out/summary.json: from is not {$tmp/$f, $kind, a hash}"
+import json, re, sys
+f = json.load(open(sys.argv[1]))["from"]
+ok = list(f) == ["path", "kind", "fnv1a64"] and f["path"] == sys.argv[2] and f["kind"] == sys.argv[3]
+if not ok or not re.fullmatch("[0-9a-f]{16}", f["fnv1a64"]):
+    print(f); sys.exit(1)
+PY
   grep -q "^from_kind = \"$kind\"" "$out/scene.toml" || no "$out/scene.toml: no from_kind $kind"
 done
 

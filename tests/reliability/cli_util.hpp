@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -232,12 +233,13 @@ inline std::vector<std::string> metrics_rows(const fs::path& run) {
   return rows;
 }
 
+// A top-level value of a run's summary.json: a string as it is, anything else as JSON text;
+// empty when the file or the key is missing.
 inline std::string summary_value(const fs::path& run, const std::string& key) {
-  const std::string s = read_file(run / "summary.json");
-  const auto at = s.find("\"" + key + "\": ");
-  if (at == std::string::npos) return "";
-  const auto from = at + key.size() + 4;
-  return s.substr(from, s.find_first_of(",\n", from) - from);
+  const nlohmann::json j = nlohmann::json::parse(read_file(run / "summary.json"), nullptr, false);
+  if (!j.is_object() || !j.contains(key)) return "";
+  const nlohmann::json& v = j.at(key);
+  return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
 // The same state_hash, metrics rows (but wall_s), frames and fields, byte for byte.

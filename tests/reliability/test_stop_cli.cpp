@@ -12,22 +12,27 @@ std::vector<std::string> frozen(const std::string& stall, const fs::path& out) {
                        "run.stop_after_tip_stall=" + stall, "--out", out.string()});
 }
 
+// summary.json's "stop": {"reason", "time_s", "tip_last_grew_at_s"}; {} when unreadable.
+nlohmann::json stop_of(const fs::path& run) {
+  const nlohmann::json j = nlohmann::json::parse(read_file(run / "summary.json"), nullptr, false);
+  return j.is_object() && j.contains("stop") ? j.at("stop") : nlohmann::json::object();
+}
+
 TEST(TipStall, ARunWithoutGrowthEndsAtTheFirstOutputPastTheStall) {
   TempDir d;
   const Outcome o = run(frozen("3e-5", d / "run"), d / "log");
   ASSERT_EQ(o.code, 0) << o.out;
   // Outputs every 1e-5 s: the stall is reached at the fourth row (t = 3e-5 s of 1e-4).
   EXPECT_EQ(metrics_rows(d / "run").size(), 4u + 1u);
-  const std::string stop = read_file(d / "run" / "summary.json");
-  EXPECT_NE(stop.find("\"stop\": {\"reason\": \"tip_stall\""), std::string::npos) << stop;
+  const nlohmann::json stop = stop_of(d / "run");
+  EXPECT_EQ(stop.value("reason", ""), "tip_stall") << stop.dump();
   EXPECT_NEAR(std::stod(summary_value(d / "run", "sim_time_s")), 3e-5, 1e-7);
 
   // Off: the same scene runs to run.end_time.
   const Outcome full = run(frozen("0", d / "full"), d / "log2");
   ASSERT_EQ(full.code, 0) << full.out;
   EXPECT_EQ(metrics_rows(d / "full").size(), 11u + 1u);
-  EXPECT_NE(read_file(d / "full" / "summary.json").find("\"reason\": \"end_time\""),
-            std::string::npos);
+  EXPECT_EQ(stop_of(d / "full").value("reason", ""), "end_time");
 }
 
 TEST(TipStall, AResumeOfAStalledRunEndsAtOnceAndTheStallSurvivesAnInterruption) {
@@ -47,8 +52,7 @@ TEST(TipStall, AResumeOfAStalledRunEndsAtOnceAndTheStallSurvivesAnInterruption) 
                           d / "log3");
   ASSERT_EQ(off.code, 0) << off.out;
   EXPECT_EQ(metrics_rows(d / "run").size(), 7u + 1u);
-  EXPECT_NE(read_file(d / "run" / "summary.json").find("\"reason\": \"end_time\""),
-            std::string::npos);
+  EXPECT_EQ(stop_of(d / "run").value("reason", ""), "end_time");
 }
 
 // A checkpoint between outputs (here the end of a shorter run, 3.6e-5 s, past the stall time
