@@ -181,7 +181,8 @@ void register_bench_grains(CLI::App* bench, int& exit_code) {
   grains->add_option("--grains", a->grains, "Number of grains (sets the box side)")
       ->check(CLI::Range(100L, 100000000L));
   grains->add_option("--steps", a->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
-  grains->add_option("--warmup", a->warmup, "Untimed steps first");
+  grains->add_option("--warmup", a->warmup, "Untimed steps first")
+      ->check(CLI::Range(0L, 100000000L));
   grains->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   grains->add_option(
       "--data", a->data,
@@ -210,6 +211,7 @@ void register_bench_grains(CLI::App* bench, int& exit_code) {
       s.system.kick_drift(s.dt);
     };
     for (long i = 0; i < a->warmup; ++i) step();
+    s.system.prepare();  // the neighbour list, which --warmup 0 has not built yet
     const double z = s.system.contacts_per_grain();
     const double ke0 = s.system.kinetic_energy();
     const long rebuilds0 = s.system.rebuilds();

@@ -1,4 +1,6 @@
 #include "run/run_session.hpp"
+
+#include "core/json_text.hpp"
 #include "io/grain_dump.hpp"
 #include "run/grain_output.hpp"
 
@@ -14,6 +16,7 @@
 #include <stdexcept>
 
 #include "core/hash.hpp"
+#include "core/json_text.hpp"
 #include "core/parallel.hpp"
 #include "core/signal_guard.hpp"
 #include "io/atomic_file.hpp"
@@ -377,13 +380,15 @@ void RunSession::write_frames_and_fields() {
                     npy_bytes(sim_.medium().rho_s.data.data(), info_.ny, info_.nx));
   // A .npy holds numbers only: the sidecar says when and where they are (cell (0, 0)'s corner
   // at the origin, the inlet's left end; row j at y = (j + 1/2) dy).
-  write_file_atomic(
-      opt_.out_dir / "fields" / ("fields_" + idx + ".json"),
-      fmt::format("{{\"t\": {}, \"step\": {}, \"origin\": [0.0, 0.0], \"spacing\": [{}, {}], "
-                  "\"shape\": [{}, {}], \"layout\": \"row-major, row 0 at the inlet (y = 0)\", "
-                  "\"files\": [{}\"solid_fraction_{}.npy\"]}}\n",
-                  sim_.time(), sim_.steps(), info_.dx, info_.dy, info_.ny, info_.nx,
-                  sim_.gas() ? "\"pressure_" + idx + ".npy\", " : std::string(), idx));
+  nlohmann::ordered_json side;
+  side["t"] = sim_.time(), side["step"] = sim_.steps();
+  side["origin"] = {0.0, 0.0}, side["spacing"] = {info_.dx, info_.dy};
+  side["shape"] = {info_.ny, info_.nx};
+  side["layout"] = "row-major, row 0 at the inlet (y = 0)";
+  side["files"] = nlohmann::ordered_json::array();
+  if (sim_.gas()) side["files"].push_back("pressure_" + idx + ".npy");
+  side["files"].push_back("solid_fraction_" + idx + ".npy");
+  write_file_atomic(opt_.out_dir / "fields" / ("fields_" + idx + ".json"), json_line(side) + "\n");
 }
 
 bool RunSession::checkpoint_due() {

@@ -33,6 +33,9 @@ for f in "$src"/configs/*.toml "$src"/configs/paper/*.toml "$src"/configs/verify
   check "parse $(basename "$f")" 0 "" "$bin" run "$f" --set run.end_time=1e-12 --set render.enabled=false \
     --set cell.width=0.002 --set cell.length=0.002 --out "$tmp/parse_$(basename "$f")"
 done
+# The grains bench with no warm-up (it measured the contacts before any list was built).
+check bench_warmup0 0 '"bench"' "$bin" bench grains --grains 1000 --steps 2 --warmup 0
+check bench_warmup_neg 2 "--warmup" "$bin" bench grains --grains 1000 --steps 2 --warmup -1
 # A tiny coupled run with frames: the run-folder contract.
 check tiny 0 "state_hash" "$bin" run --set cell.width=0.003 --set cell.length=0.003 \
   --set run.end_time=2e-5 --set run.output_interval=1e-5 --set render.long_side_px=256 \
