@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -145,13 +146,39 @@ FrameChoice frame_for(const FrameTimes& ft, double t, const fs::path& run) {
                 " (the nearest is at " + time_text(best->second) + "; " + have + ")"};
 }
 
-FrameTimes frame_times(const fs::path& run, const std::string& kind, double interval) {
+// What the run's scene.toml says of its frames, when it has one.
+struct RunFacts {
+  std::optional<double> injection_pressure;  // Pa
+  double interval = 0.0;                     // s; run.output_interval, 0 when unknown
+  // The metrics table has one row per output (run.metrics_interval = 0), so its row k is frame
+  // k's time; with denser rows only the frames' own records say when they are.
+  bool rows_are_outputs = true;
+};
+
+RunFacts run_facts(const fs::path& run) {
+  RunFacts f;
+  const fs::path scene = run / "scene.toml";
+  if (!fs::exists(scene)) return f;
+  try {
+    const toml::table tbl = toml::parse_file(scene.string());
+    f.injection_pressure = tbl.at_path("gas.injection_pressure").value<double>();
+    f.interval = tbl.at_path("run.output_interval").value_or(0.0);
+    f.rows_are_outputs = !(tbl.at_path("run.metrics_interval").value_or(0.0) > 0.0);
+  } catch (const toml::parse_error& e) {
+    throw Failure{scene.string() + ": " + std::string(e.description())};
+  }
+  return f;
+}
+
+FrameTimes frame_times(const fs::path& run, const std::string& kind, const RunFacts& facts) {
+  const bool rows_are_outputs = facts.rows_are_outputs;
+  const double interval = facts.interval;
   FrameTimes ft;
   const auto indices = frame_indices(run, kind);
   if (indices.empty())
     throw Failure{(run / "frames").string() + ": no " + kind + "_NNNNN.png frames"};
   // Times of the frames: the run's metrics table, else what each frame records.
-  std::map<int, double> t_of = metrics_times(run);
+  std::map<int, double> t_of = rows_are_outputs ? metrics_times(run) : std::map<int, double>{};
   for (int k : indices) {
     if (auto it = t_of.find(k); it != t_of.end()) {
       ft.frames.emplace_back(k, it->second);
@@ -180,22 +207,10 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
   row.run = run;
 
   // P_I and the output interval: the scene first (the authority), else the frames' own record.
-  bool have_pi = false;
-  double interval = 0.0;
-  const fs::path scene = run / "scene.toml";
-  if (fs::exists(scene)) {
-    try {
-      const toml::table tbl = toml::parse_file(scene.string());
-      if (auto v = tbl.at_path("gas.injection_pressure").value<double>()) {
-        row.injection_pressure = *v;
-        have_pi = true;
-      }
-      interval = tbl.at_path("run.output_interval").value_or(0.0);
-    } catch (const toml::parse_error& e) {
-      throw Failure{scene.string() + ": " + std::string(e.description())};
-    }
-  }
-  const FrameTimes ft = frame_times(run, kind, interval);
+  const RunFacts facts = run_facts(run);
+  bool have_pi = facts.injection_pressure.has_value();
+  if (have_pi) row.injection_pressure = *facts.injection_pressure;
+  const FrameTimes ft = frame_times(run, kind, facts);
 
   std::map<int, double> shown;  // frame index -> the first time that chose it
   std::map<int, Image> loaded;  // frame index -> its plot (a stopped run's last frame, again)
@@ -249,7 +264,7 @@ std::vector<double> default_times(const std::vector<fs::path>& runs, const std::
   double t_end = std::numeric_limits<double>::infinity(), t_longest = 0.0;
   std::vector<std::pair<int, double>> first;
   for (const auto& run : runs) {
-    FrameTimes ft = frame_times(run, kind, 0.0);
+    FrameTimes ft = frame_times(run, kind, run_facts(run));
     if (!ft.stalled) t_end = std::min(t_end, ft.frames.back().second);
     if (first.empty() || ft.frames.back().second > t_longest) {
       t_longest = ft.frames.back().second;

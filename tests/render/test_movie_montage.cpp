@@ -252,6 +252,32 @@ TEST(MontageTimes, ARunWhoseFingersStoppedShowsItsLastFrameLater) {
   EXPECT_NE(err.find("past the end"), std::string::npos) << err;
 }
 
+// run.metrics_interval makes the metrics table denser than the outputs: its row k is then not
+// frame k, and the frames' own records give their times (the full-size paper runs: rows every
+// 0.1 ms, frames every 0.5 ms; the montage showed frame 39, at 19.5 ms, as 3.9 ms).
+TEST(MontageTimes, DenserMetricsRowsDoNotMoveTheFramesTimes) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "dense", 1e5, 6, flat);  // frames at 0 .. 5 ms
+  std::ofstream(dir / "dense" / "scene.toml")
+      << "[gas]\ninjection_pressure = 100000.0\n[run]\noutput_interval = 0.001\n"
+         "metrics_interval = 0.00025\n";
+  {
+    std::ofstream m(dir / "dense" / "metrics.csv");
+    m << "step,t,y_tip\n";
+    for (int k = 0; k <= 20; ++k) m << k * 25 << "," << k * 0.25e-3 << ",0\n";
+  }
+  std::string err;
+  std::vector<double> shown;
+  ASSERT_TRUE(make_montage({dir / "dense"}, {2e-3, 5e-3}, "pressure", dir / "m.png", &err, {},
+                           &shown))
+      << err;
+  EXPECT_EQ(shown, (std::vector<double>{2e-3, 5e-3}));
+  ASSERT_TRUE(make_montage({dir / "dense"}, {}, "pressure", dir / "d.png", &err, {}, &shown))
+      << err;
+  ASSERT_FALSE(shown.empty());
+  EXPECT_DOUBLE_EQ(shown.back(), 5e-3);
+}
+
 TEST(MontageTimes, DefaultTimesLieOnTheOutputGrid) {
   const auto dir = test::fresh_dir();
   make_run(dir / "long", 2e5, 11, flat);  // 0 .. 10 ms
