@@ -9,8 +9,8 @@
 #include <iostream>
 #include <limits>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "io/csv.hpp"

@@ -268,8 +268,8 @@ TEST(MontageTimes, DenserMetricsRowsDoNotMoveTheFramesTimes) {
   }
   std::string err;
   std::vector<double> shown;
-  ASSERT_TRUE(make_montage({dir / "dense"}, {2e-3, 5e-3}, "pressure", dir / "m.png", &err, {},
-                           &shown))
+  ASSERT_TRUE(
+      make_montage({dir / "dense"}, {2e-3, 5e-3}, "pressure", dir / "m.png", &err, {}, &shown))
       << err;
   EXPECT_EQ(shown, (std::vector<double>{2e-3, 5e-3}));
   ASSERT_TRUE(make_montage({dir / "dense"}, {}, "pressure", dir / "d.png", &err, {}, &shown))
