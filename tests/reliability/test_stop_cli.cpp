@@ -109,6 +109,15 @@ TEST(TipStall, ACreepingTipEndsTheRunBeforeTheGrainDiameterRuleDoes) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(metrics_rows(d / "parts"), metrics_rows(d / "slowed"));
   EXPECT_EQ(summary_value(d / "parts", "state_hash"), summary_value(d / "slowed", "state_hash"));
+
+  // A resume may turn the rule off: the slowed run goes on to where the grain-diameter rule
+  // ends it, the same run as the one made without the fraction.
+  const Outcome off =
+      run({"run", "--resume", (d / "slowed").string(), "--set", "run.tip_stall_fraction=0"},
+          d / "log5");
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_EQ(metrics_rows(d / "slowed"), metrics_rows(d / "stall"));
+  EXPECT_EQ(summary_value(d / "slowed", "state_hash"), summary_value(d / "stall", "state_hash"));
 }
 
 TEST(TipStall, AFractionWithoutAWindowIsRefused) {
