@@ -1,6 +1,5 @@
 #include "run/run_session.hpp"
 
-#include "core/json_text.hpp"
 #include "io/grain_dump.hpp"
 #include "run/grain_output.hpp"
 
