@@ -669,8 +669,7 @@ std::string figures_json(const ordered_json& provenance, const BetaFit& b, const
   j["groups"] = groups_json(groups);
   j["runs"] = runs_json(runs);
   j["figures"] = figure_list_json(all);
-  j["warnings"] = ordered_json::array();
-  for (const std::string& text : warnings) j["warnings"].push_back(text);
+  j["warnings"] = warnings;
   return json_file_text(j);
 }
 

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/json_text.hpp"
 #include "core/version.hpp"
 
 #if __has_include(<fmt/core.h>)
@@ -80,10 +79,6 @@ nlohmann::ordered_json provenance_object() {
           {"commit", commit()},
           {"build", build_flags()},
           {"libraries", library_versions()}};
-}
-
-std::string provenance_json() {
-  return json_line(provenance_object());
 }
 
 }  // namespace af

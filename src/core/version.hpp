@@ -15,8 +15,7 @@ const char* build_flags();  // compiler, build type, the flags that change resul
 // CLI11, FFTW, FreeType, OSMesa where present) and the compiler, as a JSON object.
 nlohmann::ordered_json library_versions();
 // {"version", "commit", "build", "libraries"}: what summary.json and figures.json record
-// (their "aerofrac"); provenance_json() is its text, on one line.
+// (their "aerofrac").
 nlohmann::ordered_json provenance_object();
-std::string provenance_json();
 
 }  // namespace af

@@ -13,8 +13,7 @@ std::string summary_json(const RunSummary& s) {
   ordered_json j;
   // What made the numbers: results of the implicit gas depend on the build flags (-march).
   j["aerofrac"] = provenance_object();
-  j["warnings"] = ordered_json::array();
-  for (const std::string& w : s.warnings) j["warnings"].push_back(w);
+  j["warnings"] = s.warnings;
   // Where the grains came from: null for a generated packing.
   j["from"] =
       s.from_path.empty()

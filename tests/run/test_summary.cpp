@@ -140,7 +140,7 @@ TEST(Summary, RecordsWhatBuiltIt) {
         << name << " = " << v;
   }
   EXPECT_EQ(lib.at("fftw").get<std::string>().rfind("fftw-3.", 0), 0u) << lib.dump();
-  EXPECT_EQ(nlohmann::json::parse(provenance_json()), a);
+  EXPECT_EQ(nlohmann::json::parse(provenance_object().dump()), a);
 }
 
 TEST(Summary, AFreshRunSaysSoAndEndsAtItsEndTime) {
