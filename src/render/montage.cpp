@@ -171,14 +171,13 @@ RunFacts run_facts(const fs::path& run) {
 }
 
 FrameTimes frame_times(const fs::path& run, const std::string& kind, const RunFacts& facts) {
-  const bool rows_are_outputs = facts.rows_are_outputs;
-  const double interval = facts.interval;
   FrameTimes ft;
   const auto indices = frame_indices(run, kind);
   if (indices.empty())
     throw Failure{(run / "frames").string() + ": no " + kind + "_NNNNN.png frames"};
   // Times of the frames: the run's metrics table, else what each frame records.
-  std::map<int, double> t_of = rows_are_outputs ? metrics_times(run) : std::map<int, double>{};
+  std::map<int, double> t_of =
+      facts.rows_are_outputs ? metrics_times(run) : std::map<int, double>{};
   for (int k : indices) {
     if (auto it = t_of.find(k); it != t_of.end()) {
       ft.frames.emplace_back(k, it->second);
@@ -190,7 +189,7 @@ FrameTimes frame_times(const fs::path& run, const std::string& kind, const RunFa
       ft.frames.emplace_back(k, number(text, "aerofrac:time_s", f));
     }
   }
-  ft.interval = interval;
+  ft.interval = facts.interval;
   ft.stalled = ended_on_stall(run);
   if (!(ft.interval > 0.0) && ft.frames.size() > 1) {
     std::vector<double> gaps;
