@@ -77,4 +77,42 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(v["metrics"]["k_mean"]["d_ratio_d_log_pressure"] + 0.4 / 0.693147) < 1e-5
     assert v["seeds_per_pressure"] == {"100000": 2, "200000": 2}, v
     assert os.path.exists(os.path.join(out, "finger_metrics.gp"))
+
+# Rows denser than the fields (run.metrics_interval): a field belongs to the row of its time, not
+# to the row of its number; rows without a field have no band count. Then the same runs as
+# scripts/keep_runs keeps them (finger_band.json in place of fields/) give the same table.
+keep = os.path.join(os.path.dirname(os.path.abspath(script)), "keep_runs")
+with tempfile.TemporaryDirectory() as tmp:
+    runs, out = os.path.join(tmp, "runs"), os.path.join(tmp, "out")
+    for seed in (1, 2):
+        make_run(runs, f"PI100kPa-s{seed}", 100000.0, seed, 4, 0.2)
+        d = os.path.join(runs, f"PI100kPa-s{seed}")
+        rows = list(csv.reader(open(os.path.join(d, "metrics.csv"))))
+        dense = [rows[0]]
+        for r0, r1 in zip(rows[1:], rows[2:]):  # a row halfway between each pair of outputs
+            dense += [r0, [str((float(a) + float(b)) / 2) for a, b in zip(r0, r1)]]
+        dense.append(rows[-1])
+        csv.writer(open(os.path.join(d, "metrics.csv"), "w", newline="")).writerows(dense)
+    r = subprocess.run([script, runs, out, "--gnuplot", ""], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    table = list(csv.DictReader(open(os.path.join(out, "finger_metrics.csv"))))
+    by = {float(x["t_s"]): x["band_count_mean"] for x in table}
+    assert len(table) == 7, len(table)
+    assert by[0.002] == "4" and by[0.003] == "4", by  # the fields of 2 and 3 ms, not of rows 2, 3
+    assert by[0.0005] == "nan" and by[0.0025] == "nan", by  # no field at these rows
+    kept = os.path.join(tmp, "kept")
+    r = subprocess.run([sys.executable, keep, runs, kept], capture_output=True, text=True)
+    assert r.returncode == 0 and "kept 2 (PI100kPa-s1, PI100kPa-s2)" in r.stdout, r
+    assert not os.path.exists(os.path.join(kept, "PI100kPa-s1", "fields"))
+    out2 = os.path.join(tmp, "out2")
+    r = subprocess.run([script, kept, out2, "--gnuplot", ""], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert open(os.path.join(out2, "finger_metrics.csv")).read() == \
+        open(os.path.join(out, "finger_metrics.csv")).read()
+    # Kept for another band: no counts, said so, rather than counts of the wrong rows.
+    r = subprocess.run([script, kept, out2, "--gnuplot", "", "--band", "0.001", "0.002"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and "kept for the band [0.003, 0.008]" in r.stdout, r
+    assert all(x["band_count_mean"] == "nan"
+               for x in csv.DictReader(open(os.path.join(out2, "finger_metrics.csv"))))
 print("finger_metrics_test: ok")

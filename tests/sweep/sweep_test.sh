@@ -6,9 +6,11 @@
 # broken runs (no summary.json, with or without a checkpoint) are resumed or restarted; a changed
 # sweep file reruns, a longer end time extends; an unreadable checkpoint needs --restart and a
 # user's file stops the clearing; the figures are made.
-# Usage: sweep_test.sh AEROFRAC
+# Usage: sweep_test.sh AEROFRAC [SCRIPTS_DIR] (with SCRIPTS_DIR also scripts/keep_runs: the
+# kept runs of a sweep carried to a new output folder count as finished and give the same figures)
 set -u
 bin=$(realpath "$1")
+scripts=${2:+$(realpath "$2")}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0; pass=0
 ok() { pass=$((pass + 1)); }
@@ -95,6 +97,30 @@ done
 "$bin" run b.toml "${sets[@]}" --out ref_b --threads 1 > /dev/null 2>&1
 [[ "$(hash_of sw/b-s1)" == "$(hash_of ref_b)" && -n "$(hash_of ref_b)" ]] && ok ||
   no "resumed b-s1 hash $(hash_of sw/b-s1) != uninterrupted $(hash_of ref_b)"
+
+# ---- scripts/keep_runs: what a sweep on a new machine starts from ----
+# Kept: scene, summary and metrics of each finished run, and the band counts. Copied into an
+# empty output folder, the sweep counts them finished; the figures read the same tables.
+if [[ -n "$scripts" ]]; then
+  check keep 0 "keep_runs: kept 3 (a-s1, b-s1, c-s1)" python3 "$scripts/keep_runs" sw kept
+  for f in a-s1/scene.toml b-s1/summary.json c-s1/metrics.csv b-s1/finger_band.json; do
+    [[ -s kept/$f ]] && ok || no "keep_runs: no kept/$f"
+  done
+  [[ ! -e kept/b-s1/checkpoint.bin && ! -e kept/b-s1/frames ]] && ok || no "keep_runs kept a checkpoint or frames"
+  check keep_again 0 "3 kept before, the same" python3 "$scripts/keep_runs" sw kept
+  mkdir -p moved && cp -r kept/. moved/
+  check moved 0 "3 finished" "$bin" sweep s.toml --out moved --dry-run
+  "$bin" figures sw/a-s1 sw/b-s1 sw/c-s1 --out fig_full --gnuplot "" > /dev/null 2>&1
+  "$bin" figures moved/a-s1 moved/b-s1 moved/c-s1 --out fig_kept --gnuplot "" > /dev/null 2>&1
+  for f in fig4_tip.csv fig5_tip_scaled.csv fig6_k_mean.csv; do
+    [[ -s fig_full/$f ]] && cmp -s fig_full/$f fig_kept/$f && ok || no "kept runs give another $f"
+  done
+  # A run kept before whose table now differs (not the same run): reported, not replaced.
+  cp kept/a-s1/metrics.csv a_metrics && echo "1,2,3" >> kept/a-s1/metrics.csv
+  check keep_differs 1 "kept before with ANOTHER metrics.csv (not replaced): a-s1" \
+    python3 "$scripts/keep_runs" sw kept
+  cmp -s <(head -n -1 kept/a-s1/metrics.csv) a_metrics && ok || no "keep_runs replaced a kept run"
+fi
 
 # ---- broken runs: no summary.json with a checkpoint (resume), without one (restart) ----
 a_hash=$(hash_of sw/a-s1); c_hash=$(hash_of sw/c-s1); b_time=$(mtime sw/b-s1/summary.json)
