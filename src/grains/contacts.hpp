@@ -12,10 +12,19 @@
 
 namespace af {
 
-// Per pair of the half list: the force on its lower-index grain along the line of centres and
-// the elastic magnitude (scratch, rewritten every evaluation).
+// Scratch of compute_contact_forces, kept between evaluations for its capacity and its counts.
 struct PairScratch {
-  std::vector<double> fx, fy, fe;
+  // Per thread, a ring of the pair forces of its latest blocks: pair p's force on its
+  // lower-index grain along the line of centres and its elastic magnitude, at p mod the ring's
+  // size, in three runs (fx, fy, fe) of that size. A ring, not an array over all pairs: the sums
+  // read a pair within a few blocks of where the pair pass wrote it, so a ring a few blocks long
+  // stays in cache, where whole arrays (24 bytes a pair, 17 MB at 200,000 grains) went out to
+  // memory and back every evaluation.
+  std::vector<std::vector<double>> ring;
+  // The ring's size in the share's fullest blocks, rounded up to a power of two: 4 (the sums
+  // reach back about one block, a grain row of the cell). The forces do not depend on it; tests
+  // set 1 to have pairs written over, and computed from their other side, often.
+  std::uint32_t ring_blocks = 4;
   // Per block, at its first grain's index: 1 when the block's listed pairs touched often enough
   // at the first evaluation after the last list build for the pair pass to pay (see
   // compute_contact_forces); `recount` asks for that count (set on every list build).
@@ -104,14 +113,15 @@ inline bool pair_force(const Law& law, double xi, double yi, double vxi, double 
   return touch;
 }
 
-// The pair pass over pairs [p0, p1) of the half list: pair_force in every lane, a pair apart
+// The pair pass over pairs [p0, p1) of the half list, pair p's force written at p - o: pair_force
+// in every lane, a pair apart
 // masked to zero (no branch: about a third of a dense packing's listed pairs do not touch, in no
 // predictable order); returns the touching count if Count. Its own
 // function with plain restrict pointers so that the compiler vectorises it (gathers with
 // -march=native); vector square roots and divisions are correctly rounded too, so the result does
 // not depend on the vector width.
 template <bool Count, class Law>
-[[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1,
+[[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1, std::uint32_t o,
                                           const std::uint32_t* __restrict pi,
                                           const std::uint32_t* __restrict pj,
                                           const double* __restrict x, const double* __restrict y,
@@ -122,7 +132,7 @@ template <bool Count, class Law>
   auto pair = [&](std::uint32_t p) {
     const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
     return pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], peta[p],
-                      px[p], py[p], pe[p]);
+                      px[p - o], py[p - o], pe[p - o]);
   };
   std::uint32_t touching = 0;
   // Counting costs the vector loop a tenth: only when asked (the first pass after a list build).
@@ -145,9 +155,10 @@ template <bool Count, class Law>
 // one as it is, the other negated (exactly what it would compute itself, see pair_force). The
 // pair pass has no branches and writes one slot per pair, so it vectorises; the square root and
 // the division that bound it are done half as often as with a plain full list. Grains go in
-// blocks small enough for the slots to stay in cache: a block first computes its own pairs,
-// then sums. A pair reaching back into another thread's share, or into a block that went the
-// own-side way (a loose block, see below), is computed from this side instead. Every grain writes
+// blocks small enough for the slots to stay in cache: a block first computes its own pairs into
+// the thread's ring (PairScratch), then sums. A pair reaching back into another thread's share,
+// into a block that went the own-side way (a loose block, see below), or so far back that the
+// ring has written over it, is computed from this side instead. Every grain writes
 // only its own force and sums in its list order, so the result is bitwise the same for any thread
 // count, block size and vector width, and the same as summing the full list directly. `skip`, when
 // given, marks the grains whose stored force is kept (sleeping, grain_system.cpp); `sleep`, when
@@ -173,12 +184,6 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   const std::uint32_t* __restrict pi = nl.pair_i.data();
   const std::uint32_t* __restrict pj = nl.pair_j.data();
   const double* __restrict peta = nl.pair_damping.data();
-  pair.fx.resize(nl.pair_i.size());
-  pair.fy.resize(nl.pair_i.size());
-  pair.fe.resize(nl.pair_i.size());
-  double* __restrict px = pair.fx.data();
-  double* __restrict py = pair.fy.data();
-  double* __restrict pe = pair.fe.data();
   if (pair.dense.size() != n) pair.dense.assign(n, 1), pair.recount = true;
   std::uint8_t* __restrict dense_block = pair.dense.data();
   pair.used.resize(n);
@@ -186,6 +191,8 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   const bool recount = pair.recount;
   constexpr std::size_t kBlock = 512;  // a power of two
   if (sleep) sleep->per_thread.assign(static_cast<std::size_t>(omp_get_max_threads()), 0);
+  if (pair.ring.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    pair.ring.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
@@ -193,6 +200,19 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
     share_balanced(pair, n, kBlock, off, sleep ? sleep->quiet : skip, nt, t);
     const std::size_t lo = pair.bounds[t], hi = pair.bounds[t + 1];
     long long kept = 0;
+    // The ring: a power of two, ring_blocks of the share's fullest blocks (at least one, so that
+    // a block never writes over its own pairs).
+    std::uint32_t most = 0;
+    for (std::size_t b0 = lo; b0 < hi; b0 += kBlock)
+      most = std::max(most, hoff[std::min(hi, b0 + kBlock)] - hoff[b0]);
+    std::uint32_t ring = 64;
+    while (ring < std::max(1u, pair.ring_blocks) * most) ring *= 2;
+    const std::uint32_t mask = ring - 1;
+    std::vector<double>& rv = pair.ring[t];
+    if (rv.size() < 3 * std::size_t{ring}) rv.resize(3 * std::size_t{ring});
+    double* __restrict px = rv.data();
+    double* __restrict py = px + ring;
+    double* __restrict pe = py + ring;
     const std::uint8_t* skipped = sleep ? sleep->keep : skip;  // keep aliases it: no restrict
     for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {
       const std::size_t b1 = std::min(hi, b0 + kBlock);
@@ -235,20 +255,30 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       }
       used_block[b0] = dense;
       if (dense) {
-        touching = recount ? pair_pass<true>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta, law,
-                                             px, py, pe)
-                           : pair_pass<false>(hoff[b0], hoff[b1], pi, pj, x, y, vx, vy, r, peta,
-                                              law, px, py, pe);
+        // The block's pairs [p0, p1) go to the ring at p mod its size: one pass, or two where
+        // they wrap around its end.
+        const std::uint32_t p0 = hoff[b0], p1 = hoff[b1], pw = std::min(p1, (p0 | mask) + 1);
+        auto pass = [&](std::uint32_t a, std::uint32_t e, std::uint32_t o) {
+          return recount
+                     ? pair_pass<true>(a, e, o, pi, pj, x, y, vx, vy, r, peta, law, px, py, pe)
+                     : pair_pass<false>(a, e, o, pi, pj, x, y, vx, vy, r, peta, law, px, py, pe);
+        };
+        touching = pass(p0, pw, p0 & ~mask);
+        if (pw < p1) touching += pass(pw, p1, pw);
+        // Pairs below this are written over (the ring holds the latest `ring` of them).
+        const std::uint32_t oldest = p1 > ring ? p1 - ring : 0;
         for (std::size_t i = b0; i < b1; ++i) {
           if (skipped && skipped[i]) continue;
           double sx = 0.0, sy = 0.0, se = 0.0;
           for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
-            const std::uint32_t j = idx[q], k = slot[q];
+            const std::uint32_t j = idx[q], k = slot[q], w = k & mask;
             if (j > i) {
-              sx += px[k], sy += py[k], se += pe[k];
-            } else if (j >= b0 || (j >= lo && used_block[lo + ((j - lo) & ~(kBlock - 1))])) {
-              sx += -px[k], sy += -py[k], se += pe[k];
-            } else {  // j in another thread's share, or in a block that went the own-side way
+              sx += px[w], sy += py[w], se += pe[w];
+            } else if (j >= b0 ||
+                       (j >= lo && k >= oldest && used_block[lo + ((j - lo) & ~(kBlock - 1))])) {
+              sx += -px[w], sy += -py[w], se += pe[w];
+            } else {  // j in another thread's share, in a block that went the own-side way, or
+                      // in one whose pairs the ring no longer holds
               double ax, ay, ae;
               pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j],
                          peta[slot[q]], ax, ay, ae);

@@ -176,7 +176,7 @@ TEST(CellList, ContactSetAndForcesEqualBruteForceOnRandomPolydisperseSets) {
 // The pair-once loop (each pair computed by its lower-index grain, read back negated by the
 // other, recomputed across thread shares) against the plain full-list loop it replaces: every
 // grain sums its own neighbours in list order. Bitwise equal, at 1 to 4 threads, with and
-// without a skip mask.
+// without a skip mask, and with a ring too short to hold the pairs that reach back.
 TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   Rng rng(7);
   const double W = 4e-3, L = 3e-3;
@@ -233,38 +233,42 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   const int threads0 = omp_get_max_threads();
   // Blocks go the pair-pass way (dense), the own-side way (sparse, as for a loose packing), or
   // each its own way at random (mixed): the same bits every way.
-  for (int threads : {1, 2, 3, 4})
-    for (bool with_skip : {false, true})
-      for (int way : {0, 1, 2}) {
-        omp_set_num_threads(threads);
-        GrainStore h = g;
-        const double mark = -12345.0;  // a skipped grain keeps what it had
-        std::fill(h.fx.begin(), h.fx.end(), mark);
-        PairScratch pair;
-        if (way > 0) {
-          pair.dense.assign(n, 0);
-          if (way == 2)
-            for (auto& d : pair.dense) d = rng.uniform() < 0.5;
-          pair.recount = false;
-        }
-        compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0,
-                               with_skip ? skip.data() : nullptr);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (with_skip && skip[i]) {
-            ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
-            continue;
+  // A ring of one block's pairs has most pairs reaching back written over: computed from the
+  // other side, the same bits.
+  for (std::uint32_t ring_blocks : {4u, 1u})
+    for (int threads : {1, 2, 3, 4})
+      for (bool with_skip : {false, true})
+        for (int way : {0, 1, 2}) {
+          omp_set_num_threads(threads);
+          GrainStore h = g;
+          const double mark = -12345.0;  // a skipped grain keeps what it had
+          std::fill(h.fx.begin(), h.fx.end(), mark);
+          PairScratch pair;
+          pair.ring_blocks = ring_blocks;
+          if (way > 0) {
+            pair.dense.assign(n, 0);
+            if (way == 2)
+              for (auto& d : pair.dense) d = rng.uniform() < 0.5;
+            pair.recount = false;
           }
-          ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0)
-              << "fx, grain " << i << ", " << threads << " threads, way " << way;
-          ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0)
-              << "fy, grain " << i << ", " << threads << " threads";
-          ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0)
-              << "f_el, grain " << i << ", way " << way;
+          compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0,
+                                 with_skip ? skip.data() : nullptr);
+          for (std::size_t i = 0; i < n; ++i) {
+            if (with_skip && skip[i]) {
+              ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
+              continue;
+            }
+            ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0)
+                << "fx, grain " << i << ", " << threads << " threads, way " << way;
+            ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0)
+                << "fy, grain " << i << ", " << threads << " threads";
+            ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0)
+                << "f_el, grain " << i << ", way " << way;
+          }
+          if (way == 0 && !with_skip) {  // the count after a build found this dense set dense
+            ASSERT_EQ(std::count(pair.dense.begin(), pair.dense.end(), 0), 0);
+          }
         }
-        if (way == 0 && !with_skip) {  // the count after a build found this dense set dense
-          ASSERT_EQ(std::count(pair.dense.begin(), pair.dense.end(), 0), 0);
-        }
-      }
   omp_set_num_threads(threads0);
 }
 
