@@ -31,6 +31,7 @@ n = b["steps"] - a["steps"]
 split = {k: 1e3 * (b["timers_s"][k] - a["timers_s"][k]) / n for k in a["timers_s"]}
 split["total"] = sum(split.values())
 print(json.dumps({"bin": int(sys.argv[3]), "threads": int(sys.argv[4]), "steps": n,
+                  "grains": b["grains"],
                   "ms_per_step": {k: round(v, 3) for k, v in split.items()},
                   "state_hash": b["state_hash"], "load": sys.argv[5]}))
 PY
