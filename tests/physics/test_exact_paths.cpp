@@ -141,41 +141,62 @@ Cloud uneven_cloud(const Field2D& grid, std::size_t n) {
   return c;
 }
 
+// The cloud in the order a run keeps its grains: by cell-list row (0.7 of a grid row, so the
+// two kinds of row do not line up), then x. Consecutive grains then share their cells, move one
+// cell on, or jump back to the row's start: each way the deposit holds its cells (RowSums).
+Cloud in_cell_order(const Cloud& c, double row) {
+  std::vector<std::size_t> order(c.x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](std::size_t i) {
+    return std::isnan(c.x[i]) ? std::pair{1e300, 0.0} : std::pair{std::floor(c.y[i] / row), c.x[i]};
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  Cloud s;
+  for (std::size_t i : order) {
+    s.x.push_back(c.x[i]), s.y.push_back(c.y[i]), s.vx.push_back(c.vx[i]);
+    s.vy.push_back(c.vy[i]), s.vol.push_back(c.vol[i]);
+  }
+  return s;
+}
+
 TEST(ExactPaths, OneSweepDepositEqualsRowByRowDepositBitwise) {
-  for (int q : {1, 3}) {  // cloud-in-cell alone, and a kernel three cells wide
-    const KernelFilter kernel(static_cast<double>(q));
-    const Field2D grid(37, 41, 1.1e-4, 0.9e-4);
-    const Cloud c = uneven_cloud(grid, 6000);
-    const std::size_t n = c.x.size();
-    for (bool vel : {true, false}) {
-      Field2D rr = grid, rux = grid, ruy = grid;
-      reference_deposit(c.x.data(), c.y.data(), c.vx.data(), c.vy.data(), c.vol.data(), n, 1e-3,
-                        kernel, rr, vel ? &rux : nullptr, vel ? &ruy : nullptr);
-      double total = 0.0;
-      for (double v : rr.data) total += v;
-      ASSERT_GT(total, 0.0);
-      for (int threads : {1, 2, 3, 4}) {
-        omp_set_num_threads(threads);
-        Depositor dep;
-        dep.set_kernel(kernel);
-        Field2D r = grid, ux = grid, uy = grid;
-        dep.deposit(c.x.data(), c.y.data(), c.vx.data(), c.vy.data(), c.vol.data(), n, 1e-3, r,
-                    vel ? &ux : nullptr, vel ? &uy : nullptr);
-        EXPECT_TRUE(same_bits(r.data, rr.data)) << "rho_s, q " << q << ", threads " << threads;
-        if (vel) {
-          EXPECT_TRUE(same_bits(ux.data, rux.data)) << "ux, q " << q << ", threads " << threads;
-          EXPECT_TRUE(same_bits(uy.data, ruy.data)) << "uy, q " << q << ", threads " << threads;
-        }
-        // The kept compact stencils give back the stencils bit for bit.
-        ASSERT_EQ(dep.stencils().size(), n);
-        for (std::size_t i = 0; i < n; ++i) {
-          const CicStencil a = expand(dep.stencils()[i], grid.nx, grid.ny);
-          const CicStencil b = reference_stencil(c.x[i], c.y[i], grid);
-          ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "grain " << i;
+  for (int q : {1, 3})  // cloud-in-cell alone, and a kernel three cells wide
+    for (bool sorted : {false, true}) {
+      const KernelFilter kernel(static_cast<double>(q));
+      const Field2D grid(37, 41, 1.1e-4, 0.9e-4);
+      const Cloud c = sorted ? in_cell_order(uneven_cloud(grid, 6000), 0.7 * grid.dy)
+                             : uneven_cloud(grid, 6000);
+      const std::size_t n = c.x.size();
+      for (bool vel : {true, false}) {
+        Field2D rr = grid, rux = grid, ruy = grid;
+        reference_deposit(c.x.data(), c.y.data(), c.vx.data(), c.vy.data(), c.vol.data(), n, 1e-3,
+                          kernel, rr, vel ? &rux : nullptr, vel ? &ruy : nullptr);
+        double total = 0.0;
+        for (double v : rr.data) total += v;
+        ASSERT_GT(total, 0.0);
+        for (int threads : {1, 2, 3, 4}) {
+          omp_set_num_threads(threads);
+          Depositor dep;
+          dep.set_kernel(kernel);
+          Field2D r = grid, ux = grid, uy = grid;
+          dep.deposit(c.x.data(), c.y.data(), c.vx.data(), c.vy.data(), c.vol.data(), n, 1e-3, r,
+                      vel ? &ux : nullptr, vel ? &uy : nullptr);
+          EXPECT_TRUE(same_bits(r.data, rr.data)) << "rho_s, q " << q << ", threads " << threads;
+          if (vel) {
+            EXPECT_TRUE(same_bits(ux.data, rux.data)) << "ux, q " << q << ", threads " << threads;
+            EXPECT_TRUE(same_bits(uy.data, ruy.data)) << "uy, q " << q << ", threads " << threads;
+          }
+          // The kept compact stencils give back the stencils bit for bit.
+          ASSERT_EQ(dep.stencils().size(), n);
+          for (std::size_t i = 0; i < n; ++i) {
+            const CicStencil a = expand(dep.stencils()[i], grid.nx, grid.ny);
+            const CicStencil b = reference_stencil(c.x[i], c.y[i], grid);
+            ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "grain " << i;
+          }
         }
       }
     }
-  }
   omp_set_num_threads(2);
 }
 
