@@ -15,6 +15,20 @@ chmod 755 "$tmp"
 cleanup() {
   squeue -h -o '%i %j' 2> /dev/null | awk -v d="$tmp" '$2 ~ /^aerofrac\./ {print $1}' |
     xargs -r scancel 2> /dev/null || true
+  # The cancelled job's own snakemake is not always ended with it (the local Slurm tracks
+  # processes by their parent, and it is orphaned): it was seen waiting for ever, its SIGTERM
+  # handler waiting too. Whatever still works in this test's folder is this test's, and ends
+  # with it: SIGTERM, then SIGKILL for what is left a second later.
+  local p left=()
+  for p in /proc/[0-9]*; do
+    [[ ${p#/proc/} != "$$" && $(readlink "$p/cwd" 2> /dev/null) == "$tmp"* ]] && left+=("${p#/proc/}")
+  done
+  if [[ ${#left[@]} -gt 0 ]]; then
+    echo "workflow: ending ${#left[@]} process(es) left in $tmp: ${left[*]}"
+    kill "${left[@]}" 2> /dev/null
+    sleep 1
+    kill -KILL "${left[@]}" 2> /dev/null
+  fi
   rm -rf "$tmp"
 }
 trap cleanup EXIT
