@@ -113,13 +113,12 @@ inline bool pair_force(const Law& law, double xi, double yi, double vxi, double 
   return touch;
 }
 
-// The pair pass over pairs [p0, p1) of the half list, pair p's force written at p - o: pair_force
-// in every lane, a pair apart
-// masked to zero (no branch: about a third of a dense packing's listed pairs do not touch, in no
-// predictable order); returns the touching count if Count. Its own
-// function with plain restrict pointers so that the compiler vectorises it (gathers with
-// -march=native); vector square roots and divisions are correctly rounded too, so the result does
-// not depend on the vector width.
+// The pair pass over pairs [p0, p1) of the half list, pair p's force written at p - o:
+// pair_force in every lane, a pair apart masked to zero (no branch: about a third of a dense
+// packing's listed pairs do not touch, in no predictable order); returns the touching count if
+// Count. Its own function with plain restrict pointers so that the compiler vectorises it
+// (gathers with -march=native); vector square roots and divisions are correctly rounded too, so
+// the result does not depend on the vector width.
 template <bool Count, class Law>
 [[gnu::noinline]] std::uint32_t pair_pass(std::uint32_t p0, std::uint32_t p1, std::uint32_t o,
                                           const std::uint32_t* __restrict pi,
