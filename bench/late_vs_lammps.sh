@@ -9,14 +9,12 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 cache=$(realpath "$1"); steps=$2; reps=$3; bin=$(realpath "$4"); lsteps=${5:-2000}
-work=${BENCH_WORK:-/tmp/aerofrac-lammps}; mkdir -p "$work"; cp "$here"/lammps/in.* "$work"/
-( cd "$work" && { [[ -f dense_0.07.data ]] || mpirun --allow-run-as-root -np 2 lmp -in in.dense_prep -var L 0.07 -var phid 0.87 > prep.log; } )
+# shellcheck source=bench/lammps_peer.sh
+source "$here/lammps_peer.sh"
 log=$(mktemp); trap 'rm -f "$log"' EXIT
 for r in $(seq "$reps"); do
   for t in 1 2; do
-    out=$(cd "$work" && mpirun --allow-run-as-root -np "$t" --bind-to core lmp -in in.disks2d -var L 0.07 -var nsteps "$lsteps" -var init data -var datafile dense_0.07.data | grep "Loop time" | tail -1)
-    # "Loop time of T on P procs for S steps with N atoms"
-    awk -v t="$t" '{printf "lammps %d {\"grain_steps_per_s\": %.4g}\n", t, $12 * $9 / $4}' <<< "$out" | tee -a "$log"
+    echo "lammps $t $(lammps_rate "$t" "$lsteps" -var init data -var datafile dense_0.07.data)" | tee -a "$log"
   done
   # One repeat of the late state, 1 and 2 threads; its JSON lines carry ms_per_step.total.
   bash "$here/late_ab.sh" "$cache" "$steps" 1 "$bin" | grep '^{' | sed 's/^/aerofrac 0 /' | tee -a "$log"

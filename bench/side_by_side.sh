@@ -8,21 +8,15 @@
 # Usage: bench/side_by_side.sh AEROFRAC [STEPS] [REPEATS]
 set -euo pipefail
 bin=$(realpath "$1"); steps=${2:-2000}; reps=${3:-5}
-peer=$(cd "$(dirname "$0")/lammps" && pwd)
-work=${BENCH_WORK:-/tmp/aerofrac-lammps}; mkdir -p "$work"; cd "$work"; cp "$peer"/in.* .
-[[ -f dense_0.07.data ]] || mpirun --allow-run-as-root -np 2 lmp -in in.dense_prep -var L 0.07 -var phid 0.87 > prep.log
-lammps_rate() { # ranks, extra args...
-  local np=$1; shift
-  local out; out=$(mpirun --allow-run-as-root -np "$np" --bind-to core lmp -in in.disks2d -var L 0.07 -var nsteps "$steps" "$@" | grep "Loop time" | tail -1)
-  # "Loop time of T on P procs for S steps with N atoms"
-  awk '{printf "{\"grain_steps_per_s\": %.4g, \"loop_s\": %s}\n", $12 * $9 / $4, $4}' <<< "$out"
-}
+# shellcheck source=bench/lammps_peer.sh
+source "$(dirname "$0")/lammps_peer.sh"
+cd "$peer_work"
 log=$(mktemp)
 for r in $(seq "$reps"); do
   for t in 1 2; do
-    echo "lammps loose $t $(lammps_rate $t)" | tee -a "$log"
+    echo "lammps loose $t $(lammps_rate $t "$steps")" | tee -a "$log"
     echo "aerofrac loose $t $("$bin" bench grains --scene loose --grains 200000 --steps "$steps" --threads $t)" | tee -a "$log"
-    echo "lammps dense $t $(lammps_rate $t -var init data -var datafile dense_0.07.data)" | tee -a "$log"
+    echo "lammps dense $t $(lammps_rate $t "$steps" -var init data -var datafile dense_0.07.data)" | tee -a "$log"
     echo "aerofrac dense $t $("$bin" bench grains --scene dense --data dense_0.07.data --steps "$steps" --threads $t)" | tee -a "$log"
     echo "gas stencil $t $("$bin" bench gas --threads $t)" | tee -a "$log"
   done

@@ -280,7 +280,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
                       // in one whose pairs the ring no longer holds
               double ax, ay, ae;
               pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j],
-                         peta[slot[q]], ax, ay, ae);
+                         peta[k], ax, ay, ae);
               sx += ax, sy += ay, se += ae;
             }
           }
