@@ -108,6 +108,30 @@ if [[ -n "$scripts" ]]; then
   done
   [[ ! -e kept/b-s1/checkpoint.bin && ! -e kept/b-s1/frames ]] && ok || no "keep_runs kept a checkpoint or frames"
   check keep_again 0 "3 kept before, the same" python3 "$scripts/keep_runs" sw kept
+  # --frames: the montage's frames of the chosen runs, added to runs kept before; a time past
+  # a run's end keeps its last frame; a missing frame is named (exit 1), the run kept without.
+  check keep_frames 0 "frames at t = 1e-05, 2e-05 s kept for 1 (a-s1)" \
+    python3 "$scripts/keep_runs" sw kept --frames 1e-5 2e-5 --frames-of 'a-*'
+  [[ "$(ls kept/a-s1/frames | tr '\n' ' ')" == "density_00001.png density_00002.png pressure_00001.png pressure_00002.png " ]] &&
+    ok || no "keep_runs --frames kept: $(ls kept/a-s1/frames | tr '\n' ' ')"
+  [[ ! -e kept/b-s1/frames ]] && ok || no "keep_runs --frames-of 'a-*' kept frames of b-s1"
+  cmp -s kept/a-s1/frames/pressure_00002.png sw/a-s1/frames/pressure_00002.png && ok ||
+    no "a kept frame is not the run's"
+  check keep_past_end 0 "kept for 1 (c-s1)" python3 "$scripts/keep_runs" sw kept --frames 1 --frames-of 'c-*'
+  [[ "$(ls kept/c-s1/frames | tr '\n' ' ')" == "density_00002.png pressure_00002.png " ]] && ok ||
+    no "keep_runs --frames past the end kept: $(ls kept/c-s1/frames | tr '\n' ' ')"
+  mkdir -p nf && cp -r sw/b-s1 nf/ && rm nf/b-s1/frames/pressure_00003.png
+  check keep_no_frame 1 "frames NOT kept (the run itself is): b-s1: no frames/pressure_00003.png (t = 0.003 s)" \
+    python3 "$scripts/keep_runs" nf kept_nf --frames 3e-3
+  [[ -s kept_nf/b-s1/metrics.csv && ! -e kept_nf/b-s1/frames ]] && ok || no "keep_runs: b-s1 not kept without its frames"
+  # The montage from the kept frames is the montage from the whole run, byte for byte (made
+  # from inside each folder: the PNG records the run paths it was drawn from).
+  mkdir -p mk && cp -r kept/a-s1 mk/
+  (cd sw && "$bin" figures a-s1 --montage-times 1e-5,2e-5 --out ../mont_full --gnuplot "") > /dev/null 2>&1
+  (cd mk && "$bin" figures a-s1 --montage-times 1e-5,2e-5 --out ../mont_kept --gnuplot "") > /dev/null 2>&1
+  for f in fig2_density.png fig3_pressure.png; do
+    [[ -s mont_full/$f ]] && cmp -s mont_full/$f mont_kept/$f && ok || no "kept frames give another $f"
+  done
   mkdir -p moved && cp -r kept/. moved/
   check moved 0 "3 finished" "$bin" sweep s.toml --out moved --dry-run
   "$bin" figures sw/a-s1 sw/b-s1 sw/c-s1 --out fig_full --gnuplot "" > /dev/null 2>&1
