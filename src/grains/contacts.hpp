@@ -219,9 +219,12 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
         const std::uint8_t* quiet = sleep->quiet;
         std::uint8_t* keep = sleep->keep;
         for (std::size_t i = b0; i < b1; ++i) {
-          bool all = quiet[i];
-          for (std::uint32_t q = off[i]; q < off[i + 1] && all; ++q) all = quiet[idx[q]];
-          keep[i] = all;
+          // No early exit: the row's loads are independent then, where a test after each one
+          // waited for it (in a resting region the whole row is read either way).
+          unsigned all = quiet[i];
+          if (all)
+            for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
+          keep[i] = static_cast<std::uint8_t>(all);
           kept += all;
         }
       }
