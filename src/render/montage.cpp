@@ -224,8 +224,13 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
                     " would both show the frame at " + time_text(t_frame) +
                     "; give times one output interval apart or more"};
     } else if (std::abs(t_frame - t) > 1e-3 * ft.interval) {
-      std::cerr << "montage: " << run.string() << ": no frame at " << time_text(t)
-                << "; showing the nearest, " << time_text(t_frame) << ", labelled so\n";
+      // Six digits: the label's two decimals can print the two times alike (a frame 0.3% of an
+      // interval off the grid, where dt is a sizeable part of the interval).
+      char msg[160];
+      std::snprintf(msg, sizeof msg,
+                    ": no frame at t = %.6g ms; showing the nearest, t = %.6g ms, labelled so\n",
+                    t * 1e3, t_frame * 1e3);
+      std::cerr << "montage: " << run.string() << msg;
     }
     if (auto it = loaded.find(index); it != loaded.end()) {
       row.panels.push_back({it->second, t_frame, stopped});

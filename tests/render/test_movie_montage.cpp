@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "core/field2d.hpp"
@@ -183,6 +184,22 @@ TEST(MontageTimes, LabelsTheFrameShownNotTheTimeAsked) {
   ASSERT_EQ(shown.size(), 2u);
   EXPECT_DOUBLE_EQ(shown[0], 1e-3);
   EXPECT_DOUBLE_EQ(shown[1], 2e-3);
+}
+
+// A time a little off the frame's (0.4% of the interval) is shown with a warning whose two times
+// differ in print, though the labels' two decimals would print both as "t = 1.00 ms".
+TEST(MontageTimes, TheNearestFrameWarningPrintsTheTwoTimesApart) {
+  const auto dir = test::fresh_dir();
+  make_run(dir / "a", 1e5, 3, flat);  // frames at 0, 1, 2 ms
+  std::string err;
+  std::ostringstream caught;
+  std::streambuf* old = std::cerr.rdbuf(caught.rdbuf());
+  const bool made = make_montage({dir / "a"}, {1.004e-3}, "pressure", dir / "m.png", &err);
+  std::cerr.rdbuf(old);
+  ASSERT_TRUE(made) << err;
+  EXPECT_NE(caught.str().find("no frame at t = 1.004 ms; showing the nearest, t = 1 ms"),
+            std::string::npos)
+      << caught.str();
 }
 
 TEST(MontageTimes, RefusesTimesWithNoFrame) {
