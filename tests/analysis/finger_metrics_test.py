@@ -100,6 +100,20 @@ with tempfile.TemporaryDirectory() as tmp:
     assert len(table) == 7, len(table)
     assert by[0.002] == "4" and by[0.003] == "4", by  # the fields of 2 and 3 ms, not of rows 2, 3
     assert by[0.0005] == "nan" and by[0.0025] == "nan", by  # no field at these rows
+    # The plot's data: the band's block holds the field times alone, so its line joins them (a
+    # NaN row between two outputs would break it into dots); blocks go metric by metric.
+    blocks = open(os.path.join(out, "finger_metrics.dat")).read().split("\n\n\n")
+    band = [l.split() for l in blocks[2].splitlines() if l and not l.startswith("#")]
+    assert [float(t) for t, _, _ in band] == [1.0, 2.0, 3.0], band  # ms; none reached it at 0
+    assert all(m == "4" for _, m, _ in band), band
+    # --replot draws the same plot data from the table alone (the runs may be gone).
+    out3 = os.path.join(tmp, "out3")
+    r = subprocess.run([script, "--replot", os.path.join(out, "finger_metrics.csv"), out3,
+                        "--gnuplot", ""], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for name in ("finger_metrics.dat", "finger_metrics.gp"):
+        assert open(os.path.join(out3, name)).read() == open(os.path.join(out, name)).read(), name
+    assert not os.path.exists(os.path.join(out3, "finger_metrics.csv"))
     kept = os.path.join(tmp, "kept")
     r = subprocess.run([sys.executable, keep, runs, kept], capture_output=True, text=True)
     assert r.returncode == 0 and "kept 2 (PI100kPa-s1, PI100kPa-s2)" in r.stdout, r
