@@ -161,6 +161,7 @@ struct Args {
   double size = 0, end_time = 0;
   int threads = 0;
   int seeds = 1;
+  bool replot = false;
 };
 
 // One setting over the seeds: the speed, the errors of each seed's run against the reference
@@ -402,42 +403,184 @@ std::string convergence_text(const std::vector<Row>& rows, double ref_wall) {
   return md + "\n";
 }
 
+// One point of the plot, as tradeoff.dat holds it: the plot is drawn from that file alone, so
+// `aerofrac tradeoff --replot DIR` can draw it again where the runs are gone.
+struct PlotPoint {
+  std::string name;
+  double wall = 0, e_tip = 0, e_p = 0, b_tip = 0, b_prof = 0;
+};
+
+std::string plot_data(const std::vector<PlotPoint>& points, double ref_wall, std::size_t seeds) {
+  std::string dat = fmt::format(
+      "# wall_s err_tip err_pressure setting bias_tip bias_profile (errors floored at 1e-6); "
+      "reference_wall_s {:.6g} seeds {}\n",
+      ref_wall, seeds);
+  for (const PlotPoint& q : points)
+    dat += fmt::format("{:.4g} {:.4g} {:.4g} {} {:.4g} {:.4g}\n", q.wall, q.e_tip, q.e_p, q.name,
+                       q.b_tip, q.b_prof);
+  return dat;
+}
+
 // tradeoff.gp: the errors against the wall time, with the chaos floor of the ensemble means as
-// dashed lines (bias below them is not resolved). Relative paths: `cd DIR && gnuplot
+// dashed lines (bias below them is not resolved). The settings are numbered on the plot and named
+// in a list beside the key: their names, written at the points, overlapped where several settings
+// cost the same. The axes end a little past the data. Relative paths: `cd DIR && gnuplot
 // tradeoff.gp` redraws it wherever the folder is copied.
-std::string plot_script(const std::vector<Row>& rows, double ref_wall, std::size_t seeds) {
-  const std::string gp =
+std::string plot_script(const std::vector<PlotPoint>& points, double ref_wall, std::size_t seeds) {
+  double w_lo = ref_wall, w_hi = ref_wall, e_lo = 1.0, e_hi = 1e-6;
+  for (const PlotPoint& q : points) {
+    w_lo = std::min(w_lo, q.wall);
+    w_hi = std::max(w_hi, q.wall);
+    for (double e : {q.e_tip, q.e_p, q.b_tip, q.b_prof}) {
+      e_lo = std::min(e_lo, e);
+      e_hi = std::max(e_hi, e);
+    }
+  }
+  if (e_hi < e_lo) e_lo = 1e-3, e_hi = 1.0;
+  std::string gp =
       "# tradeoff.gp, written by `aerofrac tradeoff`: `gnuplot tradeoff.gp` draws tradeoff.png,\n"
       "# `gnuplot -e \"format='pdf'\" tradeoff.gp` tradeoff.pdf.\n" +
-      analysis::format_terminals("1200,700", 12, "17cm,10cm", 9) +
+      analysis::format_terminals("1200,700", 12, "17cm,11cm", 8) +
       fmt::format(
           "set output 'tradeoff.' . format\nset logscale xy\n"
+          "set xrange [{:.4g}:{:.4g}]\nset yrange [{:.4g}:{:.4g}]\n"
           "set xlabel 'wall time (s; the reference: {:.1f} s)'\n"
           "set ylabel 'error against the reference (relative L2)'\n"
-          "set key outside right top Left reverse\nset grid\n"
-          "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 t '{{/:Italic Y}}_{{t}}({{/:Italic t}}) "
-          "error', "
-          "'' u 1:2:4 w labels offset 0,1 font ',8' noenhanced notitle, "
-          "'' u 1:3 w p pt 5 ps 1.2 t 'pressure field error', '' u 1:5 w p pt 6 ps 1.5 t "
-          "'{{/:Italic Y}}_{{t}}({{/:Italic t}}) bias (seed ensemble)', "
-          "'' u 1:6 w p pt 4 ps 1.2 t '{{/:Italic P}}({{/:Italic y}}) bias (seed ensemble)'\n",
-          ref_wall);
-  std::string floor_lines;
-  for (const Row& r : rows)
-    if (r.rung.name == "perturbed" && seeds > 1)
-      floor_lines = fmt::format(
+          "set rmargin at screen 0.70\n"
+          "set key at screen 0.72, screen 0.97 left top Left reverse\nset grid\n",
+          w_lo / 1.15, w_hi * 1.15, e_lo / 1.4, e_hi * 1.4, ref_wall);
+  // Log-spaced tics that name the range (gnuplot names only the decades).
+  gp += "set xtics (";
+  const char* sep = "";
+  for (double decade = std::pow(10.0, std::floor(std::log10(w_lo / 1.15))); decade < w_hi * 1.15;
+       decade *= 10)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade >= w_lo / 1.15 && m * decade <= w_hi * 1.15) {
+        gp += fmt::format("{}'{:g}' {:g}", sep, m * decade, m * decade);
+        sep = ", ";
+      }
+  gp += ")\n";
+  // Each point's number beside its Y_t error; points closer in wall time than a label's width
+  // (2% of the log range) put theirs above and below by turns.
+  std::vector<std::size_t> by_wall(points.size());
+  for (std::size_t i = 0; i < by_wall.size(); ++i) by_wall[i] = i;
+  std::sort(by_wall.begin(), by_wall.end(),
+            [&](std::size_t a, std::size_t b) { return points[a].wall < points[b].wall; });
+  const double close = 0.02 * std::log(w_hi / w_lo + 1e-300);
+  int level = 0;
+  for (std::size_t k = 0; k < by_wall.size(); ++k) {
+    const PlotPoint& q = points[by_wall[k]];
+    level = k > 0 && std::log(q.wall / points[by_wall[k - 1]].wall) < close ? level + 1 : 0;
+    // Alone: the number to the right of its point. In a cluster: above and below by turns.
+    const bool alone = level == 0 && (k + 1 == by_wall.size() ||
+                                      std::log(points[by_wall[k + 1]].wall / q.wall) >= close);
+    const double up = level % 2 == 0 ? 0.9 : -0.9;
+    gp += alone ? fmt::format(
+                      "set label '{}' at first {:.4g}, first {:.4g} left offset 0.8,0 "
+                      "font ',8'\n",
+                      by_wall[k] + 1, q.wall, q.e_tip)
+                : fmt::format(
+                      "set label '{}' at first {:.4g}, first {:.4g} center offset 0,{:.1f} "
+                      "font ',8'\n",
+                      by_wall[k] + 1, q.wall, q.e_tip, up);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+    gp += fmt::format("set label '{:>2}  {}' at screen 0.73, screen {:.4f} font ',9' noenhanced\n",
+                      i + 1, points[i].name, 0.74 - 0.034 * static_cast<double>(i));
+  for (const PlotPoint& q : points)
+    if (q.name == "perturbed" && seeds > 1)
+      gp += fmt::format(
           "set arrow from graph 0, first {0:.4g} to graph 1, first {0:.4g} nohead dt 2 lc rgb "
           "'#e69f00'\n"
           "set label 'Y_{{t}} bias floor (perturbed)' at graph 0.02, first {0:.4g} offset 0,0.6 "
-          "font "
-          "',8' tc rgb '#e69f00'\n"
+          "font ',8' tc rgb '#e69f00'\n"
           "set arrow from graph 0, first {1:.4g} to graph 1, first {1:.4g} nohead dt 2 lc rgb "
           "'#c8b400'\n"
           "set label 'P(y) bias floor (perturbed)' at graph 0.02, first {1:.4g} offset 0,0.6 "
           "font ',8' tc rgb '#c8b400'\n",
-          r.b_tip, r.b_prof);
-  const std::size_t plot_at = gp.find("plot '");
-  return gp.substr(0, plot_at) + floor_lines + gp.substr(plot_at);
+          q.b_tip, q.b_prof);
+  gp +=
+      "plot 'tradeoff.dat' u 1:2 w p pt 7 ps 1.5 lc rgb '#9400d3' "
+      "t '{/:Italic Y}_{t}({/:Italic t}) error', "
+      "'' u 1:3 w p pt 5 ps 1.2 lc rgb '#009e73' t 'pressure field error', "
+      "'' u 1:5 w p pt 6 ps 1.5 lc rgb '#e69f00' "
+      "t '{/:Italic Y}_{t}({/:Italic t}) bias (seed ensemble)', "
+      "'' u 1:6 w p pt 4 ps 1.2 lc rgb '#c8b400' "
+      "t '{/:Italic P}({/:Italic y}) bias (seed ensemble)'\n";
+  return gp;
+}
+
+bool draw_plot(const fs::path& dir) {
+  const std::string gnuplot = analysis::find_program("gnuplot");
+  if (gnuplot.empty()) {
+    std::fprintf(stderr, "aerofrac tradeoff: gnuplot not found; the table is written\n");
+    return false;
+  }
+  bool ok = true;
+  for (const char* format : {"png", "pdf"})
+    if (const int rc = analysis::run_gnuplot(
+            gnuplot, dir, {"-e", std::string("format='") + format + "'", "tradeoff.gp"});
+        rc != 0) {
+      std::fprintf(stderr,
+                   "aerofrac tradeoff: gnuplot failed on the %s (exit %d); the table is written\n",
+                   format, rc);
+      ok = false;
+    }
+  return ok;
+}
+
+// --replot: tradeoff.gp and the plots again from DIR/tradeoff.dat (the runs may be gone).
+int replot(const fs::path& dir) {
+  const fs::path dat_path = dir / "tradeoff.dat";
+  std::FILE* f = std::fopen(dat_path.string().c_str(), "r");
+  if (!f) {
+    std::fprintf(stderr,
+                 "aerofrac tradeoff: %s: cannot read it (--replot needs a tradeoff's "
+                 "folder)\n",
+                 dat_path.string().c_str());
+    return 2;
+  }
+  std::vector<PlotPoint> points;
+  double ref_wall = 0;
+  unsigned long long seeds = 0;
+  char buf[1024];
+  int line = 0;
+  bool bad = false;
+  while (std::fgets(buf, sizeof buf, f)) {
+    ++line;
+    const std::string text(buf);
+    if (text.rfind("#", 0) == 0) {
+      const auto at = text.find("reference_wall_s ");
+      if (at != std::string::npos &&
+          std::sscanf(text.c_str() + at, "reference_wall_s %lf seeds %llu", &ref_wall, &seeds) != 2)
+        ref_wall = 0;
+      continue;
+    }
+    PlotPoint q;
+    char name[256];
+    if (std::sscanf(buf, "%lf %lf %lf %255s %lf %lf", &q.wall, &q.e_tip, &q.e_p, name, &q.b_tip,
+                    &q.b_prof) != 6) {
+      std::fprintf(stderr,
+                   "aerofrac tradeoff: %s:%d: not a row of six fields (wall_s err_tip "
+                   "err_pressure setting bias_tip bias_profile)\n",
+                   dat_path.string().c_str(), line);
+      bad = true;
+      break;
+    }
+    q.name = name;
+    points.push_back(q);
+  }
+  std::fclose(f);
+  if (bad) return 2;
+  if (ref_wall <= 0) {
+    std::fprintf(stderr,
+                 "aerofrac tradeoff: %s: no '# ... reference_wall_s W seeds N' line (a "
+                 "tradeoff.dat of an older aerofrac)\n",
+                 dat_path.string().c_str());
+    return 2;
+  }
+  write_file_atomic(dir / "tradeoff.gp", plot_script(points, ref_wall, seeds));
+  return draw_plot(dir) ? 0 : 1;
 }
 
 void Tradeoff::write_report(const std::vector<Row>& rows) const {
@@ -463,7 +606,7 @@ void Tradeoff::write_report(const std::vector<Row>& rows) const {
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       a_.scene.empty() ? "default" : a_.scene, s0_.cell.width, s0_.cell.length, s0_.run.end_time,
       s0_.gas.injection_pressure, seeds_.size());
-  std::string dat;
+  std::vector<PlotPoint> points;
   for (const Row& r : rows) {
     csv += fmt::format(
         "{},\"{}\",{:.0f},{:.0f},{:.3f},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g},{:.3g},{:.4g},{:.4g},{"
@@ -475,26 +618,15 @@ void Tradeoff::write_report(const std::vector<Row>& rows) const {
         r.rung.name, r.rung.what, r.grains, r.wall, r.gsps, ref_wall / r.wall, fmt_e(r.e_tip),
         fmt_e(r.e_p), fmt_e(r.e_rho), fmt_e(r.b_tip), fmt_e(r.b_prof), fmt_e(r.balance));
     if (r.rung.name != "reference")
-      dat += fmt::format("{:.4g} {:.4g} {:.4g} {} {:.4g} {:.4g}\n", r.wall, std::max(r.e_tip, 1e-6),
-                         std::max(r.e_p, 1e-6), r.rung.name, std::max(r.b_tip, 1e-6),
-                         std::max(r.b_prof, 1e-6));
+      points.push_back({r.rung.name, r.wall, std::max(r.e_tip, 1e-6), std::max(r.e_p, 1e-6),
+                        std::max(r.b_tip, 1e-6), std::max(r.b_prof, 1e-6)});
   }
   md += convergence_text(rows, ref_wall);
   write_file_atomic(out_ / "tradeoff.csv", csv);
   write_file_atomic(out_ / "tradeoff.md", md);
-  write_file_atomic(out_ / "tradeoff.dat", dat);
-  write_file_atomic(out_ / "tradeoff.gp", plot_script(rows, ref_wall, seeds_.size()));
-  const std::string gnuplot = analysis::find_program("gnuplot");
-  if (gnuplot.empty())
-    std::fprintf(stderr, "aerofrac tradeoff: gnuplot not found; the table is written\n");
-  else
-    for (const char* format : {"png", "pdf"})
-      if (const int rc = analysis::run_gnuplot(
-              gnuplot, out_, {"-e", std::string("format='") + format + "'", "tradeoff.gp"});
-          rc != 0)
-        std::fprintf(
-            stderr, "aerofrac tradeoff: gnuplot failed on the %s (exit %d); the table is written\n",
-            format, rc);
+  write_file_atomic(out_ / "tradeoff.dat", plot_data(points, ref_wall, seeds_.size()));
+  write_file_atomic(out_ / "tradeoff.gp", plot_script(points, ref_wall, seeds_.size()));
+  draw_plot(out_);
   std::fputs(md.c_str(), stdout);
 }
 
@@ -520,7 +652,9 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--only", a->only, "Run only these settings (names from the table)")
       ->take_all()
       ->check(CLI::IsMember(rung_names()));
-  cmd->callback([a, &exit_code] { exit_code = Tradeoff(*a).run(); });
+  cmd->add_flag("--replot", a->replot,
+                "Draw tradeoff.gp, .png and .pdf again from --out's tradeoff.dat, running nothing");
+  cmd->callback([a, &exit_code] { exit_code = a->replot ? replot(a->out) : Tradeoff(*a).run(); });
 }
 
 }  // namespace af::app

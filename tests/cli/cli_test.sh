@@ -83,6 +83,18 @@ awk -v e="$(col perturbed 9)" 'BEGIN { exit !(e > 0 && e < 1e-3) }' ||
   { echo "FAIL tradeoff: perturbed P error $(col perturbed 9) not in (0, 1e-3)"; fail=$((fail + 1)); }
 [[ "$(col n5 14)" == "2" && -s "$tmp/trade/tradeoff.md" && -d "$tmp/trade/runs/n5-s2" ]] ||
   { echo "FAIL tradeoff: seeds column or files: $(row n5)"; fail=$((fail + 1)); }
+# --replot draws the plot again from tradeoff.dat alone, to the same script; it names a missing
+# or foreign tradeoff.dat and its line.
+cp "$tmp/trade/tradeoff.gp" "$tmp/trade.gp"
+mkdir -p "$tmp/replot" && cp "$tmp/trade/tradeoff.dat" "$tmp/replot/"
+check replot 0 "" "$bin" tradeoff --replot --out "$tmp/replot"
+cmp -s "$tmp/replot/tradeoff.gp" "$tmp/trade.gp" ||
+  { echo "FAIL tradeoff --replot: another tradeoff.gp"; fail=$((fail + 1)); }
+grep -q "set label ' 3  n5'" "$tmp/trade.gp" ||
+  { echo "FAIL tradeoff.gp: no list entry for n5 (3rd plotted)"; fail=$((fail + 1)); }
+check replot-missing 2 "tradeoff.dat: cannot read it" "$bin" tradeoff --replot --out "$tmp/nothing"
+printf '# wall_s ...; reference_wall_s 1 seeds 2\n1 0.1 0.1 finer\n' > "$tmp/replot/tradeoff.dat"
+check replot-bad 2 "tradeoff.dat:2: not a row of six fields" "$bin" tradeoff --replot --out "$tmp/replot"
 
 echo "$pass passed, $fail failed"
 [[ $fail -eq 0 ]]
