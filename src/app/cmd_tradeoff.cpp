@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "analysis/field_compare.hpp"
 #include "analysis/gnuplot.hpp"
@@ -404,7 +406,7 @@ std::string convergence_text(const std::vector<Row>& rows, double ref_wall) {
 }
 
 // One point of the plot, as tradeoff.dat holds it: the plot is drawn from that file alone, so
-// `aerofrac tradeoff --replot DIR` can draw it again where the runs are gone.
+// `aerofrac tradeoff --replot --out DIR` can draw it again where the runs are gone.
 struct PlotPoint {
   std::string name;
   double wall = 0, e_tip = 0, e_p = 0, b_tip = 0, b_prof = 0;
@@ -450,16 +452,13 @@ std::string plot_script(const std::vector<PlotPoint>& points, double ref_wall, s
           "set key at screen 0.72, screen 0.97 left top Left reverse\nset grid\n",
           w_lo / 1.15, w_hi * 1.15, e_lo / 1.4, e_hi * 1.4, ref_wall);
   // Log-spaced tics that name the range (gnuplot names only the decades).
-  gp += "set xtics (";
-  const char* sep = "";
+  std::string tics;
   for (double decade = std::pow(10.0, std::floor(std::log10(w_lo / 1.15))); decade < w_hi * 1.15;
        decade *= 10)
     for (double m : {1.0, 2.0, 5.0})
-      if (m * decade >= w_lo / 1.15 && m * decade <= w_hi * 1.15) {
-        gp += fmt::format("{}'{:g}' {:g}", sep, m * decade, m * decade);
-        sep = ", ";
-      }
-  gp += ")\n";
+      if (m * decade >= w_lo / 1.15 && m * decade <= w_hi * 1.15)
+        tics += fmt::format("{}'{:g}' {:g}", tics.empty() ? "" : ", ", m * decade, m * decade);
+  if (!tics.empty()) gp += "set xtics (" + tics + ")\n";  // else gnuplot's own
   // Each point's number beside its Y_t error; points closer in wall time than a label's width
   // (2% of the log range) put theirs above and below by turns.
   std::vector<std::size_t> by_wall(points.size());
@@ -529,57 +528,68 @@ bool draw_plot(const fs::path& dir) {
   return ok;
 }
 
-// --replot: tradeoff.gp and the plots again from DIR/tradeoff.dat (the runs may be gone).
-int replot(const fs::path& dir) {
-  const fs::path dat_path = dir / "tradeoff.dat";
-  std::FILE* f = std::fopen(dat_path.string().c_str(), "r");
-  if (!f) {
-    std::fprintf(stderr,
-                 "aerofrac tradeoff: %s: cannot read it (--replot needs a tradeoff's "
-                 "folder)\n",
-                 dat_path.string().c_str());
-    return 2;
-  }
+// tradeoff.dat read back: its points, the reference's wall time and the seeds. The plot is always
+// drawn from this (a run's own plot too), so --replot gives the same script as the run.
+struct PlotData {
   std::vector<PlotPoint> points;
   double ref_wall = 0;
   unsigned long long seeds = 0;
-  char buf[1024];
+};
+
+// The parsed data, or an error naming the line (empty on success).
+std::string parse_plot_data(const std::string& text, const std::string& where, PlotData* out) {
+  PlotData d;
   int line = 0;
-  bool bad = false;
-  while (std::fgets(buf, sizeof buf, f)) {
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string row = text.substr(at, end - at);
+    at = end + 1;
     ++line;
-    const std::string text(buf);
-    if (text.rfind("#", 0) == 0) {
-      const auto at = text.find("reference_wall_s ");
-      if (at != std::string::npos &&
-          std::sscanf(text.c_str() + at, "reference_wall_s %lf seeds %llu", &ref_wall, &seeds) != 2)
-        ref_wall = 0;
+    if (row.empty()) continue;
+    if (row[0] == '#') {
+      const auto k = row.find("reference_wall_s ");
+      if (k != std::string::npos && std::sscanf(row.c_str() + k, "reference_wall_s %lf seeds %llu",
+                                                &d.ref_wall, &d.seeds) != 2)
+        d.ref_wall = 0;
       continue;
     }
     PlotPoint q;
     char name[256];
-    if (std::sscanf(buf, "%lf %lf %lf %255s %lf %lf", &q.wall, &q.e_tip, &q.e_p, name, &q.b_tip,
-                    &q.b_prof) != 6) {
-      std::fprintf(stderr,
-                   "aerofrac tradeoff: %s:%d: not a row of six fields (wall_s err_tip "
-                   "err_pressure setting bias_tip bias_profile)\n",
-                   dat_path.string().c_str(), line);
-      bad = true;
-      break;
-    }
+    if (std::sscanf(row.c_str(), "%lf %lf %lf %255s %lf %lf", &q.wall, &q.e_tip, &q.e_p, name,
+                    &q.b_tip, &q.b_prof) != 6)
+      return fmt::format(
+          "{}:{}: not a row of six fields (wall_s err_tip err_pressure setting bias_tip "
+          "bias_profile)",
+          where, line);
     q.name = name;
-    points.push_back(q);
+    d.points.push_back(q);
   }
-  std::fclose(f);
-  if (bad) return 2;
-  if (ref_wall <= 0) {
+  if (d.ref_wall <= 0)
+    return where +
+           ": no '# ... reference_wall_s W seeds N' line (a tradeoff.dat of an older aerofrac)";
+  *out = std::move(d);
+  return {};
+}
+
+// --replot: tradeoff.gp and the plots again from DIR/tradeoff.dat (the runs may be gone).
+int replot(const fs::path& dir) {
+  const fs::path dat_path = dir / "tradeoff.dat";
+  std::ifstream in(dat_path);
+  if (!in) {
     std::fprintf(stderr,
-                 "aerofrac tradeoff: %s: no '# ... reference_wall_s W seeds N' line (a "
-                 "tradeoff.dat of an older aerofrac)\n",
+                 "aerofrac tradeoff: %s: cannot read it (--replot needs a tradeoff's folder)\n",
                  dat_path.string().c_str());
     return 2;
   }
-  write_file_atomic(dir / "tradeoff.gp", plot_script(points, ref_wall, seeds));
+  std::ostringstream text;
+  text << in.rdbuf();
+  PlotData d;
+  if (const std::string err = parse_plot_data(text.str(), dat_path.string(), &d); !err.empty()) {
+    std::fprintf(stderr, "aerofrac tradeoff: %s\n", err.c_str());
+    return 2;
+  }
+  write_file_atomic(dir / "tradeoff.gp", plot_script(d.points, d.ref_wall, d.seeds));
   return draw_plot(dir) ? 0 : 1;
 }
 
@@ -624,9 +634,13 @@ void Tradeoff::write_report(const std::vector<Row>& rows) const {
   md += convergence_text(rows, ref_wall);
   write_file_atomic(out_ / "tradeoff.csv", csv);
   write_file_atomic(out_ / "tradeoff.md", md);
-  write_file_atomic(out_ / "tradeoff.dat", plot_data(points, ref_wall, seeds_.size()));
-  write_file_atomic(out_ / "tradeoff.gp", plot_script(points, ref_wall, seeds_.size()));
-  draw_plot(out_);
+  const std::string dat = plot_data(points, ref_wall, seeds_.size());
+  write_file_atomic(out_ / "tradeoff.dat", dat);
+  PlotData d;
+  if (parse_plot_data(dat, "tradeoff.dat", &d).empty()) {
+    write_file_atomic(out_ / "tradeoff.gp", plot_script(d.points, d.ref_wall, d.seeds));
+    draw_plot(out_);
+  }
   std::fputs(md.c_str(), stdout);
 }
 

@@ -106,7 +106,8 @@ with tempfile.TemporaryDirectory() as tmp:
     band = [l.split() for l in blocks[2].splitlines() if l and not l.startswith("#")]
     assert [float(t) for t, _, _ in band] == [1.0, 2.0, 3.0], band  # ms; none reached it at 0
     assert all(m == "4" for _, m, _ in band), band
-    # --replot draws the same plot data from the table alone (the runs may be gone).
+    # --replot draws the same plot data from the table alone (the runs may be gone). (The run
+    # itself draws through the same path, so this checks the option's wiring and its outputs.)
     out3 = os.path.join(tmp, "out3")
     r = subprocess.run([script, "--replot", os.path.join(out, "finger_metrics.csv"), out3,
                         "--gnuplot", ""], capture_output=True, text=True)
@@ -129,4 +130,10 @@ with tempfile.TemporaryDirectory() as tmp:
     assert r.returncode == 0 and "kept for the band [0.003, 0.008]" in r.stdout, r
     assert all(x["band_count_mean"] == "nan"
                for x in csv.DictReader(open(os.path.join(out2, "finger_metrics.csv"))))
+    # ... and its plot block is the one-line placeholder: an empty block would not count as a
+    # gnuplot index, and every later metric would be drawn from the block after its own.
+    blocks = open(os.path.join(out2, "finger_metrics.dat")).read().split("\n\n\n")
+    assert len(blocks) == 6 + 1, len(blocks)  # six metrics x one pressure, and the file's end
+    assert blocks[2].strip().splitlines()[-1] == "nan nan nan", blocks[2]
+    assert blocks[3].strip().splitlines()[-1] != "nan nan nan", blocks[3]
 print("finger_metrics_test: ok")

@@ -87,7 +87,9 @@ awk -v e="$(col perturbed 9)" 'BEGIN { exit !(e > 0 && e < 1e-3) }' ||
 # or foreign tradeoff.dat and its line.
 cp "$tmp/trade/tradeoff.gp" "$tmp/trade.gp"
 mkdir -p "$tmp/replot" && cp "$tmp/trade/tradeoff.dat" "$tmp/replot/"
-check replot 0 "" "$bin" tradeoff --replot --out "$tmp/replot"
+# (without gnuplot it writes the script, says so, and exits 1: nothing was drawn)
+check replot "$(command -v gnuplot > /dev/null && echo 0 || echo 1)" "" "$bin" tradeoff --replot \
+  --out "$tmp/replot"
 cmp -s "$tmp/replot/tradeoff.gp" "$tmp/trade.gp" ||
   { echo "FAIL tradeoff --replot: another tradeoff.gp"; fail=$((fail + 1)); }
 grep -q "set label ' 3  n5'" "$tmp/trade.gp" ||
