@@ -21,7 +21,7 @@ set xlabel "{/:Italic t} (ms)"
 set ylabel "⟨{/:Italic k}⟩ (rad/mm)"
 # What it shows: Mean finger wavenumber <k> (Eq. 4)
 ngroups = 6
-array label[6] = ["{/:Italic P}_{I} = 50 kPa (2 seeds)", "{/:Italic P}_{I} = 100 kPa (2 seeds)", "{/:Italic P}_{I} = 150 kPa (2 seeds)", "{/:Italic P}_{I} = 200 kPa (2 seeds)", "{/:Italic P}_{I} = 250 kPa", "{/:Italic P}_{I} = 300 kPa (2 seeds)"]
+array label[6] = ["{/:Italic P}_{I} = 50 kPa (2 seeds)", "{/:Italic P}_{I} = 100 kPa (2 seeds)", "{/:Italic P}_{I} = 150 kPa (2 seeds)", "{/:Italic P}_{I} = 200 kPa (2 seeds)", "{/:Italic P}_{I} = 250 kPa (2 seeds)", "{/:Italic P}_{I} = 300 kPa (2 seeds)"]
 plot for [g=0:ngroups-1] "fig6_k_mean.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \
        with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \
      for [g=0:ngroups-1] "fig6_k_mean.csv" skip 1 using 3:(column(1)==g ? column(4) : NaN) \
