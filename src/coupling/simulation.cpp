@@ -201,20 +201,35 @@ void Simulation::fluid_forces(bool deposited_here) {
   const auto& g = grains_.store();
   const std::size_t n = g.size();
   const Field2D& rs = medium_.rho_s;
+  const int nx = rs.nx, ny = rs.ny;
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict vol = volume_.data();
+  const double* __restrict cax = ax_.data();
+  const double* __restrict cay = ay_.data();
+  double* __restrict fx = ffx_.data();
+  double* __restrict fy = ffy_.data();
   // Deposited at these positions this step: its stencils are this step's (the same bits).
   const CicPoints::View kept = depositor_.stencils().view();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const CicStencil s =
-        expand(deposited_here ? kept[i] : cic_point(g.x[i], g.y[i], rs), rs.nx, rs.ny);
+  // One grain from its point; a vector loop either way (gathers from the two fields).
+  auto force = [=](std::size_t i, const CicPoint& pt) {
+    const CicStencil s = expand(pt, nx, ny);
     const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
     const double w11 = s.wx1 * s.wy1;
-    const std::size_t a = rs.index(s.i0, s.j0), b = rs.index(s.i1, s.j0);
-    const std::size_t c = rs.index(s.i0, s.j1), d = rs.index(s.i1, s.j1);
-    const double ax = w00 * ax_[a] + w10 * ax_[b] + w01 * ax_[c] + w11 * ax_[d];
-    const double ay = w00 * ay_[a] + w10 * ay_[b] + w01 * ay_[c] + w11 * ay_[d];
-    ffx_[i] = -volume_[i] * ax;
-    ffy_[i] = -volume_[i] * ay;
+    const std::size_t r0 = static_cast<std::size_t>(s.j0) * nx;
+    const std::size_t r1 = static_cast<std::size_t>(s.j1) * nx;
+    const std::size_t a = r0 + s.i0, b = r0 + s.i1, c = r1 + s.i0, d = r1 + s.i1;
+    const double ax = w00 * cax[a] + w10 * cax[b] + w01 * cax[c] + w11 * cax[d];
+    const double ay = w00 * cay[a] + w10 * cay[b] + w01 * cay[c] + w11 * cay[d];
+    fx[i] = -vol[i] * ax;
+    fy[i] = -vol[i] * ay;
+  };
+  if (deposited_here) {
+#pragma omp parallel for simd schedule(static)
+    for (std::size_t i = 0; i < n; ++i) force(i, kept[i]);
+  } else {
+#pragma omp parallel for simd schedule(static)
+    for (std::size_t i = 0; i < n; ++i) force(i, cic_point(x[i], y[i], rs.dx, rs.dy, nx, ny));
   }
 }
 

@@ -62,63 +62,83 @@ class ExplicitSolver final : public PressureField {
   // computed as by three separate sweeps (the same expressions), so the bits do not change.
   void substep(const MediumFields& m, double t, double h) {
     const int nx = nx_, ny = ny_;
+    const std::size_t sx = static_cast<std::size_t>(nx);
     const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
-    double* p = p_.data.data();
-    const double* phi = phi_.data.data();
-    const double* ux = m.ux.data.data();
-    const double* uy = m.uy.data.data();
+    // Locals and restrict pointers, not members: a store into a face or a cell could otherwise
+    // alias dx_ or the grid's row length for the compiler, which then reloads them in every
+    // iteration and leaves the face loops scalar. The same expressions, lane by lane: the same
+    // bits (correctly rounded vector divisions, no contraction).
+    double* __restrict p = p_.data.data();
+    const double* __restrict phi = phi_.data.data();
+    const double* __restrict ux = m.ux.data.data();
+    const double* __restrict uy = m.uy.data.data();
+    double* __restrict fxa = fx_.data();
+    double* __restrict fya = fy_.data();
+    const double* __restrict kfxa = kfx_.data();
+    const double* __restrict kfya = kfy_.data();
+    const double dx = dx_, dy = dy_;
     const double visc = par_.viscosity;
     const bool linear = par_.linear;
     const double p0 = bc_.p0;
     // D_f with the cached kappa_f (face_d's expression).
-    auto d_face = [&](double kf, std::size_t a, std::size_t b) {
-      const double pf = linear ? p0 : 0.5 * (p[a] + p[b]);
+    auto d_face = [=](double kf, double pa, double pb) {
+      const double pf = linear ? p0 : 0.5 * (pa + pb);
       return kf * pf / visc;
     };
     // x faces of row j: face i sits left of cell i; faces 0 and nx are the sealed sides.
-    auto x_faces = [&](int j) {
-      double* f = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
-      const double* kf = kfx_.data() + static_cast<std::size_t>(j) * (nx + 1);
+    auto x_faces = [=](int j) {
+      double* __restrict f = fxa + static_cast<std::size_t>(j) * (sx + 1);
+      const double* __restrict kf = kfxa + static_cast<std::size_t>(j) * (sx + 1);
+      const double* __restrict pr = p + static_cast<std::size_t>(j) * sx;
+      const double* __restrict phr = phi + static_cast<std::size_t>(j) * sx;
+      const double* __restrict ur = ux + static_cast<std::size_t>(j) * sx;
       f[0] = 0.0;
       f[nx] = 0.0;
       for (int i = 1; i < nx; ++i) {
-        const std::size_t a = p_.index(i - 1, j), b = a + 1;
-        const double u = 0.5 * (ux[a] + ux[b]);
-        const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
-        f[i] = d_face(kf[i], a, b) * (p[a] - p[b]) / dx_ + adv;
+        const double pa = pr[i - 1], pb = pr[i];
+        const double u = 0.5 * (ur[i - 1] + ur[i]);
+        const double adv = u * (u > 0.0 ? phr[i - 1] * pa : phr[i] * pb);
+        f[i] = d_face(kf[i], pa, pb) * (pa - pb) / dx + adv;
       }
     };
     // y faces of row j: face j sits below row j; face 0 is the inlet, face ny the outlet.
-    auto y_faces = [&](int j) {
-      double* f = fy_.data() + static_cast<std::size_t>(j) * nx;
+    auto y_faces = [=, this](int j) {
+      double* __restrict f = fya + static_cast<std::size_t>(j) * sx;
       if (j == 0) {
         for (int i = 0; i < nx; ++i) {
           const std::size_t b = p_.index(i, 0);
-          f[i] = bc_.inlet_open ? boundary_d(b, p_in) * (p_in - p[b]) / (0.5 * dy_) : 0.0;
+          f[i] = bc_.inlet_open ? boundary_d(b, p_in) * (p_in - p[b]) / (0.5 * dy) : 0.0;
         }
       } else if (j == ny) {
         for (int i = 0; i < nx; ++i) {
           const std::size_t a = p_.index(i, ny - 1);
-          f[i] = bc_.outlet_open ? boundary_d(a, p_out) * (p[a] - p_out) / (0.5 * dy_) : 0.0;
+          f[i] = bc_.outlet_open ? boundary_d(a, p_out) * (p[a] - p_out) / (0.5 * dy) : 0.0;
         }
       } else {
-        const double* kf = kfy_.data() + static_cast<std::size_t>(j) * nx;
+        const double* __restrict kf = kfya + static_cast<std::size_t>(j) * sx;
+        const double* __restrict pa_r = p + static_cast<std::size_t>(j - 1) * sx;
+        const double* __restrict pb_r = pa_r + sx;
+        const double* __restrict pha = phi + static_cast<std::size_t>(j - 1) * sx;
+        const double* __restrict phb = pha + sx;
+        const double* __restrict ua = uy + static_cast<std::size_t>(j - 1) * sx;
+        const double* __restrict ub = ua + sx;
         for (int i = 0; i < nx; ++i) {
-          const std::size_t a = p_.index(i, j - 1), b = p_.index(i, j);
-          const double u = 0.5 * (uy[a] + uy[b]);
-          const double adv = u * (u > 0.0 ? phi[a] * p[a] : phi[b] * p[b]);
-          f[i] = d_face(kf[i], a, b) * (p[a] - p[b]) / dy_ + adv;
+          const double pa = pa_r[i], pb = pb_r[i];
+          const double u = 0.5 * (ua[i] + ub[i]);
+          const double adv = u * (u > 0.0 ? pha[i] * pa : phb[i] * pb);
+          f[i] = d_face(kf[i], pa, pb) * (pa - pb) / dy + adv;
         }
       }
     };
-    auto update_row = [&](int j) {
-      const double* fxr = fx_.data() + static_cast<std::size_t>(j) * (nx + 1);
-      const double* fyl = fy_.data() + static_cast<std::size_t>(j) * nx;
-      const double* fyu = fyl + nx;
+    auto update_row = [=](int j) {
+      const double* __restrict fxr = fxa + static_cast<std::size_t>(j) * (sx + 1);
+      const double* __restrict fyl = fya + static_cast<std::size_t>(j) * sx;
+      const double* __restrict fyu = fyl + sx;
+      double* __restrict pr = p + static_cast<std::size_t>(j) * sx;
+      const double* __restrict phr = phi + static_cast<std::size_t>(j) * sx;
       for (int i = 0; i < nx; ++i) {
-        const std::size_t c = p_.index(i, j);
-        const double dq = (fxr[i] - fxr[i + 1]) / dx_ + (fyl[i] - fyu[i]) / dy_;
-        p[c] = (phi[c] * p[c] + h * dq) / phi[c];
+        const double dq = (fxr[i] - fxr[i + 1]) / dx + (fyl[i] - fyu[i]) / dy;
+        pr[i] = (phr[i] * pr[i] + h * dq) / phr[i];
       }
     };
 #pragma omp parallel if (nx_ * ny_ >= kParallelCells)

@@ -75,17 +75,41 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
   gx = Field2D(nx_, ny_, dx_, dy_);
   gy = Field2D(nx_, ny_, dx_, dy_);
   const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
+  const int nx = nx_, ny = ny_;
+  const double dx = dx_, dy = dy_;
+  const bool inlet = bc_.inlet_open, outlet = bc_.outlet_open;
+  const double* __restrict p = p_.data.data();
+  double* __restrict gxa = gx.data.data();
+  double* __restrict gya = gy.data.data();
+  // Cell (i, j) from its four face values, the same expressions for every cell; the interior of
+  // a row runs without the edge tests, so that it vectorises (the same bits, lane by lane).
+  auto cell = [=](int i, int j) {
+    const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+    const double pc = p[c];
+    const double w = i > 0 ? 0.5 * (pc + p[c - 1]) : pc;
+    const double e = i < nx - 1 ? 0.5 * (pc + p[c + 1]) : pc;
+    const double s = j > 0 ? 0.5 * (pc + p[c - nx]) : (inlet ? p_in : pc);
+    const double n = j < ny - 1 ? 0.5 * (pc + p[c + nx]) : (outlet ? p_out : pc);
+    gxa[c] = (e - w) / dx;
+    gya[c] = (n - s) / dy;
+  };
 #pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
-  for (int j = 0; j < ny_; ++j) {
-    for (int i = 0; i < nx_; ++i) {
-      const double pc = p_(i, j);
-      const double w = i > 0 ? 0.5 * (pc + p_(i - 1, j)) : pc;
-      const double e = i < nx_ - 1 ? 0.5 * (pc + p_(i + 1, j)) : pc;
-      const double s = j > 0 ? 0.5 * (pc + p_(i, j - 1)) : (bc_.inlet_open ? p_in : pc);
-      const double n = j < ny_ - 1 ? 0.5 * (pc + p_(i, j + 1)) : (bc_.outlet_open ? p_out : pc);
-      gx(i, j) = (e - w) / dx_;
-      gy(i, j) = (n - s) / dy_;
+  for (int j = 0; j < ny; ++j) {
+    if (j == 0 || j == ny - 1 || nx < 3) {
+      for (int i = 0; i < nx; ++i) cell(i, j);
+      continue;
     }
+    cell(0, j);
+    const std::size_t r = static_cast<std::size_t>(j) * nx;
+    for (int i = 1; i < nx - 1; ++i) {
+      const std::size_t c = r + i;
+      const double pc = p[c];
+      const double w = 0.5 * (pc + p[c - 1]), e = 0.5 * (pc + p[c + 1]);
+      const double s = 0.5 * (pc + p[c - nx]), n = 0.5 * (pc + p[c + nx]);
+      gxa[c] = (e - w) / dx;
+      gya[c] = (n - s) / dy;
+    }
+    cell(nx - 1, j);
   }
 }
 
