@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "gas/permeability.hpp"
 #include "gas/pressure_solver.hpp"
@@ -122,25 +123,68 @@ double PressureField::explicit_limit(const MediumFields& medium) const {
   double p_bound = bc_.p0 + bc_.p_injection;
   for (double p : p_.data) p_bound = std::max(p_bound, p);
   const double pf = par_.linear ? bc_.p0 : p_bound;
+  const int nx = nx_, ny = ny_;
+  const double dx = dx_, dy = dy_, visc = par_.viscosity;
+  const bool inlet = bc_.inlet_open, outlet = bc_.outlet_open;
+  const double* __restrict kap = kappa_.data.data();
+  const double* __restrict phi = phi_.data.data();
+  const double* __restrict ux = medium.ux.data.data();
+  const double* __restrict uy = medium.uy.data.data();
+  // Each cell's two bounds, the diffusive one and the advective one (HUGE_VAL where a cell
+  // sets none), in a row buffer, the interior without the edge tests so that it vectorises; the
+  // row's minimum is then taken in cell order with std::min, as one loop over the cells would.
+  auto diffusive = [=](int i, int j, double sum) {
+    const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+    const double d = sum * (pf / visc);
+    return d > 0.0 ? phi[c] / d : HUGE_VAL;
+  };
+  auto advective = [=](std::size_t c) {
+    const double u = std::abs(ux[c]) / dx + std::abs(uy[c]) / dy;
+    return u > 0.0 ? 1.0 / u : HUGE_VAL;
+  };
+  auto kf = [=](std::size_t c, std::size_t b) { return 2.0 * kap[c] * kap[b] / (kap[c] + kap[b]); };
+  auto edge_sum = [=](int i, int j) {
+    const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+    double sum = 0.0;
+    if (i > 0) sum += kf(c, c - 1) / (dx * dx);
+    if (i < nx - 1) sum += kf(c, c + 1) / (dx * dx);
+    if (j > 0) sum += kf(c, c - nx) / (dy * dy);
+    if (j < ny - 1) sum += kf(c, c + nx) / (dy * dy);
+    // Boundary faces sit half a cell away.
+    if (j == 0 && inlet) sum += kap[c] / (0.5 * dy * dy);
+    if (j == ny - 1 && outlet) sum += kap[c] / (0.5 * dy * dy);
+    return sum;
+  };
   double limit = HUGE_VAL;
-#pragma omp parallel for schedule(static) reduction(min : limit) if (nx_ * ny_ >= kParallelCells)
-  for (int j = 0; j < ny_; ++j) {
-    for (int i = 0; i < nx_; ++i) {
-      const std::size_t c = p_.index(i, j);
-      const double kc = kappa_.data[c];
-      auto kf = [&](std::size_t b) { return 2.0 * kc * kappa_.data[b] / (kc + kappa_.data[b]); };
-      double sum = 0.0;
-      if (i > 0) sum += kf(c - 1) / (dx_ * dx_);
-      if (i < nx_ - 1) sum += kf(c + 1) / (dx_ * dx_);
-      if (j > 0) sum += kf(c - nx_) / (dy_ * dy_);
-      if (j < ny_ - 1) sum += kf(c + nx_) / (dy_ * dy_);
-      // Boundary faces sit half a cell away.
-      if (j == 0 && bc_.inlet_open) sum += kc / (0.5 * dy_ * dy_);
-      if (j == ny_ - 1 && bc_.outlet_open) sum += kc / (0.5 * dy_ * dy_);
-      sum *= pf / par_.viscosity;
-      if (sum > 0.0) limit = std::min(limit, phi_.data[c] / sum);
-      const double u = std::abs(medium.ux.data[c]) / dx_ + std::abs(medium.uy.data[c]) / dy_;
-      if (u > 0.0) limit = std::min(limit, 1.0 / u);
+#pragma omp parallel if (nx_ * ny_ >= kParallelCells)
+  {
+    std::vector<double> bd(static_cast<std::size_t>(nx)), ba(static_cast<std::size_t>(nx));
+    double* __restrict bdp = bd.data();
+    double* __restrict bap = ba.data();
+#pragma omp for schedule(static) reduction(min : limit)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t r = static_cast<std::size_t>(j) * nx;
+      if (j == 0 || j == ny - 1 || nx < 3) {
+        for (int i = 0; i < nx; ++i) bdp[i] = diffusive(i, j, edge_sum(i, j));
+      } else {
+        bdp[0] = diffusive(0, j, edge_sum(0, j));
+#pragma omp simd
+        for (int i = 1; i < nx - 1; ++i) {
+          const std::size_t c = r + i;
+          double sum = 0.0;
+          sum += kf(c, c - 1) / (dx * dx);
+          sum += kf(c, c + 1) / (dx * dx);
+          sum += kf(c, c - nx) / (dy * dy);
+          sum += kf(c, c + nx) / (dy * dy);
+          bdp[i] = diffusive(i, j, sum);
+        }
+        bdp[nx - 1] = diffusive(nx - 1, j, edge_sum(nx - 1, j));
+      }
+#pragma omp simd
+      for (int i = 0; i < nx; ++i) bap[i] = advective(r + i);
+      double l = limit;
+      for (int i = 0; i < nx; ++i) l = std::min(std::min(l, bdp[i]), bap[i]);
+      limit = l;
     }
   }
   return limit;
