@@ -10,6 +10,7 @@
 #include "coupling/deposit.hpp"
 #include "coupling/kernel_filter.hpp"
 #include "coupling/simulation.hpp"
+#include "gas/pressure_solver.hpp"
 #include "grains/cell_list.hpp"
 #include "scene/scene_def.hpp"
 
@@ -98,10 +99,51 @@ void BM_ExplicitGasStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kAvgIterations);
 }
 
+// One explicit gas update on a bare N x N grid (Arg: N; 167 is the paper cell's grid at the
+// default W = 3 d), no grains: a packed medium (rho_s 0.55) with an open finger (0.05) up the
+// middle third and a grain flow along it, the pressure already raised in the finger, advanced
+// by four times the stability limit (four sub-steps, as the late paper runs take a grain step).
+// Times the gas alone at one grid size and thread count: where its threads start to pay.
+void BM_ExplicitGasGrid(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double side = 0.07, d = side / n;
+  GasParams gp;
+  gp.grain_a = 70e-6;
+  gp.kappa_cap = 1e-6 / 12.0;
+  GasBoundary bc;
+  bc.p_injection = 3e5;
+  auto gas = make_explicit_solver(n, n, d, d, gp, bc, 0.8);
+  MediumFields m{Field2D(n, n, d, d, 0.55), Field2D(n, n, d, d), Field2D(n, n, d, d)};
+  for (int j = 0; j < n; ++j)
+    for (int i = n / 3; i < 2 * n / 3; ++i)
+      if (j < 2 * n / 3) m.rho_s(i, j) = 0.05, m.uy(i, j) = 0.1;
+  gas->set_medium(m.rho_s);
+  for (int j = 0; j < 2 * n / 3; ++j)
+    for (int i = n / 3; i < 2 * n / 3; ++i) gas->pressure()(i, j) = bc.p0 + bc.p_injection;
+  const double dt = 4.0 * 0.8 * gas->explicit_limit(m) * 0.999;
+  double t = 1.0;
+  long substeps = 0;
+  for (auto _ : state) {
+    substeps += gas->advance(m, t, dt).substeps;
+    t += dt;
+  }
+  state.counters["cells"] = static_cast<double>(n) * n;
+  state.counters["substeps"] =
+      benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kAvgIterations);
+}
+
 BENCHMARK(BM_NeighborListBuild)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Contacts)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Deposit)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ExplicitGasStep)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ExplicitGasGrid)
+    ->Arg(96)
+    ->Arg(128)
+    ->Arg(167)
+    ->Arg(240)
+    ->Arg(334)
+    ->Arg(500)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace af

@@ -7,9 +7,13 @@
 
 namespace af {
 
-// Grids smaller than this run their stencil loops on one thread: a parallel region costs more
-// than a few thousand cell updates. Either way each cell is computed alone: same bits.
-inline constexpr int kParallelCells = 16384;
+// Grids smaller than this run their stencil loops on one thread: with the threads waiting
+// passively (aerofrac's default), each parallel region or barrier costs tens of microseconds,
+// and an explicit update takes a dozen of them. Measured with the vectorised loops
+// (BM_ExplicitGasGrid, bench/RESULTS.md): 2 threads lose below about 240 x 240 cells (167 x 167,
+// the paper cell's grid: 0.75 ms an update against 0.53 on one thread) and gain from 334 x 334.
+// Either way each cell is computed alone: same bits.
+inline constexpr int kParallelCells = 65536;
 
 struct GasStepStats {
   int substeps = 0;     // sub-steps taken (explicit; implicit at theta < 1)
