@@ -34,14 +34,22 @@ struct PairScratch {
   // The threads' shares (share_balanced): block weights and the n_threads + 1 bounds.
   std::vector<std::uint64_t> block_work;
   std::vector<std::size_t> bounds;
+  // Per block, at its index in blocks: the wall time its sums took at the last evaluation on
+  // more than one thread (ns; 0 = not measured yet), the weights of the next split.
+  std::vector<std::uint32_t> block_ns;
+  bool timed = false;  // this split's weights are block_ns
 };
 
 // Splits grains [0, n) into nt shares of whole blocks (kBlock grains, a power of two) with about
-// equal work, for compute_contact_forces. A grain whose force will likely be kept (quiet, when
-// sleeping) costs little, one that is summed costs its row: with an even split by count, the
-// thread whose share holds the moving grains (the fingers, near the inlet) did most of the work
-// while the other's share, far from the inlet, slept. The forces do not depend on the shares (see
-// compute_contact_forces), so any split gives the same bits; this one is fixed by the inputs.
+// equal work, for compute_contact_forces. With an even split by count, the thread whose share
+// holds the moving grains (the fingers, near the inlet) did most of the work while the other's
+// share, far from the inlet, slept. The weight of a block is the time its sums took at the last
+// evaluation (the state changes little from one step to the next); before any is measured, a
+// count: a grain whose force will likely be kept (quiet, when sleeping) costs little, one that is
+// summed costs its row. The count alone misjudged the late paper runs by half (thread 0 busy
+// 4.6 ms a step, thread 1 3.0: loose blocks, computed from their own side with a scalar
+// division a pair, cost more a row than dense ones). The forces do not depend on the shares
+// (see compute_contact_forces), so any split, timed or counted, gives the same bits.
 // Called by every thread of a parallel region; ends with the bounds visible to all.
 inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
                            const std::uint32_t* off, const std::uint8_t* quiet, std::size_t nt,
@@ -51,14 +59,25 @@ inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
     return;
   }
   const std::size_t nb = (n + block - 1) / block;
+  // Timed weights once every block has a time (a list rebuild keeps the blocks' places: the
+  // grains are re-sorted into the same cell order).
 #pragma omp single
-  s.block_work.resize(nb), s.bounds.resize(nt + 1);
-  for (std::size_t b = nb * t / nt; b < nb * (t + 1) / nt; ++b) {
-    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-    std::uint64_t w = 0;
-    for (std::size_t i = i0; i < i1; ++i) w += quiet && quiet[i] ? 1u : 4u + off[i + 1] - off[i];
-    s.block_work[b] = w;
-  }
+  {
+    s.block_work.resize(nb), s.bounds.resize(nt + 1);
+    if (s.block_ns.size() != nb) s.block_ns.assign(nb, 0);
+    s.timed = true;
+    for (std::size_t b = 0; b < nb; ++b) {
+      s.timed = s.timed && s.block_ns[b] > 0;
+      s.block_work[b] = s.block_ns[b];
+    }
+  }  // implicit barrier
+  if (!s.timed)
+    for (std::size_t b = nb * t / nt; b < nb * (t + 1) / nt; ++b) {
+      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+      std::uint64_t w = 0;
+      for (std::size_t i = i0; i < i1; ++i) w += quiet && quiet[i] ? 1u : 4u + off[i + 1] - off[i];
+      s.block_work[b] = w;
+    }
 #pragma omp barrier
 #pragma omp single
   {
@@ -213,8 +232,10 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
     double* __restrict py = px + ring;
     double* __restrict pe = py + ring;
     const std::uint8_t* skipped = sleep ? sleep->keep : skip;  // keep aliases it: no restrict
+    const bool timing = nt > 1;
     for (std::size_t b0 = lo; b0 < hi; b0 += kBlock) {
       const std::size_t b1 = std::min(hi, b0 + kBlock);
+      const double t_block = timing ? omp_get_wtime() : 0.0;
       if (sleep) {
         const std::uint8_t* quiet = sleep->quiet;
         std::uint8_t* keep = sleep->keep;
@@ -312,6 +333,10 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       // that way only because it slept keeps its recommendation.
       if (recount && (dense || !dense_block[b0]))
         dense_block[b0] = 4 * touching >= hoff[b1] - hoff[b0];
+      if (timing) {
+        const double ns = 1e9 * (omp_get_wtime() - t_block);
+        pair.block_ns[b0 / kBlock] = static_cast<std::uint32_t>(std::clamp(ns, 1.0, 4e9));
+      }
     }
     if (sleep) sleep->per_thread[t] = kept;
   }

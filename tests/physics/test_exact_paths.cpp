@@ -330,11 +330,11 @@ class ThreeSweepSolver final : public PressureField {
 TEST(ExactPaths, OnePassExplicitGasSubstepEqualsThreeSweepsBitwise) {
   struct Case {
     int nx, ny;
-    bool linear, outlet_open;
+    bool linear, outlet_open, threaded;
   };
-  for (const Case cs :
-       {Case{181, 163, false, true}, Case{37, 29, false, true}, Case{150, 120, true, false}}) {
-    ASSERT_EQ(cs.nx * cs.ny >= kParallelCells, cs.nx > 100);
+  for (const Case cs : {Case{263, 251, false, true, true}, Case{37, 29, false, true, false},
+                        Case{150, 120, true, false, false}}) {
+    ASSERT_EQ(cs.nx * cs.ny >= kParallelCells, cs.threaded);
     const double dx = 4.2e-4;
     GasParams gp;
     gp.linear = cs.linear;

@@ -235,40 +235,55 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   // each its own way at random (mixed): the same bits every way.
   // A ring of one block's pairs has most pairs reaching back written over: computed from the
   // other side, the same bits.
+  // The threads' shares split by the blocks' times of a last evaluation (here arbitrary, some
+  // far apart, so that shares come out lopsided or empty): the same bits for any split.
+  const std::size_t blocks = (n + 511) / 512;
   for (std::uint32_t ring_blocks : {4u, 1u})
     for (int threads : {1, 2, 3, 4})
       for (bool with_skip : {false, true})
-        for (int way : {0, 1, 2}) {
-          omp_set_num_threads(threads);
-          GrainStore h = g;
-          const double mark = -12345.0;  // a skipped grain keeps what it had
-          std::fill(h.fx.begin(), h.fx.end(), mark);
-          PairScratch pair;
-          pair.ring_blocks = ring_blocks;
-          if (way > 0) {
-            pair.dense.assign(n, 0);
-            if (way == 2)
-              for (auto& d : pair.dense) d = rng.uniform() < 0.5;
-            pair.recount = false;
-          }
-          compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0,
-                                 with_skip ? skip.data() : nullptr);
-          for (std::size_t i = 0; i < n; ++i) {
-            if (with_skip && skip[i]) {
-              ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
-              continue;
+        for (int way : {0, 1, 2})
+          for (bool timed : {false, true}) {
+            omp_set_num_threads(threads);
+            GrainStore h = g;
+            const double mark = -12345.0;  // a skipped grain keeps what it had
+            std::fill(h.fx.begin(), h.fx.end(), mark);
+            PairScratch pair;
+            pair.ring_blocks = ring_blocks;
+            if (timed) {
+              pair.block_ns.resize(blocks);
+              for (auto& ns : pair.block_ns)
+                ns = static_cast<std::uint32_t>(1 +
+                                                (rng.uniform() < 0.3 ? 1e8 : 1e3) * rng.uniform());
             }
-            ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0)
-                << "fx, grain " << i << ", " << threads << " threads, way " << way;
-            ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0)
-                << "fy, grain " << i << ", " << threads << " threads";
-            ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0)
-                << "f_el, grain " << i << ", way " << way;
+            if (way > 0) {
+              pair.dense.assign(n, 0);
+              if (way == 2)
+                for (auto& d : pair.dense) d = rng.uniform() < 0.5;
+              pair.recount = false;
+            }
+            compute_contact_forces(h, nl, pair, walls, law, 0.0, 0.0,
+                                   with_skip ? skip.data() : nullptr);
+            for (std::size_t i = 0; i < n; ++i) {
+              if (with_skip && skip[i]) {
+                ASSERT_EQ(h.fx[i], mark) << "skipped grain " << i << " written";
+                continue;
+              }
+              ASSERT_EQ(std::memcmp(&h.fx[i], &ex[i], sizeof(double)), 0)
+                  << "fx, grain " << i << ", " << threads << " threads, way " << way;
+              ASSERT_EQ(std::memcmp(&h.fy[i], &ey[i], sizeof(double)), 0)
+                  << "fy, grain " << i << ", " << threads << " threads";
+              ASSERT_EQ(std::memcmp(&h.f_el[i], &ee[i], sizeof(double)), 0)
+                  << "f_el, grain " << i << ", way " << way;
+            }
+            if (way == 0 && !with_skip) {  // the count after a build found this dense set dense
+              ASSERT_EQ(std::count(pair.dense.begin(), pair.dense.end(), 0), 0);
+            }
+            if (threads > 1) {  // every block was timed for the next split
+              ASSERT_EQ(pair.block_ns.size(), blocks);
+              ASSERT_EQ(std::count(pair.block_ns.begin(), pair.block_ns.end(), 0u), 0);
+              ASSERT_EQ(pair.timed, timed);
+            }
           }
-          if (way == 0 && !with_skip) {  // the count after a build found this dense set dense
-            ASSERT_EQ(std::count(pair.dense.begin(), pair.dense.end(), 0), 0);
-          }
-        }
   omp_set_num_threads(threads0);
 }
 
