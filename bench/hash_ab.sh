@@ -18,6 +18,7 @@ scenes=(
   "snap_gas_off|--set cell.width=0.003 --set cell.length=0.003 --set grains.initial_speed=1.0 --set gas.mode=off --set run.end_time=3e-5"
   "snap_no_friction|--set cell.width=0.003 --set cell.length=0.003 --set grains.initial_speed=1.0 --set plates.friction=false --set gas.update_interval=4 --set run.end_time=3e-5"
   "kernel_fine_grid|--set cell.width=6e-3 --set cell.length=6e-3 --set gas.dx=1.4e-4 --set run.end_time=3e-5"
+  "kernel_threaded_grid|--set cell.width=0.02 --set cell.length=0.02 --set gas.dx=7e-5 --set run.end_time=2.7e-6"
   "default_5e-4|--set run.end_time=5e-4"
 )
 for s in "${scenes[@]}"; do

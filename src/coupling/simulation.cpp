@@ -147,6 +147,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
     else
       gas_ =
           make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc, scene_.gas.safety);
+    gas_beside_ = scene_.gas.solver != "implicit" && info_.nx * info_.ny < kParallelCells;
     gas_->set_medium(medium_.rho_s);
     gas_->gradient(gx_, gy_, 0.0);
     update_acceleration();
@@ -243,16 +244,17 @@ void Simulation::step() {
   }
   // 1-3. The gas, once per window of n_gas grain steps (shorter where an output or the end
   // comes first): deposit, advance P over the window, grad P on the grid at its end.
-  bool new_gradient = false;
-  if (gas_ && steps_ >= gas_until_) {
-    const long window =
-        std::max(1L, std::min<long>(scene_.gas.update_interval, gas_sync_ - steps_));
+  const bool gas_now = gas_ && steps_ >= gas_until_;
+  long window = 0;
+  if (gas_now) {
+    window = std::max(1L, std::min<long>(scene_.gas.update_interval, gas_sync_ - steps_));
     gas_until_ = steps_ + window;
     if (grains_move_) {
       Stopwatch sw{timers_.deposit};
       deposit_medium();
     }
-    Stopwatch sw{timers_.gas};
+  }
+  auto advance_gas = [&] {
     const GasStepStats st = gas_->advance(medium_, t_, static_cast<double>(window) * dt);
     counters_.updates += 1;
     counters_.substeps += st.substeps;
@@ -260,17 +262,42 @@ void Simulation::step() {
     counters_.iterations += st.iterations;
     counters_.max_residual = std::max(counters_.max_residual, st.residual);
     if (grains_move_) gas_->gradient(gx_, gy_, t_ + static_cast<double>(window) * dt);
-    new_gradient = true;
+  };
+  // The gas reads the deposit and writes only its own fields; the contacts read and write only
+  // the grains: on more than one thread a small grid's update runs on one of them beside the
+  // contact loop (the same bits either way: each part computes what it would alone).
+  const bool beside = gas_now && grains_move_ && gas_beside_ && omp_get_max_threads() > 1;
+  if (gas_now && !beside) {
+    Stopwatch sw{timers_.gas};
+    advance_gas();
   }
   if (grains_move_) {
-    // 3. Fluid force on each grain (recomputed every step: the grains move under the field).
-    if (gas_) {
+    if (beside) {
+      // 2-4 together. The timers keep the parts' own times; the contacts get the rest of the
+      // region's wall time, so that the parts still add up to the step.
+      double gas_s = 0.0, accel_s = 0.0;
+      const double t0 = omp_get_wtime();
+      grains_.compute_forces([&] {
+        const double a = omp_get_wtime();
+        advance_gas();
+        const double b = omp_get_wtime();
+        update_acceleration();
+        gas_s = b - a, accel_s = omp_get_wtime() - b;
+      });
+      timers_.contacts += std::max(0.0, omp_get_wtime() - t0 - gas_s - accel_s);
+      ++gas_beside_updates_;
+      timers_.gas += gas_s;
+      timers_.interpolation += accel_s;
       Stopwatch sw{timers_.interpolation};
-      if (new_gradient) update_acceleration();
-      fluid_forces(new_gradient);
-    }
-    // 4. Contacts and the elastic stress that sets the plate friction.
-    {
+      fluid_forces(true);
+    } else {
+      // 3. Fluid force on each grain (recomputed every step: the grains move under the field).
+      if (gas_) {
+        Stopwatch sw{timers_.interpolation};
+        if (gas_now) update_acceleration();
+        fluid_forces(gas_now);
+      }
+      // 4. Contacts and the elastic stress that sets the plate friction.
       Stopwatch sw{timers_.contacts};
       grains_.compute_forces();
     }

@@ -96,6 +96,8 @@ class Simulation {
   // Gas solver (sub-)steps since this object was built: not state, a diagnostic for the
   // watchdog's mass-balance bound (each implicit solve leaves its tolerance's residual).
   long gas_solves() const { return gas_solves_; }
+  // Gas updates that ran beside the contact loop (step()), since construction.
+  long gas_beside_updates() const { return gas_beside_updates_; }
 
   std::uint64_t state_hash() const { return grains_.state_hash(); }
   std::uint64_t gas_hash() const;
@@ -144,6 +146,9 @@ class Simulation {
   StepTimers timers_;
   GrainSystem grains_;
   bool grains_move_ = true;
+  // The gas may run on one thread beside the contact loop (step()): an explicit solver on a grid
+  // small enough to run its loops on one thread anyway (kParallelCells).
+  bool gas_beside_ = false;
   std::unique_ptr<PressureField> gas_;
   MediumFields medium_;
   Depositor depositor_;
@@ -152,6 +157,7 @@ class Simulation {
   std::vector<double> volume_, ffx_, ffy_;
   GasCounters counters_;
   long gas_solves_ = 0;
+  long gas_beside_updates_ = 0;
   double t_ = 0.0;
   long steps_ = 0;
   long gas_until_ = 0;                                // the current gas window ends at this step

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "grains/cell_list.hpp"
@@ -38,6 +39,9 @@ struct PairScratch {
   // more than one thread (ns; 0 = not measured yet), the weights of the next split.
   std::vector<std::uint32_t> block_ns;
   bool timed = false;  // this split's weights are block_ns
+  // The side task's time at its last run (ns; see compute_contact_forces): the last thread's
+  // share of blocks is that much smaller.
+  std::uint64_t side_ns = 0;
 };
 
 // Splits grains [0, n) into nt shares of whole blocks (kBlock grains, a power of two) with about
@@ -53,7 +57,7 @@ struct PairScratch {
 // Called by every thread of a parallel region; ends with the bounds visible to all.
 inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
                            const std::uint32_t* off, const std::uint8_t* quiet, std::size_t nt,
-                           std::size_t t) {
+                           std::size_t t, bool side = false) {
   if (nt == 1) {  // one share: no weights to add up
     s.bounds.assign({0, n});
     return;
@@ -81,7 +85,8 @@ inline void share_balanced(PairScratch& s, std::size_t n, std::size_t block,
 #pragma omp barrier
 #pragma omp single
   {
-    std::uint64_t total = 0;
+    // The side task runs on the last thread first: it counts as work of that share.
+    std::uint64_t total = side && s.timed ? s.side_ns : 0;
     for (std::uint64_t w : s.block_work) total += w;
     std::uint64_t acc = 0;
     std::size_t b = 0;
@@ -180,11 +185,15 @@ template <bool Count, class Law>
 // only its own force and sums in its list order, so the result is bitwise the same for any thread
 // count, block size and vector width, and the same as summing the full list directly. `skip`, when
 // given, marks the grains whose stored force is kept (sleeping, grain_system.cpp); `sleep`, when
-// given instead, has the loop decide that itself, block by block (SleepTest).
+// given instead, has the loop decide that itself, block by block (SleepTest). `side`, when given,
+// is work of another component that neither reads nor writes what the contacts do (the gas of
+// a small grid, which runs on one thread best): the last thread runs it before its blocks, and
+// its share is smaller by the time it took last, so the two overlap instead of one core waiting.
 template <class Law>
 void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& pair,
                             const Walls& walls, const Law& law, double body_fx, double body_fy,
-                            const std::uint8_t* skip = nullptr, SleepTest* sleep = nullptr) {
+                            const std::uint8_t* skip = nullptr, SleepTest* sleep = nullptr,
+                            const std::function<void()>& side = {}) {
   const std::size_t n = g.size();
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
@@ -215,7 +224,12 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    share_balanced(pair, n, kBlock, off, sleep ? sleep->quiet : skip, nt, t);
+    share_balanced(pair, n, kBlock, off, sleep ? sleep->quiet : skip, nt, t, bool(side));
+    if (side && t + 1 == nt) {
+      const double t_side = omp_get_wtime();
+      side();
+      pair.side_ns = static_cast<std::uint64_t>(std::max(1.0, 1e9 * (omp_get_wtime() - t_side)));
+    }
     const std::size_t lo = pair.bounds[t], hi = pair.bounds[t + 1];
     long long kept = 0;
     // The ring: a power of two, ring_blocks of the share's fullest blocks (at least one, so that

@@ -105,7 +105,7 @@ void GrainSystem::prepare() {
 // the stored force is bitwise what the loop would compute, so it is kept. The stick/slip
 // decision still runs every step in the kick, with the new fluid force: a sleeping grain wakes
 // as soon as its total force beats F_max or a neighbour moves.
-void GrainSystem::compute_forces() {
+void GrainSystem::compute_forces(const std::function<void()>& side) {
   const std::size_t n = g_.size();
   SleepTest* sleep = nullptr;
   if (def_.sleeping && forces_fresh_ && quiet_.size() == n) {
@@ -118,7 +118,7 @@ void GrainSystem::compute_forces() {
   std::visit(
       [&](const auto& law) {
         compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy, nullptr,
-                               sleep);
+                               sleep, side);
       },
       def_.law);
   if (sleep) skipped_ += sleep->skipped;

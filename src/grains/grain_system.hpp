@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <variant>
 
@@ -32,7 +33,8 @@ class GrainSystem {
   GrainSystem(GrainSystemDef def, GrainStore store);
 
   void prepare();
-  void compute_forces();
+  // `side`: work of another component run beside the contact loop (compute_contact_forces).
+  void compute_forces(const std::function<void()>& side = {});
   void kick_drift(double dt, const double* ext_fx = nullptr, const double* ext_fy = nullptr);
 
   GrainStore& store() { return g_; }

@@ -58,6 +58,7 @@ Hashes same_at_1_2_4(const char* name, const SceneDef& sc, int steps) {
 constexpr Hashes kGoldenGrainsOnly{0x8a57ebfc690774d5, 0xcbf29ce484222325};
 constexpr Hashes kGoldenCoupledExplicit{0x6229577738f98b97, 0xb7686902ec51f877};
 constexpr Hashes kGoldenFineGridKernel{0xccec363d6759be76, 0xe80959d81bf7d074};
+constexpr Hashes kGoldenThreadedGridKernel{0xf9342fad2eb50b4b, 0x514cdc5ac396f7f1};
 
 TEST(Determinism, GrainsOnlyAt124Threads) {
   SceneDef sc;
@@ -81,14 +82,50 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
   }
 }
 
-// A kernel wider than the grid (gas.dx = W/3), on a grid large enough (143 x 143 cells) for the
-// filter's and the deposit's parallel loops to run.
+// A kernel wider than the grid (gas.dx = W/3) on 143 x 143 cells: below kParallelCells, so on
+// more than one thread the gas runs on one of them beside the contact loop.
 TEST(Determinism, KernelOnAFineGridAt124Threads) {
   SceneDef sc;
   sc.cell.width = sc.cell.length = 0.02;
   sc.gas.dx = 1.4e-4;
   sc.render.enabled = false;
   EXPECT_EQ(same_at_1_2_4("fine-grid kernel", sc, 150), kGoldenFineGridKernel);
+}
+
+// The same kernel on 286 x 286 cells (gas.dx = W/6), above kParallelCells: the gas's, the
+// filter's and the deposit's grid loops run on all threads.
+TEST(Determinism, KernelOnAGridAboveTheThreadThresholdAt124Threads) {
+  SceneDef sc;
+  sc.cell.width = sc.cell.length = 0.02;
+  sc.gas.dx = 7e-5;
+  sc.render.enabled = false;
+  {
+    Simulation sim(sc);
+    ASSERT_GE(sim.info().nx * sim.info().ny, kParallelCells);
+  }
+  EXPECT_EQ(same_at_1_2_4("threaded-grid kernel", sc, 40), kGoldenThreadedGridKernel);
+}
+
+// Where the gas runs beside the contact loop: on more than one thread, for the explicit solver
+// on a grid below kParallelCells, at every gas update; never on one thread or for the implicit
+// solver. (The golden tests above then pin its bits: at 2 and 4 threads they take this path.)
+TEST(Determinism, TheGasRunsBesideTheContactsWhereItShould) {
+  SceneDef sc;
+  sc.cell.width = sc.cell.length = 4e-3;
+  sc.render.enabled = false;
+  auto beside = [&](int threads, const char* solver, int interval) {
+    omp_set_num_threads(threads);
+    sc.gas.solver = solver;
+    sc.gas.update_interval = interval;
+    Simulation sim(sc);
+    for (int k = 0; k < 12; ++k) sim.step();
+    omp_set_num_threads(2);
+    return sim.gas_beside_updates();
+  };
+  EXPECT_EQ(beside(2, "explicit", 1), 12);
+  EXPECT_EQ(beside(4, "explicit", 3), 4);
+  EXPECT_EQ(beside(1, "explicit", 1), 0);
+  EXPECT_EQ(beside(2, "implicit", 1), 0);
 }
 
 }  // namespace
