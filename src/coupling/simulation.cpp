@@ -212,7 +212,8 @@ void Simulation::fluid_forces(bool deposited_here) {
   double* __restrict fy = ffy_.data();
   // Deposited at these positions this step: its stencils are this step's (the same bits).
   const CicPoints::View kept = depositor_.stencils().view();
-  // One grain from its point; a vector loop either way (gathers from the two fields).
+  // One grain from its point. Scalar loops: vectorised (eight gathers a grain) they were slower,
+  // 1.02 against 0.89 ms a step at 1 thread in the late paper state (bench/RESULTS.md).
   auto force = [=](std::size_t i, const CicPoint& pt) {
     const CicStencil s = expand(pt, nx, ny);
     const double w00 = s.wx0 * s.wy0, w10 = s.wx1 * s.wy0, w01 = s.wx0 * s.wy1;
@@ -226,10 +227,10 @@ void Simulation::fluid_forces(bool deposited_here) {
     fy[i] = -vol[i] * ay;
   };
   if (deposited_here) {
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) force(i, kept[i]);
   } else {
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) force(i, cic_point(x[i], y[i], rs.dx, rs.dy, nx, ny));
   }
 }
