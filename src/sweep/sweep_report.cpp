@@ -11,10 +11,10 @@
 namespace af::sweep {
 namespace {
 
-// Late phase, 1 thread: 12.89 ms a step at 199,869 grains; the serial fraction is 2 / S(2) - 1
-// with the 2-thread speed-up S(2) = 1.50 (bench/RESULTS.md, third session).
-constexpr double kSecondsPerGrainStep = 64e-9;
-constexpr double kSerialFraction = 0.33;
+// Late phase, 1 thread: 13.1-14.0 ms a step at 199,869 grains; the serial fraction is
+// 2 / S(2) - 1 with the 2-thread speed-up S(2) = 1.78 (bench/RESULTS.md, ninth session).
+constexpr double kSecondsPerGrainStep = 68e-9;
+constexpr double kSerialFraction = 0.12;
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
