@@ -152,19 +152,29 @@ template <bool Count, class Law>
                                           const double* __restrict r, const double* __restrict peta,
                                           const Law law, double* __restrict px,
                                           double* __restrict py, double* __restrict pe) {
-  auto pair = [&](std::uint32_t p) {
-    const int i = static_cast<int>(pi[p]), j = static_cast<int>(pj[p]);
-    return pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], peta[p],
-                      px[p - o], py[p - o], pe[p - o]);
+  // Every array from the pass's first pair, indexed by one counter: the stores are then
+  // contiguous vector stores. Indexed p - o in 32-bit arithmetic, which may wrap for all the
+  // compiler knows, they were scatters, six for every 16 pairs.
+  const std::uint32_t* __restrict qi = pi + p0;
+  const std::uint32_t* __restrict qj = pj + p0;
+  const double* __restrict qeta = peta + p0;
+  double* __restrict qx = px + (p0 - o);
+  double* __restrict qy = py + (p0 - o);
+  double* __restrict qe = pe + (p0 - o);
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(p1) - static_cast<std::ptrdiff_t>(p0);
+  auto pair = [&](std::ptrdiff_t k) {
+    const int i = static_cast<int>(qi[k]), j = static_cast<int>(qj[k]);
+    return pair_force(law, x[i], y[i], vx[i], vy[i], r[i], x[j], y[j], vx[j], vy[j], r[j], qeta[k],
+                      qx[k], qy[k], qe[k]);
   };
   std::uint32_t touching = 0;
   // Counting costs the vector loop a tenth: only when asked (the first pass after a list build).
   if constexpr (Count) {
 #pragma omp simd reduction(+ : touching)
-    for (std::uint32_t p = p0; p < p1; ++p) touching += pair(p);
+    for (std::ptrdiff_t k = 0; k < m; ++k) touching += pair(k);
   } else {
 #pragma omp simd
-    for (std::uint32_t p = p0; p < p1; ++p) pair(p);
+    for (std::ptrdiff_t k = 0; k < m; ++k) pair(k);
   }
   return touching;
 }
