@@ -29,44 +29,6 @@ struct RowSums {
   }
 };
 
-// The bin fill's two passes over the grains' rows (row[k] is grain lo + k's): counting, then
-// each grain's place in its bin. The counters of a row and of the one above it are held in
-// registers: consecutive grains are in cell order, so they mostly share a row or sit in the
-// next one, and a counter in memory made each increment wait for the one before it. c has a
-// counter beyond the last row (so that a + 1 is always one); the counts and places are those
-// of ++c[row[k]] in order, exactly.
-void count_rows(const std::uint32_t* row, std::size_t n, std::uint32_t* c) {
-  if (n == 0) return;
-  std::uint32_t a = row[0], ca = 0, cb = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t r = row[k];
-    bool in_a = r == a, in_b = r == a + 1;
-    if (!(in_a || in_b)) {
-      c[a] += ca, c[a + 1] += cb;
-      a = r, ca = 0, cb = 0, in_a = true;
-    }
-    ca += in_a, cb += in_b;
-  }
-  c[a] += ca, c[a + 1] += cb;
-}
-
-void place_rows(const std::uint32_t* row, std::size_t n, std::uint32_t lo, std::uint32_t* c,
-                std::uint32_t* members) {
-  if (n == 0) return;
-  std::uint32_t a = row[0], pa = c[a], pb = c[a + 1];
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t r = row[k];
-    bool in_a = r == a, in_b = r == a + 1;
-    if (!(in_a || in_b)) {
-      c[a] = pa, c[a + 1] = pb;
-      a = r, pa = c[a], pb = c[a + 1], in_a = true;
-    }
-    members[in_a ? pa : pb] = lo + static_cast<std::uint32_t>(k);
-    pa += in_a, pb += in_b;
-  }
-  c[a] = pa, c[a + 1] = pb;
-}
-
 }  // namespace
 
 void Depositor::deposit(const double* x, const double* y, const double* vx, const double* vy,
@@ -90,7 +52,7 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    const std::size_t stride = static_cast<std::size_t>(ny) + 1;  // a counter beyond the last row
+    const std::size_t stride = static_cast<std::size_t>(ny);
 #pragma omp single
     counts_.assign(nt * stride, 0);
     std::uint32_t* c = counts_.data() + t * stride;
@@ -109,7 +71,7 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
         row[i] = static_cast<std::uint32_t>(clamp_cell(p.iy, ny));
       }
     }
-    count_rows(row_.data() + lo, hi - lo, c);
+    for (std::size_t i = lo; i < hi; ++i) ++c[row_[i]];
 #pragma omp barrier
 #pragma omp single
     {
@@ -124,7 +86,7 @@ void Depositor::deposit(const double* x, const double* y, const double* vx, cons
       }
       start_[ny] = acc;
     }
-    place_rows(row_.data() + lo, hi - lo, static_cast<std::uint32_t>(lo), c, members_.data());
+    for (std::size_t i = lo; i < hi; ++i) members_[c[row_[i]]++] = static_cast<std::uint32_t>(i);
 #pragma omp barrier
     // This thread's rows [j_lo, j_hi): the first row whose cumulative work (grains of the bins
     // below it, and a row's own output pass) reaches t / nt of the total. Any split gives the
