@@ -230,8 +230,26 @@ void Simulation::fluid_forces(bool deposited_here) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) force(i, kept[i]);
   } else {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) force(i, cic_point(x[i], y[i], rs.dx, rs.dy, nx, ny));
+    // The stencils first, in a vector loop as the deposit makes them (its two divisions a grain
+    // dominate; scalar, they doubled this pass on the steps between gas updates), then the
+    // forces from them: the same bits as computing each in the force loop.
+    points_.resize(n);
+    std::int32_t* __restrict pix = points_.ix.data();
+    std::int32_t* __restrict piy = points_.iy.data();
+    double* __restrict ptx = points_.tx.data();
+    double* __restrict pty = points_.ty.data();
+    const double gdx = rs.dx, gdy = rs.dy;
+#pragma omp parallel
+    {
+#pragma omp for simd schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        const CicPoint p = cic_point(x[i], y[i], gdx, gdy, nx, ny);
+        pix[i] = p.ix, piy[i] = p.iy, ptx[i] = p.tx, pty[i] = p.ty;
+      }
+      const CicPoints::View own = points_.view();
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) force(i, own[i]);
+    }
   }
 }
 

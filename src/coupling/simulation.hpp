@@ -152,6 +152,7 @@ class Simulation {
   std::unique_ptr<PressureField> gas_;
   MediumFields medium_;
   Depositor depositor_;
+  CicPoints points_;  // the grains' stencils on steps without a deposit (fluid_forces)
   Field2D gx_, gy_;
   std::vector<double> ax_, ay_;  // grad P / rho_s per cell
   std::vector<double> volume_, ffx_, ffy_;
