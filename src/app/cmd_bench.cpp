@@ -183,7 +183,8 @@ void register_bench_grains(CLI::App* bench, int& exit_code) {
   grains->add_option("--steps", a->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
   grains->add_option("--warmup", a->warmup, "Untimed steps first")
       ->check(CLI::Range(0L, 100000000L));
-  grains->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  grains->add_option("--threads", a->threads, "OpenMP threads")
+      ->check(CLI::Range(1, af::kMaxThreads));
   grains->add_option(
       "--data", a->data,
       "Dense scene from the peer's LAMMPS data file (in.dense_prep's dense_L.data): both codes "
@@ -248,7 +249,8 @@ void register_bench_gas(CLI::App* bench, int& exit_code) {
   auto ga = std::make_shared<GasArgs>();
   gas->add_option("--cells", ga->n, "Grid cells per side (167 = the paper grid)")
       ->check(CLI::Range(4, 20000));
-  gas->add_option("--threads", ga->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  gas->add_option("--threads", ga->threads, "OpenMP threads")
+      ->check(CLI::Range(1, af::kMaxThreads));
   gas->add_option("--repeats", ga->repeats, "Repeats (the median is reported)")
       ->check(CLI::Range(1, 100));
   gas->callback([ga, &exit_code] {
@@ -351,7 +353,8 @@ void register_bench_coupled(CLI::App* bench, int& exit_code) {
   coupled->add_option("scene", ca->scene, "Scene (default configs/paper/PI200kPa.toml's numbers)");
   coupled->add_option("--set", ca->sets, "Override a scene key")->take_all();
   coupled->add_option("--steps", ca->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
-  coupled->add_option("--threads", ca->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  coupled->add_option("--threads", ca->threads, "OpenMP threads")
+      ->check(CLI::Range(1, af::kMaxThreads));
   coupled->add_flag("--late", ca->late,
                     "Time the late phase: resume the run's checkpoint at --late-start (made once "
                     "into --cache, minutes) for --steps steps");

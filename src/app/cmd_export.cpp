@@ -10,8 +10,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -45,6 +48,11 @@ std::map<int, fs::path> indexed_files(const fs::path& dir, const std::string& pr
     out[std::stoi(digits)] = e.path();
   }
   return out;
+}
+
+std::string read_text_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
 struct ExportArgs {
@@ -84,6 +92,23 @@ void export_fields(const ExportArgs& a, const fs::path& out, const SceneDef& sce
   if (rho.empty()) return;
   std::string err;
   const auto data = analysis::read_run(a.run, &err);
+  // Each output's time is its own sidecar's (fields_NNNNN.json, full precision), the time the
+  // grains of that output carry too. A metrics row is no stand-in: with run.metrics_interval
+  // the table is denser than the outputs. Runs older than the sidecars fall back to the row
+  // of the output where the rows are the outputs.
+  auto time_of = [&](int k) {
+    const fs::path side = fdir / fmt::format("fields_{:05d}.json", k);
+    std::error_code ec;
+    if (fs::exists(side, ec)) {
+      const nlohmann::json j = nlohmann::json::parse(read_text_file(side), nullptr, false);
+      if (!j.is_object() || !j.contains("t") || !j["t"].is_number())
+        throw SceneError(side.string() + ": not a fields sidecar (no number \"t\")");
+      return j["t"].get<double>();
+    }
+    if (scene.run.metrics_interval == 0.0 && data && k < static_cast<int>(data->t.size()))
+      return data->t[static_cast<std::size_t>(k)];
+    throw SceneError(side.string() + ": missing, and the output's time cannot be told without it");
+  };
   std::vector<std::pair<double, std::string>> series;
   for (const auto& [k, path] : rho) {
     const NpyArray r = read_npy(path);
@@ -97,8 +122,7 @@ void export_fields(const ExportArgs& a, const fs::path& out, const SceneDef& sce
       p.data = pa.values;
       fields.insert(fields.begin(), {"pressure", &p});
     }
-    const double t =
-        data && k < static_cast<int>(data->t.size()) ? data->t[static_cast<std::size_t>(k)] : k;
+    const double t = time_of(k);
     const std::string name = fmt::format("fields_{:05d}.vti", k);
     write_vti(out / name, fields, t);
     series.emplace_back(t, name);

@@ -4,6 +4,7 @@
 
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
+#include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
@@ -33,7 +34,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
       ->take_all();
   cmd->add_option("--out", args->out, "Run folder (default runs/<scene name>)");
   cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, af::kMaxThreads));
   cmd->add_flag("--dump-fields", args->dump_fields, "Write fields/*.npy at every output time");
   cmd->add_option("--preset", args->preset,
                   "Speed/accuracy preset, applied after SCENE and before --set:\n" + preset_help())
@@ -49,8 +50,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
                   "run, not a resume: any key may change); SI units, the cell is the scene's");
   cmd->add_option("--resume", args->resume,
                   "Continue the run in folder RUN from RUN/checkpoint.bin, with the scene of "
-                  "RUN/scene.toml (no SCENE or --out; --set may change only run.end_time, "
-                  "run.checkpoint_interval, run.checkpoint_wall_minutes)");
+                  "RUN/scene.toml (no SCENE or --out; --set may change only " +
+                      run::resume_changeable_text() + ")");
   cmd->callback([args, &exit_code] {
     SceneDef scene;
     const bool resume = !args->resume.empty();
@@ -74,10 +75,9 @@ void register_run_command(CLI::App& app, int& exit_code) {
         for (const auto& kv : args->sets) {
           const std::string key = kv.substr(0, kv.find('='));
           if (!resume_may_change(key))
-            throw SceneError("--set " + clip_for_message(kv) +
-                             ": with --resume only run.end_time, "
-                             "run.checkpoint_interval and run.checkpoint_wall_minutes may change "
-                             "(the rest of the scene is the run's own, " +
+            throw SceneError("--set " + clip_for_message(kv) + ": with --resume only " +
+                             run::resume_changeable_text() +
+                             " may change (the rest of the scene is the run's own, " +
                              args->resume + "/scene.toml)");
         }
         const std::filesystem::path st = std::filesystem::path(args->resume) / "scene.toml";

@@ -185,15 +185,16 @@ void report_plan(const Plan& p) {
   const std::size_t n_points = p.def.points.size();
   const std::string points =
       n_points ? fmt::format(" x {} point{}", n_points, n_points == 1 ? "" : "s") : "";
-  say(fmt::format(
-      "{} runs into {} ({} scene{}{} x {} seed{}): {} finished, {} to resume, {} to "
-      "extend, {} to restart, {} changed, {} new, {} with an unreadable checkpoint; {} at a "
-      "time, {} thread{} each",
-      p.runs.size(), p.out.string(), n_scenes, n_scenes == 1 ? "" : "s", points, n_seeds,
-      n_seeds == 1 ? "" : "s", count[RunState::finished], count[RunState::resume],
-      count[RunState::extend], count[RunState::restart], count[RunState::changed],
-      count[RunState::fresh], count[RunState::unreadable], p.jobs, p.threads,
-      p.threads == 1 ? "" : "s"));
+  say(
+      fmt::format("{} runs into {} ({} scene{}{} x {} seed{}): {} finished, {} to resume, {} to "
+                  "extend, {} to restart, {} of another scene, {} new, {} with an unreadable "
+                  "checkpoint; {} at a "
+                  "time, {} thread{} each",
+                  p.runs.size(), p.out.string(), n_scenes, n_scenes == 1 ? "" : "s", points,
+                  n_seeds, n_seeds == 1 ? "" : "s", count[RunState::finished],
+                  count[RunState::resume], count[RunState::extend], count[RunState::restart],
+                  count[RunState::changed], count[RunState::fresh], count[RunState::unreadable],
+                  p.jobs, p.threads, p.threads == 1 ? "" : "s"));
 }
 
 // Runs the plan's unfinished runs, `jobs` at a time, each a child process; stops them at a
@@ -516,17 +517,18 @@ time, steps, stop time and reason, final Y_t, wall time and state hash.)");
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads in all (default: all cores); each run gets threads / jobs")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, af::kMaxThreads));
   cmd->add_option(
          "--preset", args->preset,
          "Speed/accuracy preset for every run, applied after each scene file and before the "
-         "sweep file's keys (see `aerofrac run --help` and the README's tradeoff table)")
+         "sweep file's keys (see `aerofrac run --help` and docs/guide/tradeoff.md)")
       ->check(CLI::IsMember(preset_names()));
   cmd->add_flag("--dry-run", args->dry_run, "Validate and say what would be run; run nothing");
   cmd->add_flag("--no-figures", args->no_figures, "Do not make the figures at the end");
   cmd->add_flag("--restart", args->restart,
-                "Start over the runs whose checkpoint.bin cannot be read (it is removed); "
-                "without it the sweep refuses them");
+                "Start over the runs whose checkpoint.bin cannot be read, and clear the folders "
+                "that hold another scene's run (their files are removed); without it the sweep "
+                "refuses them");
   cmd->add_option("--gnuplot", args->gnuplot,
                   "gnuplot program for the figures (empty: CSVs and scripts only)")
       ->capture_default_str();

@@ -18,6 +18,7 @@
 #include "analysis/run_summary.hpp"
 #include "app/commands.hpp"
 #include "app/run_loop.hpp"
+#include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_folder.hpp"
 #include "scene/presets.hpp"
@@ -657,7 +658,8 @@ void register_tradeoff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--size", a->size, "Cell width and length, m (a reduced scene: fewer grains)")
       ->check(positive_finite());
   cmd->add_option("--end-time", a->end_time, "Simulated time, s")->check(positive_finite());
-  cmd->add_option("--threads", a->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", a->threads, "OpenMP threads per run")
+      ->check(CLI::Range(1, af::kMaxThreads));
   cmd->add_option(
          "--seeds", a->seeds,
          "Packings per setting (run.seed = 1..N, each against the reference of its seed); the bias "

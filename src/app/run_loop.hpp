@@ -15,9 +15,10 @@ using run::run_scene;
 using run::RunOptions;
 using run::RunResult;
 
-// Test hook of the end-to-end watchdog test (tests/reliability): AEROFRAC_TEST_NAN_AT_STEP=N
-// puts a NaN into one grain's velocity after step N, a run gone unstable on demand. Empty when
-// the variable is not set.
+// Test hooks (tests/reliability): AEROFRAC_TEST_NAN_AT_STEP=N puts a NaN into one grain's
+// velocity after step N, a run gone unstable on demand; AEROFRAC_TEST_STOP_AT_STEP=N sends the
+// process SIGINT after step N, a stop at a known step (the walk over the keys' bounds caps its
+// runs with it). Empty when neither variable is set.
 std::function<void(Simulation&)> test_hook_from_environment();
 
 }  // namespace af::app

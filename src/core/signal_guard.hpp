@@ -4,10 +4,17 @@
 // instead of dying half way through a write.
 #include <signal.h>
 
+#include <exception>
+
 namespace af {
 
+// A second signal within this many milliseconds of the first is the same request delivered
+// twice (coreutils `timeout` signals the process, then its group), not a second one.
+inline constexpr long kSameRequestMs = 1000;
+
 struct SignalGuardOptions {
-  // SA_RESETHAND: a second signal takes the default action (stops at once). The run loop and the
+  // A second signal (over kSameRequestMs after the first) takes the default action: it stops at
+  // once, except inside a SignalCriticalSection, which it waits for. The run loop and the
   // sweep, whose first signal already asked for a clean stop, take it.
   bool second_signal_kills = true;
   // A signal ignored before the guard (a background job's SIGINT) stays ignored.
@@ -35,7 +42,29 @@ class SignalGuard {
  private:
   SignalGuardOptions options_;
   int outer_caught_ = 0;
+  int outer_second_kills_ = 0;
   struct sigaction old_[2]{};  // SIGINT's and SIGTERM's handlers before the guard
+};
+
+// Whether a stop signal has arrived under the innermost guard: what a long computation inside
+// a step (the gas sub-steps) polls, to stop within a bounded time.
+bool stop_requested();
+
+// While one lives, a second signal that would stop the program at once waits for its end: a
+// checkpoint being written is never cut half way.
+class SignalCriticalSection {
+ public:
+  SignalCriticalSection();
+  ~SignalCriticalSection();
+  SignalCriticalSection(const SignalCriticalSection&) = delete;
+  SignalCriticalSection& operator=(const SignalCriticalSection&) = delete;
+};
+
+// A step given up because a stop signal arrived inside it (the gas sub-steps of an update past
+// kInterruptibleSubsteps): the simulation's state is then half a step and must not be written.
+class StepInterrupted : public std::exception {
+ public:
+  const char* what() const noexcept override { return "a stop signal arrived inside a step"; }
 };
 
 // "SIGINT", "SIGTERM" or "signal", for messages.

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
 #include "core/hash.hpp"
 #include "core/rng.hpp"
 #include "scene/scene_def.hpp"
+#include "scene/scene_parser.hpp"
 
 namespace af {
 namespace {
@@ -61,9 +63,11 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
   pd.seed = scene_.run.seed;
   if (!start) info_.packing = make_packing(pd, g);
   if (!start && info_.packing.worst_overlap_rel > 10.0 * pd.tolerance)
-    throw std::runtime_error("grains.rho_s0 = " + std::to_string(cg.rho_s0) +
-                             ": the packing did not relax (worst overlap " +
-                             std::to_string(info_.packing.worst_overlap_rel) + " d)");
+    throw SceneError("keys 'grains.rho_s0' = " + number_for_message(cg.rho_s0) +
+                     " and 'grains.packing_tolerance' = " + number_for_message(pd.tolerance) +
+                     ": the packing did not relax below ten times the tolerance (worst overlap " +
+                     number_for_message(info_.packing.worst_overlap_rel) +
+                     " d); give a lower grains.rho_s0 or a larger grains.packing_tolerance");
   const std::size_t n = g.size();
   if (perturb > 0.0) {
     Rng rng(scene_.run.seed ^ 0x5EED5EEDULL);
@@ -296,13 +300,22 @@ void Simulation::step() {
       // region's wall time, so that the parts still add up to the step.
       double gas_s = 0.0, accel_s = 0.0;
       const double t0 = omp_get_wtime();
+      // An exception may not leave the parallel region: the gas's (its sub-step limit, a stop
+      // signal inside a long update) is carried out of it and thrown after.
+      std::exception_ptr gas_failed;
       grains_.compute_forces([&] {
         const double a = omp_get_wtime();
-        advance_gas();
+        try {
+          advance_gas();
+        } catch (...) {
+          gas_failed = std::current_exception();
+          return;
+        }
         const double b = omp_get_wtime();
         update_acceleration();
         gas_s = b - a, accel_s = omp_get_wtime() - b;
       });
+      if (gas_failed) std::rethrow_exception(gas_failed);
       timers_.contacts += std::max(0.0, omp_get_wtime() - t0 - gas_s - accel_s);
       ++gas_beside_updates_;
       timers_.gas += gas_s;

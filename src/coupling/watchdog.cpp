@@ -105,9 +105,13 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     const double err = std::abs(mass - (mass0_ + in - out));
     const double scale = std::abs(mass) + std::abs(in) + std::abs(out);
     double rel = lim_.mass_balance_floor;
+    // A solve to a relative residual r loses or makes about r of the gas it moves: measured,
+    // 8.9e-9 of the gas after 1,500 solves at 1e-10 and 6e-7 at 1e-6 on the tiny scene, 3e-8
+    // after 245 at 1e-10 in a 3e6 Pa run; the bound is ten times tolerance x solves. (It once
+    // carried sqrt(cells) as well, ~150 times the gas handled: it could never fire.)
     if (s.gas.solver == "implicit")
-      rel += s.gas.tolerance * std::sqrt(static_cast<double>(p.size())) *
-             static_cast<double>(std::max(1L, sim.gas_solves() - solves0_));
+      rel +=
+          10.0 * s.gas.tolerance * static_cast<double>(std::max(1L, sim.gas_solves() - solves0_));
     if (!(err <= rel * scale)) {
       r.problem = "the gas mass balance is off by " + num(err / scale) +
                   " of the gas handled (mass + in + out; the limit is " + num(rel) +

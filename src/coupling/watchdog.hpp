@@ -40,7 +40,7 @@ struct WatchdogLimits {
   // Gas mass balance, |mass - (mass0 + in - out)| relative to mass + in + out: conservative
   // fluxes keep it at rounding level with the explicit solver (1e-14 measured), below this
   // floor; the implicit solver leaves each update's residual (gas.tolerance, relative), so its
-  // bound adds gas.tolerance x sqrt(cells) per solve (a 3e6 Pa run reached 3e-8 in 245).
+  // bound adds 10 gas.tolerance per solve (a 3e6 Pa run reached 3e-8 in 245 at 1e-10).
   double mass_balance_floor = 1e-9;
 };
 

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "core/signal_guard.hpp"
 #include "gas/pressure_solver.hpp"
 
 namespace af {
@@ -26,10 +28,19 @@ class ExplicitSolver final : public PressureField {
     // A NaN limit (a state gone bad: the watchdog reports it at the next output) takes one
     // sub-step instead of converting NaN to int.
     const double k = std::ceil(dt / limit);
-    const int n = !(k >= 1.0) ? 1 : (k < 1e9 ? static_cast<int>(k) : 1000000000);
+    if (k > kMaxExplicitSubsteps)
+      throw GasStepError("the explicit gas update of " + std::to_string(dt) + " s needs " +
+                         std::to_string(k) + " sub-steps of its stability limit x gas.safety (" +
+                         std::to_string(limit) + " s), more than the limit of " +
+                         std::to_string(static_cast<long>(kMaxExplicitSubsteps)) +
+                         ": the gas is too stiff (gas.viscosity, gas.safety) or a grain too fast");
+    const int n = !(k >= 1.0) ? 1 : static_cast<int>(k);
     const double h = dt / n;
     face_kappa();
-    for (int s = 0; s < n; ++s) substep(medium, t + s * h, h);
+    for (int s = 0; s < n; ++s) {
+      if (s >= kInterruptibleSubsteps && stop_requested()) throw StepInterrupted();
+      substep(medium, t + s * h, h);
+    }
     return {n, 0, 0.0};
   }
 

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "core/field2d.hpp"
@@ -14,6 +15,22 @@ namespace af {
 // the paper cell's grid: 0.75 ms an update against 0.53 on one thread) and gain from 334 x 334.
 // Either way each cell is computed alone: same bits.
 inline constexpr int kParallelCells = 65536;
+
+// The most explicit sub-steps one update may take. The default scenes take 1-4; past this a
+// key has made the gas stiff (gas.viscosity, gas.safety) or a grain impossibly fast, and the
+// update throws GasStepError instead of running for hours (at a millisecond a sub-step on the
+// paper's grid, the limit is an update of under two minutes).
+inline constexpr double kMaxExplicitSubsteps = 1e5;
+// After this many sub-steps of one update, a stop signal (core/signal_guard.hpp) gives the
+// update up (StepInterrupted) instead of waiting for its end. No ordinary update gets there,
+// so an ordinary stop still comes after a whole step.
+inline constexpr int kInterruptibleSubsteps = 64;
+
+// An update the gas cannot make within its limits: the run stops as unstable.
+class GasStepError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct GasStepStats {
   int substeps = 0;     // sub-steps taken (explicit; implicit at theta < 1)

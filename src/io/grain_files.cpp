@@ -102,6 +102,44 @@ std::string_view before_comment(std::string_view s) {
   return s.substr(0, std::min(s.find('#'), s.size()));
 }
 
+// The section keywords of a LAMMPS data file (its read_data manual). A line inside a section
+// that starts with anything else is an error, as LAMMPS makes it: taken as a section, it would
+// drop every later atom without a word.
+bool is_lammps_section(std::string_view line) {
+  static constexpr std::string_view kSections[] = {"Atoms",
+                                                   "Velocities",
+                                                   "Masses",
+                                                   "Ellipsoids",
+                                                   "Lines",
+                                                   "Triangles",
+                                                   "Bodies",
+                                                   "Bonds",
+                                                   "Angles",
+                                                   "Dihedrals",
+                                                   "Impropers",
+                                                   "Pair Coeffs",
+                                                   "PairIJ Coeffs",
+                                                   "Bond Coeffs",
+                                                   "Angle Coeffs",
+                                                   "Dihedral Coeffs",
+                                                   "Improper Coeffs",
+                                                   "BondBond Coeffs",
+                                                   "BondAngle Coeffs",
+                                                   "MiddleBondTorsion Coeffs",
+                                                   "EndBondTorsion Coeffs",
+                                                   "AngleTorsion Coeffs",
+                                                   "AngleAngleTorsion Coeffs",
+                                                   "BondBond13 Coeffs",
+                                                   "AngleAngle Coeffs"};
+  std::string_view s = line;
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  for (const std::string_view k : kSections)
+    if (s == k) return true;
+  return false;
+}
+
 bool is_number_start(std::string_view s) {
   return !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' ||
                         s[0] == '+' || s[0] == '.');
@@ -140,8 +178,20 @@ std::string read_grain_file_bytes(const std::filesystem::path& path) {
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
     throw GrainFileError(name + ": the grain file must be a regular file");
+  // A start file of a billion grains is far beyond what a run can hold; a larger file (a
+  // sparse one, a wrong path) is refused before it is read into memory.
+  if (static_cast<double>(st.st_size) > kMaxGrainFileBytes)
+    throw GrainFileError(name + ": " + std::to_string(st.st_size / (1024 * 1024)) +
+                         " MiB, larger than a grain file may be (" +
+                         std::to_string(static_cast<long>(kMaxGrainFileBytes / (1024 * 1024))) +
+                         " MiB)");
   std::string bytes;
-  bytes.reserve(static_cast<std::size_t>(st.st_size));
+  try {
+    bytes.reserve(static_cast<std::size_t>(st.st_size));
+  } catch (const std::bad_alloc&) {
+    throw GrainFileError(name + ": out of memory reading the grain file (" +
+                         std::to_string(st.st_size) + " bytes)");
+  }
   char buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -167,6 +217,10 @@ GrainTable read_lammps_data(const std::string& name, std::string_view text) {
     const std::vector<Field> f = split_space(body);
     if (f.empty()) return;
     if (!is_number_start(f[0].text)) {  // a section: Atoms, Velocities, Masses, Pair Coeffs, ...
+      if (!is_lammps_section(body))
+        fail(name, ln,
+             quoted(body) + " is neither a number" + (section.empty() ? "" : " of " + section) +
+                 " nor a LAMMPS data-file section (Atoms, Velocities, Masses, ...)");
       header_done = true;
       section = std::string(f[0].text);
       section_line = ln;

@@ -43,8 +43,11 @@ struct GrainTable {
 // blank or a comment holds a comma, a LAMMPS data file when not.
 std::string grain_file_kind(const std::filesystem::path& path, std::string_view bytes);
 
-// The bytes of a regular file (a directory, a FIFO, a device are refused without blocking).
-// Throws GrainFileError naming the path.
+// The largest start file read (bytes): about 10 million grains of a LAMMPS data file.
+inline constexpr double kMaxGrainFileBytes = 1024.0 * 1024.0 * 1024.0;
+
+// The bytes of a regular file (a directory, a FIFO, a device are refused without blocking; a
+// file over kMaxGrainFileBytes before it is read). Throws GrainFileError naming the path.
 std::string read_grain_file_bytes(const std::filesystem::path& path);
 
 GrainTable read_lammps_data(const std::string& name, std::string_view text);

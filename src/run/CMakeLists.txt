@@ -6,6 +6,7 @@ add_library(af_run STATIC
   metrics_row.cpp
   preflight.cpp
   run_claim.cpp
+  run_limits.cpp
   run_scene.cpp
   run_session.cpp
   schedule.cpp

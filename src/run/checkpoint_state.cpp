@@ -90,6 +90,16 @@ void decode_run_state(std::string_view payload, const std::string& name, Simulat
   g.id = r.get_vector<std::uint32_t>();
   s.rebuilds = r.get<std::int64_t>();
   for (auto* v : {&s.volume, &s.ffx, &s.ffy, &s.ax, &s.ay}) *v = r.get_vector<double>();
+  // Every reader of a state (run --from, export, resume) indexes the grain arrays by the id
+  // count: arrays of unequal length are refused here, where the file is named, not later.
+  const std::size_t n = g.id.size();
+  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.fx, &g.fy, &g.f_el, &g.radius, &g.mass,
+                        &g.x_ref, &g.y_ref, &s.volume})
+    if (v->size() != n)
+      r.fail("the grain arrays have unequal lengths (" + std::to_string(v->size()) + " against " +
+             std::to_string(n) + " ids)");
+  for (const auto* v : {&s.ffx, &s.ffy})
+    if (!v->empty() && v->size() != n) r.fail("the fluid forces do not fit the grain count");
   r.expect_tag("GRID");
   for (auto* f : {&s.gx, &s.gy, &s.medium.rho_s, &s.medium.ux, &s.medium.uy}) *f = get_field(r);
   r.expect_tag("GAS_");
@@ -125,10 +135,25 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& s) {
   return h.value();
 }
 
+const std::vector<std::string>& resume_changeable_keys() {
+  static const std::vector<std::string> keys = {
+      "run.end_time", "run.checkpoint_interval", "run.checkpoint_wall_minutes",
+      "run.stop_after_tip_stall", "run.tip_stall_fraction"};
+  return keys;
+}
+
 bool resume_may_change(const std::string& key) {
-  return key == "run.end_time" || key == "run.checkpoint_interval" ||
-         key == "run.checkpoint_wall_minutes" || key == "run.stop_after_tip_stall" ||
-         key == "run.tip_stall_fraction";
+  for (const std::string& k : resume_changeable_keys())
+    if (k == key) return true;
+  return false;
+}
+
+std::string resume_changeable_text() {
+  const auto& k = resume_changeable_keys();
+  std::string s;
+  for (std::size_t i = 0; i < k.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == k.size() ? " and " : ", ") + k[i];
+  return s;
 }
 
 }  // namespace af::run

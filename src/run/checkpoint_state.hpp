@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "coupling/simulation.hpp"
 #include "scene/scene_def.hpp"
@@ -47,5 +48,8 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& scene);
 // The scene keys `run --resume` lets --set change: they do not change the physics or the
 // outputs up to the checkpoint.
 bool resume_may_change(const std::string& key);
+const std::vector<std::string>& resume_changeable_keys();
+// "run.end_time, ... and run.tip_stall_fraction", for the help and the refusals.
+std::string resume_changeable_text();
 
 }  // namespace af::run

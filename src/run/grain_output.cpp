@@ -63,7 +63,13 @@ std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir
   std::optional<StartGrains> start;
   if (!scene.grains.from.empty()) start = start_from_state(state, scene);
   auto sim = std::make_unique<Simulation>(scene, 0.0, start ? &*start : nullptr);
-  sim->restore(state);
+  try {
+    sim->restore(state);
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError((run_dir / "checkpoint.bin").string() +
+                          ": the checkpoint does not fit its scene (" + scene_file.string() +
+                          "): " + e.what());
+  }
   return sim;
 }
 

@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "run/checkpoint_state.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::run {
@@ -36,12 +37,31 @@ bool same_scene_resolved(const fs::path& dir, const std::string& scene_text) {
   }
 }
 
+}  // namespace
+
 void check_run_dir(const fs::path& dir, const std::string& scene_text) {
   switch (inspect_folder(dir, scene_text)) {
-    case FolderContent::other_scene:
+    case FolderContent::other_scene: {
       if (same_scene_resolved(dir, scene_text)) return;
+      // Name the first key that differs, and the command that fits: a key a resume may change
+      // (a later end time) continues the run; any other needs another folder.
+      std::string what, hint = "choose another --out folder";
+      try {
+        const fs::path f = dir / "scene.toml";
+        const SceneDifference d = first_scene_difference(
+            load_scene_text(read_scene_file(f), f.string()), load_scene_text(scene_text, "scene"));
+        if (!d.key.empty()) {
+          what = ": " + d.key + " = " + d.a + " there, " + d.b + " here";
+          if (resume_may_change(d.key))
+            hint = "to continue that run with the new value: aerofrac run --resume " +
+                   dir.string() + " --set " + d.key + "=" + d.b + "; or choose another --out";
+        }
+      } catch (const SceneError&) {
+        what = " (its scene.toml does not parse here)";
+      }
       throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
-                       (dir / "scene.toml").string() + "); choose another --out folder");
+                       (dir / "scene.toml").string() + what + "); " + hint);
+    }
     case FolderContent::not_a_run:
       throw SceneError(dir.string() +
                        ": this folder holds files but no aerofrac run (no scene.toml); aerofrac "
@@ -53,8 +73,6 @@ void check_run_dir(const fs::path& dir, const std::string& scene_text) {
       return;
   }
 }
-
-}  // namespace
 
 void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool restart,
                    std::optional<RunFolderLock>& lock) {

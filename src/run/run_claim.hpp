@@ -17,6 +17,10 @@ namespace af::run {
 void claim_run_dir(const std::filesystem::path& dir, const std::string& scene_text, bool restart,
                    std::optional<RunFolderLock>& lock);
 
+// The checks of claim_run_dir without touching anything: a new run looks before it builds its
+// simulation (which can take a while), and claim_run_dir looks again under the lock.
+void check_run_dir(const std::filesystem::path& dir, const std::string& scene_text);
+
 // Under the folder's lock: removes the temporaries a killed writer left (NAME.tmp.<pid>), with a
 // note naming them. IoError when one cannot be removed.
 void clear_stale_temporaries(const std::filesystem::path& dir);

@@ -35,14 +35,16 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   RunClaim claim;
   claim_run(scene, opt, claim);  // nothing is written before every check has passed
   // SIGINT/SIGTERM: the handler only records it; the loop checkpoints at the end of the step.
-  // A second signal stops at once; the previous checkpoint stays intact.
+  // A second signal (a second after the first or later: one delivered to the process and its
+  // group is one) stops at once, but never inside a checkpoint's write; the previous checkpoint
+  // stays intact. A signal inside a long gas update gives the step up (RunSession::step).
   const SignalGuard signals;
   set_threads(opt.threads);
   RunSession run(scene, opt, claim);
   run.start();
   std::string stop = run.stop_rule_at_output();
   while (stop.empty() && !run.at_end()) {
-    run.step();
+    if (!run.step()) return run.stopped_inside_step(signals.signal());
     if (run.output_due()) {
       run.output();
       if (!(stop = run.stop_rule_at_output()).empty()) break;

@@ -21,6 +21,7 @@
 #include "io/atomic_file.hpp"
 #include "run/preflight.hpp"
 #include "run/run_claim.hpp"
+#include "run/run_limits.hpp"
 #include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -73,11 +74,11 @@ void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
   } else {
     // The start file is read and checked before the folder is touched: a bad one writes nothing.
     if (!scene.grains.from.empty()) c.start = load_start_grains(scene);
-    claim_run_dir(opt.out_dir, c.scene_text, opt.restart, c.lock);
+    check_run_dir(opt.out_dir, c.scene_text);
   }
 }
 
-RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunClaim& claim)
+RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& claim)
     : scene_(scene),
       opt_(opt),
       claim_(claim),
@@ -91,6 +92,8 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, const RunCl
       spectrum_(info_.nx),
       sim_checkpoints_(0.0, info_.dt, 0),
       wall_checkpoints_(scene.run.checkpoint_wall_minutes, 0.0) {
+  check_run_limits(scene_, sim_);  // before the folder is touched
+  if (!opt.resume) claim_run_dir(opt.out_dir, claim_.scene_text, opt.restart, claim_.lock);
   if (opt.resume)
     resume_from_checkpoint();
   else
@@ -243,10 +246,17 @@ std::string RunSession::stop_rule_at_output() const {
   return "";
 }
 
-void RunSession::step() {
+bool RunSession::step() {
   sim_.set_gas_sync_step(gas_sync_step(ls_.next_output));
-  sim_.step();
+  try {
+    sim_.step();
+  } catch (const StepInterrupted&) {
+    return false;
+  } catch (const GasStepError& e) {
+    fail_unstable(e.what());
+  }
   if (opt_.on_step) opt_.on_step(sim_);
+  return true;
 }
 
 void RunSession::output() {
@@ -410,6 +420,9 @@ void RunSession::write_checkpoint_file(bool finished) {
   h.finished = finished;
   LoopState l = ls_;
   l.wall_s = wall_now();
+  // A second signal (one that would stop at once) waits for the write's end: the checkpoint is
+  // never cut half way, and the previous one stays until the new one is renamed over it.
+  const SignalCriticalSection writing;
   write_checkpoint(claim_.checkpoint_path, h, encode_run_state(sim_.snapshot(), l));
   have_checkpoint_ = true;
   ck_time_ = sim_.time(), ck_step_ = sim_.steps();
@@ -428,20 +441,54 @@ void RunSession::check_health(bool remember) {
     if (remember) remember_good();
     return;
   }
-  if (tty_) std::fprintf(stderr, "\n");
-  std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
-                              fmt_t(sim_.time()), sim_.steps(), h.problem);
+  fail_unstable(h.problem);
+}
+
+void RunSession::keep_good_state_as_checkpoint() {
   if (good_step_ >= 0 && (!have_checkpoint_ || good_step_ > ck_step_)) {
     sim_.restore(good_state_);
     ls_ = good_loop_;
     guarded([&] { write_checkpoint_file(false); });
   }
+}
+
+void RunSession::fail_unstable(const std::string& problem) {
+  if (tty_) std::fprintf(stderr, "\n");
+  std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
+                              fmt_t(sim_.time()), sim_.steps(), problem);
+  keep_good_state_as_checkpoint();
   if (have_checkpoint_)
     m += "the last good state (t = " + fmt_t(ck_time_) + ", step " + std::to_string(ck_step_) +
          ") is kept in " + claim_.checkpoint_path.string();
   else
     m += "no good state was recorded before the failure";
   throw WatchdogError(m);
+}
+
+RunResult RunSession::stopped_inside_step(int sig) {
+  if (tty_) std::fprintf(stderr, "\n");
+  const double t_sig = sim_.time();
+  const long step_sig = sim_.steps();
+  keep_good_state_as_checkpoint();
+  if (have_checkpoint_)
+    std::fprintf(stderr,
+                 "aerofrac: %s: arrived inside a long gas update at t = %.6g s (step %ld), which "
+                 "was given up; the last good state (t = %.6g s, step %ld) is the checkpoint in "
+                 "%s; continue with `aerofrac run --resume %s`\n",
+                 signal_name(sig), t_sig, step_sig, ck_time_, ck_step_,
+                 claim_.checkpoint_path.c_str(), opt_.out_dir.c_str());
+  else
+    std::fprintf(stderr,
+                 "aerofrac: %s: arrived inside a long gas update at t = %.6g s (step %ld), which "
+                 "was given up; no good state had been recorded, so no checkpoint is left\n",
+                 signal_name(sig), t_sig, step_sig);
+  RunResult res = res_;
+  res.stop_signal = sig;
+  res.steps = ck_step_;
+  res.sim_time = ck_time_;
+  res.wall_s = wall_now();
+  res.final_tip_y = ls_.tip;
+  return res;
 }
 
 RunResult RunSession::stopped_by(int sig) {

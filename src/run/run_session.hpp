@@ -38,15 +38,19 @@ struct RunClaim {
   std::optional<StartGrains> start;
   std::optional<RunFolderLock> lock;  // held to the end of the run
 };
-// Preflight (memory, frame layout), the output count, then the folder's rules under its lock.
+// Preflight (memory, frame layout), the output count, the start file, then the folder's rules:
+// on --resume under its lock, the checkpoint read and matched; for a new run only looked at (the
+// RunSession takes the folder once its simulation is built and its limits checked).
 void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& claim);
 
 // One session of a run: from the start (or the checkpoint) to the end, a signal or a failure.
 class RunSession {
  public:
-  // Builds the simulation (restored from the checkpoint on --resume), writes scene.toml and the
-  // metrics table so far, prepares frames and fields, and says what runs.
-  RunSession(const SceneDef& scene, const RunOptions& opt, const RunClaim& claim);
+  // Builds the simulation and checks its derived limits (run/run_limits.hpp) before anything is
+  // written, takes a new run's folder (claim_run_dir), restores the checkpoint on --resume,
+  // writes scene.toml and the metrics table so far, prepares frames and fields, and says what
+  // runs.
+  RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& claim);
 
   // Checks the starting state and makes the first output (not on a resume: it has it).
   void start();
@@ -55,8 +59,11 @@ class RunSession {
   // "tip_slowed" (run.tip_stall_fraction), or empty. Checked at outputs, where Y_t is measured;
   // a resumed run that had stopped ends at once.
   std::string stop_rule_at_output() const;
-  // One step, with the gas window cut at the next output, and the on_step hook.
-  void step();
+  // One step, with the gas window cut at the next output, and the on_step hook. False when a
+  // stop signal gave the step up half way (a long gas update): the state is then not a step's
+  // and the caller ends with stopped_inside_step(). A gas update past its limits stops the run
+  // as unstable (WatchdogError, the last good state kept as the checkpoint).
+  bool step();
   bool output_due() const { return OutputTrigger::due(sim_.steps(), ls_.next_output); }
   // run.metrics_interval: a metrics row between outputs is due (never when it is 0).
   bool metrics_due() const {
@@ -73,6 +80,9 @@ class RunSession {
   void checkpoint_now();
   // The run stopped on `sig` after its checkpoint: says so on stderr.
   RunResult stopped_by(int sig);
+  // The run stopped on `sig` inside a step: the last good state (of the last output or
+  // checkpoint) goes back in and is the checkpoint, then as stopped_by.
+  RunResult stopped_inside_step(int sig);
   // With a terminal, the progress line on stderr; without one (a batch job, a log file), a log
   // line on stdout every kLogSeconds of wall time between outputs.
   void progress();
@@ -98,6 +108,10 @@ class RunSession {
   void write_frames_and_fields();
   void write_checkpoint_file(bool finished);
   void check_health(bool remember = true);
+  // The run is unstable (`problem`): the last good state becomes the checkpoint (unless a newer
+  // good one is there) and WatchdogError says where it is.
+  [[noreturn]] void fail_unstable(const std::string& problem);
+  void keep_good_state_as_checkpoint();
   void remember_good();
   RunSummary summary(const RunResult& res, double run_wall) const;
   template <class F>
@@ -106,7 +120,7 @@ class RunSession {
 
   const SceneDef& scene_;
   const RunOptions& opt_;
-  const RunClaim& claim_;
+  RunClaim& claim_;
   const double wall0_;
   Simulation sim_;
   const SimulationInfo& info_;

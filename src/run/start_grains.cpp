@@ -38,6 +38,10 @@ std::string read_bytes(const fs::path& file) {
 GrainTable table_of(const std::vector<std::uint32_t>& id, const std::vector<double>& x,
                     const std::vector<double>& y, const std::vector<double>& r,
                     const std::vector<double>& vx, const std::vector<double>& vy) {
+  for (const auto* v : {&x, &y, &r, &vx, &vy})
+    if (v->size() != id.size())
+      throw SceneError("the grain arrays have unequal lengths (" + std::to_string(v->size()) +
+                       " against " + std::to_string(id.size()) + " ids)");
   std::vector<std::size_t> order(id.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return id[a] < id[b]; });
@@ -130,6 +134,16 @@ void resolve_start_file(SceneDef& scene) {
   // Absolute: the run's scene.toml must name the file wherever the run is continued from.
   scene.grains.from = fs::absolute(scene.grains.from).lexically_normal().string();
   if (scene.grains.from.size() > 1 && scene.grains.from.back() == '/') scene.grains.from.pop_back();
+  // A relative path inside a folder whose name a scene file cannot hold (non-ASCII, a quote):
+  // the run's scene.toml could not name it, so no resume or export could find it again.
+  for (const char ch : scene.grains.from)
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f ||
+        ch == '"' || ch == '\\')
+      throw SceneError("key 'grains.from': the start file's absolute path " +
+                       clip_for_message(scene.grains.from) +
+                       " holds a character a scene file cannot (non-ASCII, a quote or a "
+                       "backslash), so the run's scene.toml could not name it for a resume or an "
+                       "export: give a path of printable ASCII (a link to the file will do)");
   const fs::path file = start_file(scene);
   const std::string bytes = read_bytes(file);
   if (scene.grains.from_kind == "auto")

@@ -1,6 +1,6 @@
 #pragma once
-// RUN/summary.json: what a finished run reports (the keys are listed in the README's run-folder
-// section; scripts and `aerofrac tradeoff` read them by name).
+// RUN/summary.json: what a finished run reports (the keys are listed in docs/guide/run-folder.md;
+// scripts and `aerofrac tradeoff` read them by name).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Named sets of the speed/accuracy keys (issue E item 3): preview and standard are points of the
-// Pareto front `aerofrac tradeoff` measured (gallery/tradeoff/, README), paper is its reference.
+// Pareto front `aerofrac tradeoff` measured (gallery/tradeoff/, docs/guide/tradeoff.md), paper is its reference.
 // A preset's keys are applied after the scene file and before --set:
 // defaults < scene file < preset < --set.
 #include <string>

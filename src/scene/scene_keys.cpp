@@ -103,7 +103,9 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           true),
       pick("gas.solver", &d.gas.solver, {"explicit", "implicit"}, "pressure time stepping"),
       num("gas.theta", &d.gas.theta, 0.5, 1, "", "implicit theta (1 backward Euler, 0.5 CN)"),
-      num("gas.tolerance", &d.gas.tolerance, 0, 1e-2, "", "implicit relative residual", true),
+      // At most 1e-6: a looser solve loses gas (4% by 0.1 ms at 1e-4, 88% at 1e-2, on the
+      // tiny test scene). A doc text is part of the checkpoints' scene hash: never edit one.
+      num("gas.tolerance", &d.gas.tolerance, 0, 1e-6, "", "implicit relative residual", true),
       num("gas.safety", &d.gas.safety, 0, 1, "", "explicit sub-step / stability limit", true),
       in("gas.update_interval", &d.gas.update_interval, 1, 1e6, "", "grain steps per gas update"),
       flag("gas.inlet_open", &d.gas.inlet_open, "false seals the inlet"),

@@ -470,6 +470,46 @@ static std::string toml_double(double v) {
   return s;
 }
 
+namespace {
+
+// "section.key" -> value text of a resolved scene, in the text's order.
+std::vector<std::pair<std::string, std::string>> resolved_values(const SceneDef& d) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(resolved_scene_toml(d, SceneText::readable));
+  std::string section;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    std::string value = line.substr(eq + 3);
+    value = value.substr(0, value.find("  # "));
+    out.emplace_back(section + "." + line.substr(0, eq), value);
+  }
+  return out;
+}
+
+}  // namespace
+
+SceneDifference first_scene_difference(const SceneDef& a, const SceneDef& b) {
+  const auto va = resolved_values(a), vb = resolved_values(b);
+  auto find = [](const auto& v, const std::string& key) -> const std::string* {
+    for (const auto& [k, val] : v)
+      if (k == key) return &val;
+    return nullptr;
+  };
+  for (const auto& [k, val] : va) {
+    const std::string* other = find(vb, k);
+    if (!other || *other != val) return {k, val, other ? *other : "(not set)"};
+  }
+  for (const auto& [k, val] : vb)
+    if (!find(va, k)) return {k, "(not set)", val};
+  return {};
+}
+
 std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
   const bool readable = style == SceneText::readable;
   SceneDef def = def_in;
@@ -546,7 +586,10 @@ std::string scene_keys_markdown() {
             os << *p;
         },
         k.target);
-    os << " | " << k.unit << " | " << describe_allowed(k) << " | " << k.doc << " |\n";
+    // A | inside a cell would end it (|F_I| in plates.stress): escaped for Markdown.
+    std::string doc;
+    for (const char c : k.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
+    os << " | " << k.unit << " | " << describe_allowed(k) << " | " << doc << " |\n";
   }
   return os.str();
 }

@@ -53,6 +53,14 @@ std::vector<std::string> scene_warnings(const SceneDef& def);
 enum class SceneText { canonical, readable };
 std::string resolved_scene_toml(const SceneDef& def, SceneText style = SceneText::canonical);
 
+// The first key (in `aerofrac keys` order) whose resolved value differs between two scenes,
+// with both values as the scene file writes them; an empty key when they are the same scene.
+// For messages: "the folder's run has run.end_time = 0.003, this one 0.005".
+struct SceneDifference {
+  std::string key, a, b;  // a missing key's value is "(not set)"
+};
+SceneDifference first_scene_difference(const SceneDef& a, const SceneDef& b);
+
 // The keys, their defaults, units and documentation, as a Markdown table.
 std::string scene_keys_markdown();
 

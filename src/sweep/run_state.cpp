@@ -32,6 +32,16 @@ bool checkpoint_readable(const fs::path& dir) {
   }
 }
 
+// Results of a run in a folder without a readable scene.toml: nothing proves whose they are.
+bool holds_results(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* f : {"checkpoint.bin", "summary.json", "metrics.csv"})
+    if (fs::exists(fs::symlink_status(dir / f, ec))) return true;
+  for (const char* sub : {"frames", "fields", "grains"})
+    if (fs::is_directory(dir / sub, ec) && !fs::is_empty(dir / sub, ec)) return true;
+  return false;
+}
+
 }  // namespace
 
 RunState inspect(const PlannedRun& r) {
@@ -41,10 +51,9 @@ RunState inspect(const PlannedRun& r) {
   const bool checkpoint = fs::exists(r.dir / "checkpoint.bin", ec);
   auto readable = [&] { return checkpoint_readable(r.dir); };
   const std::optional<SceneDef> done = folder_scene(r.dir);
-  // A scene this aerofrac cannot read (written by a newer one, say) with a checkpoint beside it:
-  // the checkpoint is not ours to clear without --restart.
-  if (!done)
-    return checkpoint ? RunState::unreadable : summary ? RunState::changed : RunState::restart;
+  // A scene this aerofrac cannot read (written by a newer one, say), or none: what the folder
+  // holds is not provably this sweep's to clear; --restart says it may go.
+  if (!done) return holds_results(r.dir) ? RunState::changed : RunState::restart;
   // Scenes are compared resolved, not as texts: a key added to aerofrac since the run keeps its
   // default in both, and the comments may change. The keys a resume may change (run.end_time,
   // the checkpoint intervals) do not change the physics up to the run's end.
@@ -54,8 +63,9 @@ RunState inspect(const PlannedRun& r) {
   same.run.checkpoint_wall_minutes = r.scene.run.checkpoint_wall_minutes;
   same.run.stop_after_tip_stall = r.scene.run.stop_after_tip_stall;
   same.run.tip_stall_fraction = r.scene.run.tip_stall_fraction;
-  if (resolved_scene_toml(same) != r.scene_text)
-    return summary ? RunState::changed : RunState::restart;
+  // Another scene (two sweep files whose runs share names, or the sweep file changed): its
+  // checkpoint and results are not this sweep's to delete.
+  if (resolved_scene_toml(same) != r.scene_text) return RunState::changed;
   const double t_done = done->run.end_time, t_want = r.scene.run.end_time;
   // Another stall rule on a finished run: go on from its end checkpoint under the new rule (a
   // run still stalled ends at once; one the rule stopped early goes on).
@@ -72,7 +82,11 @@ RunState inspect(const PlannedRun& r) {
     if (!readable()) return RunState::unreadable;
     return summary ? RunState::extend : RunState::resume;
   }
-  return summary ? RunState::changed : RunState::restart;
+  // A finished run to another end time that cannot be extended (shorter, or no checkpoint):
+  // its results are kept unless --restart; an unfinished one without a checkpoint has nothing
+  // to keep.
+  if (summary) return RunState::changed;
+  return checkpoint && !readable() ? RunState::unreadable : RunState::restart;
 }
 
 const char* state_text(RunState s) {
@@ -87,11 +101,11 @@ const char* state_text(RunState s) {
       return "finished to an earlier end time or under another tip-stall rule: continued from "
              "its checkpoint";
     case RunState::restart:
-      return "unfinished (no summary.json), no usable checkpoint: restarted";
+      return "unfinished (no summary.json), no checkpoint: restarted";
     case RunState::unreadable:
       return "unfinished, its checkpoint cannot be read: restarted (--restart)";
     case RunState::changed:
-      return "holds another scene (the sweep changed): run again";
+      return "holds the run of another scene: cleared and run again (--restart)";
   }
   return "";
 }
@@ -118,6 +132,21 @@ std::optional<std::string> refusal(const std::vector<PlannedRun>& runs,
              ": this checkpoint cannot be read, and the sweep does not overwrite it: resume it "
              "with the aerofrac version that wrote it, move it away, or start the run over (the "
              "checkpoint is lost) with `aerofrac sweep ... --restart`";
+    }
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (states[i] == RunState::changed && !restart) {
+      const std::optional<SceneDef> there = folder_scene(runs[i].dir);
+      std::string what = "a scene this aerofrac cannot read";
+      if (there) {
+        const SceneDifference d = first_scene_difference(*there, runs[i].scene);
+        what = d.key.empty()
+                   ? "the same scene to another end time"
+                   : "another scene (" + d.key + " = " + d.a + " there, " + d.b + " in this sweep)";
+      }
+      return runs[i].dir.string() + " holds the run of " + what +
+             "; the sweep deletes only what it wrote for its own scenes: give this sweep another "
+             "--out (two sweep files whose runs share names need one each), move the folder "
+             "away, or clear it and run again with `aerofrac sweep ... --restart`";
     }
   // Only a folder the run loop could have made is cleared: is_run_file names every file in it.
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -6,9 +6,12 @@
 // (the sweep was stopped during that run) continues from its checkpoint.bin; without a
 // checkpoint its files are removed and it is run again; with one that cannot be read the sweep
 // refuses unless --restart says to start it over. A finished run whose end time the sweep has
-// since raised, or whose tip-stall rule changed, continues from its end checkpoint. A folder with
-// another scene (the sweep file changed) is cleared and run again. Clearing removes only the
-// files a run writes (is_run_file); a folder holding anything else is refused up front.
+// since raised, or whose tip-stall rule changed, continues from its end checkpoint. A sweep
+// deletes only what it can prove it wrote for this same scene: a folder with another scene's
+// run (another sweep file whose runs share names, a changed sweep file, a scene this aerofrac
+// cannot read, a finished run to another end time it cannot extend) is refused unless
+// --restart, as `run` refuses it. Clearing removes only the files a run writes (is_run_file); a
+// folder holding anything else is refused up front.
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,7 +28,7 @@ enum class RunState {
   resume,      // stopped (no summary.json) with a checkpoint of this scene: continue from it
   extend,      // finished, the end time grew or the stall rule changed, a checkpoint: continue
   restart,     // stopped without a checkpoint: clear and run again
-  changed,     // another scene (the sweep file changed): clear and run again
+  changed,     // another scene's run: refused, or with --restart cleared and run again
   unreadable,  // stopped, its checkpoint cannot be read: refused, or with --restart run again
 };
 
@@ -39,8 +42,9 @@ bool resumes(RunState s);
 // The run's files are removed before it runs again.
 bool clears(RunState s);
 
-// Why the sweep must not start: a run whose checkpoint cannot be read (unless `restart`), or a
-// folder to clear that holds files a run does not write. nullopt when it may start.
+// Why the sweep must not start: a run whose checkpoint cannot be read or a folder of another
+// scene's run (unless `restart`; the message names the first differing key), or a folder to
+// clear that holds files a run does not write. nullopt when it may start.
 std::optional<std::string> refusal(const std::vector<PlannedRun>& runs,
                                    const std::vector<RunState>& states, bool restart);
 

@@ -263,6 +263,16 @@ void Parser::grid(const toml::node& node) {
         "1.8e-2]");
   std::vector<std::pair<std::string, const toml::node*>> keys;
   flatten(*t, "", keys);
+  // The product's size first: 6 keys of 10 values are a million points, each a planned run of
+  // kilobytes, before a word is printed.
+  double product = 1.0;
+  for (const auto& [key, n] : keys)
+    if (const auto* arr = n->as_array()) product *= static_cast<double>(arr->size());
+  if (product > kMaxSweepRuns)
+    bad(at(node), "grid",
+        fmt::format("the grid's {} keys make {:.0f} points, more than a sweep may have ({:.0f} "
+                    "runs): split it into several sweeps, or list the points wanted ([[points]])",
+                    keys.size(), product, kMaxSweepRuns));
   // The product, the first key slowest: points are listed as nested loops read.
   grid_points_ = {Point{}};
   for (const auto& [key, n] : keys) {

@@ -20,7 +20,7 @@
 // The runs are scenes x points x seeds. Without `scenes`, a sweep with [grid] or [[points]] runs
 // the built-in default scene, one without them the six paper scenes. Keys within a table are
 // read in name order (TOML tables are not ordered): the grid's first key by name varies slowest.
-// `aerofrac sweep --help` and the README's "Parameter sweeps" say the same for users.
+// `aerofrac sweep --help` and docs/guide/sweeps.md say the same for users.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -57,6 +57,10 @@ struct FigureKeys {
 struct Point {
   std::vector<Override> values;
 };
+
+// The most runs a sweep may plan (scenes x points x seeds): each is a run folder, a child
+// process and a row of every table; a larger study is several sweeps.
+inline constexpr double kMaxSweepRuns = 10000;
 
 struct SweepDef {
   std::filesystem::path file;

@@ -57,6 +57,14 @@ std::vector<PlannedRun> plan_runs(const SweepDef& def, const fs::path& out,
   if (def.seeds.empty()) seeds.push_back(std::nullopt);
   for (auto s : def.seeds) seeds.push_back(s);
   const std::vector<Point> points = def.points.empty() ? std::vector<Point>{Point{}} : def.points;
+  const double count = static_cast<double>(def.scenes.size()) * static_cast<double>(points.size()) *
+                       static_cast<double>(seeds.size());
+  if (count > kMaxSweepRuns)
+    throw SweepError(
+        "the sweep makes " + std::to_string(static_cast<long long>(count)) + " runs (" +
+        std::to_string(def.scenes.size()) + " scenes x " + std::to_string(points.size()) +
+        " points x " + std::to_string(seeds.size()) + " seeds), more than a sweep may have (" +
+        std::to_string(static_cast<long>(kMaxSweepRuns)) + "): split it into several sweeps");
   for (const auto& ref : def.scenes) {
     for (const Point& point : points) {
       for (const auto& seed : seeds) {

@@ -29,8 +29,8 @@ struct RunResources {
 // computes it, without building the packing.
 double estimated_dt(const SceneDef& s);
 // `resident_bytes` is the run's preflight estimate (run/preflight's estimate_memory). The time
-// is steps x grains x 89 ns (the coupled step's late phase at 200,000 grains on one core,
-// bench/RESULTS.md) over Amdahl's speed-up with the measured serial fraction 0.39.
+// is steps x grains x kSecondsPerGrainStep (68 ns: the coupled step's late phase at 200,000 grains
+// on one core, bench/HISTORY.md) over Amdahl's speed-up with the measured serial fraction 0.12.
 RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes);
 
 // The plan as JSON: {"sweep", "out", "runs": [{name, dir, scene_file (null: the built-in

@@ -55,5 +55,34 @@ grep -q "DATA $n " <<< "$out" || no "LAMMPS read_data: $(grep DATA <<< "$out"), 
 grep -q "DUMP $n " <<< "$out" || no "LAMMPS read_dump: $(grep DUMP <<< "$out"), want $n atoms"
 "$py" -c "import sys; a=float('$(grep '^DATA' <<< "$out" | awk '{print $3}')'); b=$x0; sys.exit(abs(a-b) > 1e-12*abs(b))" ||
   no "LAMMPS x[1] $(grep '^DATA' <<< "$out") against the dump's $x0"
+cd ..
+# Issue R 6 / Q 3: with run.metrics_interval the metrics table is denser than the outputs; the
+# fields were once stamped with metrics rows' times (fields_00002 at 2.0e-5 s instead of
+# 1.0e-4 s) and ParaView showed grains and fields of different outputs at one time step. Every
+# exported file carries its own output's time: the two PVDs hold one set of time steps, the
+# fields sidecars' (full precision), and VTK's readers find the same time in each file.
+"$bin" run --set cell.width=0.003 --set cell.length=0.003 --set run.end_time=3e-5 \
+  --set run.output_interval=1e-5 --set run.metrics_interval=2.5e-6 --set render.enabled=false \
+  --set run.dump_grains=true --dump-fields --out run2 --threads 1 > run2.log 2>&1 ||
+  { no "run2 failed"; cat run2.log; }
+"$bin" export run2 --format vtk --out vtk2 > vtk2.log 2>&1 || no "export vtk run2: $(cat vtk2.log)"
+"$py" - << 'PY' || no "run2: grains and fields at different times"
+import glob, json, sys, xml.etree.ElementTree as ET
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLImageDataReader
+side = [json.load(open(f))["t"] for f in sorted(glob.glob("run2/fields/fields_*.json"))]
+bad = 0
+for name, reader in (("grains.pvd", vtkXMLPolyDataReader), ("fields.pvd", vtkXMLImageDataReader)):
+    sets = [(float(e.get("timestep")), e.get("file")) for e in ET.parse("vtk2/" + name).getroot().iter("DataSet")]
+    if [t for t, _ in sets] != side:
+        print("FAIL", name, "times", [t for t, _ in sets], "sidecars", side); bad += 1
+    for t, f in sets:
+        r = reader(); r.SetFileName("vtk2/" + f); r.Update()
+        a = r.GetOutput().GetFieldData().GetArray("TimeValue")
+        if a is None or a.GetValue(0) != t:
+            print("FAIL", f, "TimeValue", a and a.GetValue(0), "pvd", t); bad += 1
+if len(side) != 4:
+    print("FAIL", len(side), "outputs, want 4"); bad += 1
+sys.exit(1 if bad else 0)
+PY
 ((fail)) && exit 1
-echo "export: $n grains, VTK and LAMMPS read them"
+echo "export: $n grains, VTK and LAMMPS read them; grains and fields share their times"

@@ -16,7 +16,7 @@ constexpr double kBalanceMax = 1e-5;  // relative to the initial gas mass (impli
 // scene parser is tested once, with its message (StiffnessBelowTheLimitIsRefused); every case
 // here uses a stiffness it accepts, so that the physics runs at the extreme.
 bool expected_refusal(const std::string& m) {
-  return m.find("grains.rho_s0 = ") != std::string::npos &&
+  return m.find("keys 'grains.rho_s0' = ") != std::string::npos &&
          m.find("the packing did not relax") != std::string::npos;
 }
 

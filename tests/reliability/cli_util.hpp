@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -82,8 +83,9 @@ struct Proc {
 
 // Starts aerofrac with `args`, stdout and stderr into `log`. max_memory_bytes (if not 0) caps its
 // address space: a test of unbounded reading must not take the machine's memory with it.
+// `in_child` (when given) runs in the child just before the exec: a working folder, a limit.
 inline Proc spawn(const std::vector<std::string>& args, const fs::path& log,
-                  std::uint64_t max_memory_bytes = 0) {
+                  std::uint64_t max_memory_bytes = 0, const std::function<void()>& in_child = {}) {
   Proc p;
   p.log = log;
   std::vector<std::string> all = {aerofrac_bin()};
@@ -103,6 +105,7 @@ inline Proc spawn(const std::vector<std::string>& args, const fs::path& log,
       const rlimit lim{max_memory_bytes, max_memory_bytes};
       ::setrlimit(RLIMIT_AS, &lim);
     }
+    if (in_child) in_child();
     std::vector<char*> argv;
     for (auto& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);

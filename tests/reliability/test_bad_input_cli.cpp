@@ -265,7 +265,13 @@ TEST_F(ResumeRefusals, NoCheckpointOrNoRunFolder) {
 TEST_F(ResumeRefusals, CommandLinesThatWouldNotContinueTheSameRun) {
   expect_refused(cat(resume(), {"--set", "grains.diameter=1e-4"}),
                  "--set grains.diameter=1e-4: with --resume only run.end_time, "
-                 "run.checkpoint_interval and run.checkpoint_wall_minutes may change");
+                 "run.checkpoint_interval, run.checkpoint_wall_minutes, "
+                 "run.stop_after_tip_stall and run.tip_stall_fraction may change");
+  // Every key the refusal names is accepted: the stall keys too (issue R, item 14).
+  for (const char* kv : {"run.stop_after_tip_stall=1e-3", "run.tip_stall_fraction=0.5"}) {
+    const Outcome o = run(cat(resume(), {"--set", kv}), tmp / "stall.log");
+    EXPECT_EQ(o.code, 0) << kv << ": " << o.out;
+  }
   write_file(tmp / "s.toml", "[run]\nend_time = 1\n");
   expect_refused(cat(resume(), {(tmp / "s.toml").string()}), "give no SCENE file");
   expect_refused(cat(resume(), {"--out", (tmp / "elsewhere").string()}), "give no --out");

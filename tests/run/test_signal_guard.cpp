@@ -2,7 +2,11 @@
 // nest, restore what was there, and hand a caught signal to the handler before when asked.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/signal_guard.hpp"
 
@@ -35,12 +39,43 @@ TEST(SignalGuard, RecordsTheSignalAndRestoresTheHandlerBefore) {
     EXPECT_EQ(guard.signal(), 0);
     ::raise(SIGTERM);
     EXPECT_EQ(guard.signal(), SIGTERM);  // the process lives on
-    EXPECT_EQ(current(SIGTERM), SIG_DFL) << "SA_RESETHAND: a second SIGTERM stops at once";
+    ::raise(SIGTERM);  // the same request again at once (timeout: the process, then its group)
+    EXPECT_EQ(guard.signal(), SIGTERM) << "one request delivered twice is one request";
+    EXPECT_TRUE(stop_requested());
     EXPECT_NE(current(SIGINT), previous_handler);
   }
   EXPECT_EQ(current(SIGINT), previous_handler);
   EXPECT_EQ(g_previous, 0) << "not forwarded by default";
   install(SIGINT, SIG_DFL);
+}
+
+// A second signal over kSameRequestMs after the first stops the process at once, as killed by
+// it, but never inside a critical section (a checkpoint being written): there it waits for the
+// section's end, and what the section did is done.
+TEST(SignalGuardDeathTest, ALaterSecondSignalStopsAtOnceButWaitsForACriticalSection) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        const SignalGuard guard;
+        ::raise(SIGINT);
+        ::usleep(1000 * (kSameRequestMs + 100));
+        ::raise(SIGINT);
+        std::_Exit(0);  // not reached
+      },
+      ::testing::KilledBySignal(SIGINT), "");
+  EXPECT_EXIT(
+      {
+        const SignalGuard guard;
+        ::raise(SIGTERM);
+        ::usleep(1000 * (kSameRequestMs + 100));
+        {
+          const SignalCriticalSection writing;
+          ::raise(SIGTERM);
+          std::fprintf(stderr, "the section ran to its end\n");
+        }
+        std::_Exit(0);  // not reached: the kill comes as the section ends
+      },
+      ::testing::KilledBySignal(SIGTERM), "the section ran to its end");
 }
 
 TEST(SignalGuard, AnInnerGuardStartsCleanAndForwardsToTheOuterOne) {
@@ -49,7 +84,8 @@ TEST(SignalGuard, AnInnerGuardStartsCleanAndForwardsToTheOuterOne) {
     const SignalGuard inner(
         {.second_signal_kills = false, .keep_ignored = true, .forward_on_exit = true});
     ::raise(SIGINT);
-    ::raise(SIGINT);  // no SA_RESETHAND: still caught
+    ::usleep(1000 * (kSameRequestMs + 100));
+    ::raise(SIGINT);  // second_signal_kills = false: a later second signal is still caught
     EXPECT_EQ(inner.signal(), SIGINT);
   }
   EXPECT_EQ(outer.signal(), SIGINT) << "the outer guard (the run loop) learns of it";

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <string>
 
+#include "io/checkpoint.hpp"
 #include "io/grain_dump.hpp"
 #include "io/grain_files.hpp"
+#include "run/checkpoint_state.hpp"
 #include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -188,6 +190,101 @@ TEST(StartGrains, GrainDumpIdsMustBeDistinctAndTheHashMustHold) {
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("key 'grains.initial_speed': must be 0 with grains.from"),
               std::string::npos);
+  }
+}
+
+// Issue R 1: a checkpoint whose checksums are right but whose grain arrays differ in length
+// (crafted: x's count 0, radius's halved, the checksums recomputed) once crashed `run --from`
+// (rc 139) or read past an array; it is refused by the decoder, naming the file.
+TEST(StartGrains, ACheckpointWithGrainArraysOfUnequalLengthIsRefused) {
+  Simulation::State st;
+  GrainStore& g = st.grains;
+  g.resize(4);
+  for (std::size_t i = 0; i < 4; ++i)
+    g.id[i] = static_cast<std::uint32_t>(i), g.x[i] = 0.001 + 0.0005 * i, g.y[i] = 0.001,
+    g.radius[i] = 7e-5;
+  st.volume.assign(4, 1e-12);
+  for (const int which : {0, 1}) {
+    Simulation::State bad = st;
+    if (which == 0) bad.grains.x.clear();
+    if (which == 1) bad.grains.radius.resize(2);
+    const std::string payload = encode_run_state(bad, initial_loop_state());
+    const fs::path p = write("crafted" + std::to_string(which) + ".bin", "");
+    write_checkpoint(p, CheckpointHeader{}, payload);  // valid checksums
+    Simulation::State out;
+    LoopState loop;
+    try {
+      decode_run_state(payload, p.string(), out, loop);
+      ADD_FAILURE() << "decoded";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("the grain arrays have unequal lengths"),
+                std::string::npos)
+          << e.what();
+    }
+    const std::string why = [&] {
+      try {
+        (void)load_start_grains(scene_from(p));
+      } catch (const SceneError& e) {
+        return std::string(e.what());
+      }
+      return std::string();
+    }();
+    EXPECT_NE(why.find(p.string()), std::string::npos) << why;
+    EXPECT_NE(why.find("unequal lengths"), std::string::npos) << why;
+  }
+}
+
+// Issue R 7: without an `N atoms` line, an Atoms line starting with a non-number was taken as a
+// section header and every later atom dropped (301 of 653 used, exit 0); with a Velocities
+// section the message blamed the velocities. It is refused at that line, as LAMMPS does.
+TEST(StartGrains, AnAtomsLineThatIsNoNumberIsRefusedNotTakenAsASection) {
+  const fs::path dir = write("x", "").parent_path();
+  std::string data = kData;
+  data.erase(data.find("3 atoms\n"), 8);
+  data.replace(data.find("3 1 1.2e-4"), 1, "x");
+  EXPECT_EQ(refusal("n.data", data),
+            (dir / "n.data").string() +
+                ":12: 'x 1 1.2e-4 2500 0.002 0.001 0 0 0 0' is neither a number of Atoms nor a "
+                "LAMMPS data-file section (Atoms, Velocities, Masses, ...)");
+  // The section names LAMMPS writes still read (Masses before Atoms, Pair Coeffs after).
+  data = kData;
+  data.replace(data.find("Atoms # sphere"), 0, "Masses\n\n1 1e-9\n\nPair Coeffs # gran\n\n1\n\n");
+  EXPECT_EQ(refusal("m.data", data), "");
+}
+
+// Issue R 14: a start file larger than any run can hold (a 2 GB sparse file was read in full
+// before "no Atoms section") is refused before it is read.
+TEST(StartGrains, AStartFileLargerThanTheLimitIsRefusedUnread) {
+  const fs::path p = write("huge.data", "");
+  ASSERT_EQ(::truncate(p.c_str(), static_cast<off_t>(kMaxGrainFileBytes) + 1), 0);
+  try {
+    (void)load_start_grains(scene_from(p));
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string() + ": 1024 MiB, larger than a grain file may "
+                                                      "be (1024 MiB)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(p);
+}
+
+// Issue R 12: a relative start file inside a folder whose name holds non-ASCII or a quote made
+// a scene.toml that no resume or export could read; it is refused before the run.
+TEST(StartGrains, AStartPathASceneFileCannotHoldIsRefused) {
+  const fs::path dir = write("x", "").parent_path() / "caf\xc3\xa9";
+  fs::create_directories(dir);
+  std::ofstream(dir / "g.csv") << "x,y,radius\n0.001,0.001,7e-5\n";
+  SceneDef sc = scene_from("g.csv");
+  sc.grains.from = (dir / "g.csv").string();
+  try {
+    resolve_start_file(sc);
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'grains.from': the start file's absolute path"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("a link to the file will do"), std::string::npos);
   }
 }
 

@@ -1,4 +1,4 @@
-// summary.json from a known state: every key the README and the tools read, with its value.
+// summary.json from a known state: every key docs/guide/run-folder.md and the tools read, with its value.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -86,7 +86,7 @@ TEST(Summary, EveryKeyHasTheValueOfTheState) {
 
 // summary.json is JSON whatever the run held: a number that is not finite is null (not `nan`
 // or `inf`), a string with a quote, a newline and invalid UTF-8 reads back (each invalid byte
-// as U+FFFD), and the keys keep the order of the README.
+// as U+FFFD), and the keys keep the order of docs/guide/run-folder.md.
 TEST(Summary, IsJsonWithNonFiniteNumbersAndOddStrings) {
   RunSummary s = known_summary();
   s.final_tip_y = std::numeric_limits<double>::quiet_NaN();

@@ -69,23 +69,45 @@ TEST(RunState, StoppedWithAnUnreadableCheckpointIsUnreadable) {
   const PlannedRun r = planned(tmp);
   make_folder(r, {}, false, "bad");
   EXPECT_EQ(inspect(r), RunState::unreadable);
-  // Also when the folder's scene no longer parses: the checkpoint is not the sweep's to clear.
+  // When the folder's scene no longer parses, nothing proves the checkpoint is the sweep's to
+  // clear: another scene's run, refused without --restart.
   write_text(r.dir / "scene.toml", "[gas]\nnot_a_key = 1\n");
-  EXPECT_EQ(inspect(r), RunState::unreadable);
+  EXPECT_EQ(inspect(r), RunState::changed);
 }
 
-TEST(RunState, AnotherSceneIsChangedOrRestarted) {
+// Issue R 2: two sweep files that differ only in a `set` key give the same run names; the
+// second must not delete the first's interrupted checkpoint or finished results. Another
+// scene's folder is `changed` whatever it holds, and refused unless --restart, naming the key.
+TEST(RunState, AnotherScenesRunIsRefusedUnlessRestartWhateverItHolds) {
   TempDir tmp("changed");
   const PlannedRun r = planned(tmp, {"gas.injection_pressure=3e5"});
-  make_folder(r, {}, true, "ok");
-  EXPECT_EQ(inspect(r), RunState::changed);
-  fs::remove(r.dir / "summary.json");
-  EXPECT_EQ(inspect(r), RunState::restart);
-  // A scene that no longer parses, finished: run again.
+  for (const bool summary : {true, false})
+    for (const char* ck : {"ok", static_cast<const char*>(nullptr)}) {
+      fs::remove_all(r.dir);
+      make_folder(r, {}, summary, ck);
+      EXPECT_EQ(inspect(r), RunState::changed) << summary << " " << (ck ? ck : "no checkpoint");
+      const auto why = refusal({r}, {inspect(r)}, false);
+      ASSERT_TRUE(why);
+      EXPECT_NE(why->find(r.dir.string() + " holds the run of another scene "
+                                           "(gas.injection_pressure = 200000.0 there, 300000.0 in "
+                                           "this sweep)"),
+                std::string::npos)
+          << *why;
+      EXPECT_NE(why->find("--restart"), std::string::npos) << *why;
+      EXPECT_FALSE(refusal({r}, {inspect(r)}, true)) << "--restart clears it";
+    }
+  // A scene that no longer parses, with results: not provably the sweep's either.
   write_text(r.dir / "scene.toml", "[gas]\nnot_a_key = 1\n");
   write_text(r.dir / "summary.json", "{}\n");
-  fs::remove(r.dir / "checkpoint.bin");
   EXPECT_EQ(inspect(r), RunState::changed);
+  const auto why = refusal({r}, {RunState::changed}, false);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("a scene this aerofrac cannot read"), std::string::npos) << *why;
+  // Nothing but a lock and temporaries: nothing to keep, restarted.
+  fs::remove_all(r.dir);
+  fs::create_directories(r.dir / "frames");
+  write_text(r.dir / ".lock", "");
+  EXPECT_EQ(inspect(r), RunState::restart);
 }
 
 TEST(RunState, ALongerEndTimeOrAnotherStallRuleExtends) {
@@ -100,9 +122,13 @@ TEST(RunState, ALongerEndTimeOrAnotherStallRuleExtends) {
   const PlannedRun slowed =
       planned(tmp, {"run.stop_after_tip_stall=1e-3", "run.tip_stall_fraction=0.05"});
   EXPECT_EQ(inspect(slowed), RunState::extend);
-  // A shorter end time cannot be continued to: run again.
+  // A shorter end time cannot be continued to: the finished run is kept unless --restart.
   const PlannedRun shorter = planned(tmp, {"run.end_time=0.0015"});
   EXPECT_EQ(inspect(shorter), RunState::changed);
+  const auto why = refusal({shorter}, {RunState::changed}, false);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("(run.end_time = 0.003 there, 0.0015 in this sweep)"), std::string::npos)
+      << *why;
   // Without a checkpoint there is nothing to continue from.
   fs::remove(longer.dir / "checkpoint.bin");
   EXPECT_EQ(inspect(longer), RunState::changed);

@@ -153,7 +153,7 @@ rm sw/c-s1/summary.json sw/c-s1/checkpoint.bin
 "$bin" sweep s.toml --out sw --jobs 2 --threads 2 --no-figures > log3 2>&1; rc=$?
 [[ $rc -eq 0 ]] && ok || { no "broken runs: exit $rc"; cat log3; }
 has broken log3 "a-s1: unfinished (no summary.json), with a checkpoint: resumed"
-has broken log3 "c-s1: unfinished (no summary.json), no usable checkpoint: restarted"
+has broken log3 "c-s1: unfinished (no summary.json), no checkpoint: restarted"
 has broken log3 "b-s1: finished before (summary.json, same scene): skipped"
 [[ "$(mtime sw/b-s1/summary.json)" == "$b_time" ]] && ok || no "b-s1 was rewritten"
 [[ "$(hash_of sw/a-s1)" == "$a_hash" && "$(hash_of sw/c-s1)" == "$c_hash" ]] && ok ||
@@ -161,9 +161,13 @@ has broken log3 "b-s1: finished before (summary.json, same scene): skipped"
 
 # ---- a changed sweep reruns; a stray file stops the deletion; a longer end time extends ----
 sed 's/render.movie=false"/render.movie=false", "gas.ramp_time=5e-5"/' s.toml > s2.toml
-check changed 0 "a-s1: holds another scene (the sweep changed): run again" "$bin" sweep s2.toml --out sw --dry-run
+# A changed sweep file is another scene: refused, naming the key, unless --restart (issue R 2).
+check changed 2 "a-s1 holds the run of another scene (gas.ramp_time = 1e-04 there, 5e-05 in this sweep)" \
+  "$bin" sweep s2.toml --out sw --dry-run
+check changed_restart 0 "a-s1: holds the run of another scene: cleared and run again (--restart)" \
+  "$bin" sweep s2.toml --out sw --dry-run --restart
 touch sw/a-s1/notes.txt
-check stray 2 "holds files a run does not write" "$bin" sweep s2.toml --out sw --dry-run
+check stray 2 "holds files a run does not write" "$bin" sweep s2.toml --out sw --dry-run --restart
 rm sw/a-s1/notes.txt
 printf 'scenes = ["a.toml"]\ncell = 0.003\nend_time = 4e-5\nset = ["render.long_side_px=256", "render.movie=false"]\n' > s3.toml
 check extend 0 "a-s1: finished to an earlier end time or under another tip-stall rule: continued" \
@@ -173,13 +177,13 @@ check extend 0 "a-s1: finished to an earlier end time or under another tip-stall
 [[ $(wc -l < sw/a-s1/metrics.csv) -eq $(wc -l < ref_a/metrics.csv) ]] && ok || no "extended a-s1 metrics rows"
 # Another run.stop_after_tip_stall (a key a resume may change) continues a finished run from its
 # end instead of running it again; a scene.toml this aerofrac cannot read, with a checkpoint
-# beside it, is refused like an unreadable checkpoint (it was cleared, the checkpoint with it).
+# beside it, is refused unless --restart (it was cleared, the checkpoint with it).
 sed 's/set = \["render/set = ["run.stop_after_tip_stall=1", "render/' s3.toml > s6.toml
 check stall_changed 0 "a-s1: finished to an earlier end time or under another tip-stall rule" \
   "$bin" sweep s6.toml --out sw --dry-run
 cp -r sw/a-s1 sw_newer && printf '[future]\nkey = 1\n' >> sw_newer/scene.toml
 mkdir -p swn && mv sw_newer swn/a-s1 && rm swn/a-s1/summary.json
-check unknown_scene 2 "this checkpoint cannot be read, and the sweep does not overwrite it" \
+check unknown_scene 2 "a-s1 holds the run of a scene this aerofrac cannot read" \
   "$bin" sweep s3.toml --out swn --dry-run
 [[ -f swn/a-s1/checkpoint.bin ]] && ok || no "the checkpoint beside an unreadable scene was removed"
 
@@ -203,7 +207,7 @@ check restart 0 "a-s1: unfinished, its checkpoint cannot be read: restarted (--r
 [[ -n "$a5_hash" && "$(hash_of sw5/a-s1)" == "$a5_hash" ]] && ok || no "restarted a-s1 changed its state hash"
 
 # ---- --preset: applied to every run as on `run` (after the scene file, before the sweep's keys) ----
-check preset_changed 0 "a-s1: holds another scene (the sweep changed): run again" \
+check preset_changed 2 "a-s1 holds the run of another scene (" \
   "$bin" sweep s3.toml --out sw --preset preview --dry-run
 check preset_bad 2 "preset" "$bin" sweep s3.toml --out swq --preset fastest
 [[ -e swq ]] && no "a bad --preset wrote swq" || ok
@@ -215,6 +219,31 @@ has preset swp/a-s1/scene.toml 'solver = "implicit"'
 [[ -n "$(hash_of ref_p)" && "$(hash_of swp/a-s1)" == "$(hash_of ref_p)" ]] && ok ||
   no "sweep --preset preview differs from run --preset preview"
 [[ "$(hash_of swp/a-s1)" != "$(hash_of sw/a-s1)" ]] && ok || no "--preset preview changed nothing"
+
+# ---- issue R 2: another sweep file whose runs share names deletes nothing of the first's ----
+# (two files that differ only in a `set` key: the second once deleted the first's interrupted
+# checkpoint, "no usable checkpoint: restarted", and a finished run's results the same way)
+printf 'scenes = ["a.toml"]\ncell = 0.003\nend_time = 3e-5\nset = ["render.long_side_px=256", "render.movie=false"]\n' > r1.toml
+sed 's/"render.movie=false"/"render.movie=false", "gas.viscosity=2e-2"/' r1.toml > r2.toml
+"$bin" sweep r1.toml --out swr --threads 1 --no-figures > /dev/null 2>&1
+cp swr/a-s1/checkpoint.bin ckr && cp swr/a-s1/summary.json sumr
+check other_sweep 2 "a-s1 holds the run of another scene (gas.viscosity = 0.018 there, 0.02 in this sweep)" \
+  "$bin" sweep r2.toml --out swr --threads 1 --no-figures
+cmp -s ckr swr/a-s1/checkpoint.bin && cmp -s sumr swr/a-s1/summary.json && ok ||
+  no "another sweep file's runs deleted the first's finished results"
+rm swr/a-s1/summary.json
+check other_sweep_unfinished 2 "a-s1 holds the run of another scene" \
+  "$bin" sweep r2.toml --out swr --threads 1 --no-figures
+cmp -s ckr swr/a-s1/checkpoint.bin && ok || no "another sweep file's runs deleted the first's checkpoint"
+check other_sweep_restart 0 "a-s1: holds the run of another scene: cleared and run again (--restart)" \
+  "$bin" sweep r2.toml --out swr --threads 1 --no-figures --restart
+has other_sweep_restart swr/a-s1/scene.toml "viscosity = 0.02"
+
+# ---- issue R 13: a sweep of a million runs is refused at once, not planned ----
+printf 'scenes = ["a.toml"]\ncell = 0.003\n[grid]\n"gas.viscosity" = [1,2,3,4,5,6,7,8,9,10]\n"gas.p0" = [1e5,2e5,3e5,4e5,5e5,6e5,7e5,8e5,9e5,1e6]\n"gas.injection_pressure" = [1e5,2e5,3e5,4e5,5e5,6e5,7e5,8e5,9e5,1e6]\n"gas.ramp_time" = [0,1,2,3,4,5,6,7,8,9]\n"gas.safety" = [0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1]\n"grains.density" = [1,2,3,4,5,6,7,8,9,10]\n' > big.toml
+check big_grid 2 "the grid's 6 keys make 1000000 points, more than a sweep may have (10000 runs)" \
+  timeout 20 "$bin" sweep big.toml --out swbig --dry-run
+[[ -e swbig ]] && no "a refused sweep wrote swbig" || ok
 
 echo "$pass passed, $fail failed"
 [[ $fail -eq 0 ]]
