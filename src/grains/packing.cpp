@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/rng.hpp"
+#include "core/signal_guard.hpp"
 #include "grains/cell_list.hpp"
 #include "grains/walls.hpp"
 
@@ -50,6 +51,8 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
   rep.area_fraction = area / (def.width * def.length);
   bool need_build = true;
   for (int it = 0; it < def.max_iterations; ++it) {
+    // A large packing relaxes for minutes: a stop signal ends it (nothing is written yet).
+    if (stop_requested()) throw StepInterrupted();
     if (need_build) {
       cells.build(g.x.data(), g.y.data(), n, def.width, def.length, 2.0 * r_max + skin);
       nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);

@@ -27,6 +27,7 @@ struct PackingReport {
 // almost no fluctuation on scales above a few grains, then overlaps removed by Jacobi
 // relaxation (each grain moves by half of each of its overlaps, walls fully) until the worst
 // overlap is below the tolerance. Positions only; velocities are zero, masses are not set.
+// Throws StepInterrupted (core/signal_guard.hpp) when a stop signal arrives while it relaxes.
 PackingReport make_packing(const PackingDef& def, GrainStore& g);
 
 }  // namespace af

@@ -88,8 +88,12 @@ GrainFrame read_grain_dump(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open the grain dump");
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_grain_dump(b, path.string());
+}
+
+GrainFrame parse_grain_dump(std::string_view b, const std::string& name) {
   auto bad = [&](const std::string& what) {
-    return std::runtime_error(path.string() + ": not a usable aerofrac grain dump: " + what);
+    return std::runtime_error(name + ": not a usable aerofrac grain dump: " + what);
   };
   if (b.size() < kHeader || std::memcmp(b.data(), kMagic, 8) != 0)
     throw bad("no grain-dump header (magic)");

@@ -25,5 +25,7 @@ namespace af {
 void write_grain_dump(const std::filesystem::path& path, const GrainFrame& frame);
 // Throws std::runtime_error naming the file and what is wrong (truncated, corrupt, foreign).
 GrainFrame read_grain_dump(const std::filesystem::path& path);
+// The same from the file's bytes (`name` in the messages): what `run --from` and the fuzzer read.
+GrainFrame parse_grain_dump(std::string_view bytes, const std::string& name);
 
 }  // namespace af

@@ -61,7 +61,8 @@ std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir
   decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop);
   // A run started from a file is built from its checkpoint's grains: the file is not needed.
   std::optional<StartGrains> start;
-  if (!scene.grains.from.empty()) start = start_from_state(state, scene);
+  if (!scene.grains.from.empty())
+    start = start_from_state(state, scene, (run_dir / "checkpoint.bin").string());
   auto sim = std::make_unique<Simulation>(scene, 0.0, start ? &*start : nullptr);
   try {
     sim->restore(state);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 
 #include "core/parallel.hpp"
 #include "core/signal_guard.hpp"
@@ -40,7 +42,19 @@ RunResult run_scene(const SceneDef& scene, const RunOptions& opt) {
   // stays intact. A signal inside a long gas update gives the step up (RunSession::step).
   const SignalGuard signals;
   set_threads(opt.threads);
-  RunSession run(scene, opt, claim);
+  // A signal while the simulation is built (a large packing relaxes for minutes) stops the run
+  // before its folder is touched.
+  std::optional<RunSession> session;
+  try {
+    session.emplace(scene, opt, claim);
+  } catch (const StepInterrupted&) {
+    std::fprintf(stderr, "aerofrac: %s: stopped while the packing was made; nothing was written\n",
+                 signal_name(signals.signal()));
+    RunResult res;
+    res.stop_signal = signals.signal();
+    return res;
+  }
+  RunSession& run = *session;
   run.start();
   std::string stop = run.stop_rule_at_output();
   while (stop.empty() && !run.at_end()) {

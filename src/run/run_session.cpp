@@ -57,7 +57,7 @@ void claim_for_resume(const SceneDef& scene, const RunOptions& opt, RunClaim& c)
     Simulation::State st;
     LoopState loop;
     decode_run_state(c.checkpoint.payload(), c.checkpoint_path.string(), st, loop);
-    c.start = start_from_state(st, scene);
+    c.start = start_from_state(st, scene, c.checkpoint_path.string());
   }
 }
 

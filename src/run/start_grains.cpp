@@ -60,7 +60,7 @@ GrainTable read_table(const fs::path& file, const std::string& kind, const std::
     if (kind == "lammps-data") return read_lammps_data(name, bytes);
     if (kind == "csv") return read_grain_csv(name, bytes);
     if (kind == "grain-dump") {
-      const GrainFrame f = read_grain_dump(file);
+      const GrainFrame f = parse_grain_dump(bytes, name);
       return table_of(f.id, f.x, f.y, f.radius, f.vx, f.vy);
     }
     (void)parse_checkpoint(bytes, name);  // magic, version, checksums
@@ -98,8 +98,10 @@ PackingReport report_of(const GrainStore& g, double width, double length, F&& ov
   const double cell = std::max(2.0 * r_max, std::sqrt(width * length / static_cast<double>(n)));
   const long nx = std::max(1L, static_cast<long>(width / cell));
   const long ny = std::max(1L, static_cast<long>(length / cell));
+  // Clamped before the conversion: a coordinate far outside the cell (or NaN) must not be cast.
   auto bin = [&](double v, double extent, long m) {
-    return std::clamp(static_cast<long>(v / extent * static_cast<double>(m)), 0L, m - 1);
+    const double b = v / extent * static_cast<double>(m);
+    return !(b >= 0.0) ? 0L : b >= static_cast<double>(m - 1) ? m - 1 : static_cast<long>(b);
   };
   std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
   for (std::size_t i = 0; i < n; ++i)
@@ -125,6 +127,24 @@ PackingReport report_of(const GrainStore& g, double width, double length, F&& ov
   }
   rep.worst_overlap_rel = n > 0 ? worst / (2.0 * r_sum / static_cast<double>(n)) : 0.0;
   return rep;
+}
+
+// Each grain finite, of positive radius and inside the cell; `at(i)` names grain i.
+template <class At>
+void check_grains(const GrainTable& t, double w, double l, At&& at) {
+  for (std::size_t i = 0; i < t.x.size(); ++i) {
+    for (const double v : {t.x[i], t.y[i], t.radius[i], t.vx[i], t.vy[i]})
+      if (!std::isfinite(v))
+        throw SceneError(at(i) + ": a position, radius or velocity that is not a finite number");
+    if (!(t.radius[i] > 0.0))
+      throw SceneError(at(i) + ": radius " + number_for_message(t.radius[i]) +
+                       " m: a radius must be positive");
+    if (t.x[i] < 0.0 || t.x[i] > w || t.y[i] < 0.0 || t.y[i] > l)
+      throw SceneError(at(i) + ": the grain at (" + number_for_message(t.x[i]) + ", " +
+                       number_for_message(t.y[i]) +
+                       ") m is outside the cell, 0 <= x <= " + number_for_message(w) +
+                       " (cell.width), 0 <= y <= " + number_for_message(l) + " (cell.length)");
+  }
 }
 
 }  // namespace
@@ -161,12 +181,16 @@ StartGrains load_start_grains(const SceneDef& scene_in) {
   SceneDef scene = scene_in;
   resolve_start_file(scene);  // the hash of the bytes read here, against the scene's
   const fs::path file = start_file(scene);
-  const std::string name = file.string();
   if (scene.grains.initial_speed > 0.0)
-    throw SceneError("key 'grains.initial_speed': must be 0 with grains.from (" + name +
+    throw SceneError("key 'grains.initial_speed': must be 0 with grains.from (" + file.string() +
                      "): the grains start with the file's velocities");
-  const std::string bytes = read_bytes(file);
-  const GrainTable t = read_table(file, scene.grains.from_kind, bytes);
+  return start_grains_of(scene, file, scene.grains.from_kind, read_bytes(file));
+}
+
+StartGrains start_grains_of(const SceneDef& scene, const fs::path& file, const std::string& kind,
+                            const std::string& bytes) {
+  const std::string name = file.string();
+  const GrainTable t = read_table(file, kind, bytes);
   const std::size_t n = t.x.size();
   // Where grain i came from, for the messages.
   auto at = [&](std::size_t i) {
@@ -180,19 +204,7 @@ StartGrains load_start_grains(const SceneDef& scene_in) {
       if (t.id[i] == t.id[i - 1]) throw SceneError(at(i) + ": the id is listed twice");
   }
   const double w = scene.cell.width, l = scene.cell.length;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const double v : {t.x[i], t.y[i], t.radius[i], t.vx[i], t.vy[i]})
-      if (!std::isfinite(v))
-        throw SceneError(at(i) + ": a position, radius or velocity that is not a finite number");
-    if (!(t.radius[i] > 0.0))
-      throw SceneError(at(i) + ": radius " + number_for_message(t.radius[i]) +
-                       " m: a radius must be positive");
-    if (t.x[i] < 0.0 || t.x[i] > w || t.y[i] < 0.0 || t.y[i] > l)
-      throw SceneError(at(i) + ": the grain at (" + number_for_message(t.x[i]) + ", " +
-                       number_for_message(t.y[i]) +
-                       ") m is outside the cell, 0 <= x <= " + number_for_message(w) +
-                       " (cell.width), 0 <= y <= " + number_for_message(l) + " (cell.length)");
-  }
+  check_grains(t, w, l, at);
   StartGrains s;
   GrainStore& g = s.grains;
   g.resize(n);  // ids 0..n-1 in file order
@@ -209,9 +221,13 @@ StartGrains load_start_grains(const SceneDef& scene_in) {
   return s;
 }
 
-StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene) {
+StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene,
+                             const std::string& name) {
   const GrainStore& c = state.grains;
   const GrainTable t = table_of(c.id, c.x, c.y, c.radius, c.vx, c.vy);
+  // A checkpoint's grains passed the watchdog when it was written; a crafted one's did not.
+  check_grains(t, scene.cell.width, scene.cell.length,
+               [&](std::size_t i) { return name + ": grain id " + std::to_string(t.id[i]); });
   StartGrains s;
   s.grains.resize(t.x.size());
   s.grains.x = t.x, s.grains.y = t.y, s.grains.radius = t.radius;

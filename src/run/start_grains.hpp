@@ -8,6 +8,7 @@
 // wrong: no grain, a radius <= 0, a number that is not finite, a centre outside the cell, two
 // grains (or a grain and a wall) overlapping by more than kMaxStartOverlap of their mean
 // diameter, an id listed twice, grains.initial_speed > 0 (the velocities are the file's).
+#include <filesystem>
 #include <string>
 
 #include "coupling/simulation.hpp"
@@ -26,9 +27,18 @@ void resolve_start_file(SceneDef& scene);
 // given, must still be the file's). Throws SceneError naming the file, line and what is wrong.
 StartGrains load_start_grains(const SceneDef& scene);
 
+// The same from a file's bytes of a known kind ("lammps-data", "csv", "grain-dump",
+// "checkpoint"; io/grain_files.hpp's grain_file_kind tells), `file` naming it in the messages:
+// every reader and check a user's start file goes through (the fuzzer's entry).
+StartGrains start_grains_of(const SceneDef& scene, const std::filesystem::path& file,
+                            const std::string& kind, const std::string& bytes);
+
 // The grains of a checkpoint's state in id order: how a resumed (or exported) run that started
 // from a file is built again without that file. The physics of the restored run is bitwise that
 // of the uninterrupted one (the grains' order at the start was their id order).
-StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene);
+// Throws SceneError naming `name` (the checkpoint) for grains that are not finite, of positive
+// radius and inside the cell, or arrays of unequal length.
+StartGrains start_from_state(const Simulation::State& state, const SceneDef& scene,
+                             const std::string& name);
 
 }  // namespace af::run

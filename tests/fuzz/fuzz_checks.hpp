@@ -2,6 +2,7 @@
 // What each fuzz target checks of one input, shared by the libFuzzer targets (scripts/fuzz, which
 // abort on a finding) and the corpus replay (reliability.FuzzCorpus.*, which fails the test).
 // Each returns "" when the input was handled as it must be, else what went wrong.
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,9 @@
 
 #include "core/hash.hpp"
 #include "io/checkpoint.hpp"
+#include "io/grain_files.hpp"
+#include "run/checkpoint_state.hpp"
+#include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::fuzz {
@@ -155,6 +159,69 @@ inline std::string check_checkpoint_input(std::string_view in) {
   } catch (const CheckpointError&) {
   } catch (const std::exception& e) {
     return std::string("the payload reader threw a non-CheckpointError: ") + e.what();
+  }
+  return "";
+}
+
+// The 4 mm cell the start-file and payload targets check grains against (the repro scene of
+// issue R: tiny.toml).
+inline SceneDef fuzz_cell_scene() {
+  return load_scene(std::nullopt, {"cell.width=0.004", "cell.length=0.004"});
+}
+
+// The payload target's input: the payload of a checkpoint (behind its header), through the
+// decoder every reader of a checkpoint runs (decode_run_state: run --resume, run --from, export)
+// and, when it decodes, the grains a run --from or a resumed --from run is built from
+// (start_from_state). Only a CheckpointError may refuse it; a decoded state's grain arrays must
+// all have the ids' length (issue R 1: they once did not, and the readers indexed past them).
+inline std::string check_payload_input(std::string_view in) {
+  Simulation::State st;
+  run::LoopState loop;
+  try {
+    run::decode_run_state(in, "fuzz.bin", st, loop);
+  } catch (const CheckpointError& e) {
+    return std::string(e.what()).rfind("fuzz.bin: ", 0) == 0 ? "" : "a refusal that names no file";
+  } catch (const std::exception& e) {
+    return std::string("the payload decoder threw a non-CheckpointError: ") + e.what();
+  }
+  const GrainStore& g = st.grains;
+  const std::vector<double>& volume = st.volume;
+  for (const std::vector<double>* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius, &g.mass, &volume})
+    if (v->size() != g.id.size()) return "decoded grain arrays of unequal length";
+  try {
+    const StartGrains s = run::start_from_state(st, fuzz_cell_scene(), "fuzz.bin");
+    if (s.grains.size() != g.id.size()) return "start_from_state lost or made grains";
+  } catch (const SceneError&) {
+  } catch (const std::exception& e) {
+    return std::string("start_from_state threw a non-SceneError: ") + e.what();
+  }
+  return "";
+}
+
+// The start-file target's input: a file `run --from` reads. Its first byte picks the name it
+// is read under (a .csv, a .data, or no extension: the content decides), then the kind is told
+// from name and content as `run --from` tells it, and the file goes through every reader and
+// check of run/start_grains (start_grains_of) on the 4 mm cell. Only a SceneError may refuse
+// it, with a message a terminal can print (one line of printable ASCII, at most 2,000 bytes); an
+// accepted file's grains are finite, inside the cell and of positive radius.
+inline std::string check_grain_file_input(std::string_view in) {
+  const char* names[] = {"fuzz.csv", "fuzz.data", "fuzz"};
+  const std::string name = names[in.empty() ? 0 : static_cast<unsigned char>(in[0]) % 3];
+  const std::string bytes(in.empty() ? in : in.substr(1));
+  const SceneDef scene = fuzz_cell_scene();
+  try {
+    const std::string kind = grain_file_kind(name, bytes);
+    const StartGrains s = run::start_grains_of(scene, name, kind, bytes);
+    const GrainStore& g = s.grains;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (!(g.radius[i] > 0.0) || !(g.x[i] >= 0.0 && g.x[i] <= scene.cell.width) ||
+          !(g.y[i] >= 0.0 && g.y[i] <= scene.cell.length) || !std::isfinite(g.vx[i]) ||
+          !std::isfinite(g.vy[i]))
+        return "an accepted grain with a bad radius, position or velocity";
+  } catch (const SceneError& e) {
+    return check_message(e.what());
+  } catch (const std::exception& e) {
+    return std::string("not a SceneError: ") + e.what();
   }
   return "";
 }

@@ -86,5 +86,42 @@ TEST(FuzzCorpus, EveryCheckpointInputIsReadOrRefused) {
   EXPECT_GT(read, 0) << "no checkpoint corpus input is a valid checkpoint";
 }
 
+// The payload decoder and the start-file readers (issue R 4): the decoders a user's file really
+// goes through, with the crafted checkpoints of issue R 1 and the LAMMPS file of R 7 as seeds.
+TEST(FuzzCorpus, EveryPayloadInputDecodesOrIsACheckpointError) {
+  const auto files = corpus("corpus_payload");
+  int decoded = 0;
+  for (const auto& f : files) {
+    const std::string in = bytes_of(f);
+    EXPECT_EQ(fuzz::check_payload_input(in), "") << f;
+    Simulation::State st;
+    run::LoopState loop;
+    try {
+      run::decode_run_state(in, "x", st, loop);
+      ++decoded;
+    } catch (const CheckpointError&) {
+    }
+  }
+  EXPECT_GE(files.size(), 3u) << "the payload corpus is missing";
+  EXPECT_GT(decoded, 0) << "no payload corpus input decodes";
+}
+
+TEST(FuzzCorpus, EveryStartFileInputIsReadOrIsAShortSceneError) {
+  const auto files = corpus("corpus_grains");
+  int read = 0;
+  for (const auto& f : files) {
+    const std::string in = bytes_of(f);
+    EXPECT_EQ(fuzz::check_grain_file_input(in), "") << f;
+    try {
+      const std::string bytes = in.substr(1);
+      (void)run::start_grains_of(fuzz::fuzz_cell_scene(), "x", grain_file_kind("x", bytes), bytes);
+      ++read;
+    } catch (const SceneError&) {
+    }
+  }
+  EXPECT_GE(files.size(), 6u) << "the start-file corpus is missing";
+  EXPECT_GT(read, 0) << "no start-file corpus input is read";
+}
+
 }  // namespace
 }  // namespace af

@@ -239,6 +239,28 @@ TEST(Hostile, ASignalInsideALongGasUpdateStopsTheRunWithinBoundedTime) {
   EXPECT_NE(r.out.find("resuming"), std::string::npos) << r.out;
 }
 
+// Item 3: a signal while a large packing relaxes (400,000 grains: seconds) stops the run within a
+// relaxation sweep, before the folder is touched.
+TEST(Hostile, ASignalWhileThePackingIsMadeStopsBeforeAnythingIsWritten) {
+  TempDir tmp;
+  const fs::path out = tmp / "run";
+  const Proc p = spawn({"run", "--set", "cell.width=0.1", "--set", "cell.length=0.1", "--set",
+                        "render.enabled=false", "--threads", "1", "--out", out.string()},
+                       tmp / "log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(p.pid, SIGTERM);
+  const Outcome o = wait_at_most(p, kTimeoutS);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(o.code, 143) << "signal " << o.signal << ": " << o.out;
+  EXPECT_NE(o.out.find("SIGTERM: stopped while the packing was made; nothing was written"),
+            std::string::npos)
+      << o.out;
+  EXPECT_LT(waited, 5.0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // 10: `ulimit -f` below a checkpoint's size: SIGXFSZ killed the run (rc 153) with no message, a
 // truncated temporary and no checkpoint. The write now fails as on a full disk: exit 1, the
 // message names the file, no temporary is left, and the earlier files are intact.
