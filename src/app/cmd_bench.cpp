@@ -98,7 +98,7 @@ int bench_late(const std::vector<std::string>& user_sets, const std::string& sce
   };
   RunOptions opt;
   opt.threads = threads;
-  opt.progress = false;
+  opt.progress = run::Progress::off;
   opt.quiet = true;
   opt.out_dir = cache;
   if (!fs::exists(cache / "checkpoint.bin")) {

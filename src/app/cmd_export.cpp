@@ -115,7 +115,7 @@ void export_fields(const ExportArgs& a, const fs::path& out, const SceneDef& sce
     Field2D rs(r.nx, r.ny, scene.cell.width / r.nx, scene.cell.length / r.ny);
     rs.data = r.values;
     Field2D p;
-    std::vector<std::pair<std::string, const Field2D*>> fields{{"rho_s", &rs}};
+    std::vector<std::pair<std::string, const Field2D*>> fields{{"solid_fraction", &rs}};
     if (auto it = pressure.find(k); it != pressure.end()) {
       const NpyArray pa = read_npy(it->second);
       p = Field2D(pa.nx, pa.ny, rs.dx, rs.dy);

@@ -27,6 +27,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::string resume;
     std::string preset;
     std::string from;
+    std::string progress = "thermo";
+    bool quiet = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)");
@@ -36,6 +38,15 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, af::kMaxThreads));
   cmd->add_flag("--dump-fields", args->dump_fields, "Write fields/*.npy at every output time");
+  cmd->add_option("--progress", args->progress,
+                  "What the console shows: thermo (a row per output on stdout: t, step, Y_t, "
+                  "p_max, KE, grain-steps/s, ETA; on a terminal also a progress line), line (the "
+                  "progress line alone) or off; RUN/log.txt gets the rows whatever is chosen")
+      ->check(CLI::IsMember({"thermo", "line", "off"}))
+      ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet,
+                "Nothing on stdout and no progress line (warnings and errors still on stderr; "
+                "RUN/log.txt as always)");
   cmd->add_option("--preset", args->preset,
                   "Speed/accuracy preset, applied after SCENE and before --set:\n" + preset_help())
       ->check(CLI::IsMember(preset_names()));
@@ -121,6 +132,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
             : std::filesystem::path(args->out);
     opt.threads = args->threads;
     opt.dump_fields = args->dump_fields;
+    opt.progress = args->progress == "off"    ? run::Progress::off
+                   : args->progress == "line" ? run::Progress::line
+                                              : run::Progress::thermo;
+    opt.quiet = args->quiet;
     opt.resume = resume;
     opt.restart = args->restart;
     opt.on_step = test_hook_from_environment();

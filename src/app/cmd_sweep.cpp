@@ -76,7 +76,7 @@ int run_child(const PlannedRun& r, int threads, RunState state) {
     opt.out_dir = r.dir;
     opt.threads = threads;
     // The run's log lines (each output, and every minute between) go to its log file.
-    opt.progress = true;
+    opt.progress = run::Progress::thermo;
     opt.resume = resume;
     std::printf("aerofrac sweep: %s from %s, %d threads%s\n", r.name.c_str(),
                 r.scene_file.empty() ? "the built-in scene" : r.scene_file.c_str(), threads,

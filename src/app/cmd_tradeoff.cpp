@@ -290,8 +290,8 @@ std::optional<RunFields> Tradeoff::run_one(const Rung& rung, std::size_t si, Row
                   f.c_str());
     const SceneDef sc = load_scene(file_, rs.sets);
     RunOptions opt;
-    opt.out_dir = dir, opt.threads = a_.threads, opt.dump_fields = true, opt.progress = false,
-    opt.quiet = true;
+    opt.out_dir = dir, opt.threads = a_.threads, opt.dump_fields = true,
+    opt.progress = run::Progress::off, opt.quiet = true;
     opt.perturb = rs.perturb;
     std::printf("aerofrac tradeoff: %-22s %s ...\n", name.c_str(), rung.what.c_str());
     std::fflush(stdout);

@@ -232,7 +232,7 @@ GrainTable read_lammps_data(const std::string& name, std::string_view text) {
           const std::vector<Field> style = split_space(raw.substr(hash + 1));
           if (!style.empty() && style[0].text != "sphere")
             fail(name, ln,
-                 "Atoms of atom_style " + std::string(style[0].text) +
+                 "Atoms of atom_style " + quoted(style[0].text) +
                      ": aerofrac reads atom_style sphere (id type diameter density x y z)");
         }
       }
@@ -300,7 +300,7 @@ GrainTable read_grain_csv(const std::string& name, std::string_view text) {
         std::transform(h.begin(), h.end(), h.begin(),
                        [](unsigned char c) { return std::tolower(c); });
         if (std::find(header.begin(), header.end(), h) != header.end())
-          fail(name, ln, "column '" + h + "' is named twice in the header");
+          fail(name, ln, "column " + af::quoted(h) + " is named twice in the header");
         header.push_back(h);
         int* slot = h == "x"        ? &cx
                     : h == "y"      ? &cy

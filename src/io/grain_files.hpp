@@ -33,7 +33,8 @@ struct GrainTable {
   std::vector<double> x, y, radius, vx, vy;  // m, m/s (vx, vy zero when the file has none)
   std::vector<std::int64_t> id;              // the file's ids; empty when it has none
   std::vector<long> line;                    // the grain's line in a text file; empty for binary
-  // A LAMMPS data file's box ("xlo xhi", "ylo yhi" lines; m); all 0 when the file has none.
+  // A LAMMPS data file's box ("xlo xhi", "ylo yhi" lines; m), a grain dump's cell (0 to its
+  // width and length); all 0 when the file has none.
   double xlo = 0.0, xhi = 0.0, ylo = 0.0, yhi = 0.0;
 };
 

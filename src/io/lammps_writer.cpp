@@ -32,7 +32,8 @@ std::string lammps_dump_block(const GrainFrame& f) {
   line(s, "ITEM: NUMBER OF ATOMS\n%zu\n", f.size());
   line(s, "ITEM: BOX BOUNDS ff ff ff\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", 0.0, f.width, 0.0,
        f.length, -z, z);
-  s += "ITEM: ATOMS id type x y z radius vx vy vz fx fy fz fc contacts ppar\n";
+  // The fluid force is named as such: OVITO would read fx fy fz as the grain's total force.
+  s += "ITEM: ATOMS id type x y z radius vx vy vz ffx ffy ffz fc contacts ppar\n";
   for (std::size_t i = 0; i < f.size(); ++i)
     line(s, "%u 1 %.17g %.17g 0 %.17g %.17g %.17g 0 %.17g %.17g 0 %.17g %u %.17g\n", f.id[i] + 1,
          f.x[i], f.y[i], f.radius[i], f.vx[i], f.vy[i], f.ffx[i], f.ffy[i], f.contact_force[i],
@@ -45,8 +46,15 @@ std::string lammps_data_file(const GrainFrame& f) {
   std::string s;
   s.reserve(120 * f.size() + 512);
   const double z = z_half(f);
-  line(s, "aerofrac grains at t = %.17g s (step %lld), SI units, 2D\n\n", f.time,
+  line(s, "aerofrac grains at t = %.17g s (step %lld), SI units, 2D\n", f.time,
        static_cast<long long>(f.step));
+  // The density column surprises a LAMMPS user (16,000-19,000 kg/m^3 for glass): say what it is.
+  line(s,
+       "# Atoms' density (kg/m^3) is mass / (4/3 pi r^3), so that LAMMPS's masses are aerofrac's:\n"
+       "# each disk stands for a column of grains across the %.6g m gap, mass = rho_m 2/3 pi r^2 "
+       "h,\n"
+       "# so the column is rho_m h / (2 r), not the grains' material density rho_m.\n\n",
+       f.gap);
   line(s, "%zu atoms\n1 atom types\n\n", f.size());
   line(s, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", 0.0, f.width, 0.0,
        f.length, -z, z);

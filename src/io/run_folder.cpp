@@ -153,7 +153,7 @@ FolderContent inspect_folder(const fs::path& dir, const std::string& scene_text)
 
 bool is_run_file(const std::string& rel) {
   static const std::regex re(
-      R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|\.lock|density\.mp4|)"
+      R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|log\.txt|\.lock|density\.mp4|)"
       R"(pressure\.mp4|frames/(density|pressure)_[0-9]+\.png|)"
       R"(fields/(pressure|solid_fraction)_[0-9]+\.npy|fields/fields_[0-9]+\.json|)"
       R"(grains/grains_[0-9]+\.afg))"

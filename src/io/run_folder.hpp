@@ -50,7 +50,7 @@ enum class FolderContent {
 FolderContent inspect_folder(const std::filesystem::path& dir, const std::string& scene_text);
 
 // Whether `rel` (a path relative to a run folder, '/'-separated) names a file the run loop
-// writes: scene.toml, metrics.csv, summary.json, checkpoint.bin, the lock, the movies,
+// writes: scene.toml, metrics.csv, summary.json, checkpoint.bin, log.txt, the lock, the movies,
 // frames/{density,pressure}_NNNNN.png, fields/{pressure,solid_fraction}_NNNNN.npy, and the
 // temporaries of all of these.
 bool is_run_file(const std::string& rel);

@@ -10,7 +10,7 @@ using S = MetricsSample;
 // The formats are those of the first metrics tables: a change of one changes every row written
 // from then on, and the checkpoint's rows would no longer match a rerun's.
 constexpr MetricsColumn kMetricsColumns[] = {
-    {"t", "s", "{:.9g}", &S::t},
+    {"t", "s", "{}", &S::t},  // shortest round trip: full precision, as the fields JSON
     {"step", "1", "{}", &S::step},
     {"kinetic_energy", "J", "{:.9g}", &S::kinetic_energy},
     {"max_overlap_rel", "1", "{:.6g}", &S::max_overlap_rel},

@@ -12,12 +12,18 @@
 
 namespace af::run {
 
+enum class Progress { off, line, thermo };
+
 struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 0;           // 0 = OpenMP's default
   bool dump_fields = false;  // --dump-fields (or run.dump_fields)
-  bool progress = true;      // progress line on stderr when it is a terminal
-  bool quiet = false;        // no summary lines on stdout
+  // What the console shows (`run --progress`); RUN/log.txt gets the intro, a thermo row per
+  // output and the end whatever is chosen. thermo: a row per output on stdout (a column header
+  // first, LAMMPS's thermo style), and on a terminal the progress line on stderr beneath; line:
+  // the progress line alone; off: neither.
+  Progress progress = Progress::thermo;
+  bool quiet = false;  // nothing on stdout (the intro, rows and end line go to log.txt only)
   // Continue the run in out_dir from out_dir/checkpoint.bin (`run --resume RUN`). The scene
   // must be the one of out_dir/scene.toml; only the keys of resume_may_change() may differ.
   bool resume = false;

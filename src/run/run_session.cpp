@@ -99,8 +99,8 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
   else
     start_new_folder();
   prepare_frames_and_fields();
-  if (!opt.quiet) print_intro();
-  tty_ = opt.progress && ::isatty(2);
+  tty_ = opt.progress != Progress::off && !opt.quiet && ::isatty(2);
+  print_intro();
   wall_before_ = ls_.wall_s;
   have_checkpoint_ = opt.resume;
   // Every row up to the checkpoint's step is in its table: the next is the first after it.
@@ -144,6 +144,7 @@ void RunSession::resume_from_checkpoint() {
 
 void RunSession::start_new_folder() {
   write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
+  write_file_atomic(opt_.out_dir / "log.txt", "");  // a rerun's log starts anew; a resume's goes on
   write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
   ls_.mass0 = sim_.gas() ? sim_.gas()->gas_mass() : 0.0;
 }
@@ -164,32 +165,51 @@ void RunSession::prepare_frames_and_fields() {
   frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / "frames");
 }
 
-void RunSession::print_intro() const {
-  std::printf("aerofrac: %zu grains, dt = %.3g s (t_c = %.3g s, k = %.3g N/m), %d x %d gas grid\n",
-              info_.grains, info_.dt, info_.contact_time, info_.stiffness, info_.nx, info_.ny);
-  std::printf(
-      "aerofrac: packing: area fraction %.4f (rho_s %.4f), worst overlap %.2e d, "
-      "rho_s fluctuation %.3f (interior %.3f) on %.3g m cells\n",
-      info_.packing.area_fraction, info_.rho_s_mean, info_.packing.worst_overlap_rel,
-      info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx);
-  for (const std::string& w : scene_warnings(scene_))
-    std::fprintf(stderr, "aerofrac: warning: %s\n", w.c_str());
+void RunSession::print_intro() {
+  say(
+      fmt::format("aerofrac: {} grains, dt = {:.3g} s (t_c = {:.3g} s, k = {:.3g} N/m), {} x {} "
+                  "gas grid",
+                  info_.grains, info_.dt, info_.contact_time, info_.stiffness, info_.nx, info_.ny));
+  say(
+      fmt::format("aerofrac: packing: area fraction {:.4f} (rho_s {:.4f}), worst overlap {:.2e} "
+                  "d, rho_s fluctuation {:.3f} (interior {:.3f}) on {:.3g} m cells",
+                  info_.packing.area_fraction, info_.rho_s_mean, info_.packing.worst_overlap_rel,
+                  info_.rho_s_fluctuation, info_.rho_s_fluctuation_interior, info_.dx));
+  for (const std::string& w : scene_warnings(scene_)) warn("aerofrac: warning: " + w);
   if (claim_.start && !opt_.resume) {
     // The kernel width and the skin follow grains.diameter, not the file's grains.
     double d = 0.0;
     for (double r : claim_.start->grains.radius) d += 2.0 * r;
     d /= static_cast<double>(claim_.start->grains.size());
     if (std::abs(d / scene_.grains.diameter - 1.0) > 0.1)
-      std::fprintf(stderr,
-                   "aerofrac: warning: the grains of %s have a mean diameter of %.4g m, "
-                   "grains.diameter is %.4g m: the kernel width (3 d by default) and the skin "
-                   "follow grains.diameter; give the file's\n",
-                   scene_.grains.from.c_str(), d, scene_.grains.diameter);
+      warn(
+          fmt::format("aerofrac: warning: the grains of {} have a mean diameter of {:.4g} m, "
+                      "grains.diameter is {:.4g} m: the kernel width (3 d by default) and the "
+                      "skin follow grains.diameter; give the file's",
+                      scene_.grains.from, d, scene_.grains.diameter));
   }
   if (opt_.resume)
-    std::printf("aerofrac: resuming %s from t = %.6g s (step %ld of %ld, output %d)\n",
-                opt_.out_dir.c_str(), sim_.time(), sim_.steps(), end_.step(), ls_.output_index);
+    say(fmt::format("aerofrac: resuming {} from t = {:.6g} s (step {} of {}, output {})",
+                    opt_.out_dir.string(), sim_.time(), sim_.steps(), end_.step(),
+                    ls_.output_index));
+}
+
+// The run's console and RUN/log.txt. A line said goes to log.txt always, and to stdout unless
+// --quiet (a row of the thermo table only with --progress=thermo); on a terminal the progress
+// line is cleared first and drawn again at the next progress().
+void RunSession::say(const std::string& line, bool on_console) {
+  guarded([&] { append_file(opt_.out_dir / "log.txt", line + "\n"); });
+  if (!on_console || opt_.quiet) return;
+  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
+  std::fputs((line + "\n").c_str(), stdout);
   std::fflush(stdout);
+}
+
+// A warning or a stop message: stderr (whatever --quiet says) and log.txt.
+void RunSession::warn(const std::string& line) {
+  guarded([&] { append_file(opt_.out_dir / "log.txt", line + "\n"); });
+  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
+  std::fprintf(stderr, "%s\n", line.c_str());
 }
 
 double RunSession::wall_now() const {
@@ -330,36 +350,43 @@ void RunSession::write_output() {
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);
   ls_.last_output_step = sim_.steps();
-  last_log_ = omp_get_wtime();  // the between-outputs line counts from here
+  last_log_ = omp_get_wtime();  // the between-outputs row counts from here
   log_output();
 }
 
-// Where the run is, for a log: t, step, percentage, then what the last row measured, the speed
-// of this session and its ETA.
-std::string RunSession::log_line(double now) const {
-  std::string when;
+// The thermo table (LAMMPS's thermo style): a header at the first row of each session, then a
+// row per output (and, between outputs without a terminal, one every kLogSeconds of wall time,
+// its output column "-"): t, step, what the last metrics row measured, the speed of this
+// session and its ETA.
+std::string RunSession::thermo_header() {
+  return fmt::format("{:>7} {:>13} {:>9} {:>11} {:>12} {:>10} {:>13} {:>8}", "output", "t (s)",
+                     "step", "Y_t (m)", "p_max (Pa)", "KE (J)", "grain-steps/s", "ETA (s)");
+}
+
+std::string RunSession::thermo_row(const std::string& output, double now) const {
+  std::string speed = "-", eta = "-";
   if (sim_.steps() > first_step_ && run_wall0_ > 0.0) {
     const double frac =
         static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
-    const double gs = sim_.grains_move() ? static_cast<double>(info_.grains) *
-                                               static_cast<double>(sim_.steps() - first_step_) /
-                                               std::max(now - run_wall0_, 1e-9)
-                                         : 0.0;
-    when = fmt::format(", {:.3g} grain-steps/s, {:.0f} s so far, ETA {:.0f} s", gs,
-                       now - run_wall0_, (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
+    if (sim_.grains_move())
+      speed = fmt::format("{:.3g}", static_cast<double>(info_.grains) *
+                                        static_cast<double>(sim_.steps() - first_step_) /
+                                        std::max(now - run_wall0_, 1e-9));
+    eta = fmt::format("{:.0f}", (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
   }
-  return fmt::format(
-      "t = {:.6g} s, step {} of {} ({:.1f}%), Y_t = {:.4g} m, p_max = {:.6g} Pa, KE = {:.3g} J{}",
-      sim_.time(), sim_.steps(), end_.step(),
-      100.0 * static_cast<double>(sim_.steps()) / std::max(1L, end_.step()), ls_.tip,
-      last_sample_.p_max, last_sample_.kinetic_energy, when);
+  return fmt::format("{:>7} {:>13.6g} {:>9} {:>11.4g} {:>12.6g} {:>10.3g} {:>13} {:>8}", output,
+                     sim_.time(), sim_.steps(), ls_.tip, last_sample_.p_max,
+                     last_sample_.kinetic_energy, speed, eta);
 }
 
-void RunSession::log_output() const {
-  if (tty_ || !opt_.progress) return;
-  std::printf("aerofrac: output %d at %s\n", ls_.output_index - 1,
-              log_line(omp_get_wtime()).c_str());
-  std::fflush(stdout);
+void RunSession::thermo(const std::string& output, double now) {
+  const bool console = opt_.progress == Progress::thermo;
+  if (!thermo_header_said_) say(thermo_header(), console), thermo_header_said_ = true;
+  say(thermo_row(output, now), console);
+}
+
+void RunSession::log_output() {
+  thermo(std::to_string(ls_.output_index - 1), omp_get_wtime());
 }
 
 void RunSession::write_frames_and_fields() {
@@ -453,7 +480,7 @@ void RunSession::keep_good_state_as_checkpoint() {
 }
 
 void RunSession::fail_unstable(const std::string& problem) {
-  if (tty_) std::fprintf(stderr, "\n");
+  if (tty_ && progress_shown_) std::fputs("\n", stderr), progress_shown_ = false;
   std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
                               fmt_t(sim_.time()), sim_.steps(), problem);
   keep_good_state_as_checkpoint();
@@ -462,26 +489,31 @@ void RunSession::fail_unstable(const std::string& problem) {
          ") is kept in " + claim_.checkpoint_path.string();
   else
     m += "no good state was recorded before the failure";
+  // The command prints it; the log keeps it too (a failure to append must not hide it).
+  try {
+    append_file(opt_.out_dir / "log.txt", "aerofrac: " + m + "\n");
+  } catch (const std::exception&) {
+  }
   throw WatchdogError(m);
 }
 
 RunResult RunSession::stopped_inside_step(int sig) {
-  if (tty_) std::fprintf(stderr, "\n");
   const double t_sig = sim_.time();
   const long step_sig = sim_.steps();
   keep_good_state_as_checkpoint();
   if (have_checkpoint_)
-    std::fprintf(stderr,
-                 "aerofrac: %s: arrived inside a long gas update at t = %.6g s (step %ld), which "
-                 "was given up; the last good state (t = %.6g s, step %ld) is the checkpoint in "
-                 "%s; continue with `aerofrac run --resume %s`\n",
-                 signal_name(sig), t_sig, step_sig, ck_time_, ck_step_,
-                 claim_.checkpoint_path.c_str(), opt_.out_dir.c_str());
+    warn(
+        fmt::format("aerofrac: {}: arrived inside a long gas update at t = {:.6g} s (step {}), "
+                    "which was given up; the last good state (t = {:.6g} s, step {}) is the "
+                    "checkpoint in {}; continue with `aerofrac run --resume {}`",
+                    signal_name(sig), t_sig, step_sig, ck_time_, ck_step_,
+                    claim_.checkpoint_path.string(), opt_.out_dir.string()));
   else
-    std::fprintf(stderr,
-                 "aerofrac: %s: arrived inside a long gas update at t = %.6g s (step %ld), which "
-                 "was given up; no good state had been recorded, so no checkpoint is left\n",
-                 signal_name(sig), t_sig, step_sig);
+    warn(
+        fmt::format("aerofrac: {}: arrived inside a long gas update at t = {:.6g} s (step {}), "
+                    "which was given up; no good state had been recorded, so no checkpoint is "
+                    "left",
+                    signal_name(sig), t_sig, step_sig));
   RunResult res = res_;
   res.stop_signal = sig;
   res.steps = ck_step_;
@@ -492,12 +524,11 @@ RunResult RunSession::stopped_inside_step(int sig) {
 }
 
 RunResult RunSession::stopped_by(int sig) {
-  if (tty_) std::fprintf(stderr, "\n");
-  std::fprintf(stderr,
-               "aerofrac: %s: stopped at t = %.6g s (step %ld of %ld); checkpoint written to %s; "
-               "continue with `aerofrac run --resume %s`\n",
-               signal_name(sig), sim_.time(), sim_.steps(), end_.step(),
-               claim_.checkpoint_path.c_str(), opt_.out_dir.c_str());
+  warn(
+      fmt::format("aerofrac: {}: stopped at t = {:.6g} s (step {} of {}); checkpoint written to "
+                  "{}; continue with `aerofrac run --resume {}`",
+                  signal_name(sig), sim_.time(), sim_.steps(), end_.step(),
+                  claim_.checkpoint_path.string(), opt_.out_dir.string()));
   RunResult res = res_;
   res.stop_signal = sig;
   res.steps = sim_.steps();
@@ -509,18 +540,16 @@ RunResult RunSession::stopped_by(int sig) {
 }
 
 void RunSession::progress() {
+  const double now = omp_get_wtime();
   if (!tty_) {
-    if (!opt_.progress) return;
-    const double now = omp_get_wtime();
+    // A batch job's log shows a live run: a row every kLogSeconds between outputs.
     if (last_log_ == 0.0) last_log_ = now;
     if (now - last_log_ < kLogSeconds) return;
     last_log_ = now;
-    std::printf("aerofrac: at %s\n", log_line(now).c_str());
-    std::fflush(stdout);
+    thermo("-", now);
     return;
   }
-  const double now = omp_get_wtime();
-  if (now - last_progress_ <= 0.5) return;
+  if (opt_.progress == Progress::off || opt_.quiet || now - last_progress_ <= 0.5) return;
   last_progress_ = now;
   const double frac =
       static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
@@ -528,6 +557,7 @@ void RunSession::progress() {
   std::fprintf(stderr, "\r  t = %.4g s  step %ld/%ld  %5.1f%%  ETA %.0f s   ", sim_.time(),
                sim_.steps(), end_.step(), 100.0 * static_cast<double>(sim_.steps()) / end_.step(),
                eta);
+  progress_shown_ = true;
 }
 
 RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
@@ -558,7 +588,7 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
 }
 
 RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& signals) {
-  if (tty_) std::fprintf(stderr, "\n");
+  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
   // The end: a checkpoint of the state an uninterrupted longer run would also have here (so that
   // `--resume RUN --set run.end_time=...` can extend the run), then the end's own output when
   // the end is not an output time.
@@ -578,8 +608,8 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
   if (signals.signal()) {
     // Stopped during the end's output: the run is complete; only the movies are left out.
     res.stop_signal = signals.signal();
-    std::fprintf(stderr, "aerofrac: %s: the run is complete (t = %.6g s); movies not encoded\n",
-                 signal_name(res.stop_signal), sim_.time());
+    warn(fmt::format("aerofrac: {}: the run is complete (t = {:.6g} s); movies not encoded",
+                     signal_name(res.stop_signal), sim_.time()));
     return res;
   }
   // A movie that fails (bad frames, a target that is not a regular file, ffmpeg) is said by
@@ -589,12 +619,11 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
         render::encode_movies_checked(opt_.out_dir, scene_.render.movie_fps, std::cerr);
     res.movie_failed = !m.stop_signal && m.exit_code() != 0;
   }
-  if (!opt_.quiet)
-    std::printf(
-        "aerofrac: %ld steps to t = %.4g s in %.1f s (%.3g grain-steps/s), state_hash %s, "
-        "tip %.3g m -> %s\n",
-        res.steps, res.sim_time, res.wall_s, s.grain_steps_per_s,
-        Hasher::to_hex(res.state_hash).c_str(), ls_.tip, opt_.out_dir.c_str());
+  say(
+      fmt::format("aerofrac: {} steps to t = {:.4g} s in {:.1f} s ({:.3g} grain-steps/s), "
+                  "state_hash {}, tip {:.3g} m -> {}",
+                  res.steps, res.sim_time, res.wall_s, s.grain_steps_per_s,
+                  Hasher::to_hex(res.state_hash), ls_.tip, opt_.out_dir.string()));
   return res;
 }
 

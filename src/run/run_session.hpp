@@ -83,14 +83,16 @@ class RunSession {
   // The run stopped on `sig` inside a step: the last good state (of the last output or
   // checkpoint) goes back in and is the checkpoint, then as stopped_by.
   RunResult stopped_inside_step(int sig);
-  // With a terminal, the progress line on stderr; without one (a batch job, a log file), a log
-  // line on stdout every kLogSeconds of wall time between outputs.
+  // With a terminal, the progress line on stderr; without one (a batch job, a log file), a
+  // thermo row every kLogSeconds of wall time between outputs.
   void progress();
-  // Without a terminal: one line on stdout per output (t, step, Y_t, p_max, kinetic energy,
-  // grain-steps/s, ETA), so that a scheduler's log shows a live run.
-  void log_output() const;
+  // The thermo row of an output (t, step, Y_t, p_max, kinetic energy, grain-steps/s, ETA): on
+  // stdout with --progress=thermo, in RUN/log.txt always, so that a terminal and a scheduler's
+  // log both show a live run.
+  void log_output();
   static constexpr double kLogSeconds = 60.0;
-  std::string log_line(double now) const;
+  static std::string thermo_header();
+  std::string thermo_row(const std::string& output, double now) const;
   void append_metrics_row();
   // The end: the final checkpoint and output, summary.json, the movies.
   // stop_rule: stop_rule_at_output()'s, empty when the run reached run.end_time.
@@ -100,7 +102,10 @@ class RunSession {
   void resume_from_checkpoint();
   void start_new_folder();
   void prepare_frames_and_fields();
-  void print_intro() const;
+  void print_intro();
+  void say(const std::string& line, bool on_console = true);
+  void warn(const std::string& line);
+  void thermo(const std::string& output, double now);
   double wall_now() const;
   MetricsSample measure();
   void write_output();      // metrics row, frames, fields; the next output planned
@@ -133,7 +138,9 @@ class RunSession {
   bool dump_ = false;
   std::unique_ptr<render::FrameSeries> frames_;
   analysis::FingerSpectrum spectrum_;
-  bool tty_ = false;
+  bool tty_ = false;             // the progress line is drawn on stderr
+  bool progress_shown_ = false;  // ... and is there now, to be cleared before a line
+  bool thermo_header_said_ = false;
   double last_progress_ = 0.0;
   double last_log_ = 0.0;      // wall time of the last log line (no terminal)
   MetricsSample last_sample_;  // the last metrics row's numbers, for the log lines

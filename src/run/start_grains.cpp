@@ -61,7 +61,9 @@ GrainTable read_table(const fs::path& file, const std::string& kind, const std::
     if (kind == "csv") return read_grain_csv(name, bytes);
     if (kind == "grain-dump") {
       const GrainFrame f = parse_grain_dump(bytes, name);
-      return table_of(f.id, f.x, f.y, f.radius, f.vx, f.vy);
+      GrainTable t = table_of(f.id, f.x, f.y, f.radius, f.vx, f.vy);
+      t.xhi = f.width, t.yhi = f.length;  // the dump's cell, as a box
+      return t;
     }
     (void)parse_checkpoint(bytes, name);  // magic, version, checksums
     Simulation::State st;
@@ -204,6 +206,22 @@ StartGrains start_grains_of(const SceneDef& scene, const fs::path& file, const s
       if (t.id[i] == t.id[i - 1]) throw SceneError(at(i) + ": the id is listed twice");
   }
   const double w = scene.cell.width, l = scene.cell.length;
+  // A LAMMPS data file's box, or a grain dump's cell, must be the scene's: a 4 mm packing in a
+  // 2 cm cell would run as a block in a corner of an empty cell, with no word said.
+  const double bx0 = t.xlo, bx1 = t.xhi, by0 = t.ylo, by1 = t.yhi;
+  const bool has_box = bx1 > bx0 || by1 > by0;
+  const double tol = 1e-9 * std::max(w, l);
+  if (has_box && (std::abs(bx0) > tol || std::abs(by0) > tol || std::abs(bx1 - w) > tol ||
+                  std::abs(by1 - l) > tol))
+    throw SceneError(
+        name + ": the file's box is x " + number_for_message(bx0) + " to " +
+        number_for_message(bx1) + " m, y " + number_for_message(by0) + " to " +
+        number_for_message(by1) + " m; the cell is x 0 to " + number_for_message(w) +
+        " m (cell.width), y 0 to " + number_for_message(l) + " m (cell.length)" +
+        (std::abs(bx0) <= tol && std::abs(by0) <= tol
+             ? ": give the file's cell, --set cell.width=" + number_for_message(bx1) +
+                   " --set cell.length=" + number_for_message(by1)
+             : ": aerofrac's cell starts at 0; shift the file's grains and box there"));
   check_grains(t, w, l, at);
   StartGrains s;
   GrainStore& g = s.grains;

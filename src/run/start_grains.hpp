@@ -5,7 +5,8 @@
 // checkpoint, in id order; the gas is not taken). Positions, radii and velocities are kept,
 // masses follow from the scene (grains.density, the gap), ids are renumbered 0..n-1 in file
 // order. Refused, naming the file, the line (or the grain id of a binary file) and what is
-// wrong: no grain, a radius <= 0, a number that is not finite, a centre outside the cell, two
+// wrong: a box (a LAMMPS data file's, a grain dump's cell) that is not the cell, no grain, a
+// radius <= 0, a number that is not finite, a centre outside the cell, two
 // grains (or a grain and a wall) overlapping by more than kMaxStartOverlap of their mean
 // diameter, an id listed twice, grains.initial_speed > 0 (the velocities are the file's).
 #include <filesystem>

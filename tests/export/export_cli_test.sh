@@ -21,8 +21,8 @@ bad = 0
 for name, reader, count in (("grains.pvd", vtkXMLPolyDataReader, lambda d: d.GetNumberOfPoints()),
                             ("fields.pvd", vtkXMLImageDataReader, lambda d: d.GetNumberOfCells())):
     sets = [(float(e.get("timestep")), e.get("file")) for e in ET.parse("vtk/" + name).getroot().iter("DataSet")]
-    # metrics.csv has 9 significant digits; the .pvd every digit of the double
-    if len(sets) != len(times) or any(abs(t - m) > 1e-8 * max(abs(m), 1e-12) for (t, _), m in zip(sets, times)):
+    # metrics.csv and the .pvd both carry every digit of the double (issue Q 6): equal
+    if len(sets) != len(times) or any(t != m for (t, _), m in zip(sets, times)):
         print("FAIL", name, "times", [t for t, _ in sets], "metrics", times); bad += 1
     for t, f in sets:
         r = reader(); r.SetFileName("vtk/" + f); r.Update(); d = r.GetOutput()

@@ -93,6 +93,19 @@ refused missing.csv "aerofrac: $tmp/missing.csv: cannot open the grain file: No 
 refused ex/grains.csv "with --set grains.from=x.csv: give one" --set grains.from=x.csv
 refused ex/grains.csv "key 'grains.initial_speed': must be 0 with grains.from" \
   --set grains.initial_speed=0.1
+# Issue Q 4: a file whose box is not the cell (LAMMPS's own write_data file of the 3 mm run, into
+# the default 2 cm cell) is refused with both sizes and the --set that fits; it once ran as a
+# 3 mm block in a corner of an empty cell, exit 0, no warning.
+"$bin" run --set render.enabled=false --threads 1 --set run.end_time=1e-5 --from lammps.data \
+  --out bad > bad.log 2>&1
+[[ $? -eq 2 && ! -e bad ]] || no "--from a 3 mm box into a 2 cm cell: not refused: $(cat bad.log)"
+grep -qF "lammps.data: the file's box is x 0 to 0.003 m, y 0 to 0.003 m; the cell is x 0 to 0.02 m (cell.width), y 0 to 0.02 m (cell.length): give the file's cell, --set cell.width=0.003 --set cell.length=0.003" bad.log ||
+  no "box refusal: $(cat bad.log)"
+rm -rf bad
+"$bin" run --set render.enabled=false --threads 1 --set run.end_time=1e-5 --from $last --out bad \
+  > bad.log 2>&1
+[[ $? -eq 2 ]] && grep -qF "the file's box is x 0 to 0.003 m" bad.log || no "--from a dump of another cell: $(cat bad.log)"
+rm -rf bad
 # Grains twice grains.diameter run, with a warning that the kernel follows the key.
 printf 'x,y,radius\n0.001,0.001,1.4e-4\n0.002,0.002,1.4e-4\n' > big.csv
 "$bin" run "${tiny[@]}" --set run.end_time=1e-5 --from big.csv --out big > big.log 2>&1 ||

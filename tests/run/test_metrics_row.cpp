@@ -47,13 +47,25 @@ TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
             "987.654,2.5,0.001235,99,12.346\n");
 }
 
+// Issue Q 6: t had 9 significant digits in metrics.csv and 17 in the fields JSON and the grain
+// dumps, so joins on t failed. It is now the shortest text that reads back as the same double.
+TEST(MetricsRow, TheTimeReadsBackAsTheSameDouble) {
+  MetricsSample s = known_sample();
+  for (int i = 0; i < 200; ++i) {
+    s.t = 6.7107413e-8 * (149 * i + 1) * (1.0 + 1e-13 * i);
+    const std::string row = metrics_row(s);
+    EXPECT_EQ(std::stod(row.substr(0, row.find(','))), s.t) << row;
+  }
+}
+
+// Every column but t (issue Q 6: full precision) as the format string of the old run loop.
 TEST(MetricsRow, RowIsBitwiseTheFormatStringOfTheOldRunLoop) {
   MetricsSample s = known_sample();
   for (int i = 0; i < 50; ++i) {
     s.t *= 1.37, s.kinetic_energy *= -0.71, s.p_mean += 1e3 / 7.0, s.finger_width /= 3.0;
     s.step += 97, s.rebuilds += 3, s.wall_s += 0.0105;
     const std::string old = fmt::format(
-        "{:.9g},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
+        "{},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
         "{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
         s.t, s.step, s.kinetic_energy, s.max_overlap_rel, s.contacts_per_grain, s.gas_mass,
         s.gas_mass_in, s.gas_mass_out, s.mass_balance_rel, s.p_max, s.p_mean, s.gas_substeps,

@@ -28,7 +28,7 @@ RunOptions options(const std::string& name) {
   RunOptions opt;
   opt.out_dir = fs::path(testing::TempDir()) / ("af-run-" + std::to_string(::getpid()) + name);
   fs::remove_all(opt.out_dir);
-  opt.threads = 1, opt.quiet = true, opt.progress = false;
+  opt.threads = 1, opt.quiet = true, opt.progress = Progress::off;
   return opt;
 }
 

@@ -126,7 +126,7 @@ TEST(StartGrains, BadFilesAreRefusedWithWhatIsWrong) {
   data.replace(data.find("# sphere"), 8, "# atomic");
   EXPECT_EQ(refusal("s.data", data),
             named("s.data") +
-                ":10: Atoms of atom_style atomic: aerofrac reads atom_style sphere (id type "
+                ":10: Atoms of atom_style 'atomic': aerofrac reads atom_style sphere (id type "
                 "diameter density x y z)");
   data = kData;
   data.replace(data.find("3 atoms"), 7, "4 atoms");
