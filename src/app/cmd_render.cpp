@@ -20,23 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "0.005", "0.005s" or "5ms" -> seconds; false for anything else.
+// "0.005", "0.005s", "5ms" or "5000us" -> seconds, as --set takes a time (number_with_unit);
+// false for anything else.
 bool parse_time(const std::string& text, double* seconds) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  const std::string unit = text.substr(used);
-  if (unit.empty() || unit == "s")
-    *seconds = v;
-  else if (unit == "ms")
-    *seconds = v * 1e-3;
-  else
-    return false;
-  return std::isfinite(v) && v >= 0.0;
+  const std::optional<double> v = number_with_unit(text, "s");
+  if (!v || *v < 0.0) return false;
+  *seconds = *v;
+  return true;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -198,6 +199,61 @@ std::size_t control_at(std::string_view s) {
   return std::string_view::npos;
 }
 
+// %.17g with a decimal point or exponent: TOML reads it back as the same double.
+std::string fmt_double_exact(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  std::string s = b;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::optional<double> number_with_unit(std::string_view text, std::string_view si_unit) {
+  struct Prefix {
+    std::string_view name;
+    int exponent;
+  };
+  static constexpr Prefix kPrefixes[] = {{"", 0}, {"k", 3}, {"M", 6}, {"m", -3}, {"u", -6}};
+  std::size_t end = text.size();
+  while (end > 0 && std::isalpha(static_cast<unsigned char>(text[end - 1]))) --end;
+  const std::string_view number = text.substr(0, end), unit = text.substr(end);
+  int shift = 0;
+  bool known = unit.empty();
+  for (const Prefix& p : kPrefixes)
+    if (!known && !si_unit.empty() && unit.size() == p.name.size() + si_unit.size() &&
+        unit.substr(0, p.name.size()) == p.name && unit.substr(p.name.size()) == si_unit) {
+      // Only the prefixes a quantity of this unit is written with: ms and us, mm and um, kPa and
+      // MPa.
+      const bool fits = p.exponent == 0 || (si_unit == "Pa" ? p.exponent > 0 : p.exponent < 0);
+      if (fits) known = true, shift = p.exponent;
+    }
+  if (!known || number.empty()) return std::nullopt;
+  // The exponent moved in the text: "1.1ms" reads as "1.1e-3" would, to the same double.
+  const std::size_t e = number.find_first_of("eE");
+  long exponent = shift;
+  std::string mantissa(number.substr(0, e));
+  if (e != std::string_view::npos) {
+    const std::string_view ex = number.substr(e + 1);
+    long v = 0;
+    const auto [ptr, ec] =
+        std::from_chars(ex.data() + (ex.starts_with('+') ? 1 : 0), ex.data() + ex.size(), v);
+    if (ec != std::errc() || ptr != ex.data() + ex.size()) return std::nullopt;
+    exponent += v;
+  }
+  const std::string rebuilt = mantissa + "e" + std::to_string(exponent);
+  double out = 0.0;
+  const char* b = rebuilt.data();
+  if (*b == '+') ++b;
+  const auto [ptr, ec] = std::from_chars(b, rebuilt.data() + rebuilt.size(), out);
+  if (ec != std::errc() || ptr != rebuilt.data() + rebuilt.size() || !std::isfinite(out))
+    return std::nullopt;
+  return out;
+}
+
+namespace {
+
 void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
   const auto eq = kv.find('=');
   const std::string at = "--set " + clip_for_message(kv);
@@ -219,9 +275,29 @@ void apply_override(SceneDef& def, const std::string& kv, Origins& origins) {
   for (char ch : kv)
     if (static_cast<unsigned char>(ch) >= 0x80)
       throw SceneError(at + ": non-ASCII character; scene values are ASCII");
+  // A number with its unit (--set run.end_time=5ms, gas.injection_pressure=200kPa): the key's
+  // own SI unit, or a prefixed one, as `montage --times` takes times.
+  std::string text = value;
+  if (std::holds_alternative<double*>(k->target) && !value.empty() &&
+      std::isalpha(static_cast<unsigned char>(value.back())) &&
+      (std::isdigit(static_cast<unsigned char>(value.front())) || value.front() == '.' ||
+       ((value.front() == '-' || value.front() == '+') && value.size() > 1 &&
+        std::isdigit(static_cast<unsigned char>(value[1]))))) {
+    const std::optional<double> v = number_with_unit(value, k->unit);
+    if (!v)
+      fail(at, key,
+           "'" + clip_for_message(value) + "' is not a number in " +
+               (k->unit.empty() ? std::string("no unit") : k->unit) +
+               (k->unit == "s"    ? " (or ms, us)"
+                : k->unit == "m"  ? " (or mm, um)"
+                : k->unit == "Pa" ? " (or kPa, MPa)"
+                                  : ""),
+           k);
+    text = fmt_double_exact(*v);
+  }
   toml::table t;
   try {
-    t = toml::parse("v = " + value);
+    t = toml::parse("v = " + text);
   } catch (const toml::parse_error&) {
     if (!std::holds_alternative<std::string*>(k->target))
       fail(at, key, "'" + clip_for_message(value) + "' is not a valid value", k);

@@ -34,6 +34,12 @@ std::string read_scene_file(const std::filesystem::path& file, std::string_view 
 // back whole).
 std::string clip_for_message(std::string_view s, std::size_t max = 80);
 
+// A number with or without its unit, as --set and `montage --times` take it: "0.005", "0.005s",
+// "5ms" and "5000us" for a key in s; "2e-4m", "0.2mm", "200um" in m; "2e5Pa", "200kPa",
+// "0.2MPa" in Pa. The prefix moves the decimal exponent of the text, so "5ms" is the same double
+// as "5e-3". nullopt when the text is not a finite number with one of those units.
+std::optional<double> number_with_unit(std::string_view text, std::string_view si_unit);
+
 // The shortest text that reads back as the same double ("1e+308", not 309 digits).
 std::string number_for_message(double v);
 

@@ -37,6 +37,36 @@ TEST(Scene, OverridesAndResolvedRoundTrip) {
   EXPECT_NE(resolved.find("injection_pressure = 150000"), std::string::npos);
 }
 
+// Issue Q 6: `--set run.end_time=5ms` was refused while `montage --times 1ms` took units. A value
+// with its key's unit, or a prefixed one, is the same double as the number written out.
+TEST(Scene, SetTakesAValueWithItsUnitAsTheSameDouble) {
+  const SceneDef d = load_scene(
+      std::nullopt,
+      {"run.end_time=5ms", "run.output_interval=250us", "gas.injection_pressure=150kPa",
+       "gas.p0=0.1MPa", "grains.diameter=0.14mm", "cell.width=4e-3m", "cell.length=1.1e1mm"});
+  EXPECT_EQ(d.run.end_time, 5e-3);
+  EXPECT_EQ(d.run.output_interval, 250e-6);
+  EXPECT_EQ(d.gas.injection_pressure, 150e3);
+  EXPECT_EQ(d.gas.p0, 0.1e6);
+  EXPECT_EQ(d.grains.diameter, 0.14e-3);
+  EXPECT_EQ(d.cell.width, 4e-3);
+  EXPECT_EQ(d.cell.length, 1.1e1 * 1e-3 == 11e-3 ? 11e-3 : 1.1e-2);
+  EXPECT_EQ(*number_with_unit("1.1ms", "s"), 1.1e-3);  // not 1.1 * 1e-3, one ulp off
+  EXPECT_EQ(*number_with_unit("2", "s"), 2.0);
+  for (const char* bad : {"5kms", "5 ms", "ms", "5mPa", "5kPa", "5e3e3s", "1e999ms"})
+    EXPECT_FALSE(number_with_unit(bad, bad[1] == 'm' && bad[2] == 'P' ? "Pa" : "s")) << bad;
+  EXPECT_FALSE(number_with_unit("5kPa", "s"));
+  EXPECT_FALSE(number_with_unit("5mPa", "Pa")) << "no millipascals: a pressure is not written so";
+  try {
+    (void)load_scene(std::nullopt, {"run.end_time=5min"});
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("'5min' is not a number in s (or ms, us)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Scene, EachKindOfBadSceneHasItsOwnMessage) {
   const std::string malformed = error_of("[gas\nmode = 1\n");
   EXPECT_NE(malformed.find("bad.toml:1"), std::string::npos) << malformed;
