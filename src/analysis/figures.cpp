@@ -690,7 +690,18 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   std::vector<TipCurve> curves;
   for (const RunData& r : runs)
     curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
-  res.beta = fit_beta_early(curves, opt.window);
+  // Y_t ~ P_I^beta holds the other keys fixed: runs that also vary another key (two
+  // viscosities) would give a beta of the mixture, so none is fitted.
+  std::string other;
+  for (const RunGroup& g : groups)
+    if (other.empty() && !g.point.empty()) other = g.point.front().first;
+  if (other.empty()) {
+    res.beta = fit_beta_early(curves, opt.window);
+  } else {
+    res.beta.reason = "the runs vary " + other +
+                      " besides P_I; Y_t ~ P_I^beta is fitted at one value of every other key "
+                      "(make the figures of each value's runs apart)";
+  }
   if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
   if (res.beta.ok) {
     std::vector<std::uint64_t> seeds;

@@ -231,6 +231,15 @@ BetaFit fit_beta_early(std::span<const TipCurve> curves_in, const EarlyWindow& w
   }
   out.t_begin = out.times.front();
   out.t_end = out.times.back();
+  if (out.times.size() < static_cast<std::size_t>(kMinBetaTimes)) {
+    // One or two times give a slope at a point, not an exponent of the growth.
+    out.reason = "only " + std::to_string(out.times.size()) +
+                 " output time(s) in the window where every run has a tip, fewer than " +
+                 std::to_string(kMinBetaTimes) +
+                 ": give the runs denser outputs "
+                 "(run.output_interval) or a longer run.end_time";
+    return out;
+  }
 
   slope_statistics(out);
   pooled_fit(p, pooled_y, out);

@@ -83,6 +83,9 @@ struct BetaFit {
   std::vector<double> stderrs;  // standard error of beta(t); NaN with 2 runs
 };
 
+// The fewest window times a beta is fitted over (issue Q 6: a beta once came from one time).
+inline constexpr int kMinBetaTimes = 3;
+
 BetaFit fit_beta_early(std::span<const TipCurve> curves, const EarlyWindow& window = {});
 
 // beta seed by seed: the runs of each seed (seed_of[r] for curves[r]; across the pressures)

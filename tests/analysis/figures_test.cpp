@@ -234,6 +234,33 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
 
 // The curves run in the order of the varied values as numbers: p0 = 50000 before 100000
 // (as text it would come after).
+// Issue Q 6: the README's sweep example fitted one beta over runs at two viscosities. Runs that
+// vary another key besides P_I get no pooled beta; figures.json and the log say why.
+TEST(MakeFigures, NoBetaIsFittedOverRunsThatVaryAnotherKey) {
+  TempDir tmp("pooled");
+  std::vector<fs::path> dirs;
+  for (const char* mu : {"0.018", "0.036"})
+    for (double p : {1e5, 2e5}) {
+      const fs::path d = make_run(tmp.path() / (std::string("mu") + mu), p, 1);
+      std::string scene = read_text(d / "scene.toml");
+      scene.replace(scene.find("ramp_time"), 0, std::string("viscosity = ") + mu + "\n");
+      write_text(d / "scene.toml", scene);
+      dirs.push_back(d);
+    }
+  std::string err;
+  auto req = request(dirs, tmp.path() / "fig");
+  req.gnuplot.clear();
+  run_figures(req, &err);
+  EXPECT_NE(err.find("beta not fitted: the runs vary gas.viscosity besides P_I"), std::string::npos)
+      << err;
+  EXPECT_TRUE(std::isnan(fit_value(read_text(tmp.path() / "fig" / "figures.json"), "beta")));
+  // One viscosity's runs alone: fitted.
+  req.runs = {dirs[0], dirs[1]};
+  req.out_dir = tmp.path() / "fig1";
+  run_figures(req, &err);
+  EXPECT_NEAR(fit_value(read_text(tmp.path() / "fig1" / "figures.json"), "beta"), 0.5, 0.05) << err;
+}
+
 TEST(RunGroups, OrderedByTheValuesAsNumbers) {
   TempDir tmp("order");
   std::vector<RunData> runs;

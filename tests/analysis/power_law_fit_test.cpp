@@ -101,6 +101,22 @@ TEST_P(BetaRecovery, RecoversTheExponentWithinItsUncertainty) {
 
 INSTANTIATE_TEST_SUITE_P(Exponents, BetaRecovery, ::testing::Values(0.5, 0.7));
 
+// Issue Q 6: a beta once came from one output time. Fewer than kMinBetaTimes window times fit
+// none, saying why; the same runs with one time more fit.
+TEST(BetaFit, FewerThanThreeWindowTimesFitNoBeta) {
+  std::vector<TipCurve> runs = synthetic_runs(0.5, 1, 0.0, 1.0, 1);
+  EarlyWindow w;
+  w.t_min = runs.front().t[8], w.t_max = runs.front().t[9];
+  const BetaFit two = fit_beta_early(runs, w);
+  EXPECT_FALSE(two.ok);
+  EXPECT_NE(two.reason.find("only 2 output time(s) in the window"), std::string::npos)
+      << two.reason;
+  w.t_max = runs.front().t[10];
+  const BetaFit three = fit_beta_early(runs, w);
+  ASSERT_TRUE(three.ok) << three.reason;
+  EXPECT_NEAR(three.beta, 0.5, 1e-10);
+}
+
 TEST(BetaFit, NoiselessSeparableCurvesGiveTheExactExponentEverywhere) {
   std::vector<TipCurve> runs = synthetic_runs(0.5, 1, 0.0, 1.0, 1);
   BetaFit fit = fit_beta_early(runs);
