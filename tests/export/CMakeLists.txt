@@ -15,3 +15,9 @@ add_test(NAME export.cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export_c
 set_tests_properties(export.cli_end_to_end PROPERTIES TIMEOUT 300)
 add_test(NAME export.run_from_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_from_test.sh $<TARGET_FILE:aerofrac>)
 set_tests_properties(export.run_from_files PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+# ParaView (pvbatch under an Xvfb of the test's own) opens the VTK export and draws grains over
+# the field of one output; skipped where ParaView or Xvfb is not installed.
+add_test(NAME export.paraview_view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh
+                                   $<TARGET_FILE:aerofrac> ${PROJECT_SOURCE_DIR})
+set_tests_properties(export.paraview_view PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
