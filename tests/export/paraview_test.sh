@@ -2,12 +2,16 @@
 # ParaView opens a run's VTK export (issue Q 3): scripts/paraview_view.py under pvbatch, with an
 # X server of its own (Xvfb: Debian's ParaView renders through GLX), loads grains.pvd and
 # fields.pvd, finds one shared set of time steps, draws the pressure field beneath the grains as
-# disks of their true radius and writes a 900 x 900 PNG. Skipped (exit 77) where ParaView or
-# Xvfb is not installed (scripts/install-deps --with-tests installs both).
+# disks of their true radius and writes a 900 x 900 PNG. Skipped (exit 77) where pvbatch, its
+# Python module (Debian's python3-paraview) or Xvfb is missing. scripts/install-deps does not
+# install python3-paraview: Debian 12 makes it conflict with python3-vtk9, which the other
+# export tests read our files with; install it by hand to run this test (the VTK tests then skip
+# nothing but lose their reader).
 # Usage: paraview_test.sh AEROFRAC SOURCE_DIR
 source "$(dirname "$0")/test_lib.sh"
 src=$2
 command -v pvbatch > /dev/null && command -v Xvfb > /dev/null || { echo "SKIP: no pvbatch or Xvfb"; exit 77; }
+[[ -d /usr/lib/python3/dist-packages/paraview ]] || { echo "SKIP: no ParaView Python module (python3-paraview)"; exit 77; }
 "$bin" run --set cell.width=0.004 --set cell.length=0.004 --set run.end_time=1e-3 \
   --set run.output_interval=2.5e-4 --set render.enabled=false --set run.metrics_interval=5e-5 \
   --set run.dump_grains=true --dump-fields --out run --threads 1 --quiet || { no "run failed"; exit 1; }
