@@ -1,8 +1,8 @@
 #pragma once
 // Named sets of the speed/accuracy keys (issue E item 3): preview and standard are points of the
-// Pareto front `aerofrac tradeoff` measured (gallery/tradeoff/, docs/guide/tradeoff.md), paper is its reference.
-// A preset's keys are applied after the scene file and before --set:
-// defaults < scene file < preset < --set.
+// Pareto front `aerofrac tradeoff` measured (gallery/tradeoff/, docs/guide/tradeoff.md), paper is
+// its reference. A preset's keys are applied after the scene file and before --set: defaults <
+// scene file < preset < --set.
 #include <string>
 #include <vector>
 

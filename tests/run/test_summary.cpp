@@ -1,4 +1,5 @@
-// summary.json from a known state: every key docs/guide/run-folder.md and the tools read, with its value.
+// summary.json from a known state: every key docs/guide/run-folder.md and the tools read, with its
+// value.
 #include <gtest/gtest.h>
 
 #include <cctype>
