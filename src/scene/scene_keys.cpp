@@ -103,8 +103,9 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           true),
       pick("gas.solver", &d.gas.solver, {"explicit", "implicit"}, "pressure time stepping"),
       num("gas.theta", &d.gas.theta, 0.5, 1, "", "implicit theta (1 backward Euler, 0.5 CN)"),
-      // At most 1e-6: a looser solve loses gas (4% by 0.1 ms at 1e-4, 88% at 1e-2, on the
-      // tiny test scene). A doc text is part of the checkpoints' scene hash: never edit one.
+      // At most 1e-6: a looser solve loses gas (by 0.1 ms on the 3 mm test scene: 0.4% at 1e-4,
+      // 13% at 1e-3, 56% at 1e-2; 6e-7 at 1e-6). A doc text is part of the checkpoints' scene
+      // hash: never edit one.
       num("gas.tolerance", &d.gas.tolerance, 0, 1e-6, "", "implicit relative residual", true),
       num("gas.safety", &d.gas.safety, 0, 1, "", "explicit sub-step / stability limit", true),
       in("gas.update_interval", &d.gas.update_interval, 1, 1e6, "", "grain steps per gas update"),
