@@ -11,6 +11,8 @@
 #include <ostream>
 #include <system_error>
 
+#include "analysis/fingering.hpp"
+#include "analysis/tip_speed.hpp"
 #include "io/atomic_file.hpp"
 
 namespace af::analysis {
@@ -331,7 +333,7 @@ std::string plot_csv(const LinePlot& lp, const std::vector<RunGroup>& groups,
 // figures.json), the key outside the axes so that it never crosses a curve, and the time axis
 // ending where the data end.
 std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labels,
-                        const BetaFit& beta) {
+                        const BetaFit& beta, const std::string& left_out) {
   std::string gp;
   gp += fmt::format(
       "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
@@ -355,8 +357,9 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   if (lp.window_lines && beta.ok) {
     heading = fmt::format(
         "{{/:Italic Y}}_{{t}} ∝ {{/:Italic P}}_{{I}}^{{β}}: β = {:.3f} ± {:.3f}\n"
-        "(fitted between the dashed lines)",
-        beta.beta, beta.beta_uncertainty);
+        "(fitted between the dashed lines{})",
+        beta.beta, beta.beta_uncertainty,
+        left_out.empty() ? std::string() : ",\nwithout " + typeset_label(left_out));
     gp += fmt::format("# The window of the fit of beta (figures.json).\n");
     gp += fmt::format(
         "set arrow 1 from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc "
@@ -387,19 +390,15 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   return gp;
 }
 
-PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& groups,
-                           const BetaFit& beta, const FiguresOptions& opt,
-                           const std::string& gnuplot, std::ostream& log) {
+// Writes a figure's CSV and script, then draws them (PNG and PDF) when there is data and a
+// gnuplot: the common tail of every figure.
+PlotOutcome emit_plot(FigureRecord record, const std::string& csv, const std::string& gp,
+                      bool has_data, const FiguresOptions& opt, const std::string& gnuplot,
+                      std::ostream& log) {
   PlotOutcome o;
-  o.record.id = lp.id;
-  o.record.png = lp.stem + ".png";
-  o.record.pdf = lp.stem + ".pdf";
-  o.record.csv = lp.stem + ".csv";
-  o.record.script = lp.stem + ".gp";
-  o.record.note = lp.note;
-  std::vector<std::string> labels;
-  const std::string csv = plot_csv(lp, groups, &labels);
-  const std::string gp = plot_script(lp, labels, beta);
+  o.record = std::move(record);
+  const std::string note = o.record.note;
+  const std::string stem = o.record.script.substr(0, o.record.script.rfind('.'));
   const fs::path dir = opt.out_dir;
   if (!write_atomic(dir / o.record.csv, csv, log) ||
       !write_atomic(dir / o.record.script, gp, log)) {
@@ -407,9 +406,9 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& grou
     o.record.note = "could not write its files";
     return o;
   }
-  if (labels.empty()) {
-    o.record.note = "no data to draw: " + lp.note;
-    log << "aerofrac figures: " << lp.stem << ": no run has data for it; CSV and script written, "
+  if (!has_data) {
+    o.record.note = "no data to draw: " + note;
+    log << "aerofrac figures: " << stem << ": no run has data for it; CSV and script written, "
         << "no image\n";
     return o;
   }
@@ -424,11 +423,34 @@ PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& grou
   if (!draw(gnuplot, dir, o.record.script, o.record.png, "png", log) ||
       !draw(gnuplot, dir, o.record.script, o.record.pdf, "pdf", log)) {
     o.plot_failed = true;
-    o.record.note = "gnuplot failed: " + lp.note;
+    o.record.note = "gnuplot failed: " + note;
     return o;
   }
   o.record.drawn = true;
   return o;
+}
+
+FigureRecord figure_record(const std::string& id, const std::string& stem,
+                           const std::string& note) {
+  FigureRecord r;
+  r.id = id;
+  r.png = stem + ".png";
+  r.pdf = stem + ".pdf";
+  r.csv = stem + ".csv";
+  r.script = stem + ".gp";
+  r.note = note;
+  return r;
+}
+
+PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& groups,
+                           const BetaFit& beta, const std::string& left_out,
+                           const FiguresOptions& opt, const std::string& gnuplot,
+                           std::ostream& log) {
+  std::vector<std::string> labels;
+  const std::string csv = plot_csv(lp, groups, &labels);
+  const std::string gp = plot_script(lp, labels, beta, left_out);
+  return emit_plot(figure_record(lp.id, lp.stem, lp.note), csv, gp, !labels.empty(), opt, gnuplot,
+                   log);
 }
 
 // The pixel size of a PNG (its IHDR), or {0, 0}.
@@ -658,14 +680,221 @@ ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
   return list;
 }
 
+// The opening of a figure's gnuplot script: how to redraw it, what its CSV holds, the
+// terminals, the output file and the common style.
+std::string script_head(const std::string& stem, const std::string& data) {
+  std::string gp = fmt::format(
+      "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
+      "#   gnuplot {0}.gp                       (the PNG)\n"
+      "#   gnuplot -e \"format='pdf'\" {0}.gp    (the PDF)\n"
+      "# Data: {0}.csv: {1}\n",
+      stem, data);
+  gp += format_terminals("1200,640", 12, "17cm,9cm", 9);
+  gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.\" . format\n", stem);
+  gp += "set output outfile\nset datafile separator comma\nset grid\n";
+  gp += "set key outside right top Left reverse samplen 2\n";
+  return gp;
+}
+
+// beta(t) as a curve (fig7): the slope of log Y_t on log P_I at each output time, with its
+// standard error, over every time where all fitted runs have a tip (not only the fit window:
+// the drift of beta(t) is what the window's mean hides). Set 0 is the runs that finger; set 1,
+// when some runs were left out, all runs.
+PlotOutcome make_beta_t_plot(const BetaFit& window_fit, const BetaFit& fingers, const BetaFit& all,
+                             const std::string& left_out, const FiguresOptions& opt,
+                             const std::string& gnuplot, std::ostream& log) {
+  std::string csv = "set,t_ms,beta,stderr\n";
+  std::vector<std::string> labels;
+  auto add = [&](const BetaFit& b, const std::string& label) {
+    if (!b.ok) return;
+    const int set = static_cast<int>(labels.size());
+    for (std::size_t i = 0; i < b.times.size(); ++i)
+      csv += fmt::format("{},{:.9g},{:.9g},{:.9g}\n", set, b.times[i] * 1e3, b.slopes[i],
+                         b.stderrs[i]);
+    labels.push_back(label);
+  };
+  add(fingers, left_out.empty() ? "all runs" : "runs that finger");
+  if (!left_out.empty()) add(all, "all runs, with " + left_out);
+  std::string gp = script_head("fig7_beta_t",
+                               "beta(t), the slope of log Y_t on log P_I at each time, and its\n"
+                               "# standard error (band); set 0 the runs that finger, set 1 (if "
+                               "any run was left out) all.");
+  gp += "set autoscale xfix\n";
+  gp += "set xlabel \"{/:Italic t} (ms)\"\n";
+  gp += "set ylabel \"β({/:Italic t})\"\n";
+  gp += "# The paper's exponent, 1/2.\n";
+  gp += "set arrow 3 from graph 0, first 0.5 to graph 1, first 0.5 nohead dt 3 lc rgb \"black\"\n";
+  if (window_fit.ok) {
+    gp += fmt::format(
+        "set key title \"β = {:.3f} ± {:.3f} over the window\\n(dashed lines; dotted: 1/2)\" "
+        "left\n",
+        window_fit.beta, window_fit.beta_uncertainty);
+    gp += fmt::format(
+        "set arrow 1 from {0:.9g}, graph 0 to {0:.9g}, graph 1 nohead dt 2 lc rgb \"gray40\"\n"
+        "set arrow 2 from {1:.9g}, graph 0 to {1:.9g}, graph 1 nohead dt 2 lc rgb \"gray40\"\n",
+        window_fit.t_begin * 1e3, window_fit.t_end * 1e3);
+  }
+  gp += fmt::format("nsets = {}\n", labels.size());
+  if (!labels.empty()) {
+    gp += fmt::format("array label[{}] = [", labels.size());
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
+    gp += "]\n";
+    gp +=
+        "plot for [g=0:nsets-1] \"fig7_beta_t.csv\" skip 1 using 2:(column(1)==g ? "
+        "column(3)-column(4) : NaN):(column(1)==g ? column(3)+column(4) : NaN) \\\n"
+        "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
+        "     for [g=0:nsets-1] \"fig7_beta_t.csv\" skip 1 using 2:(column(1)==g ? column(3) : "
+        "NaN) \\\n"
+        "       with lines lw 2 lc g+1 title label[g+1]\n";
+  }
+  return emit_plot(figure_record("fig7", "fig7_beta_t",
+                                 "beta(t): the slope of log Y_t on log P_I at each output time "
+                                 "(band: its standard error), against the paper's 1/2"),
+                   csv, gp, !labels.empty(), opt, gnuplot, log);
+}
+
+// The tip speed on the linear stretch against P_I (fig8), every run a point (open: a run that
+// does not finger), and the power law fitted to the fingering runs.
+PlotOutcome make_speed_plot(const std::vector<RunData>& runs,
+                            const std::vector<FingeringClass>& classes,
+                            const std::vector<TipSpeed>& speeds, const PowerLawFit* fit,
+                            const FiguresOptions& opt, const std::string& gnuplot,
+                            std::ostream& log) {
+  std::string csv = "P_I_kPa,seed,speed_m_per_s,fingers\n";
+  int points = 0;
+  bool pushed = false;
+  double p_lo = kNaN, p_hi = kNaN, v_lo = kNaN, v_hi = kNaN;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!speeds[r].ok || !(speeds[r].speed > 0.0)) continue;
+    const double p = runs[r].injection_pressure / 1e3, v = speeds[r].speed;
+    p_lo = std::fmin(p_lo, p), p_hi = std::fmax(p_hi, p);
+    v_lo = std::fmin(v_lo, v), v_hi = std::fmax(v_hi, v);
+    pushed = pushed || classes[r].kind == FingeringKind::pushed;
+    csv += fmt::format("{:.10g},{},{:.9g},{}\n", runs[r].injection_pressure / 1e3, runs[r].seed,
+                       speeds[r].speed, classes[r].kind == FingeringKind::pushed ? 0 : 1);
+    ++points;
+  }
+  std::string gp = script_head("fig8_tip_speed",
+                               "a row per run: P_I, seed, the tip speed on the linear\n"
+                               "# stretch, and whether it fingers (figures.json's tip_speed "
+                               "gives the rule).");
+  gp += "set logscale xy\n";
+  gp += "set xlabel \"{/:Italic P}_{I} (kPa)\"\n";
+  gp += "set ylabel \"tip speed {/:Italic v} (m/s)\"\n";
+  // The data's own decade or less, with a margin: log axes would round out to whole decades.
+  if (points > 0)
+    gp += fmt::format("set xrange [{:.6g}:{:.6g}]\nset yrange [{:.6g}:{:.6g}]\n", p_lo / 1.25,
+                      p_hi * 1.25, v_lo / 1.25, v_hi * 1.25);
+  std::string fit_curve;
+  if (fit) {
+    gp += fmt::format("A = {:.9g}\ngamma = {:.9g}\n", fit->prefactor * std::pow(1e3, fit->beta),
+                      fit->beta);
+    fit_curve = fmt::format(
+        ", \\\n     A * x**gamma with lines lw 2 lc rgb \"black\" title "
+        "\"{{/:Italic v}} ∝ {{/:Italic P}}_{{I}}^{{γ}}, γ = {:.3f} ± {:.3f}\"",
+        fit->beta, fit->beta_stderr);
+  }
+  gp +=
+      "plot \"fig8_tip_speed.csv\" skip 1 using 1:(column(4)==1 ? column(3) : NaN) with points "
+      "pt 7 ps 1.3 lc 1 title \"runs that finger\"" +
+      std::string(pushed ? ", \\\n     \"fig8_tip_speed.csv\" skip 1 using 1:(column(4)==0 ? "
+                           "column(3) : NaN) with points pt 6 ps 1.3 lc 2 title \"runs that do "
+                           "not finger\""
+                         : "") +
+      fit_curve + "\n";
+  return emit_plot(figure_record("fig8", "fig8_tip_speed",
+                                 "the tip speed on the linear stretch of Y_t(t) against P_I, a "
+                                 "point per run, and the power law fitted to the runs that "
+                                 "finger"),
+                   csv, gp, points > 0, opt, gnuplot, log);
+}
+
+// figures.json's "fingering": the rule and each run's class.
+ordered_json fingering_json(const std::vector<RunData>& runs,
+                            const std::vector<FingeringClass>& classes) {
+  ordered_json list = ordered_json::array();
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    ordered_json j = {{"dir", runs[r].dir.string()},
+                      {"class", fingering_name(classes[r].kind)},
+                      {"gap_fraction",
+                       or_null(classes[r].kind != FingeringKind::unknown, classes[r].gap_fraction)},
+                      {"rows", classes[r].rows}};
+    if (!classes[r].reason.empty()) j["reason"] = classes[r].reason;
+    list.push_back(std::move(j));
+  }
+  return {{"rule",
+           fmt::format("a run is 'pushed' (the packing pushed off the inlet as a block, no thin "
+                       "fingers) when the median of gap_depth / Y_t over its growth (Y_t from "
+                       "0.1 to 0.9 of its largest value) is at least {}; 'fingers' below; "
+                       "'unknown' without a gap_depth column or with fewer than {} such rows. "
+                       "Pushed runs are left out of beta, beta(t) and the speed exponent",
+                       kPushedGapFraction, kMinFingeringRows)},
+          {"threshold", kPushedGapFraction},
+          {"runs", list}};
+}
+
+// figures.json's "tip_speed": the rule, each run's speed, each group's, and the exponent.
+ordered_json speed_json(const std::vector<RunData>& runs, const std::vector<RunGroup>& groups,
+                        const std::vector<TipSpeed>& speeds, const PowerLawFit* fit,
+                        const std::string& fit_reason, const BetaFit& window) {
+  ordered_json per_run = ordered_json::array(), per_group = ordered_json::array();
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    per_run.push_back({{"dir", runs[r].dir.string()},
+                       {"injection_pressure_Pa", runs[r].injection_pressure},
+                       {"seed", runs[r].seed},
+                       {"speed_m_per_s", or_null(speeds[r].ok, speeds[r].speed)},
+                       {"t_first_s", or_null(speeds[r].ok, speeds[r].t_first)},
+                       {"t_last_s", or_null(speeds[r].ok, speeds[r].t_last)},
+                       {"points", speeds[r].points}});
+  for (const RunGroup& g : groups) {
+    std::vector<double> v;
+    for (const RunData* run : g.runs) {
+      const std::size_t r = static_cast<std::size_t>(run - runs.data());
+      if (speeds[r].ok) v.push_back(speeds[r].speed);
+    }
+    double mean = 0.0;
+    for (double x : v) mean += x;
+    if (!v.empty()) mean /= v.size();
+    per_group.push_back(
+        {{"label", g.label},
+         {"injection_pressure_Pa", g.injection_pressure},
+         {"mean_m_per_s", or_null(!v.empty(), mean)},
+         {"min_m_per_s",
+          or_null(!v.empty(), v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()))},
+         {"max_m_per_s",
+          or_null(!v.empty(), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()))},
+         {"runs", v.size()}});
+  }
+  ordered_json j;
+  j["rule"] = fmt::format(
+      "the least-squares slope of Y_t(t) over the fit window of beta (t_begin_s to t_end_s) at "
+      "the times where Y_t is at least {} of its value at t_end_s (the start-up left out); the "
+      "exponent gamma of v ~ P_I^gamma is a least-squares line through (log P_I, log v) of the "
+      "runs that finger, seeds as separate points; the paper's Y_t = sqrt(P_I) f(t) gives 0.5",
+      kSpeedStartFraction);
+  j["t_begin_s"] = or_null(window.ok, window.t_begin);
+  j["t_end_s"] = or_null(window.ok, window.t_end);
+  j["exponent"] = or_null(fit != nullptr, fit ? fit->beta : 0.0);
+  j["exponent_stderr"] = or_null(fit != nullptr && std::isfinite(fit ? fit->beta_stderr : 0.0),
+                                 fit ? fit->beta_stderr : 0.0);
+  j["prefactor_SI"] = or_null(fit != nullptr, fit ? fit->prefactor : 0.0);
+  j["points"] = fit ? fit->points : 0;
+  if (!fit) j["reason"] = fit_reason;
+  j["groups"] = per_group;
+  j["runs"] = per_run;
+  return j;
+}
+
 // figures.json: what made it, the fit, the groups, the runs, the figures, the warnings.
 std::string figures_json(const ordered_json& provenance, const BetaFit& b, const SeedBetas& sb,
                          const EarlyWindow& w, const std::vector<RunGroup>& groups,
                          const std::vector<RunData>& runs, const std::vector<FigureRecord>& all,
-                         const std::vector<std::string>& warnings) {
+                         const std::vector<std::string>& warnings, const ordered_json& extra) {
   ordered_json j;
   j["aerofrac"] = provenance;
   j["beta_fit"] = beta_json(b, sb, w);
+  for (const auto& [k, v] : extra.items()) j[k] = v;
   j["groups"] = groups_json(groups);
   j["runs"] = runs_json(runs);
   j["figures"] = figure_list_json(all);
@@ -687,32 +916,80 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
   }
   const std::vector<RunGroup> groups = group_runs(runs);
   std::vector<std::string> warnings = group_warnings(runs, groups);
-  std::vector<TipCurve> curves;
-  for (const RunData& r : runs)
-    curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
+  // Runs that do not finger (the packing pushed off the inlet as a block) are left out of
+  // every fit: their Y_t measures another thing, and pooled with the fingers it pulls beta
+  // (the paper's cell: 0.42 over the fingering runs, 0.50 with 50 kPa).
+  std::vector<FingeringClass> classes;
+  std::vector<TipCurve> curves, all_curves;
+  std::vector<std::uint64_t> seeds;
+  std::string left_out;
+  for (const RunData& r : runs) {
+    classes.push_back(classify_fingering(r));
+    all_curves.push_back(TipCurve{r.injection_pressure, r.length, r.t, r.tip_y});
+    if (classes.back().kind == FingeringKind::pushed) {
+      const std::string p = "P_I = " + pressure_label(r.injection_pressure);
+      if (left_out.find(p) == std::string::npos) left_out += (left_out.empty() ? "" : ", ") + p;
+      continue;
+    }
+    curves.push_back(all_curves.back());
+    seeds.push_back(r.seed);
+  }
+  if (!left_out.empty())
+    log << "aerofrac figures: runs that do not finger (" << left_out
+        << ") are left out of beta and the speed exponent (figures.json: fingering)\n";
   // Y_t ~ P_I^beta holds the other keys fixed: runs that also vary another key (two
   // viscosities) would give a beta of the mixture, so none is fitted.
   std::string other;
   for (const RunGroup& g : groups)
     if (other.empty() && !g.point.empty()) other = g.point.front().first;
-  if (other.empty()) {
-    res.beta = fit_beta_early(curves, opt.window);
-  } else {
+  BetaFit all_beta, beta_curve, all_beta_curve;
+  // beta(t) over every time all runs have a tip, not only the window.
+  const EarlyWindow open_window{0.0, 1e9, 1.0, 2.0};
+  if (!other.empty()) {
     res.beta.reason = "the runs vary " + other +
                       " besides P_I; Y_t ~ P_I^beta is fitted at one value of every other key "
                       "(make the figures of each value's runs apart)";
+  } else if (curves.empty()) {
+    res.beta.reason = "no run fingers (figures.json: fingering)";
+  } else {
+    res.beta = fit_beta_early(curves, opt.window);
+    beta_curve = fit_beta_early(curves, open_window);
+    if (!left_out.empty()) {
+      all_beta = fit_beta_early(all_curves, opt.window);
+      all_beta_curve = fit_beta_early(all_curves, open_window);
+    }
   }
   if (!res.beta.ok) warnings.push_back("beta not fitted: " + res.beta.reason);
+  const double tol = curves.empty() ? 0.0 : time_tolerance(curves.front().t);
   if (res.beta.ok) {
-    std::vector<std::uint64_t> seeds;
-    for (const RunData& r : runs) seeds.push_back(r.seed);
     // The ensemble's window times, give or take the step by which seeds' output times differ
     // (each seed's own time grid is its first run's).
-    const double tol = time_tolerance(curves.front().t);
     EarlyWindow same = opt.window;
     same.t_min = res.beta.t_begin - tol, same.t_max = res.beta.t_end + tol;
     res.seed_betas = fit_beta_by_seed(curves, seeds, same);
   }
+  // The tip speed of every run over the window of the fit; its exponent over the fingering runs.
+  std::vector<TipSpeed> speeds(runs.size());
+  std::vector<double> fit_p, fit_v;
+  std::string speed_reason = res.beta.ok ? "" : "no fit window: " + res.beta.reason;
+  if (res.beta.ok)
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      speeds[r] = tip_speed(runs[r].t, runs[r].tip_y, res.beta.t_begin - tol, res.beta.t_end + tol);
+      if (speeds[r].ok && speeds[r].speed > 0.0 && classes[r].kind != FingeringKind::pushed)
+        fit_p.push_back(runs[r].injection_pressure), fit_v.push_back(speeds[r].speed);
+    }
+  std::optional<PowerLawFit> speed_fit;
+  if (res.beta.ok) {
+    try {
+      speed_fit = fit_power_law(fit_p, fit_v);
+    } catch (const std::invalid_argument& e) {
+      speed_reason = std::string("cannot fit: ") + e.what();
+    }
+  }
+  if (speed_fit)
+    log << fmt::format(
+        "aerofrac figures: tip speed on the linear stretch ~ P_I^{:.4f} (+- {:.4f}, {} runs)\n",
+        speed_fit->beta, speed_fit->beta_stderr, speed_fit->points);
   for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
 
   std::string gnuplot = find_program(opt.gnuplot);
@@ -727,7 +1004,15 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
 
   bool write_failed = false, plot_failed = false;
   for (const LinePlot& lp : line_plots()) {
-    PlotOutcome o = make_line_plot(lp, groups, res.beta, opt, gnuplot, log);
+    PlotOutcome o = make_line_plot(lp, groups, res.beta, left_out, opt, gnuplot, log);
+    write_failed = write_failed || o.write_failed;
+    plot_failed = plot_failed || o.plot_failed;
+    res.figures.push_back(std::move(o.record));
+  }
+  for (PlotOutcome o :
+       {make_beta_t_plot(res.beta, beta_curve, all_beta_curve, left_out, opt, gnuplot, log),
+        make_speed_plot(runs, classes, speeds, speed_fit ? &*speed_fit : nullptr, opt, gnuplot,
+                        log)}) {
     write_failed = write_failed || o.write_failed;
     plot_failed = plot_failed || o.plot_failed;
     res.figures.push_back(std::move(o.record));
@@ -741,8 +1026,21 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
             [](const FigureRecord& a, const FigureRecord& b) { return a.id < b.id; });
 
   const BetaFit& b = res.beta;
-  const std::string j =
-      figures_json(opt.provenance, b, res.seed_betas, opt.window, groups, runs, all, warnings);
+  res.beta_all_runs = all_beta;
+  res.fingering = classes;
+  res.speed_exponent = speed_fit;
+  ordered_json extra;
+  extra["fingering"] = fingering_json(runs, classes);
+  if (!left_out.empty()) {
+    extra["beta_fit_all_runs"] = beta_json(all_beta, SeedBetas{}, opt.window);
+    extra["beta_fit_all_runs"]["note"] =
+        "with the runs that do not finger pooled in: for comparison only; the figures' keys "
+        "print beta_fit";
+  }
+  extra["tip_speed"] =
+      speed_json(runs, groups, speeds, speed_fit ? &*speed_fit : nullptr, speed_reason, res.beta);
+  const std::string j = figures_json(opt.provenance, b, res.seed_betas, opt.window, groups, runs,
+                                     all, warnings, extra);
   if (!write_atomic(opt.out_dir / "figures.json", j, log)) write_failed = true;
 
   if (b.ok)

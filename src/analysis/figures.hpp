@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/fingering.hpp"
 #include "analysis/gnuplot.hpp"
 #include "analysis/power_law_fit.hpp"
 #include "analysis/run_data.hpp"
@@ -75,12 +76,20 @@ struct FiguresResult {
       0;  // 0 ok; 1 when a file could not be written or a gnuplot asked for is missing or failed
   BetaFit beta;
   SeedBetas seed_betas;  // beta seed by seed over beta's window (empty unless beta.ok)
+  // beta is fitted over the runs that finger; this one over all runs, when some do not (else
+  // not ok). For comparison only: no figure's key prints it.
+  BetaFit beta_all_runs;
+  std::vector<FingeringClass> fingering;  // per run, in the order of `runs`
+  // v ~ P_I^gamma of the tip speed on the linear stretch (analysis/tip_speed.hpp) over the runs
+  // that finger; nullopt when it cannot be fitted.
+  std::optional<PowerLawFit> speed_exponent;
   std::vector<FigureRecord> figures;
 };
 
-// Writes, in out_dir, figs. 4 to 6 (PNG, CSV and gnuplot script each; one curve per group) and
-// figures.json (beta, its window and uncertainty, per-run and per-group summaries, the figure
-// list). Every file goes to a
+// Writes, in out_dir, figs. 4 to 6 (PNG, CSV and gnuplot script each; one curve per group),
+// fig. 7 (beta(t)), fig. 8 (the tip speed against P_I) and figures.json (beta, its window and
+// uncertainty, which runs finger, the tip speeds and their exponent, per-run and per-group
+// summaries, the figure list). Every file goes to a
 // temporary name first and is renamed. Messages go to `log`.
 FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
                             std::ostream& log);

@@ -81,6 +81,11 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
   };
   const int ct = column("t"), cy = column("tip_y"), ck = column("k_mean");
   const int cb = column("mass_balance_rel");  // optional
+  // Optional too: the finger shape's columns, with the vector each fills.
+  const std::pair<int, std::vector<double>*> shape[] = {
+      {column("gap_depth"), &run.gap_depth},
+      {column("finger_length"), &run.finger_length},
+      {column("branch_points"), &run.branch_points}};
   for (auto [c, name] : {std::pair{ct, "t"}, {cy, "tip_y"}, {ck, "k_mean"}})
     if (c < 0)
       return fail(error,
@@ -110,6 +115,13 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
     run.tip_y.push_back(y);
     run.k_mean.push_back(k);
     if (cb >= 0) run.mass_balance.push_back(b);
+    for (auto [c, values] : shape) {
+      if (c < 0) continue;
+      double v = 0.0;
+      if (!parse_csv_number(f[c], &v))
+        return fail(error, where + ": " + header[c] + " is not a number");
+      values->push_back(v);
+    }
   }
   if (run.t.empty()) return fail(error, file.string() + ": no data rows below the header");
   return true;

@@ -21,6 +21,11 @@ struct RunData {
   std::vector<double> tip_y;         // m
   std::vector<double> k_mean;        // rad/m; 0 where there were no fingers
   std::vector<double> mass_balance;  // mass_balance_rel, when the file has that column
+  // The shape of the fingers (analysis/finger_shape.hpp), when the file has the columns (runs
+  // from before them do not; NaN in rows a resumed run wrote before them).
+  std::vector<double> gap_depth;      // m
+  std::vector<double> finger_length;  // m
+  std::vector<double> branch_points;  // 1
   // Every key of scene.toml ("section.key") with its value as text (a number as the shortest
   // text that reads back the same), in key order: what tells the runs of one point apart.
   std::vector<std::pair<std::string, std::string>> keys;

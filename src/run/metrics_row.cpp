@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <string_view>
+#include <vector>
+
 namespace af::run {
 namespace {
 
@@ -29,6 +33,9 @@ constexpr MetricsColumn kMetricsColumns[] = {
     {"k_peak", "1/m", "{:.6g}", &S::k_peak},
     {"finger_count", "1", "{:.4g}", &S::finger_count},
     {"finger_width", "m", "{:.4g}", &S::finger_width},
+    {"gap_depth", "m", "{:.6g}", &S::gap_depth},
+    {"finger_length", "m", "{:.6g}", &S::finger_length},
+    {"branch_points", "1", "{}", &S::branch_points},
     {"rebuilds", "1", "{}", &S::rebuilds},
     {"wall_s", "s", "{:.3f}", &S::wall_s},
 };
@@ -51,28 +58,71 @@ const std::string& metrics_header() {
   return header;
 }
 
+namespace {
+
+std::vector<std::string> split_commas(std::string_view line) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', at);
+    out.emplace_back(line.substr(at, comma == std::string_view::npos ? line.npos : comma - at));
+    if (comma == std::string_view::npos) return out;
+    at = comma + 1;
+  }
+}
+
+// Today's header without the columns added since: the headers of earlier tables, newest first.
+std::vector<std::string> earlier_headers() {
+  static const std::vector<std::vector<std::string_view>> added = {
+      {"gap_depth", "finger_length", "branch_points"},
+      {"gap_depth", "finger_length", "branch_points", "k_peak"},
+  };
+  std::vector<std::string> out;
+  for (const auto& cols : added) {
+    std::string h;
+    for (const MetricsColumn& c : kMetricsColumns) {
+      if (std::find(cols.begin(), cols.end(), std::string_view(c.name)) != cols.end()) continue;
+      if (!h.empty()) h += ',';
+      h += c.name;
+    }
+    out.push_back(h + "\n");
+  }
+  return out;
+}
+
+}  // namespace
+
 bool upgrade_metrics_table(std::string& table) {
   const std::string& now = metrics_header();
   if (table.rfind(now, 0) == 0) return true;
-  // Until k_peak came, after k_mean (the 16th column).
-  static const std::string before_k_peak = [] {
-    std::string h = metrics_header();
-    h.erase(h.find(",k_peak"), 7);
-    return h;
-  }();
-  if (table.rfind(before_k_peak, 0) != 0) return false;
+  static const std::vector<std::string> earlier = earlier_headers();
+  const auto old = std::find_if(earlier.begin(), earlier.end(),
+                                [&](const std::string& h) { return table.rfind(h, 0) == 0; });
+  if (old == earlier.end()) return false;
+  // Each of today's columns from the old column of its name, or "nan".
+  const std::vector<std::string> old_names =
+      split_commas(std::string_view(*old).substr(0, old->size() - 1));
+  std::vector<int> from;
+  for (const MetricsColumn& c : kMetricsColumns) {
+    const auto it = std::find(old_names.begin(), old_names.end(), c.name);
+    from.push_back(it == old_names.end() ? -1 : static_cast<int>(it - old_names.begin()));
+  }
   std::string out = now;
-  std::size_t at = before_k_peak.size();
+  std::size_t at = old->size();
   while (at < table.size()) {
     std::size_t end = table.find('\n', at);
-    end = end == std::string::npos ? table.size() : end + 1;
-    std::string row = table.substr(at, end - at);
-    std::size_t comma = 0;
-    for (int k = 0; k < 16 && comma != std::string::npos; ++k) comma = row.find(',', comma + 1);
-    if (comma == std::string::npos) return false;
-    row.insert(comma, ",nan");
-    out += row;
-    at = end;
+    const bool newline = end != std::string::npos;
+    end = newline ? end : table.size();
+    const std::vector<std::string> fields =
+        split_commas(std::string_view(table).substr(at, end - at));
+    if (fields.size() != old_names.size()) return false;
+    std::string row;
+    for (int k : from) {
+      if (!row.empty()) row += ',';
+      row += k < 0 ? std::string("nan") : fields[static_cast<std::size_t>(k)];
+    }
+    out += row + (newline ? "\n" : "");
+    at = newline ? end + 1 : end;
   }
   table = std::move(out);
   return true;

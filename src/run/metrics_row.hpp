@@ -19,6 +19,8 @@ struct MetricsSample {
   std::int64_t gas_substeps = 0, solver_iterations = 0;
   double solver_residual = 0.0;
   double tip_y = 0.0, k_mean = 0.0, k_peak = 0.0, finger_count = 0.0, finger_width = 0.0;
+  double gap_depth = 0.0, finger_length = 0.0;  // analysis/finger_shape.hpp
+  std::int64_t branch_points = 0;
   std::int64_t rebuilds = 0;
   double wall_s = 0.0;
 };
@@ -41,7 +43,7 @@ std::string metrics_row(const MetricsSample& s);
 // A metrics table (header and rows, as a checkpoint keeps it) written before a column was added,
 // brought to today's columns so that the run resumes: each added column reads "nan" in the rows
 // from before it existed. Returns false, leaving the table alone, for a header that is neither
-// today's nor an earlier one.
+// today's nor an earlier one (before k_peak; before gap_depth, finger_length, branch_points).
 bool upgrade_metrics_table(std::string& table);
 
 }  // namespace af::run

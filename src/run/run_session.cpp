@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/finger_shape.hpp"
 #include "core/hash.hpp"
 #include "core/json_text.hpp"
 #include "core/parallel.hpp"
@@ -338,6 +339,10 @@ MetricsSample RunSession::measure() {
   }
   const analysis::FingerRows fingers = analysis::finger_rows_outer_half(region, rho);
   m.finger_count = fingers.count, m.finger_width = fingers.width;
+  const analysis::FingerShape shape =
+      analysis::finger_shape(region, rho.nx, rho.dx, rho.dy, fingers.width);
+  m.gap_depth = shape.gap_depth, m.finger_length = shape.finger_length;
+  m.branch_points = shape.branch_points;
   m.rebuilds = gs.rebuilds();
   m.wall_s = wall_now();
   return m;

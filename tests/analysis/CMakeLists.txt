@@ -1,5 +1,7 @@
 add_executable(analysis_tests
   finger_analysis_test.cpp
+  finger_shape_test.cpp
+  fingering_test.cpp
   power_law_fit_test.cpp
   figures_test.cpp
   field_compare_test.cpp)

@@ -24,6 +24,7 @@ MetricsSample known_sample() {
   s.gas_substeps = 17, s.solver_iterations = 123456, s.solver_residual = 9.87654e-11;
   s.tip_y = 0.0123456, s.k_mean = 1234.5678, s.k_peak = 987.654321, s.finger_count = 2.5,
   s.finger_width = 1.234567e-3;
+  s.gap_depth = 2.1e-3, s.finger_length = 0.123456789, s.branch_points = 7;
   s.rebuilds = 99, s.wall_s = 12.3456;
   return s;
 }
@@ -32,9 +33,10 @@ TEST(MetricsRow, HeaderIsTheDocumentedColumnList) {
   EXPECT_EQ(metrics_header(),
             "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
             "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
-            "solver_residual,tip_y,k_mean,k_peak,finger_count,finger_width,rebuilds,wall_s\n");
-  EXPECT_EQ(columns(metrics_header()), 21);
-  EXPECT_EQ(metrics_columns().size(), 21u);
+            "solver_residual,tip_y,k_mean,k_peak,finger_count,finger_width,gap_depth,"
+            "finger_length,branch_points,rebuilds,wall_s\n");
+  EXPECT_EQ(columns(metrics_header()), 24);
+  EXPECT_EQ(metrics_columns().size(), 24u);
 }
 
 TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
@@ -44,7 +46,7 @@ TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
   EXPECT_EQ(row,
             "0.00125,4200,3.14159265e-09,0.0123457,3.9876,1.23456789012e-07,2.5e-09,"
             "3.33333333e-10,-1.500e-12,201325,150000.123,17,123456,9.877e-11,0.0123456,1234.57,"
-            "987.654,2.5,0.001235,99,12.346\n");
+            "987.654,2.5,0.001235,0.0021,0.123457,7,99,12.346\n");
 }
 
 // Issue Q 6: t had 9 significant digits in metrics.csv and 17 in the fields JSON and the grain
@@ -66,11 +68,11 @@ TEST(MetricsRow, RowIsBitwiseTheFormatStringOfTheOldRunLoop) {
     s.step += 97, s.rebuilds += 3, s.wall_s += 0.0105;
     const std::string old = fmt::format(
         "{},{},{:.9g},{:.6g},{:.4f},{:.12g},{:.9g},{:.9g},{:.3e},{:.9g},{:.9g},{},{},{:.3e},"
-        "{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{:.3f}\n",
+        "{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{:.6g},{:.6g},{},{},{:.3f}\n",
         s.t, s.step, s.kinetic_energy, s.max_overlap_rel, s.contacts_per_grain, s.gas_mass,
         s.gas_mass_in, s.gas_mass_out, s.mass_balance_rel, s.p_max, s.p_mean, s.gas_substeps,
         s.solver_iterations, s.solver_residual, s.tip_y, s.k_mean, s.k_peak, s.finger_count,
-        s.finger_width, s.rebuilds, s.wall_s);
+        s.finger_width, s.gap_depth, s.finger_length, s.branch_points, s.rebuilds, s.wall_s);
     ASSERT_EQ(metrics_row(s), old) << i;
   }
 }
@@ -98,13 +100,13 @@ TEST(MetricsRow, ATableFromBeforeKPeakIsUpgradedAndAnotherHeaderRefused) {
   EXPECT_EQ(table,
             metrics_header() +
                 "0,0,0,0.002,0.95,0.28,0,0,0.000e+00,100000,100000,0,0,0.000e+00,0,0,nan,0,0,"
-                "1,1.4\n"
+                "nan,nan,nan,1,1.4\n"
                 "0.001,14939,0.0018,0.018,0.94,0.34,0.056,3.9e-09,-8.6e-15,304468,116811,51198,"
-                "0,0.000e+00,0.0051,2080.98,nan,13,0.00066,601,418.1\n");
+                "0,0.000e+00,0.0051,2080.98,nan,13,0.00066,nan,nan,nan,601,418.1\n");
   // Every row has the header's columns again.
   for (std::size_t at = 0; at < table.size();) {
     const std::size_t end = table.find('\n', at) + 1;
-    EXPECT_EQ(columns(table.substr(at, end - at)), 21);
+    EXPECT_EQ(columns(table.substr(at, end - at)), 24);
     at = end;
   }
   std::string now = metrics_header() + metrics_row(known_sample());
@@ -116,6 +118,25 @@ TEST(MetricsRow, ATableFromBeforeKPeakIsUpgradedAndAnotherHeaderRefused) {
   EXPECT_EQ(other, "t,step,something_else\n1,2,3\n");
   std::string short_row = old_header + "1,2,3\n";
   EXPECT_FALSE(upgrade_metrics_table(short_row));
+}
+
+// Issue O 4: a checkpoint of a run from before gap_depth, finger_length and branch_points resumes.
+TEST(MetricsRow, ATableFromBeforeTheShapeColumnsIsUpgraded) {
+  const std::string old_header =
+      "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
+      "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
+      "solver_residual,tip_y,k_mean,k_peak,finger_count,finger_width,rebuilds,wall_s\n";
+  std::string table = old_header +
+                      "0.001,14939,0.0018,0.018,0.94,0.34,0.056,3.9e-09,-8.6e-15,304468,116811,"
+                      "51198,0,0.000e+00,0.0051,2080.98,1500.5,13,0.00066,601,418.1\n";
+  ASSERT_TRUE(upgrade_metrics_table(table));
+  EXPECT_EQ(table, metrics_header() +
+                       "0.001,14939,0.0018,0.018,0.94,0.34,0.056,3.9e-09,-8.6e-15,304468,116811,"
+                       "51198,0,0.000e+00,0.0051,2080.98,1500.5,13,0.00066,nan,nan,nan,601,"
+                       "418.1\n");
+  // A row with a column too many is not a row of that table.
+  std::string wrong = old_header + "1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22\n";
+  EXPECT_FALSE(upgrade_metrics_table(wrong));
 }
 
 }  // namespace
