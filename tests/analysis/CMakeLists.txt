@@ -22,3 +22,9 @@ if(AF_PYTHON3)
            COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/finger_metrics_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/finger_metrics)
 endif()
+# scripts/regime_map (the regime map, issue O 3) on synthetic run folders with known answers.
+if(AF_PYTHON3)
+  add_test(NAME analysis.regime_map_script
+           COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/regime_map_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/regime_map)
+endif()
