@@ -154,7 +154,8 @@ std::string value_of(const RunData& r, const std::string& key) {
 
 }  // namespace
 
-std::vector<RunGroup> group_runs(const std::vector<RunData>& runs) {
+std::vector<RunGroup> group_runs(const std::vector<RunData>& runs,
+                                 const std::map<std::string, std::string>* units) {
   // The varied keys: those whose value differs between the runs (or that some lack).
   std::vector<std::string> varied;
   for (const RunData& r : runs)
@@ -182,8 +183,13 @@ std::vector<RunGroup> group_runs(const std::vector<RunData>& runs) {
       // its name after the section.
       if (pressures_vary || point.empty())
         g.label = "P_I = " + pressure_label(r.injection_pressure);
-      for (const auto& [k, v] : point)
+      for (const auto& [k, v] : point) {
         g.label += (g.label.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + " = " + v;
+        const auto unit =
+            units ? units->find(k) : std::map<std::string, std::string>::const_iterator{};
+        if (units && unit != units->end() && !unit->second.empty() && unit->second != "1")
+          g.label += " " + unit->second;
+      }
       groups.push_back(std::move(g));
       it = groups.end() - 1;
     }
@@ -914,7 +920,7 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
     res.exit_code = 1;
     return res;
   }
-  const std::vector<RunGroup> groups = group_runs(runs);
+  const std::vector<RunGroup> groups = group_runs(runs, &opt.key_units);
   std::vector<std::string> warnings = group_warnings(runs, groups);
   // Runs that do not finger (the packing pushed off the inlet as a block) are left out of
   // every fit: their Y_t measures another thing, and pooled with the fingers it pulls beta

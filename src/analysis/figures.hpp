@@ -2,6 +2,7 @@
 // analysis/ may include core/, io/ and its own headers only.
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -33,8 +34,11 @@ struct RunGroup {
   std::string label;                 // "P_I = 200 kPa, viscosity = 0.018"
   std::vector<const RunData*> runs;  // by seed
 };
-// Groups in the order of load_runs (P_I, then seed and folder name of their first run).
-std::vector<RunGroup> group_runs(const std::vector<RunData>& runs);
+// Groups in the order of load_runs (P_I, then seed and folder name of their first run). With
+// `units` (a key's SI unit by its name, "gas.viscosity" -> "Pa s"), each value in a label is
+// followed by its key's unit.
+std::vector<RunGroup> group_runs(const std::vector<RunData>& runs,
+                                 const std::map<std::string, std::string>* units = nullptr);
 
 // The mean and spread over a group's seeds of one metric. The time grid is the output times of
 // the group's first seed inside the range every seed covers, the others interpolated linearly
@@ -69,6 +73,9 @@ struct FiguresOptions {
   std::string gnuplot = "gnuplot";
   // Figures made by the caller (the density and pressure montages), recorded in figures.json.
   std::vector<FigureRecord> extra;
+  // The SI unit of each scene key ("gas.viscosity" -> "Pa s") for the curves' labels; the
+  // caller gives it (analysis/ does not know the scene's keys). Empty: values without units.
+  std::map<std::string, std::string> key_units;
 };
 
 struct FiguresResult {

@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "figures/make_figures.hpp"
+#include "scene/scene_keys.hpp"
 
 namespace af::app {
 
@@ -48,6 +49,7 @@ void register_figures_command(CLI::App& app, int& exit_code) {
   cmd->callback([args, runs, out, &exit_code]() {
     args->runs.assign(runs->begin(), runs->end());
     args->out_dir = *out;
+    args->key_units = scene_key_units();
     exit_code = figures::make_figures(*args, std::cerr);
   });
 }

@@ -45,6 +45,7 @@
 #include "run/preflight.hpp"
 #include "run/start_grains.hpp"
 #include "scene/presets.hpp"
+#include "scene/scene_keys.hpp"
 #include "scene/scene_parser.hpp"
 #include "sweep/run_state.hpp"
 #include "sweep/sweep_file.hpp"
@@ -364,6 +365,7 @@ int sweep_figures(const Plan& p, const std::string& gnuplot) {
   if (!k.montage_times.empty())
     shown += fmt::format(" --montage-times {}", fmt::join(k.montage_times, ","));
   say("figures: " + shown);
+  req.key_units = scene_key_units();
   const int rc = figures::make_figures(req, std::cerr);
   say(rc ? fmt::format("figures failed (exit {})", rc) : "figures in " + req.out_dir.string());
   return rc;

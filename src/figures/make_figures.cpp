@@ -80,6 +80,7 @@ int make_figures(const FiguresRequest& req, std::ostream& log) {
   opt.out_dir = req.out_dir;
   opt.window = req.window;
   opt.gnuplot = req.gnuplot;
+  opt.key_units = req.key_units;
   opt.extra = make_montages(*runs, req.montage_times, opt.out_dir, log);
   opt.provenance = provenance_object();
   return analysis::write_figures(*runs, opt, log).exit_code;

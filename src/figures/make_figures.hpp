@@ -2,6 +2,7 @@
 // figures/ may include core/, io/, analysis/, render/ and its own headers; never app/.
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@ struct FiguresRequest {
   // gnuplot: a name in PATH or a path; empty: the CSVs and scripts only.
   std::string gnuplot = "gnuplot";
   std::vector<double> montage_times;  // s; empty: five times up to the end of the shortest run
+  // Each scene key's SI unit, for the curves' labels (analysis::FiguresOptions::key_units).
+  std::map<std::string, std::string> key_units;
 };
 
 // Figs. 2 to 6 and figures.json into out_dir (analysis::write_figures and the montages of the

@@ -147,4 +147,11 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
   };
 }
 
+std::map<std::string, std::string> scene_key_units() {
+  SceneDef def;
+  std::map<std::string, std::string> units;
+  for (const SceneKey& k : scene_keys(def)) units[k.name] = k.unit;
+  return units;
+}
+
 }  // namespace af

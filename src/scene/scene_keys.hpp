@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <variant>
 #include <vector>
@@ -22,5 +23,8 @@ struct SceneKey {
 };
 
 std::vector<SceneKey> scene_keys(SceneDef& def);
+
+// Each key's SI unit by its name ("gas.viscosity" -> "Pa s"); "" for a pure number.
+std::map<std::string, std::string> scene_key_units();
 
 }  // namespace af

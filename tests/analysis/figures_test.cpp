@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -218,6 +219,19 @@ TEST(RunGroups, GroupByEveryVariedKeyButTheSeed) {
   EXPECT_EQ(g1.at("point"), nlohmann::ordered_json::parse(R"({"gas.viscosity": "0.036"})"));
   EXPECT_EQ(g1.at("injection_pressure_Pa"), 100000.0);
   EXPECT_EQ(g1.at("seeds"), nlohmann::ordered_json::parse("[1, 2]"));
+  // Issue Q: with the keys' units (the caller's, from the scene's key table) the legends carry
+  // them; a pure number ("1") gets none.
+  const std::map<std::string, std::string> units = {{"gas.viscosity", "Pa s"}};
+  EXPECT_EQ(group_runs(*runs, &units)[1].label, "viscosity = 0.036 Pa s");
+  const std::map<std::string, std::string> none = {{"gas.viscosity", "1"}};
+  EXPECT_EQ(group_runs(*runs, &none)[1].label, "viscosity = 0.036");
+  opt.key_units = units;
+  opt.out_dir = tmp.path() / "figs_units";
+  write_figures(*runs, opt, log);
+  EXPECT_NE(read_text(opt.out_dir / "fig4_tip.gp").find("\"viscosity = 0.036 Pa s (2 seeds)\""),
+            std::string::npos);
+  opt.key_units.clear();
+  opt.out_dir = tmp.path() / "figs";
   const std::string csv = read_text(opt.out_dir / "fig4_tip.csv");
   EXPECT_NE(csv.find("\n1,100000,"), std::string::npos);  // a second curve
   EXPECT_EQ(csv.find("\n2,"), std::string::npos);         // and no third
