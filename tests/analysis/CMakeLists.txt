@@ -28,3 +28,9 @@ if(AF_PYTHON3)
            COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/regime_map_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/regime_map)
 endif()
+# scripts/merge_metrics (kept runs gain the columns of a rerun, issue O) on small tables.
+if(AF_PYTHON3)
+  add_test(NAME analysis.merge_metrics_script
+           COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/merge_metrics_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/merge_metrics)
+endif()
