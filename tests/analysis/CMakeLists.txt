@@ -16,6 +16,8 @@ gtest_discover_tests(analysis_tests
   DISCOVERY_TIMEOUT 60)
 # scripts/finger_metrics (the ensemble's finger metrics, issue J) on synthetic run folders.
 # python3 comes with scripts/install-deps --with-tests (the README's test command).
+# Debian's python3 (numpy, tomllib) where it is, as the scripts' own first line names it.
+find_program(AF_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(AF_PYTHON3 python3)
 if(AF_PYTHON3)
   add_test(NAME analysis.finger_metrics_script
