@@ -72,8 +72,9 @@ with tempfile.TemporaryDirectory() as tmp:
         c = math.sqrt(1e5 / (0.58 * 0.42 * 2500))
         check(abs(float(x["c"]) - c) < 1e-3, f"{name}: c {x['c']}")
         check(abs(float(x["mach"]) - float(x["speed"]) / c) < 1e-5, f"{name}: mach")
-        # D0 = kappa0 P0 / (phi mu), kappa0 = a^2 phi^3 / (45 rho_s^2), a = 70 um.
-        kappa0 = 70e-6 ** 2 * 0.58 ** 3 / (45 * 0.42 ** 2)
+        # D0 = kappa0 P0 / (phi mu), kappa0 = a^2 phi^3 / (45 rho_s^2), a = <r^3>/<r^2> = 70.46 um
+        # for radii uniform in 70 um +- 10%.
+        kappa0 = 70.4651e-6 ** 2 * 0.58 ** 3 / (45 * 0.42 ** 2)
         d0 = kappa0 * 1e5 / (0.58 * float(x["viscosity"]))
         check(abs(float(x["N_D"]) / (d0 / (c * L)) - 1) < 1e-5, f"{name}: N_D {x['N_D']}")
         # The arrest: the first output with Y_t >= 0.9 x 12 mm.
