@@ -21,10 +21,10 @@ set yrange [0:*]
 set xlabel "{/:Italic t} (ms)"
 set ylabel "{/:Italic Y}_{t} (cm)"
 # The window of the fit of beta (figures.json).
-set arrow 1 from 0.300005862, graph 0 to 0.300005862, graph 1 nohead dt 2 lc rgb "gray40"
+set arrow 1 from 0.149955596, graph 0 to 0.149955596, graph 1 nohead dt 2 lc rgb "gray40"
 set arrow 2 from 2.24999663, graph 0 to 2.24999663, graph 1 nohead dt 2 lc rgb "gray40"
 # What it shows: Most advanced finger tip
-set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.506 ± 0.081\n(fitted between the dashed lines)" left
+set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.415 ± 0.082\n(fitted between the dashed lines,\nwithout {/:Italic P}_{I} = 50 kPa: gallery/causes/fixed-P0-no50)" left
 ngroups = 6
 array label[6] = ["{/:Italic P}_{I} = 50 kPa (6 seeds)", "{/:Italic P}_{I} = 100 kPa (6 seeds)", "{/:Italic P}_{I} = 150 kPa (6 seeds)", "{/:Italic P}_{I} = 200 kPa (6 seeds)", "{/:Italic P}_{I} = 250 kPa (6 seeds)", "{/:Italic P}_{I} = 300 kPa (6 seeds)"]
 plot for [g=0:ngroups-1] "fig4_tip.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \

@@ -24,7 +24,7 @@ set ylabel "{/:Italic Y}_{t} / ({/:Italic P}_{I} / 100 kPa)^{1/2} (cm)"
 set arrow 1 from 0.149955596, graph 0 to 0.149955596, graph 1 nohead dt 2 lc rgb "gray40"
 set arrow 2 from 2.24999663, graph 0 to 2.24999663, graph 1 nohead dt 2 lc rgb "gray40"
 # What it shows: Finger tip rescaled by sqrt(P_I / 100 kPa)
-set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.481 ± 0.083\n(fitted between the dashed lines)" left
+set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.377 ± 0.079\n(fitted between the dashed lines,\nwithout {/:Italic P}_{I} = 50 kPa)" left
 ngroups = 6
 array label[6] = ["{/:Italic P}_{I} = 50 kPa", "{/:Italic P}_{I} = 100 kPa", "{/:Italic P}_{I} = 150 kPa", "{/:Italic P}_{I} = 200 kPa", "{/:Italic P}_{I} = 250 kPa", "{/:Italic P}_{I} = 300 kPa"]
 plot for [g=0:ngroups-1] "fig5_tip_scaled.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \
