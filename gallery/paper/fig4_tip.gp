@@ -24,7 +24,7 @@ set ylabel "{/:Italic Y}_{t} (cm)"
 set arrow 1 from 0.200034883, graph 0 to 0.200034883, graph 1 nohead dt 2 lc rgb "gray40"
 set arrow 2 from 5.90003503, graph 0 to 5.90003503, graph 1 nohead dt 2 lc rgb "gray40"
 # What it shows: Most advanced finger tip
-set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.502 ± 0.068\n(fitted between the dashed lines)" left
+set key title "{/:Italic Y}_{t} ∝ {/:Italic P}_{I}^{β}: β = 0.416 ± 0.068\n(fitted between the dashed lines,\nwithout {/:Italic P}_{I} = 50 kPa)" left
 ngroups = 6
 array label[6] = ["{/:Italic P}_{I} = 50 kPa (2 seeds)", "{/:Italic P}_{I} = 100 kPa (2 seeds)", "{/:Italic P}_{I} = 150 kPa (2 seeds)", "{/:Italic P}_{I} = 200 kPa (2 seeds)", "{/:Italic P}_{I} = 250 kPa (2 seeds)", "{/:Italic P}_{I} = 300 kPa (2 seeds)"]
 plot for [g=0:ngroups-1] "fig4_tip.csv" skip 1 using 3:(column(1)==g ? column(5) : NaN):(column(1)==g ? column(6) : NaN) \

@@ -785,7 +785,8 @@ PlotOutcome make_speed_plot(const std::vector<RunData>& runs,
                                "a row per run: P_I, seed, the tip speed on the linear\n"
                                "# stretch, and whether it fingers (figures.json's tip_speed "
                                "gives the rule).");
-  gp += "set logscale xy\n";
+  // Tics a factor 2 apart (50, 100, 200 kPa; 2, 4, 8 m/s): a decade is wider than the data.
+  gp += "set logscale xy\nset xtics 12.5, 2\nset ytics 0.125, 2\nset mxtics 2\nset mytics 2\n";
   gp += "set xlabel \"{/:Italic P}_{I} (kPa)\"\n";
   gp += "set ylabel \"tip speed {/:Italic v} (m/s)\"\n";
   // The data's own decade or less, with a margin: log axes would round out to whole decades.
