@@ -100,11 +100,12 @@ TEST(CheckpointState, TheLoopSectionHasTheVersion3Layout) {
       4 + 11 * 24 + 16 + 8 + 5 * 24 + 4 + 5 * 80 + 4 + 1 + 3 * 80 + 16 + 32 + 4 + 72;
   EXPECT_EQ(bytes.size(), simulation_part + want.size());
   // Pinned (written by the run loop before the move to src/run/ too, 418845fcac2e94f2 until the
-  // metrics header gained k_peak: the table's text, not the layout): a change of the layout
-  // needs a new kCheckpointVersion.
+  // metrics header gained k_peak, 37ee4e7b97d54768 until it gained gap_depth, finger_length and
+  // branch_points: the table's text, not the layout, which the suffix check above holds): a
+  // change of the layout needs a new kCheckpointVersion.
   Hasher h;
   h.add_bytes(bytes.data(), bytes.size());
-  EXPECT_EQ(Hasher::to_hex(h.value()), "37ee4e7b97d54768");
+  EXPECT_EQ(Hasher::to_hex(h.value()), "6a8656502529189f");
 }
 
 TEST(CheckpointState, EveryTruncationIsAClearError) {

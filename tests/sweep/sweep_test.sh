@@ -102,27 +102,27 @@ done
 # Kept: scene, summary and metrics of each finished run, and the band counts. Copied into an
 # empty output folder, the sweep counts them finished; the figures read the same tables.
 if [[ -n "$scripts" ]]; then
-  check keep 0 "keep_runs: kept 3 (a-s1, b-s1, c-s1)" python3 "$scripts/keep_runs" sw kept
+  check keep 0 "keep_runs: kept 3 (a-s1, b-s1, c-s1)" "$scripts/keep_runs" sw kept
   for f in a-s1/scene.toml b-s1/summary.json c-s1/metrics.csv b-s1/finger_band.json; do
     [[ -s kept/$f ]] && ok || no "keep_runs: no kept/$f"
   done
   [[ ! -e kept/b-s1/checkpoint.bin && ! -e kept/b-s1/frames ]] && ok || no "keep_runs kept a checkpoint or frames"
-  check keep_again 0 "3 kept before, the same" python3 "$scripts/keep_runs" sw kept
+  check keep_again 0 "3 kept before, the same" "$scripts/keep_runs" sw kept
   # --frames: the montage's frames of the chosen runs, added to runs kept before; a time past
   # a run's end keeps its last frame; a missing frame is named (exit 1), the run kept without.
   check keep_frames 0 "frames at t = 1e-05, 2e-05 s kept for 1 (a-s1)" \
-    python3 "$scripts/keep_runs" sw kept --frames 1e-5 2e-5 --frames-of 'a-*'
+    "$scripts/keep_runs" sw kept --frames 1e-5 2e-5 --frames-of 'a-*'
   [[ "$(ls kept/a-s1/frames | tr '\n' ' ')" == "density_00001.png density_00002.png pressure_00001.png pressure_00002.png " ]] &&
     ok || no "keep_runs --frames kept: $(ls kept/a-s1/frames | tr '\n' ' ')"
   [[ ! -e kept/b-s1/frames ]] && ok || no "keep_runs --frames-of 'a-*' kept frames of b-s1"
   cmp -s kept/a-s1/frames/pressure_00002.png sw/a-s1/frames/pressure_00002.png && ok ||
     no "a kept frame is not the run's"
-  check keep_past_end 0 "kept for 1 (c-s1)" python3 "$scripts/keep_runs" sw kept --frames 1 --frames-of 'c-*'
+  check keep_past_end 0 "kept for 1 (c-s1)" "$scripts/keep_runs" sw kept --frames 1 --frames-of 'c-*'
   [[ "$(ls kept/c-s1/frames | tr '\n' ' ')" == "density_00002.png pressure_00002.png " ]] && ok ||
     no "keep_runs --frames past the end kept: $(ls kept/c-s1/frames | tr '\n' ' ')"
   mkdir -p nf && cp -r sw/b-s1 nf/ && rm nf/b-s1/frames/pressure_00003.png
   check keep_no_frame 1 "frames NOT kept (the run itself is): b-s1: no frames/pressure_00003.png (t = 0.003 s)" \
-    python3 "$scripts/keep_runs" nf kept_nf --frames 3e-3
+    "$scripts/keep_runs" nf kept_nf --frames 3e-3
   [[ -s kept_nf/b-s1/metrics.csv && ! -e kept_nf/b-s1/frames ]] && ok || no "keep_runs: b-s1 not kept without its frames"
   # The montage from the kept frames is the montage from the whole run, byte for byte (made
   # from inside each folder: the PNG records the run paths it was drawn from).
@@ -142,7 +142,7 @@ if [[ -n "$scripts" ]]; then
   # A run kept before whose table now differs (not the same run): reported, not replaced.
   cp kept/a-s1/metrics.csv a_metrics && echo "1,2,3" >> kept/a-s1/metrics.csv
   check keep_differs 1 "kept before with ANOTHER metrics.csv (not replaced): a-s1" \
-    python3 "$scripts/keep_runs" sw kept
+    "$scripts/keep_runs" sw kept
   cmp -s <(head -n -1 kept/a-s1/metrics.csv) a_metrics && ok || no "keep_runs replaced a kept run"
 fi
 
