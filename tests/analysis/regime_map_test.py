@@ -57,11 +57,20 @@ with tempfile.TemporaryDirectory() as tmp:
         for seed in (1, 2):
             make_run(runs, f"p{int(pi)}-s{seed}", pi, seed, 0.39)
     make_run(runs, "pushed-s1", 5e4, 1, 0.4, viscosity=0.006)
+    still = make_run(runs, "still-s1", 2e4, 1, 0.0)
+    # Nothing opens: the tip stays under a grain diameter (140 um).
+    with open(os.path.join(still, "metrics.csv"), "w") as f:
+        f.write("t,tip_y,gap_depth,finger_length,branch_points\n")
+        for k in range(41):
+            f.write(f"{1e-4 * k!r},0,0,0,0\n")
     out = os.path.join(tmp, "out")
     r = subprocess.run([script, runs, out, "--gnuplot", ""], capture_output=True, text=True)
     check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
     rows = {x["dir"]: x for x in read(os.path.join(out, "regime_runs.csv"))}
-    check(len(rows) == 7, f"{len(rows)} runs")
+    check(len(rows) == 8, f"{len(rows)} runs")
+    check(rows["still-s1"]["class"] == "still" and rows["still-s1"]["speed"] == "",
+          f"still: {rows['still-s1']}")
+    del rows["still-s1"]
     for name, x in rows.items():
         pi = float(x["P_I"])
         check(x["class"] == ("pushed" if name.startswith("pushed") else "fingers"),
@@ -83,8 +92,9 @@ with tempfile.TemporaryDirectory() as tmp:
         check(abs(float(x["branch_density"]) - 3 / (4 * float(x["tip_stop"]))) < 1e-3,
               f"{name}: branch density {x['branch_density']}")
     points = read(os.path.join(out, "regime_points.csv"))
-    check(len(points) == 4, f"{len(points)} points")
-    check(all(p["seeds"] == ("1" if p["P_I_Pa"] == "50000" else "2") for p in points), "seeds")
+    check(len(points) == 5, f"{len(points)} points")
+    check(all(p["seeds"] == ("1" if p["P_I_Pa"] in ("50000", "20000") else "2") for p in points),
+          "seeds")
     fam = read(os.path.join(out, "regime_speed.csv"))
     check(len(fam) == 1 and abs(float(fam[0]["speed_exponent"]) - 0.5) < 1e-3
           and fam[0]["runs"] == "6", f"family {fam}")
