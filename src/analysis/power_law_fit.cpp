@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace af::analysis {
 
@@ -16,6 +17,41 @@ bool same_pressure(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
 }
 }  // namespace
+
+LineFit fit_line(std::span<const double> x, std::span<const double> y, const char* what) {
+  if (x.size() != y.size())
+    throw std::invalid_argument(std::string(what) + ": x and y differ in length");
+  const std::size_t n = x.size();
+  if (n < 2) throw std::invalid_argument(std::string(what) + ": needs at least 2 points");
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= n;
+  my /= n;
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  if (!(sxx > 0.0)) throw std::invalid_argument(std::string(what) + ": all x are equal");
+  LineFit f;
+  f.points = static_cast<int>(n);
+  f.slope = sxy / sxx;
+  f.mean_x = mx, f.mean_y = my;
+  if (n < 3) {
+    f.slope_stderr = kNaN;
+  } else {
+    double ssr = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double r = y[i] - my - f.slope * (x[i] - mx);
+      ssr += r * r;
+    }
+    f.slope_stderr = std::sqrt(ssr / (n - 2) / sxx);
+  }
+  return f;
+}
 
 PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) {
   if (x.size() != y.size()) throw std::invalid_argument("fit_power_law: x and y differ in length");
@@ -28,34 +64,12 @@ PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) 
     lx[i] = std::log(x[i]);
     ly[i] = std::log(y[i]);
   }
-  // Centred sums: log P_I values sit close together, and raw sums of squares would cancel.
-  double mx = 0.0, my = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mx += lx[i];
-    my += ly[i];
-  }
-  mx /= n;
-  my /= n;
-  double sxx = 0.0, sxy = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (lx[i] - mx) * (lx[i] - mx);
-    sxy += (lx[i] - mx) * (ly[i] - my);
-  }
-  if (!(sxx > 0.0)) throw std::invalid_argument("fit_power_law: all x are equal");
+  const LineFit line = fit_line(lx, ly, "fit_power_law");
   PowerLawFit f;
-  f.points = static_cast<int>(n);
-  f.beta = sxy / sxx;
-  f.prefactor = std::exp(my - f.beta * mx);
-  if (n < 3) {
-    f.beta_stderr = kNaN;
-  } else {
-    double ssr = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double r = ly[i] - my - f.beta * (lx[i] - mx);
-      ssr += r * r;
-    }
-    f.beta_stderr = std::sqrt(ssr / (n - 2) / sxx);
-  }
+  f.points = line.points;
+  f.beta = line.slope;
+  f.beta_stderr = line.slope_stderr;
+  f.prefactor = std::exp(line.mean_y - f.beta * line.mean_x);
   return f;
 }
 

@@ -7,6 +7,19 @@
 
 namespace af::analysis {
 
+// y = mean_y + slope (x - mean_x), fitted by least squares (centred sums: x values that sit
+// close together, as log P_I do, would cancel in raw sums of squares).
+struct LineFit {
+  double slope = 0.0;
+  double slope_stderr = 0.0;  // NaN with fewer than 3 points
+  double mean_x = 0.0, mean_y = 0.0;
+  int points = 0;
+};
+// Throws std::invalid_argument when the spans differ in length, hold fewer than 2 points, or all
+// x are equal (`what` names the caller in the message).
+LineFit fit_line(std::span<const double> x, std::span<const double> y,
+                 const char* what = "fit_line");
+
 // y = prefactor x^beta, fitted by least squares on (log x, log y).
 struct PowerLawFit {
   double beta = 0.0;

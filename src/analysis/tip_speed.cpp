@@ -18,15 +18,9 @@ TipSpeed tip_speed(std::span<const double> t, std::span<const double> tip_y, dou
         tip_y[i] >= start_fraction * y_end)
       ts.push_back(t[i]), ys.push_back(tip_y[i]);
   if (ts.size() < 3) return s;
-  double mt = 0.0, my = 0.0;
-  for (std::size_t i = 0; i < ts.size(); ++i) mt += ts[i], my += ys[i];
-  mt /= ts.size(), my /= ts.size();
-  double sty = 0.0, stt = 0.0;
-  for (std::size_t i = 0; i < ts.size(); ++i)
-    sty += (ts[i] - mt) * (ys[i] - my), stt += (ts[i] - mt) * (ts[i] - mt);
-  if (!(stt > 0.0)) return s;
+  // Output times increase strictly (read_run checks), so three of them always have a slope.
+  s.speed = fit_line(ts, ys, "tip_speed").slope;
   s.ok = true;
-  s.speed = sty / stt;
   s.t_first = ts.front(), s.t_last = ts.back();
   s.points = static_cast<int>(ts.size());
   return s;
