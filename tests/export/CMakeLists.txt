@@ -1,7 +1,7 @@
 # Grain dumps and the export formats, read by the real readers (VTK's Python, LAMMPS).
 add_executable(export_tests test_export_formats.cpp)
 target_link_libraries(export_tests PRIVATE af_io GTest::gtest_main)
-# Debian's python3-vtk9 installs into the system Python, which a user's PATH may hide.
+# Debian's vtkmodules (python3-paraview or python3-vtk9) install into the system Python, which a user's PATH may hide.
 if(EXISTS /usr/bin/python3)
   set(AF_PYTHON /usr/bin/python3)
 else()

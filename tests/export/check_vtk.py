@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Reads aerofrac's VTK files with VTK's own readers (Debian's python3-vtk9) and checks them
+"""Reads aerofrac's VTK files with VTK's own readers (vtkmodules: Debian's python3-paraview
+or python3-vtk9) and checks them
 against the numbers the test wrote beside them (expect.txt: key = value lines).
 
 Usage: check_vtk.py DIR   (DIR holds grains.pvd, fields.pvd, their .vtp/.vti files, expect.txt)
@@ -12,7 +13,7 @@ import xml.etree.ElementTree as ET
 try:
     from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLPolyDataReader
 except ImportError as e:  # the readers are the point of the test: no reader is a failure
-    print(f"FAIL: VTK's Python readers are missing ({e}); install python3-vtk9")
+    print(f"FAIL: VTK's Python readers are missing ({e}); install python3-paraview (or python3-vtk9)")
     sys.exit(1)
 
 d = sys.argv[1]

@@ -3,10 +3,9 @@
 # X server of its own (Xvfb: Debian's ParaView renders through GLX), loads grains.pvd and
 # fields.pvd, finds one shared set of time steps, draws the pressure field beneath the grains as
 # disks of their true radius and writes a 900 x 900 PNG. Skipped (exit 77) where pvbatch, its
-# Python module (Debian's python3-paraview) or Xvfb is missing. scripts/install-deps does not
-# install python3-paraview: Debian 12 makes it conflict with python3-vtk9, which the other
-# export tests read our files with; install it by hand to run this test (the VTK tests then skip
-# nothing but lose their reader).
+# Python module (Debian's python3-paraview) or Xvfb is missing. `scripts/install-deps
+# --with-tests` installs all three; python3-paraview replaces python3-vtk9 (Debian 12 makes them
+# conflict) and its vtkmodules are the readers the other export tests use.
 # Usage: paraview_test.sh AEROFRAC SOURCE_DIR
 source "$(dirname "$0")/test_lib.sh"
 src=$2

@@ -1,5 +1,5 @@
 # Sourced by the export tests' scripts (with the aerofrac binary as $1): the binary, the system
-# Python (Debian's python3-vtk9 lives there), a scratch folder removed at exit and entered, and
+# Python (Debian's vtkmodules, from python3-paraview or python3-vtk9, live there), a scratch folder removed at exit and entered, and
 # `no MESSAGE`, which counts a failure.
 set -u
 bin=$(realpath "$1")
