@@ -1,5 +1,6 @@
 #include "io/grain_dump.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -15,7 +16,8 @@ namespace {
 constexpr char kMagic[9] =
     "\x89"
     "AFGRN\n";  // 8 bytes with the terminating NUL
-constexpr std::uint32_t kVersion = 1;
+// Version 2 added the total force (fx, fy after ffy); version 1 files are read with it NaN.
+constexpr std::uint32_t kVersion = 2;
 constexpr std::uint32_t kEndian = 0x01020304;
 constexpr std::size_t kHeader = 72;
 
@@ -36,10 +38,14 @@ void put_array(std::string& b, const std::vector<T>& v) {
 
 // Every array of a frame in file order, to write and to read with one list.
 template <class F, class Frame>
-void for_each_array(Frame& f, F&& fn) {
+void for_each_array(Frame& f, std::uint32_t version, F&& fn) {
   fn(f.id);
-  for (auto* v : {&f.x, &f.y, &f.radius, &f.mass, &f.vx, &f.vy, &f.ffx, &f.ffy, &f.contact_force})
-    fn(*v);
+  for (auto* v : {&f.x, &f.y, &f.radius, &f.mass, &f.vx, &f.vy, &f.ffx, &f.ffy}) fn(*v);
+  if (version >= 2) {
+    fn(f.fx);
+    fn(f.fy);
+  }
+  fn(f.contact_force);
   fn(f.contacts);
   fn(f.p_par);
 }
@@ -56,6 +62,8 @@ void GrainFrame::check_sizes(const std::string& what) const {
                                                        {"vy", vy.size()},
                                                        {"ffx", ffx.size()},
                                                        {"ffy", ffy.size()},
+                                                       {"fx", fx.size()},
+                                                       {"fy", fy.size()},
                                                        {"contact_force", contact_force.size()},
                                                        {"contacts", contacts.size()},
                                                        {"p_par", p_par.size()}};
@@ -68,7 +76,7 @@ void GrainFrame::check_sizes(const std::string& what) const {
 void write_grain_dump(const std::filesystem::path& path, const GrainFrame& f) {
   f.check_sizes(path.string());
   std::string arrays;
-  for_each_array(f, [&](const auto& v) { put_array(arrays, v); });
+  for_each_array(f, kVersion, [&](const auto& v) { put_array(arrays, v); });
   std::string b;
   b.append(kMagic, 8);
   put(b, kVersion);
@@ -108,8 +116,8 @@ GrainFrame parse_grain_dump(std::string_view b, const std::string& name) {
   get(version);
   get(endian);
   if (endian != kEndian) throw bad("written on a machine of the other byte order");
-  if (version != kVersion)
-    throw bad("format version " + std::to_string(version) + ", this aerofrac reads " +
+  if (version < 1 || version > kVersion)
+    throw bad("format version " + std::to_string(version) + ", this aerofrac reads 1 to " +
               std::to_string(kVersion));
   get(n);
   get(f.step);
@@ -118,16 +126,21 @@ GrainFrame parse_grain_dump(std::string_view b, const std::string& name) {
   get(f.length);
   get(f.gap);
   get(hash);
-  const std::size_t per_grain = 2 * sizeof(std::uint32_t) + 10 * sizeof(double);
+  const std::size_t per_grain =
+      2 * sizeof(std::uint32_t) + (version >= 2 ? 12 : 10) * sizeof(double);
   if (n > (b.size() - kHeader) / per_grain || b.size() - kHeader != n * per_grain)
     throw bad("truncated or padded: " + std::to_string(b.size()) + " bytes for " +
               std::to_string(n) + " grains");
   if (fnv1a(b.data() + kHeader, b.size() - kHeader) != hash) throw bad("checksum mismatch");
-  for_each_array(f, [&](auto& v) {
+  for_each_array(f, version, [&](auto& v) {
     v.resize(n);
     std::memcpy(v.data(), b.data() + at, n * sizeof(v[0]));
     at += n * sizeof(v[0]);
   });
+  if (version < 2) {
+    f.fx.assign(n, std::nan(""));
+    f.fy.assign(n, std::nan(""));
+  }
   return f;
 }
 

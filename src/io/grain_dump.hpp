@@ -6,7 +6,7 @@
 // Layout (little-endian, as written by this machine; the endian marker refuses others):
 //   offset  size  field
 //        0     8  magic "\x89" "AFGRN\n\0"
-//        8     4  format version (1)
+//        8     4  format version (2; version 1 lacks fx, fy)
 //       12     4  endian marker 0x01020304
 //       16     8  grain count n
 //       24     8  step (int64)
@@ -14,7 +14,7 @@
 //       40    24  cell width, length, gap (float64, m)
 //       64     8  FNV-1a 64 of the arrays that follow
 //       72     .  arrays of n values each, in this order: id (uint32), x, y, radius, mass, vx, vy,
-//                 ffx, ffy, contact_force (float64), contacts (uint32), p_par (float64)
+//                 ffx, ffy, fx, fy, contact_force (float64), contacts (uint32), p_par (float64)
 #include <filesystem>
 
 #include "io/grain_frame.hpp"

@@ -343,14 +343,15 @@ GrainTable read_grain_csv(const std::string& name, std::string_view text) {
 
 std::string grain_csv(const GrainFrame& f) {
   f.check_sizes("grain CSV");
-  std::string s = "id,x,y,radius,vx,vy,mass,ffx,ffy,contact_force,contacts,p_par\n";
+  std::string s = "id,x,y,radius,vx,vy,mass,ffx,ffy,fx,fy,contact_force,contacts,p_par\n";
   s.reserve(220 * f.size() + s.size());
   char b[512];
   for (std::size_t i = 0; i < f.size(); ++i) {
     const int n = std::snprintf(
-        b, sizeof b, "%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%.17g\n", f.id[i],
-        f.x[i], f.y[i], f.radius[i], f.vx[i], f.vy[i], f.mass[i], f.ffx[i], f.ffy[i],
-        f.contact_force[i], f.contacts[i], f.p_par[i]);
+        b, sizeof b,
+        "%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%.17g\n", f.id[i],
+        f.x[i], f.y[i], f.radius[i], f.vx[i], f.vy[i], f.mass[i], f.ffx[i], f.ffy[i], f.fx[i],
+        f.fy[i], f.contact_force[i], f.contacts[i], f.p_par[i]);
     s.append(b, static_cast<std::size_t>(std::min<int>(n, sizeof b - 1)));
   }
   return s;

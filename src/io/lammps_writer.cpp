@@ -32,12 +32,13 @@ std::string lammps_dump_block(const GrainFrame& f) {
   line(s, "ITEM: NUMBER OF ATOMS\n%zu\n", f.size());
   line(s, "ITEM: BOX BOUNDS ff ff ff\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", 0.0, f.width, 0.0,
        f.length, -z, z);
-  // The fluid force is named as such: OVITO would read fx fy fz as the grain's total force.
-  s += "ITEM: ATOMS id type x y z radius vx vy vz ffx ffy ffz fc contacts ppar\n";
+  // fx fy fz are the total force, as LAMMPS and OVITO ("Force") read them; the fluid force has
+  // its own name.
+  s += "ITEM: ATOMS id type x y z radius vx vy vz fx fy fz ffx ffy ffz fc contacts ppar\n";
   for (std::size_t i = 0; i < f.size(); ++i)
-    line(s, "%u 1 %.17g %.17g 0 %.17g %.17g %.17g 0 %.17g %.17g 0 %.17g %u %.17g\n", f.id[i] + 1,
-         f.x[i], f.y[i], f.radius[i], f.vx[i], f.vy[i], f.ffx[i], f.ffy[i], f.contact_force[i],
-         f.contacts[i], f.p_par[i]);
+    line(s, "%u 1 %.17g %.17g 0 %.17g %.17g %.17g 0 %.17g %.17g 0 %.17g %.17g 0 %.17g %u %.17g\n",
+         f.id[i] + 1, f.x[i], f.y[i], f.radius[i], f.vx[i], f.vy[i], f.fx[i], f.fy[i], f.ffx[i],
+         f.ffy[i], f.contact_force[i], f.contacts[i], f.p_par[i]);
   return s;
 }
 

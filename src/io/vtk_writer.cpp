@@ -65,6 +65,7 @@ void write_vtp(const std::filesystem::path& path, const GrainFrame& f) {
   point_data += a.array("Float64", "radius", f.radius);
   point_data += a.array("Float64", "mass", f.mass);
   point_data += a.array("Float64", "velocity", xyz(f.vx, f.vy), 3);
+  point_data += a.array("Float64", "force", xyz(f.fx, f.fy), 3);
   point_data += a.array("Float64", "fluid_force", xyz(f.ffx, f.ffy), 3);
   point_data += a.array("Float64", "contact_force", f.contact_force);
   point_data += a.array("UInt32", "contacts", f.contacts);

@@ -10,7 +10,14 @@
 
 namespace af::run {
 
-GrainFrame grain_frame(const Simulation& sim) {
+void VelocitySnapshot::take(const Simulation& sim) {
+  const GrainStore& g = sim.grains().store();
+  step = sim.steps();
+  vx.resize(g.size()), vy.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) vx[g.id[i]] = g.vx[i], vy[g.id[i]] = g.vy[i];
+}
+
+GrainFrame grain_frame(const Simulation& sim, const VelocitySnapshot* before) {
   const GrainStore& g = sim.grains().store();
   const NeighborList& nl = sim.grains().neighbors();
   const SceneDef& s = sim.scene();
@@ -21,6 +28,10 @@ GrainFrame grain_frame(const Simulation& sim) {
   for (auto* v :
        {&f.x, &f.y, &f.radius, &f.mass, &f.vx, &f.vy, &f.ffx, &f.ffy, &f.contact_force, &f.p_par})
     v->resize(n);
+  // The leapfrog's kick is the one place a velocity changes, so m dv / dt over the last step is
+  // the whole force it applied, the plate friction's stick or slip included.
+  const bool known = before && before->step + 1 == sim.steps() && before->vx.size() == n;
+  f.fx.assign(n, std::nan("")), f.fy.assign(n, std::nan(""));
   f.id.resize(n), f.contacts.resize(n);
   const bool column = s.plates.stress == "column";
   const auto& ffx = sim.fluid_fx();
@@ -31,6 +42,10 @@ GrainFrame grain_frame(const Simulation& sim) {
     f.id[k] = k;
     f.x[k] = g.x[i], f.y[k] = g.y[i], f.radius[k] = a, f.mass[k] = g.mass[i];
     f.vx[k] = g.vx[i], f.vy[k] = g.vy[i];
+    if (known) {
+      f.fx[k] = g.mass[i] * (g.vx[i] - before->vx[k]) / sim.dt();
+      f.fy[k] = g.mass[i] * (g.vy[i] - before->vy[k]) / sim.dt();
+    }
     f.ffx[k] = i < ffx.size() ? ffx[i] : 0.0;
     f.ffy[k] = i < ffy.size() ? ffy[i] : 0.0;
     f.contact_force[k] = g.f_el[i];

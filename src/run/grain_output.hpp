@@ -13,7 +13,15 @@ namespace af::run {
 // force, sum |F_I| of its contacts, its contacts (grains and walls touching it) and P_par (the
 // plate friction's in-plane stress: sum |F_I| over the column's side 2 pi a h, or over the
 // sphere 4 pi a^2, as plates.stress says).
-GrainFrame grain_frame(const Simulation& sim);
+// The total force (fx, fy) is m (v - before) / dt when `before` holds the velocities of the step
+// before this one, else NaN.
+struct VelocitySnapshot {
+  long step = -1;              // the simulation's step count when it was taken
+  std::vector<double> vx, vy;  // m/s, in id order
+  // Takes the velocities now, before the step whose force a grain dump will carry.
+  void take(const Simulation& sim);
+};
+GrainFrame grain_frame(const Simulation& sim, const VelocitySnapshot* before = nullptr);
 
 // The simulation of RUN/scene.toml restored from RUN/checkpoint.bin. Throws SceneError or
 // CheckpointError naming the file.

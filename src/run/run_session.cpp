@@ -269,6 +269,7 @@ std::string RunSession::stop_rule_at_output() const {
 
 bool RunSession::step() {
   sim_.set_gas_sync_step(gas_sync_step(ls_.next_output));
+  if (scene_.run.dump_grains && sim_.steps() + 1 == ls_.next_output) v_before_.take(sim_);
   try {
     sim_.step();
   } catch (const StepInterrupted&) {
@@ -412,7 +413,8 @@ void RunSession::write_frames_and_fields() {
   }
   const std::string idx = fmt::format("{:05d}", ls_.output_index);
   if (scene_.run.dump_grains)
-    write_grain_dump(opt_.out_dir / "grains" / ("grains_" + idx + ".afg"), grain_frame(sim_));
+    write_grain_dump(opt_.out_dir / "grains" / ("grains_" + idx + ".afg"),
+                     grain_frame(sim_, &v_before_));
   if (!dump_) return;
   if (sim_.gas())
     write_file_atomic(opt_.out_dir / "fields" / ("pressure_" + idx + ".npy"),

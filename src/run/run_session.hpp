@@ -14,6 +14,7 @@
 #include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "run/checkpoint_state.hpp"
+#include "run/grain_output.hpp"
 #include "run/metrics_row.hpp"
 #include "run/run_scene.hpp"
 #include "run/schedule.hpp"
@@ -160,6 +161,9 @@ class RunSession {
   long good_step_ = -1;
   double run_wall0_ = 0.0;
   long first_step_ = 0;
+  // The velocities before the step that ends at an output, for the grain dump's total force:
+  // taken at those steps only, so the loop's other steps pay nothing.
+  VelocitySnapshot v_before_;
 };
 
 }  // namespace af::run

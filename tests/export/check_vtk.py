@@ -50,7 +50,7 @@ for k, (t, f) in enumerate(grains):
     check(pd.GetNumberOfVerts() == n, f"{f}: {pd.GetNumberOfVerts()} verts, want {n}")
     check(time_value(pd) == t, f"{f}: TimeValue {time_value(pd)}, the .pvd says {t}")
     names = {pd.GetPointData().GetArrayName(i) for i in range(pd.GetPointData().GetNumberOfArrays())}
-    for a in ("id", "radius", "mass", "velocity", "fluid_force", "contact_force", "contacts", "P_par"):
+    for a in ("id", "radius", "mass", "velocity", "force", "fluid_force", "contact_force", "contacts", "P_par"):
         check(a in names, f"{f}: no point array {a} (has {sorted(names)})")
     if pd.GetNumberOfPoints() == n and "velocity" in names:
         i = int(expect["probe"])

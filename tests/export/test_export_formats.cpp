@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/grain_dump.hpp"
 #include "io/lammps_writer.hpp"
@@ -47,6 +49,8 @@ GrainFrame make_frame(int k) {
     f.vy.push_back(-0.02 * i + 0.1 * k);
     f.ffx.push_back(1e-6 * i);
     f.ffy.push_back(-2e-6 * i + 1e-7 * k);
+    f.fx.push_back(3e-6 * i - 4e-7 * k);  // the total force, told apart from the fluid's
+    f.fy.push_back(-5e-7 * i + 2e-6 * k);
     f.contact_force.push_back(3e-5 * (i % 5));
     f.contacts.push_back(i % 5);
     f.p_par.push_back(10.0 * i + k);
@@ -84,9 +88,35 @@ TEST(GrainDump, RoundTripIsBitwise) {
   EXPECT_EQ(g.x, f.x);
   EXPECT_EQ(g.vy, f.vy);
   EXPECT_EQ(g.ffy, f.ffy);
+  EXPECT_EQ(g.fx, f.fx);
+  EXPECT_EQ(g.fy, f.fy);
   EXPECT_EQ(g.contacts, f.contacts);
   EXPECT_EQ(g.p_par, f.p_par);
   EXPECT_EQ(g.mass, f.mass);
+}
+
+// A dump of format version 1 (before the total force) is still read, its fx and fy NaN: made
+// here from a version 2 file by cutting those two arrays out and fixing the header.
+TEST(GrainDump, VersionOneIsReadWithoutTheTotalForce) {
+  const fs::path d = fresh_dir("dump-v1");
+  const GrainFrame f = make_frame(0);
+  write_grain_dump(d / "g.afg", f);
+  std::string b = slurp(d / "g.afg");
+  const std::size_t n = f.size(), arrays = 72 + n * (4 + 8 * 8);  // after id and 8 float arrays
+  b.erase(arrays, 2 * n * 8);
+  const std::uint32_t one = 1;
+  std::memcpy(b.data() + 8, &one, 4);
+  Hasher h;
+  h.add_bytes(b.data() + 72, b.size() - 72);
+  const std::uint64_t sum = h.value();
+  std::memcpy(b.data() + 64, &sum, 8);
+  write_file_atomic(d / "v1.afg", b);
+  const GrainFrame g = read_grain_dump(d / "v1.afg");
+  EXPECT_EQ(g.ffy, f.ffy);
+  EXPECT_EQ(g.contact_force, f.contact_force);
+  EXPECT_EQ(g.p_par, f.p_par);
+  ASSERT_EQ(g.fx.size(), n);
+  EXPECT_TRUE(std::isnan(g.fx[3]) && std::isnan(g.fy[n - 1]));
 }
 
 TEST(GrainDump, RefusesTruncatedCorruptAndForeignFiles) {
@@ -183,8 +213,9 @@ TEST(Export, LammpsReadsOurDataFileAndDump) {
          "variable x equal x[18]\nvariable y equal y[18]\n"
          "variable m equal mass[18]\nvariable v equal vx[18]\n"
          "print \"CHECK n ${n} x ${x} y ${y} m ${m} vx ${v}\"\n"
-         "read_dump grains.dump 2000 x y vx vy box yes\n"
-         "print \"AFTER n ${n} x ${x} y ${y} vx ${v}\"\n";
+         "read_dump grains.dump 2000 x y vx vy fx fy box yes\n"
+         "variable fx equal fx[18]\nvariable fy equal fy[18]\n"
+         "print \"AFTER n ${n} x ${x} y ${y} vx ${v} fx ${fx} fy ${fy}\"\n";
   std::string out;
   const int rc =
       run("cd " + d.string() + " && lmp -in in.check -log none -echo none -nocite", &out);
@@ -198,6 +229,9 @@ TEST(Export, LammpsReadsOurDataFileAndDump) {
   EXPECT_TRUE(near(lammps_value(after, "x"), f1.x[17])) << out;
   EXPECT_TRUE(near(lammps_value(after, "y"), f1.y[17])) << out;
   EXPECT_TRUE(near(lammps_value(after, "vx"), f1.vx[17])) << out;
+  // LAMMPS's fx fy are the total force (OVITO's "Force"), not the fluid force ffx ffy.
+  EXPECT_TRUE(near(lammps_value(after, "fx"), f1.fx[17])) << out;
+  EXPECT_TRUE(near(lammps_value(after, "fy"), f1.fy[17])) << out;
   const auto check = out.substr(out.find("CHECK"));
   EXPECT_TRUE(near(lammps_value(check, "y"), f0.y[17])) << out;
   EXPECT_TRUE(near(lammps_value(check, "m"), f0.mass[17])) << out;

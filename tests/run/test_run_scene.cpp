@@ -10,8 +10,10 @@
 
 #include "coupling/watchdog.hpp"
 #include "io/checkpoint.hpp"
+#include "io/grain_dump.hpp"
 #include "run/metrics_row.hpp"
 #include "run/run_scene.hpp"
+#include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::run {
@@ -110,6 +112,43 @@ TEST(RunScene, DenserMetricsRowsKeepTheStateAndSurviveAResume) {
   EXPECT_EQ(rows_but_wall(read(parts.out_dir / "metrics.csv")), rows);
   fs::remove_all(whole.out_dir);
   fs::remove_all(parts.out_dir);
+}
+
+// The grain dump's total force against the plate friction's known answer (docs/model.md,
+// section 2): with no gas and no contacts, a sliding grain feels only F_max = gamma pi a^2
+// rho_m g h against its velocity, and a grain at rest feels nothing. The first output (t = 0)
+// has no step before it: NaN.
+TEST(RunScene, TheGrainDumpsTotalForceIsThePlateFrictionOfALoneGrain) {
+  RunOptions opt = options("-force");
+  fs::create_directories(opt.out_dir.parent_path());
+  const fs::path csv = opt.out_dir.string() + "-grains.csv";
+  std::ofstream(csv) << "x,y,radius,vx,vy\n0.001,0.002,7e-5,0.3,0.4\n0.003,0.002,7e-5,0,0\n";
+  SceneDef sc =
+      load_scene(std::nullopt, {"cell.width=0.004", "cell.length=0.004", "gas.mode=\"off\"",
+                                "grains.from=\"" + csv.string() + "\"", "run.dump_grains=true",
+                                "run.end_time=1e-4", "run.output_interval=5e-5",
+                                "render.enabled=false", "render.movie=false"});
+  resolve_start_file(sc);
+  run_scene(sc, opt);
+  const double a = 7e-5;
+  const double f_max =
+      sc.plates.gamma * M_PI * a * a * sc.grains.density * sc.plates.gravity * sc.cell.gap;
+  const GrainFrame first = read_grain_dump(opt.out_dir / "grains" / "grains_00000.afg");
+  EXPECT_TRUE(std::isnan(first.fx[0]) && std::isnan(first.fy[1]));
+  for (const char* name : {"grains_00001.afg", "grains_00002.afg"}) {
+    const GrainFrame f = read_grain_dump(opt.out_dir / "grains" / name);
+    ASSERT_EQ(f.size(), 2u);
+    const double v = std::hypot(f.vx[0], f.vy[0]);
+    ASSERT_GT(v, 0.49);  // still sliding: it loses F_max / m t = 7.4e-4 m/s by 1e-4 s
+    EXPECT_NEAR(f.fx[0], -f_max * f.vx[0] / v, 1e-6 * f_max) << name;
+    EXPECT_NEAR(f.fy[0], -f_max * f.vy[0] / v, 1e-6 * f_max) << name;
+    EXPECT_NEAR(std::hypot(f.fx[0], f.fy[0]), f_max, 1e-6 * f_max) << name;
+    EXPECT_EQ(f.fx[1], 0.0) << name;
+    EXPECT_EQ(f.fy[1], 0.0) << name;
+    EXPECT_EQ(f.ffx[0], 0.0) << name;  // no gas
+  }
+  fs::remove_all(opt.out_dir);
+  fs::remove(csv);
 }
 
 }  // namespace

@@ -161,7 +161,8 @@ TEST(StartGrains, GrainDumpIdsMustBeDistinctAndTheHashMustHold) {
   for (std::uint32_t i = 0; i < 2; ++i) {
     f.id.push_back(1), f.x.push_back(0.001 + 0.002 * i), f.y.push_back(0.001);
     f.radius.push_back(7e-5), f.mass.push_back(1e-8), f.vx.push_back(0), f.vy.push_back(0);
-    f.ffx.push_back(0), f.ffy.push_back(0), f.contact_force.push_back(0);
+    f.ffx.push_back(0), f.ffy.push_back(0), f.fx.push_back(0), f.fy.push_back(0);
+    f.contact_force.push_back(0);
     f.contacts.push_back(0), f.p_par.push_back(0);
   }
   const fs::path p = write("d.afg", "");
