@@ -25,7 +25,7 @@ BenchScene finish(GrainStore g, double width, double length) {
   for (std::size_t i = 0; i < g.size(); ++i) g.mass[i] = kSigma * M_PI * g.radius[i] * g.radius[i];
   GrainSystemDef def;
   def.walls = {width, length};
-  def.law = HookeMassDamped{kK, kGammaN};
+  def.law = HookeMassDamped{{}, kK, kGammaN};
   def.skin = 0.2 * kD0;
   def.body_fx = -kFb;
   return BenchScene{GrainSystem(def, std::move(g)), 1.5e-7, width, length};

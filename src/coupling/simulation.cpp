@@ -78,12 +78,13 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
   }
   info_.grains = n;
   volume_.resize(n);
-  double m_min = HUGE_VAL, r2 = 0, r3 = 0;
+  double m_min = HUGE_VAL, r_min = HUGE_VAL, r2 = 0, r3 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = g.radius[i];
     volume_[i] = grain_volume(a, h);
     g.mass[i] = cg.density * volume_[i];
     m_min = std::min(m_min, g.mass[i]);
+    r_min = std::min(r_min, a);
     r2 += a * a, r3 += a * a * a;
   }
   info_.grain_a = r3 / r2;
@@ -95,12 +96,12 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
     }
   }
 
-  // Contact law and time step: t_c of the lightest pair, dt = t_c / n.
+  // Contact law and time step: t_c of the lightest pair (the smallest grains), dt = t_c / n.
   info_.stiffness = effective_stiffness(scene_);
-  const auto law = SpringDashpot::from_restitution(info_.stiffness, cg.restitution);
+  const ContactLaw law =
+      make_contact_law(cg.contact_law, info_.stiffness, cg.restitution, cg.diameter);
   info_.zeta = SpringDashpot::zeta_from_restitution(cg.restitution);
-  const double m_eff = 0.5 * m_min;
-  info_.contact_time = contact_time(info_.stiffness, law.two_zeta_sqrt_k * std::sqrt(m_eff), m_eff);
+  info_.contact_time = law_contact_time(law, 0.5 * m_min, 0.5 * r_min);
   info_.dt = info_.contact_time / cg.steps_per_contact;
 
   GrainSystemDef gd;

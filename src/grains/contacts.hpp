@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grains/cell_list.hpp"
+#include "grains/contact_law.hpp"
 #include "grains/grain_store.hpp"
 #include "grains/walls.hpp"
 
@@ -110,12 +111,13 @@ struct SleepTest {
   std::vector<long long> per_thread;    // scratch, summed in thread order
 };
 
-// The spring-dashpot force of neighbour j on grain i (f n, with n from j to i) and its elastic
+// The contact law's force of neighbour j on grain i (f n, with n from j to i) and its elastic
 // part, zeros for a pair apart; returns whether they touch. Branch-free, so that the pair pass
-// vectorises it (callers in scalar loops test the distance first). Evaluated from j's side it
-// gives exactly minus that force and the same elastic part: IEEE a - b = -(b - a), and every
-// other operand is symmetric in i and j (the squares, r_i + r_j, the pair's dashpot
-// coefficient). That lets each pair be computed once.
+// vectorises it (callers in scalar loops test the distance first; a law's formula may give NaN
+// for a pair apart, which the select drops). Evaluated from j's side it gives exactly minus that
+// force and the same elastic part: IEEE a - b = -(b - a), and every other operand is symmetric
+// in i and j (the squares, r_i + r_j, r_i r_j, the pair's coefficient). That lets each pair be
+// computed once.
 template <class Law>
 inline bool pair_force(const Law& law, double xi, double yi, double vxi, double vyi, double ri,
                        double xj, double yj, double vxj, double vyj, double rj, double eta,
@@ -128,12 +130,12 @@ inline bool pair_force(const Law& law, double xi, double yi, double vxi, double 
   const double inv = 1.0 / dist;
   const double nx = dx * inv, ny = dy * inv;
   const double vn = (vxi - vxj) * nx + (vyi - vyj) * ny;
-  const double e = law.elastic(rs - dist);
-  const double f = e - eta * vn;
-  const double ax = f * nx, ay = f * ny;
+  const double r_eff = Law::kUsesRadius ? ri * rj / rs : 0.0;
+  const NormalForce f = law.force(rs - dist, vn, eta, r_eff);
+  const double ax = f.total * nx, ay = f.total * ny;
   fx = touch ? ax : 0.0;
   fy = touch ? ay : 0.0;
-  fe = touch ? e : 0.0;
+  fe = touch ? f.elastic : 0.0;
   return touch;
 }
 
@@ -179,7 +181,7 @@ template <bool Count, class Law>
   return touching;
 }
 
-// The one neighbour loop. For every grain i: the spring-dashpot force of each touching
+// The one neighbour loop. For every grain i: the contact law's force of each touching
 // neighbour j and of each touching wall, summed in list order into i's own force, plus the sum
 // of the elastic force magnitudes that sets the plate friction (P_par). A constant body force
 // (benchmark scenes) is added last.
@@ -282,11 +284,11 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       auto finish = [&](std::size_t i, double sx, double sy, double se) {
         const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
         walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
-          const double fe = law.elastic(ov);
-          const double f = fe + law.damping(vxi * nx + vyi * ny, mi);
-          sx += f * nx;
-          sy += f * ny;
-          se += fe;
+          const NormalForce f = law.force(ov, vxi * nx + vyi * ny, law.pair_coefficient(mi),
+                                          Law::kUsesRadius ? ri : 0.0);
+          sx += f.total * nx;
+          sy += f.total * ny;
+          se += f.elastic;
         });
         fx[i] = sx + body_fx;
         fy[i] = sy + body_fy;

@@ -63,7 +63,7 @@ void GrainSystem::fill_damping() {
 #pragma omp parallel for schedule(static)
         for (std::size_t p = 0; p < np; ++p) {
           const double mi = g_.mass[nl_.pair_i[p]], mj = g_.mass[nl_.pair_j[p]];
-          nl_.pair_damping[p] = law.damping_coefficient(mi * mj / (mi + mj));
+          nl_.pair_damping[p] = law.pair_coefficient(mi * mj / (mi + mj));
         }
       },
       def_.law);
@@ -143,11 +143,8 @@ double GrainSystem::kinetic_energy() const {
 }
 
 namespace {
-double law_k(const std::variant<SpringDashpot, HookeMassDamped>& law) {
-  return std::visit([](const auto& l) { return l.k; }, law);
-}
-// Calls f(i, j, overlap, pair mean diameter) for each touching pair once (j > i), and
-// f(i, -1, overlap, 2 r_i) for each wall contact.
+// Calls f(i, j, overlap, pair mean diameter, r_eff) for each touching pair once (j > i), and
+// f(i, -1, overlap, 2 r_i, r_i) for each wall contact.
 template <class F>
 void for_each_overlap(const GrainStore& g, const NeighborList& nl, const Walls& w, F&& f) {
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -157,25 +154,30 @@ void for_each_overlap(const GrainStore& g, const NeighborList& nl, const Walls& 
       const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
       const double rs = g.radius[i] + g.radius[j];
       const double d = std::sqrt(dx * dx + dy * dy);
-      if (d < rs) f(i, static_cast<long>(j), rs - d, rs);
+      if (d < rs) f(i, static_cast<long>(j), rs - d, rs, g.radius[i] * g.radius[j] / rs);
     }
-    w.for_each_contact(g.x[i], g.y[i], g.radius[i],
-                       [&](double ov, double, double) { f(i, -1L, ov, 2.0 * g.radius[i]); });
+    w.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double, double) {
+      f(i, -1L, ov, 2.0 * g.radius[i], g.radius[i]);
+    });
   }
 }
 }  // namespace
 
 double GrainSystem::elastic_energy() const {
   double e = 0.0;
-  const double k = law_k(def_.law);
-  for_each_overlap(g_, nl_, def_.walls,
-                   [&](std::size_t, long, double ov, double) { e += 0.5 * k * ov * ov; });
+  std::visit(
+      [&](const auto& law) {
+        for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double, double r) {
+          e += law.energy(ov, r);
+        });
+      },
+      def_.law);
   return e;
 }
 
 double GrainSystem::max_overlap_rel() const {
   double worst = 0.0;
-  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double d) {
+  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long, double ov, double d, double) {
     worst = std::max(worst, ov / d);
   });
   return worst;
@@ -183,7 +185,7 @@ double GrainSystem::max_overlap_rel() const {
 
 double GrainSystem::contacts_per_grain() const {
   double c = 0.0;
-  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long j, double, double) {
+  for_each_overlap(g_, nl_, def_.walls, [&](std::size_t, long j, double, double, double) {
     if (j >= 0) c += 2.0;
   });
   return g_.size() ? c / static_cast<double>(g_.size()) : 0.0;

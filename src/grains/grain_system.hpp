@@ -15,7 +15,7 @@ namespace af {
 
 struct GrainSystemDef {
   Walls walls;
-  std::variant<SpringDashpot, HookeMassDamped> law;
+  ContactLaw law;
   double skin = 0.0;      // m, Verlet skin
   bool friction = false;  // plate friction on
   PlateFriction plate;
@@ -58,7 +58,7 @@ class GrainSystem {
 
   // Diagnostics (not in the hot path).
   double kinetic_energy() const;
-  double elastic_energy() const;      // 0.5 k delta^2 over grain pairs and wall contacts
+  double elastic_energy() const;      // the law's energy over grain pairs and wall contacts
   double max_overlap_rel() const;     // worst overlap / pair's mean diameter
   double contacts_per_grain() const;  // grain-grain contacts counted at both grains / N
   std::uint64_t state_hash() const;   // x, y, vx, vy of every grain, in id order

@@ -22,6 +22,9 @@ struct GrainsDef {
   double rho_s0 = 0.42;          // initial 3D solid fraction = 2/3 x area fraction (paper)
   double stiffness = 0.0;        // N/m, k; 0 = auto: 300 h max(P_I, 1e5 Pa) (choice)
   double restitution = 0.5;      // normal restitution e, sets the dashpot eta (choice)
+  // linear | hertz: the normal contact law. linear: k delta and the dashpot of e (the model's);
+  // hertz: Hertz's delta^(3/2) force with Tsuji's dashpot of e, matched to k at 2% of d (opt-in)
+  std::string contact_law = "linear";
   double steps_per_contact = 20.0;  // n in dt = t_c / n (choice)
   double skin = 0.2;                // Verlet skin as a fraction of the mean diameter (choice)
   double packing_tolerance = 2e-3;  // worst overlap of the initial packing / mean diameter (choice)

@@ -59,6 +59,9 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("grains.stiffness", &d.grains.stiffness, 0, 1e9, "N/m",
           "contact stiffness k; 0 = 300 h max(P_I, 1e5 Pa)"),
       num("grains.restitution", &d.grains.restitution, 0, 1, "", "normal restitution e", true),
+      pick("grains.contact_law", &d.grains.contact_law, {"linear", "hertz"},
+           "linear: spring k delta and the dashpot of e; hertz: Hertz's force (delta^(3/2)) "
+           "with Tsuji's dashpot of e, matched to k at an overlap of 2% of the mean diameter"),
       num("grains.steps_per_contact", &d.grains.steps_per_contact, 5, 1e6, "",
           "n in dt = t_c / n (t_c of the lightest pair)"),
       num("grains.skin", &d.grains.skin, 0, 2, "", "Verlet skin / mean diameter", true),

@@ -326,6 +326,10 @@ void validate(const SceneDef& d, const Origins& o) {
                           number_for_message(d.cell.length) +
                           " m) is too small for two of the largest grains (d_max = " +
                           number_for_message(d_max) + " m)");
+  // Tsuji's dashpot is solved for e (grains/contact_law.hpp); below 0.05 the contact hardly
+  // separates and the solve would take seconds.
+  if (d.grains.contact_law == "hertz" && d.grains.restitution < 0.05)
+    bad("grains.restitution", "must be at least 0.05 with grains.contact_law = \"hertz\"");
   if (d.grains.diameter * (1.0 + d.grains.polydispersity) > d.cell.gap * 10.0)
     bad("grains.diameter", "grains must be smaller than ten plate gaps");
   const double dx = grid_spacing(d);
@@ -603,6 +607,7 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     if (!readable && k.name == "run.metrics_interval" && def.run.metrics_interval == 0.0) continue;
     if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
       continue;
+    if (!readable && k.name == "grains.contact_law" && def.grains.contact_law == "linear") continue;
     // A generated packing (no grains.from) writes none of the start-file keys, in either style.
     if (k.name.starts_with("grains.from") && def.grains.from.empty()) continue;
     const auto dot = k.name.find('.');

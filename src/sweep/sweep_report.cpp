@@ -63,9 +63,9 @@ double estimated_dt(const SceneDef& s) {
   const GrainsDef& g = s.grains;
   const double a_min = 0.5 * g.diameter * (1.0 - g.polydispersity);
   const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * s.cell.gap;
-  const double m_eff = 0.5 * m_min;
-  const auto law = SpringDashpot::from_restitution(effective_stiffness(s), g.restitution);
-  return contact_time(law.k, law.damping_coefficient(m_eff), m_eff) / g.steps_per_contact;
+  const ContactLaw law =
+      make_contact_law(g.contact_law, effective_stiffness(s), g.restitution, g.diameter);
+  return law_contact_time(law, 0.5 * m_min, 0.5 * a_min) / g.steps_per_contact;
 }
 
 RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes) {

@@ -111,11 +111,11 @@ void brute_force(const GrainStore& g, const Walls& w, const SpringDashpot& law,
       const double nx = dx / d, ny = dy / d;
       const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
       const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-      const double f = law.elastic(rs - d) + law.damping(vn, meff);
+      const double f = law.k * (rs - d) - law.pair_coefficient(meff) * vn;
       fx[i] += f * nx, fy[i] += f * ny;
     }
     w.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
-      const double f = law.elastic(ov) + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
+      const double f = law.k * ov - law.pair_coefficient(g.mass[i]) * (g.vx[i] * nx + g.vy[i] * ny);
       fx[i] += f * nx, fy[i] += f * ny;
     });
   }
@@ -198,7 +198,7 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
   nl.build_pairs();
   ASSERT_EQ(nl.pair_i.size() * 2, nl.index.size());
   auto eta = [&](std::size_t i, std::size_t j) {
-    return law.damping_coefficient(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]));
+    return law.pair_coefficient(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]));
   };
   for (std::size_t p = 0; p < nl.pair_i.size(); ++p)
     nl.pair_damping[p] = eta(nl.pair_j[p], nl.pair_i[p]);  // the other way round: symmetric
@@ -216,12 +216,12 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
       ++touching;
       const double dist = std::sqrt(d2), inv = 1.0 / dist, nx = dx * inv, ny = dy * inv;
       const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
-      const double fe = law.elastic(rs - dist), f = fe - eta(i, j) * vn;
+      const double fe = law.k * (rs - dist), f = fe - eta(i, j) * vn;
       sx += f * nx, sy += f * ny, se += fe;
     }
     walls.for_each_contact(g.x[i], g.y[i], g.radius[i], [&](double ov, double nx, double ny) {
-      const double fe = law.elastic(ov),
-                   f = fe + law.damping(g.vx[i] * nx + g.vy[i] * ny, g.mass[i]);
+      const double fe = law.k * ov,
+                   f = fe - law.pair_coefficient(g.mass[i]) * (g.vx[i] * nx + g.vy[i] * ny);
       sx += f * nx, sy += f * ny, se += fe;
     });
     ex[i] = sx, ey[i] = sy, ee[i] = se;
