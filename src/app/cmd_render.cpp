@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/report_error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
@@ -56,13 +57,8 @@ void register_movie_command(CLI::App& app, int& exit_code) {
     std::optional<RunFolderLock> lock;
     try {
       lock.emplace(args->run);
-    } catch (const RunFolderError& e) {
-      std::fprintf(stderr, "aerofrac: %s\n", e.what());
-      exit_code = 2;
-      return;
-    } catch (const IoError& e) {
-      std::fprintf(stderr, "aerofrac: %s\n", e.what());
-      exit_code = 1;
+    } catch (const Error&) {  // a folder another process holds, or a lock file not made
+      exit_code = report_error();
       return;
     }
     double fps = args->fps;

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/report_error.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
@@ -154,29 +155,15 @@ void register_run_command(CLI::App& app, int& exit_code) {
                      opt.out_dir.c_str(), opt.out_dir.c_str(), scene.render.movie_fps);
         exit_code = 1;
       }
-    } catch (const SceneError& e) {
-      std::fprintf(stderr, "aerofrac: %s\n", e.what());
-      exit_code = 2;
-    } catch (const RunFolderError& e) {
-      std::fprintf(stderr, "aerofrac: %s\n", e.what());
-      exit_code = 2;
-    } catch (const CheckpointError& e) {
-      std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
-      exit_code = 2;
-    } catch (const IoError& e) {
-      std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
-      exit_code = 1;
-    } catch (const std::bad_alloc&) {
-      // The preflight's estimate passed, but the machine (or ulimit -v) gave no more later.
-      std::fprintf(stderr,
-                   "aerofrac: out of memory: the machine gave this run no more; a checkpoint "
-                   "written before (%s) is intact: free memory and continue with `aerofrac run "
-                   "--resume %s`\n",
-                   (opt.out_dir / "checkpoint.bin").c_str(), opt.out_dir.c_str());
-      exit_code = 1;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "aerofrac: %s\n", e.what());
-      exit_code = 1;
+    } catch (...) {
+      // Out of memory: the preflight's estimate passed, but the machine (or ulimit -v) gave no
+      // more later.
+      exit_code = report_error("aerofrac", "cannot resume: ", [&] {
+        return "out of memory: the machine gave this run no more; a checkpoint written before (" +
+               (opt.out_dir / "checkpoint.bin").string() +
+               ") is intact: free memory and continue with `aerofrac run --resume " +
+               opt.out_dir.string() + "`";
+      });
     }
   });
 

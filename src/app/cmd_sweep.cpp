@@ -35,6 +35,7 @@
 
 #include "analysis/run_summary.hpp"
 #include "app/commands.hpp"
+#include "app/report_error.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
 #include "core/signal_guard.hpp"
@@ -95,21 +96,8 @@ int run_child(const PlannedRun& r, int threads, RunState state) {
       return 1;
     }
     return 0;
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 2;
-  } catch (const RunFolderError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 2;
-  } catch (const CheckpointError& e) {
-    std::fprintf(stderr, "aerofrac: cannot resume: %s\n", e.what());
-    return 2;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_error("aerofrac", "cannot resume: ");
   }
 }
 
@@ -409,9 +397,8 @@ int write_sweep_csv(const Plan& p) {
   const fs::path csv = p.out / "sweep.csv";
   try {
     write_file_atomic(csv, sweep::sweep_csv(p.runs, summaries));
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "aerofrac sweep: output failed: %s\n", e.what());
-    return 1;
+  } catch (const IoError&) {
+    return report_error("aerofrac sweep");
   }
   say("summary: " + csv.string());
   return 0;
@@ -428,9 +415,8 @@ int run_sweep(const SweepArgs& a) {
       run::resolve_start_file(s);
       check_output_count(s);
     });
-  } catch (const sweep::SweepError& e) {
-    std::fprintf(stderr, "aerofrac sweep: %s\n", e.what());
-    return 2;
+  } catch (const sweep::SweepError&) {
+    return report_error("aerofrac sweep");
   }
   const int total_threads = a.threads > 0 ? a.threads : max_threads();
   p.jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(p.runs.size())));

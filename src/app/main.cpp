@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/report_error.hpp"
 #include "core/parallel.hpp"
 #include "core/version.hpp"
 #include "io/atomic_file.hpp"
@@ -77,30 +78,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
-  } catch (const af::SceneError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 2;
-  } catch (const af::CheckpointError& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 2;
-  } catch (const af::RunFolderError& e) {  // a folder another process holds
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 2;
-  } catch (const af::IoError& e) {
-    std::fprintf(stderr, "aerofrac: output failed: %s\n", e.what());
-    return 1;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 1;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "aerofrac: out of memory\n");
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aerofrac: %s\n", e.what());
-    return 1;
   } catch (...) {
-    std::fprintf(stderr, "aerofrac: stopped by an unknown error\n");
-    return 1;
+    return af::app::report_error();
   }
   return exit_code;
 }

@@ -3,14 +3,15 @@
 // and stops a run that went unstable anyway, with a message saying what broke and where.
 #include <stdexcept>
 #include <string>
+#include "core/error.hpp"
 
 #include "coupling/simulation.hpp"
 
 namespace af {
 
-class WatchdogError : public std::runtime_error {
+class WatchdogError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit WatchdogError(const std::string& what) : Error(what, ExitCode::failure) {}
 };
 
 struct WatchdogLimits {

@@ -2,6 +2,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include "core/error.hpp"
 
 #include "core/field2d.hpp"
 #include "gas/gas_grid.hpp"
@@ -27,9 +28,9 @@ inline constexpr double kMaxExplicitSubsteps = 1e5;
 inline constexpr int kInterruptibleSubsteps = 64;
 
 // An update the gas cannot make within its limits: the run stops as unstable.
-class GasStepError : public std::runtime_error {
+class GasStepError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit GasStepError(const std::string& what) : Error(what, ExitCode::failure) {}
 };
 
 struct GasStepStats {

@@ -4,12 +4,13 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include "core/error.hpp"
 
 namespace af {
 
-class IoError : public std::runtime_error {
+class IoError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit IoError(const std::string& what) : Error(what, ExitCode::failure, "output failed: ") {}
 };
 
 // Writes `bytes` to `path` through a temporary file in the same folder, flushed and renamed:

@@ -27,14 +27,15 @@
 #include <string_view>
 #include <type_traits>
 #include <vector>
+#include "core/error.hpp"
 
 namespace af {
 
 // A checkpoint that cannot be used: missing, truncated, corrupt, foreign or of another format
 // version. The message names the file and what is wrong with it.
-class CheckpointError : public std::runtime_error {
+class CheckpointError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CheckpointError(const std::string& what) : Error(what, ExitCode::bad_input) {}
 };
 
 // 2: the run loop's state also records --dump-fields (a resume keeps writing the fields) and the

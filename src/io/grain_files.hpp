@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 #include <vector>
+#include "core/error.hpp"
 
 #include "io/grain_frame.hpp"
 
@@ -23,9 +24,9 @@ namespace af {
 
 // A grain file that cannot be read: the message names the file, the line (and column) and
 // what is wrong.
-class GrainFileError : public std::runtime_error {
+class GrainFileError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit GrainFileError(const std::string& what) : Error(what, ExitCode::bad_input) {}
 };
 
 // Grains as a file gives them, in file order.

@@ -7,14 +7,15 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "core/error.hpp"
 
 namespace af {
 
 // A run folder aerofrac refuses to use: in use by another process, or holding something that
 // is not a run of this scene. Bad input: exit code 2, nothing written.
-class RunFolderError : public std::runtime_error {
+class RunFolderError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit RunFolderError(const std::string& what) : Error(what, ExitCode::bad_input) {}
 };
 
 inline constexpr const char* kLockFileName = ".lock";

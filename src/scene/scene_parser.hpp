@@ -6,15 +6,16 @@
 #include <string>
 #include <string_view>
 #include <vector>
+#include "core/error.hpp"
 
 #include "scene/scene_def.hpp"
 
 namespace af {
 
 // Bad input: the message names the file, line and key and says what is allowed.
-class SceneError : public std::runtime_error {
+class SceneError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SceneError(const std::string& what) : Error(what, ExitCode::bad_input) {}
 };
 
 // Starts from default_scene_def(), overrides it with the keys of `file` (when given), then with

@@ -27,15 +27,16 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "core/error.hpp"
 
 #include "analysis/power_law_fit.hpp"
 
 namespace af::sweep {
 
 // A bad sweep file or plan: the message names the file, line and key ("FILE:LINE: key 'K': ...").
-class SweepError : public std::runtime_error {
+class SweepError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SweepError(const std::string& what) : Error(what, ExitCode::bad_input) {}
 };
 
 // One scene-key override and the sweep-file line it came from.
