@@ -36,3 +36,9 @@ if(AF_PYTHON3)
            COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/merge_metrics_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/merge_metrics)
 endif()
+# scripts/convergence_study's order of convergence, extrapolation and tip speed (issue O 6).
+if(AF_PYTHON3)
+  add_test(NAME analysis.convergence_study_script
+           COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/convergence_study_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/convergence_study)
+endif()
