@@ -31,8 +31,15 @@ endif()
 # Eigen's vectorised sqrt is an rsqrt estimate refined by Newton steps unless told otherwise:
 # keep IEEE square roots, so a wider vector unit does not change the preconditioner.
 add_compile_definitions(EIGEN_FAST_MATH=0)
+# AEROFRAC_UBSAN_SKIP: UndefinedBehaviorSanitizer checks left out (a comma list, for example
+# "null,alignment"); empty runs them all. CI skips the pointer checks that double the compile time
+# (.ci/run says which and why).
+set(AEROFRAC_UBSAN_SKIP "" CACHE STRING "UBSan checks to leave out under AEROFRAC_SANITIZE")
 if(AEROFRAC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(AEROFRAC_UBSAN_SKIP)
+    add_compile_options(-fno-sanitize=${AEROFRAC_UBSAN_SKIP})
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
