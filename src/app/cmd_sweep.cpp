@@ -33,6 +33,8 @@
 #include <string>
 #include <vector>
 
+#include "setup/setup.hpp"
+
 #include "analysis/run_summary.hpp"
 #include "app/commands.hpp"
 #include "app/report_error.hpp"
@@ -430,9 +432,11 @@ int run_sweep(const SweepArgs& a) {
   }
   if (a.plan) {
     std::vector<sweep::RunResources> res;
-    for (const PlannedRun& r : p.runs)
-      res.push_back(sweep::estimate_resources(r.scene, total_threads,
-                                              run::estimate_memory(r.scene).resident()));
+    for (const PlannedRun& r : p.runs) {
+      const SceneSetup setup = resolve_scene(r.scene);
+      res.push_back(
+          sweep::estimate_resources(setup, total_threads, run::estimate_memory(setup).resident()));
+    }
     std::fputs(sweep::plan_json(p.def, p.out, p.runs, p.states, res).c_str(), stdout);
     return 0;
   }

@@ -23,6 +23,7 @@
 #include "io/run_folder.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene_parser.hpp"
+#include "setup/setup.hpp"
 
 namespace af::app {
 namespace fs = std::filesystem;
@@ -61,7 +62,7 @@ RungSettings resolve(const Rung& rung, const std::vector<std::string>& base, con
   if (rung.change == Rung::Change::preset)
     for (const auto& p : preset_overrides(rung.preset)) r.sets.insert(r.sets.begin(), p);
   r.sets.insert(r.sets.end(), rung.keys.begin(), rung.keys.end());
-  const double w0 = kernel_width(s0), d0 = s0.grains.diameter;
+  const double w0 = resolve_scene(s0).gas.kernel_width, d0 = s0.grains.diameter;
   switch (rung.change) {
     case Rung::Change::perturb:
       r.perturb = rung.factor * d0;

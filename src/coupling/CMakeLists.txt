@@ -1,2 +1,2 @@
 add_library(af_coupling STATIC deposit.cpp kernel_filter.cpp simulation.cpp watchdog.cpp)
-target_link_libraries(af_coupling PUBLIC af_grains af_gas af_scene)
+target_link_libraries(af_coupling PUBLIC af_setup)

@@ -10,7 +10,6 @@
 
 #include "core/hash.hpp"
 #include "core/rng.hpp"
-#include "scene/scene_def.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af {
@@ -36,41 +35,32 @@ double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
   return std::sqrt(std::max(0.0, s2 / n - mean * mean)) / mean;
 }
 
-// A disk of radius a stands for a column of grains spanning the gap h: its solid volume is
-// V = (2/3) pi a^2 h (docs/model.md section 2).
-double grain_volume(double a, double h) {
-  return 2.0 / 3.0 * M_PI * a * a * h;
-}
-
 }  // namespace
 
 Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains* start)
-    : scene_(scene) {
-  const auto& cg = scene_.grains;
-  const double h = scene_.cell.gap;
-  grains_move_ = cg.mode == "moving";
+    : Simulation(resolve_scene(scene), perturb, start) {}
+
+Simulation::Simulation(SceneSetup setup, double perturb, const StartGrains* start)
+    : setup_(std::move(setup)) {
+  const SceneDef& def = setup_.def;
+  const GrainSetup& gs = setup_.grains;
+  const double h = def.cell.gap;
+  grains_move_ = gs.moves();
 
   // Grains: packing, masses (m = rho_m V), solid volumes.
   GrainStore g;
   if (start) g = start->grains, info_.packing = start->report;
-  PackingDef pd;
-  pd.width = scene_.cell.width;
-  pd.length = scene_.cell.length;
-  pd.diameter = cg.diameter;
-  pd.polydispersity = cg.polydispersity;
-  pd.area_fraction = 1.5 * cg.rho_s0;
-  pd.tolerance = cg.packing_tolerance;
-  pd.seed = scene_.run.seed;
+  const PackingDef& pd = gs.packing;
   if (!start) info_.packing = make_packing(pd, g);
   if (!start && info_.packing.worst_overlap_rel > 10.0 * pd.tolerance)
-    throw SceneError("keys 'grains.rho_s0' = " + number_for_message(cg.rho_s0) +
+    throw SceneError("keys 'grains.rho_s0' = " + number_for_message(def.grains.rho_s0) +
                      " and 'grains.packing_tolerance' = " + number_for_message(pd.tolerance) +
                      ": the packing did not relax below ten times the tolerance (worst overlap " +
                      number_for_message(info_.packing.worst_overlap_rel) +
                      " d); give a lower grains.rho_s0 or a larger grains.packing_tolerance");
   const std::size_t n = g.size();
   if (perturb > 0.0) {
-    Rng rng(scene_.run.seed ^ 0x5EED5EEDULL);
+    Rng rng(def.run.seed ^ 0x5EED5EEDULL);
     for (std::size_t i = 0; i < n; ++i) {
       g.x[i] += perturb * (2.0 * rng.uniform() - 1.0);
       g.y[i] += perturb * (2.0 * rng.uniform() - 1.0);
@@ -82,77 +72,62 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
   for (std::size_t i = 0; i < n; ++i) {
     const double a = g.radius[i];
     volume_[i] = grain_volume(a, h);
-    g.mass[i] = cg.density * volume_[i];
+    g.mass[i] = def.grains.density * volume_[i];
     m_min = std::min(m_min, g.mass[i]);
     r_min = std::min(r_min, a);
     r2 += a * a, r3 += a * a * a;
   }
   info_.grain_a = r3 / r2;
-  if (cg.initial_speed > 0.0 && !start) {
-    Rng rng(scene_.run.seed ^ 0xA5A5A5A5ULL);
+  if (def.grains.initial_speed > 0.0 && !start) {
+    Rng rng(def.run.seed ^ 0xA5A5A5A5ULL);
     for (std::size_t i = 0; i < n; ++i) {
-      g.vx[i] = cg.initial_speed * (2.0 * rng.uniform() - 1.0);
-      g.vy[i] = cg.initial_speed * (2.0 * rng.uniform() - 1.0);
+      g.vx[i] = def.grains.initial_speed * (2.0 * rng.uniform() - 1.0);
+      g.vy[i] = def.grains.initial_speed * (2.0 * rng.uniform() - 1.0);
     }
   }
 
-  // Contact law and time step: t_c of the lightest pair (the smallest grains), dt = t_c / n.
-  info_.stiffness = effective_stiffness(scene_);
-  const ContactLaw law =
-      make_contact_law(cg.contact_law, info_.stiffness, cg.restitution, cg.diameter);
-  info_.zeta = SpringDashpot::zeta_from_restitution(cg.restitution);
-  info_.contact_time = law_contact_time(law, 0.5 * m_min, 0.5 * r_min);
-  info_.dt = info_.contact_time / cg.steps_per_contact;
+  // Time step: t_c of the lightest pair (the smallest grains), dt = t_c / n.
+  info_.stiffness = gs.stiffness;
+  info_.zeta = gs.zeta;
+  info_.contact_time = gs.contact_time(m_min, r_min);
+  info_.dt = info_.contact_time / gs.steps_per_contact;
 
   GrainSystemDef gd;
-  gd.walls = {scene_.cell.width, scene_.cell.length};
-  gd.law = law;
-  gd.skin = cg.skin * cg.diameter;
-  gd.friction = scene_.plates.friction;
-  gd.sleeping = cg.sleeping;
-  gd.plate = PlateFriction::make(scene_.plates.stress == "column", scene_.plates.gamma,
-                                 scene_.plates.gamma_lambda, cg.density, scene_.plates.gravity, h);
+  gd.walls = {def.cell.width, def.cell.length};
+  gd.law = gs.law;
+  gd.skin = gs.skin;
+  gd.friction = gs.friction;
+  gd.sleeping = def.grains.sleeping;
+  gd.plate = gs.plate;
   // Volumes follow the grains when the store is re-sorted: keep them by id.
   grains_ = GrainSystem(gd, std::move(g));
 
-  // Gas grid: square-ish cells of side gas.dx fitted to the cell.
-  const double dx = grid_spacing(scene_);
-  info_.nx = std::max(2, static_cast<int>(std::lround(scene_.cell.width / dx)));
-  info_.ny = std::max(2, static_cast<int>(std::lround(scene_.cell.length / dx)));
-  info_.dx = scene_.cell.width / info_.nx;
-  info_.dy = scene_.cell.length / info_.ny;
+  // The gas grid (resolved by the setup), and the averaging kernel: W / dx cells of the grid as
+  // asked for (1 = cloud-in-cell alone).
+  const GridSetup& grid = setup_.grid;
+  info_.nx = grid.nx, info_.ny = grid.ny, info_.dx = grid.dx, info_.dy = grid.dy;
   medium_.rho_s = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
   medium_.ux = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
   medium_.uy = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
-  // The averaging kernel: W / dx cells of the grid as asked for (1 = cloud-in-cell alone).
-  info_.kernel_width = kernel_width(scene_);
-  depositor_.set_kernel(KernelFilter(info_.kernel_width / dx));
+  info_.kernel_width = setup_.gas.kernel_width;
+  depositor_.set_kernel(KernelFilter(info_.kernel_width / grid.spacing));
   grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
   update_volumes();
   deposit_medium();
   info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
   info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
 
-  if (scene_.gas.mode != "off") {
-    GasParams gp;
-    gp.viscosity = scene_.gas.viscosity;
+  const GasSetup& ga = setup_.gas;
+  if (ga.on()) {
+    GasParams gp = ga.params;
     gp.grain_a = info_.grain_a;
-    gp.kappa_cap = kappa_cap(scene_);
-    gp.gap = h;
-    gp.linear = scene_.gas.mode == "linear";
-    GasBoundary bc;
-    bc.p0 = scene_.gas.p0;
-    bc.p_injection = scene_.gas.injection_pressure;
-    bc.ramp_time = scene_.gas.ramp_time;
-    bc.inlet_open = scene_.gas.inlet_open;
-    bc.outlet_open = scene_.gas.outlet_open;
-    if (scene_.gas.solver == "implicit")
-      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc, scene_.gas.theta,
-                                  scene_.gas.tolerance);
+    if (ga.implicit())
+      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.theta,
+                                  ga.tolerance);
     else
       gas_ =
-          make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, bc, scene_.gas.safety);
-    gas_beside_ = scene_.gas.solver != "implicit" && info_.nx * info_.ny < kParallelCells;
+          make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.safety);
+    gas_beside_ = !ga.implicit() && info_.nx * info_.ny < kParallelCells;
     gas_->set_medium(medium_.rho_s);
     gas_->gradient(gx_, gy_, 0.0);
     update_acceleration();
@@ -165,7 +140,7 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
 
 void Simulation::update_volumes() {
   const auto& r = grains_.store().radius;
-  const double h = scene_.cell.gap;
+  const double h = setup_.def.cell.gap;
   volume_.resize(r.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < r.size(); ++i) volume_[i] = grain_volume(r[i], h);
@@ -174,7 +149,7 @@ void Simulation::update_volumes() {
 void Simulation::deposit_medium() {
   const auto& g = grains_.store();
   depositor_.deposit(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), volume_.data(), g.size(),
-                     scene_.cell.gap, medium_.rho_s, &medium_.ux, &medium_.uy);
+                     setup_.def.cell.gap, medium_.rho_s, &medium_.ux, &medium_.uy);
 }
 
 void Simulation::refresh_medium() {
@@ -185,7 +160,7 @@ void Simulation::refresh_medium() {
 // once per gas update.
 void Simulation::update_acceleration() {
   const Field2D& rs = medium_.rho_s;
-  const double floor = scene_.gas.rho_s_floor;
+  const double floor = setup_.gas.rho_s_floor;
   ax_.resize(rs.size());
   ay_.resize(rs.size());
 #pragma omp parallel for schedule(static)
@@ -271,7 +246,7 @@ void Simulation::step() {
   const bool gas_now = gas_ && steps_ >= gas_until_;
   long window = 0;
   if (gas_now) {
-    window = std::max(1L, std::min<long>(scene_.gas.update_interval, gas_sync_ - steps_));
+    window = std::max(1L, std::min<long>(setup_.gas.update_interval, gas_sync_ - steps_));
     gas_until_ = steps_ + window;
     if (grains_move_) {
       Stopwatch sw{timers_.deposit};
@@ -356,7 +331,7 @@ std::uint64_t Simulation::gas_hash() const {
 
 Field2D Simulation::pressure_norm() const {
   Field2D f = gas_ ? gas_->pressure() : Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
-  const double p0 = scene_.gas.p0, pi = scene_.gas.injection_pressure;
+  const double p0 = setup_.gas.boundary.p0, pi = setup_.gas.boundary.p_injection;
   for (auto& v : f.data) v = gas_ && pi > 0 ? (v - p0) / pi : 0.0;
   return f;
 }
@@ -420,7 +395,7 @@ void Simulation::restore(const State& s) {
       bad("the fluid forces of the state have the wrong length");
   }
   if (s.steps < 0) bad("negative step count");
-  if (gas_ && (s.gas_until < s.steps || s.gas_until > s.steps + scene_.gas.update_interval))
+  if (gas_ && (s.gas_until < s.steps || s.gas_until > s.steps + setup_.gas.update_interval))
     bad("the gas window of the state does not fit its step and gas.update_interval");
 
   grains_.store() = g;

@@ -10,6 +10,7 @@
 #include "grains/grain_system.hpp"
 #include "grains/packing.hpp"
 #include "scene/scene_def.hpp"
+#include "setup/setup.hpp"
 
 namespace af {
 
@@ -51,6 +52,8 @@ class Simulation {
   // before anything else: `aerofrac tradeoff` measures the chaos floor with a rounding-size one.
   // `start` (default none) replaces the generated packing; grains.initial_speed applies to a
   // generated packing only.
+  explicit Simulation(SceneSetup setup, double perturb = 0.0, const StartGrains* start = nullptr);
+  // The same from the scene as written (resolve_scene of it): tests and tools.
   explicit Simulation(const SceneDef& scene, double perturb = 0.0,
                       const StartGrains* start = nullptr);
 
@@ -64,7 +67,8 @@ class Simulation {
   double time() const { return t_; }
   long steps() const { return steps_; }
   double dt() const { return info_.dt; }
-  const SceneDef& scene() const { return scene_; }
+  const SceneDef& scene() const { return setup_.def; }
+  const SceneSetup& setup() const { return setup_; }
   const SimulationInfo& info() const { return info_; }
   const StepTimers& timers() const { return timers_; }
   bool grains_move() const { return grains_move_; }
@@ -141,7 +145,7 @@ class Simulation {
   void update_acceleration();
   void fluid_forces(bool deposited_here);
 
-  SceneDef scene_;
+  SceneSetup setup_;
   SimulationInfo info_;
   StepTimers timers_;
   GrainSystem grains_;

@@ -109,7 +109,7 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     // 8.9e-9 of the gas after 1,500 solves at 1e-10 and 6e-7 at 1e-6 on the tiny scene, 3e-8
     // after 245 at 1e-10 in a 3e6 Pa run; the bound is ten times tolerance x solves. (It once
     // carried sqrt(cells) as well, ~150 times the gas handled: it could never fire.)
-    if (s.gas.solver == "implicit")
+    if (sim.setup().gas.implicit())
       rel +=
           10.0 * s.gas.tolerance * static_cast<double>(std::max(1L, sim.gas_solves() - solves0_));
     if (!(err <= rel * scale)) {

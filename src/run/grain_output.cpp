@@ -33,7 +33,7 @@ GrainFrame grain_frame(const Simulation& sim, const VelocitySnapshot* before) {
   const bool known = before && before->step + 1 == sim.steps() && before->vx.size() == n;
   f.fx.assign(n, std::nan("")), f.fy.assign(n, std::nan(""));
   f.id.resize(n), f.contacts.resize(n);
-  const bool column = s.plates.stress == "column";
+  const bool column = sim.setup().grains.stress == PlateStress::column;
   const auto& ffx = sim.fluid_fx();
   const auto& ffy = sim.fluid_fy();
   for (std::size_t i = 0; i < n; ++i) {

@@ -31,20 +31,13 @@ double MemoryEstimate::address_space() const {
   return resident() + (render ? 350 * kMiB : 100 * kMiB);
 }
 
-MemoryEstimate estimate_memory(const SceneDef& s) {
+MemoryEstimate estimate_memory(const SceneSetup& setup) {
+  const SceneDef& s = setup.def;
   MemoryEstimate m;
-  const double d = s.grains.diameter, p = s.grains.polydispersity;
-  // Grains the packing makes: area fraction x cell area / mean disk area (<d^2> of the uniform
-  // diameter distribution).
-  const double disk = M_PI / 4.0 * d * d * (1.0 + p * p / 3.0);
-  const double n = 1.5 * s.grains.rho_s0 * s.cell.width * s.cell.length / disk;
-  m.grains = n * kBytesPerGrain;
+  m.grains = setup.grains.expected_count * kBytesPerGrain;
   // The grid exists even with gas off (the analysis deposits rho_s on it).
-  const double dx = grid_spacing(s);
-  const double cells =
-      std::max(2.0, std::round(s.cell.width / dx)) * std::max(2.0, std::round(s.cell.length / dx));
-  m.grid = cells * (s.gas.mode != "off" && s.gas.solver == "implicit" ? kBytesPerCellImplicit
-                                                                      : kBytesPerCellExplicit);
+  const bool implicit = setup.gas.on() && setup.gas.implicit();
+  m.grid = setup.grid.cell_count * (implicit ? kBytesPerCellImplicit : kBytesPerCellExplicit);
   m.render = s.render.enabled;
   if (m.render) {
     const double f = static_cast<double>(s.render.long_side_px) / 1024.0;
@@ -71,8 +64,9 @@ MemoryLimits memory_limits() {
   return l;
 }
 
-void preflight(const SceneDef& s, const MemoryLimits& lim) {
-  const MemoryEstimate m = estimate_memory(s);
+void preflight(const SceneSetup& setup, const MemoryLimits& lim) {
+  const SceneDef& s = setup.def;
+  const MemoryEstimate m = estimate_memory(setup);
   const std::string parts =
       fmt::format("grains {}, gas grid {}, frames {}, program {}", size_text(m.grains),
                   size_text(m.grid), size_text(m.renderer), size_text(m.base));

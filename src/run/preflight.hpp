@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene/scene_def.hpp"
+#include "setup/setup.hpp"
 
 namespace af::run {
 
@@ -18,7 +18,7 @@ struct MemoryEstimate {
   double address_space() const;
   bool render = false;
 };
-MemoryEstimate estimate_memory(const SceneDef& scene);
+MemoryEstimate estimate_memory(const SceneSetup& setup);
 
 // What this process may still use: MemAvailable of /proc/meminfo, and the address-space limit
 // (RLIMIT_AS, `ulimit -v`) less nothing (the run has not allocated yet). 0 where unknown.
@@ -31,6 +31,6 @@ MemoryLimits memory_limits();
 // Checks that a scene can run here before anything is written: its peak memory against what
 // the machine has, and (with frames) that the cell fits a frame layout. Throws af::SceneError
 // with what it needs and what there is.
-void preflight(const SceneDef& scene, const MemoryLimits& limits = memory_limits());
+void preflight(const SceneSetup& setup, const MemoryLimits& limits = memory_limits());
 
 }  // namespace af::run

@@ -92,7 +92,7 @@ void check_run_limits(const SceneDef& s, const Simulation& sim) {
                       "work the injected gas can do (P_I log(1 + P_I / P0)) is not finite; "
                       "give a larger gas.p0",
                       s.gas.p0, s.gas.injection_pressure));
-    if (s.gas.solver == "explicit") {
+    if (!sim.setup().gas.implicit()) {
       // The first update's sub-steps (the advective bound includes the grains' start velocities).
       const double h = s.gas.safety * gas->explicit_limit(sim.medium());
       const double n = dt * s.gas.update_interval / h;

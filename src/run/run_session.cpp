@@ -65,7 +65,8 @@ void claim_for_resume(const SceneDef& scene, const RunOptions& opt, RunClaim& c)
 }  // namespace
 
 void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
-  preflight(scene);  // memory and frame layout, before anything is written
+  c.setup = resolve_scene(scene);
+  preflight(c.setup);  // memory and frame layout, before anything is written
   check_output_count(scene);
   c.scene_text = resolved_scene_toml(scene, SceneText::readable);
   c.checkpoint_path = opt.out_dir / "checkpoint.bin";
@@ -84,7 +85,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
       opt_(opt),
       claim_(claim),
       wall0_(omp_get_wtime()),
-      sim_(scene, opt.resume ? 0.0 : opt.perturb, claim.start ? &*claim.start : nullptr),
+      sim_(claim.setup, opt.resume ? 0.0 : opt.perturb, claim.start ? &*claim.start : nullptr),
       info_(sim_.info()),
       end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
@@ -160,7 +161,7 @@ void RunSession::prepare_frames_and_fields() {
   if (!scene_.render.enabled) return;
   render::RenderDef rd;
   rd.long_side_px = scene_.render.long_side_px;
-  rd.density_from_grid = scene_.render.density_source == "grid";
+  rd.density_from_grid = sim_.setup().density_source == DensitySource::grid;
   rd.threads = opt_.threads > 0 ? opt_.threads : max_threads();
   ensure_directory(opt_.out_dir / "frames");
   frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / "frames");

@@ -30,6 +30,7 @@ namespace af::run {
 // The run folder taken by this process: locked, checked, and on --resume its checkpoint read
 // and matched to the scene. Nothing is written before all of it has passed.
 struct RunClaim {
+  SceneSetup setup;        // the scene resolved (resolve_scene), what the simulation is built of
   std::string scene_text;  // the resolved scene
   std::uint64_t scene_hash = 0;
   std::filesystem::path checkpoint_path;

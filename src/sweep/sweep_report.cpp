@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "core/json_text.hpp"
-#include "grains/contact_law.hpp"
 
 namespace af::sweep {
 namespace {
@@ -59,22 +58,11 @@ nlohmann::ordered_json scene_file_json(const PlannedRun& r) {
 
 }  // namespace
 
-double estimated_dt(const SceneDef& s) {
-  const GrainsDef& g = s.grains;
-  const double a_min = 0.5 * g.diameter * (1.0 - g.polydispersity);
-  const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * s.cell.gap;
-  const ContactLaw law =
-      make_contact_law(g.contact_law, effective_stiffness(s), g.restitution, g.diameter);
-  return law_contact_time(law, 0.5 * m_min, 0.5 * a_min) / g.steps_per_contact;
-}
-
-RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes) {
+RunResources estimate_resources(const SceneSetup& setup, int threads, double resident_bytes) {
   RunResources r;
   r.threads = std::max(1, threads);
-  const double d = s.grains.diameter, p = s.grains.polydispersity;
-  const double disk = M_PI / 4.0 * d * d * (1.0 + p * p / 3.0);
-  r.grains = 1.5 * s.grains.rho_s0 * s.cell.width * s.cell.length / disk;
-  r.steps = std::ceil(s.run.end_time / estimated_dt(s));
+  r.grains = setup.grains.expected_count;
+  r.steps = std::ceil(setup.def.run.end_time / setup.grains.dt_bound);
   const double speedup = 1.0 / (kSerialFraction + (1.0 - kSerialFraction) / r.threads);
   r.minutes = r.steps * r.grains * kSecondsPerGrainStep / speedup / 60.0;
   // 30% and 100 MB above the preflight's estimate: a scheduler kills a job at its limit.

@@ -1,5 +1,5 @@
 #pragma once
-// sweep/ may include core/, io/, scene/, analysis/, grains/contact_law.hpp and its own headers;
+// sweep/ may include core/, io/, scene/, setup/, analysis/ and its own headers;
 // never app/. What a sweep tells a workflow engine and its user: the plan as JSON (`aerofrac
 // sweep FILE --plan`, read by workflow/Snakefile: the runs, their folders and states, the
 // figure groups and each run's estimated cores, memory and time) and sweep.csv (one row per
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/run_summary.hpp"
+#include "setup/setup.hpp"
 #include "sweep/run_state.hpp"
 #include "sweep/sweep_plan.hpp"
 
@@ -25,13 +26,11 @@ struct RunResources {
   double minutes = 0.0;  // steps x grains at the measured late-phase cost
 };
 
-// dt = t_c / n of the lightest grain pair (a grain of the smallest diameter), as the simulation
-// computes it, without building the packing.
-double estimated_dt(const SceneDef& s);
 // `resident_bytes` is the run's preflight estimate (run/preflight's estimate_memory). The time
 // is steps x grains x kSecondsPerGrainStep (68 ns: the coupled step's late phase at 200,000 grains
 // on one core, bench/HISTORY.md) over Amdahl's speed-up with the measured serial fraction 0.12.
-RunResources estimate_resources(const SceneDef& s, int threads, double resident_bytes);
+// dt is the setup's dt_bound: that of a grain of the smallest diameter the distribution allows.
+RunResources estimate_resources(const SceneSetup& setup, int threads, double resident_bytes);
 
 // The plan as JSON: {"sweep", "out", "runs": [{name, dir, scene_file (null: the built-in
 // scene), seed, injection_pressure, point (with varied keys: {key: value}), state, threads,

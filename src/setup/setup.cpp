@@ -1,0 +1,113 @@
+#include "setup/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace af {
+namespace {
+
+// The one comparison of each mode's text; the parser allowed only these.
+template <class E>
+E pick(const std::string& text, std::initializer_list<std::pair<const char*, E>> choices,
+       const char* key) {
+  for (const auto& [name, value] : choices)
+    if (text == name) return value;
+  throw std::invalid_argument(std::string("resolve_scene: ") + key + " = \"" + text +
+                              "\" is none of its choices (the parser should have refused it)");
+}
+
+}  // namespace
+
+SceneSetup resolve_scene(const SceneDef& def) {
+  SceneSetup s;
+  s.def = def;
+  const GrainsDef& g = def.grains;
+  const double h = def.cell.gap;
+
+  // Grains: the law from k and e, the plate friction's constants, the packing to generate.
+  GrainSetup& gs = s.grains;
+  gs.mode = pick<GrainMode>(g.mode, {{"moving", GrainMode::moving}, {"frozen", GrainMode::frozen}},
+                            "grains.mode");
+  gs.law_kind = pick<ContactLawKind>(
+      g.contact_law, {{"linear", ContactLawKind::linear}, {"hertz", ContactLawKind::hertz}},
+      "grains.contact_law");
+  gs.stiffness = effective_stiffness(def);
+  gs.law = make_contact_law(g.contact_law, gs.stiffness, g.restitution, g.diameter);
+  gs.zeta = SpringDashpot::zeta_from_restitution(g.restitution);
+  gs.skin = g.skin * g.diameter;
+  gs.friction = def.plates.friction;
+  gs.stress = pick<PlateStress>(def.plates.stress,
+                                {{"column", PlateStress::column}, {"sphere", PlateStress::sphere}},
+                                "plates.stress");
+  gs.plate = PlateFriction::make(gs.stress == PlateStress::column, def.plates.gamma,
+                                 def.plates.gamma_lambda, g.density, def.plates.gravity, h);
+  gs.steps_per_contact = g.steps_per_contact;
+  PackingDef& pd = gs.packing;
+  pd.width = def.cell.width;
+  pd.length = def.cell.length;
+  pd.diameter = g.diameter;
+  pd.polydispersity = g.polydispersity;
+  pd.area_fraction = 1.5 * g.rho_s0;
+  pd.tolerance = g.packing_tolerance;
+  pd.seed = def.run.seed;
+  const double d = g.diameter, p = g.polydispersity;
+  const double disk = M_PI / 4.0 * d * d * (1.0 + p * p / 3.0);
+  gs.expected_count = 1.5 * g.rho_s0 * def.cell.width * def.cell.length / disk;
+  const double a_min = 0.5 * d * (1.0 - p);
+  const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * h;
+  gs.dt_bound = gs.time_step(m_min, a_min);
+
+  // Gas: its mode and solver, the boundary, and the grid (which the analysis uses with gas off).
+  GasSetup& ga = s.gas;
+  ga.mode = pick<GasMode>(
+      def.gas.mode, {{"off", GasMode::off}, {"linear", GasMode::linear}, {"full", GasMode::full}},
+      "gas.mode");
+  ga.solver = pick<GasSolverKind>(
+      def.gas.solver,
+      {{"explicit", GasSolverKind::explicit_euler}, {"implicit", GasSolverKind::implicit_theta}},
+      "gas.solver");
+  ga.params.viscosity = def.gas.viscosity;
+  ga.params.kappa_cap = kappa_cap(def);
+  ga.params.gap = h;
+  ga.params.linear = ga.mode == GasMode::linear;
+  ga.boundary.p0 = def.gas.p0;
+  ga.boundary.p_injection = def.gas.injection_pressure;
+  ga.boundary.ramp_time = def.gas.ramp_time;
+  ga.boundary.inlet_open = def.gas.inlet_open;
+  ga.boundary.outlet_open = def.gas.outlet_open;
+  ga.kernel_width = kernel_width(def);
+  ga.theta = def.gas.theta;
+  ga.tolerance = def.gas.tolerance;
+  ga.safety = def.gas.safety;
+  ga.rho_s_floor = def.gas.rho_s_floor;
+  ga.update_interval = def.gas.update_interval;
+
+  // Square-ish cells of side gas.dx fitted to the cell.
+  GridSetup& gr = s.grid;
+  gr.spacing = grid_spacing(def);
+  const double fx = std::max(2.0, std::round(def.cell.width / gr.spacing));
+  const double fy = std::max(2.0, std::round(def.cell.length / gr.spacing));
+  gr.cell_count = fx * fy;
+  constexpr double kMaxSide = 1 << 30;  // far beyond any grid the preflight lets through
+  gr.nx = static_cast<int>(std::min(fx, kMaxSide));
+  gr.ny = static_cast<int>(std::min(fy, kMaxSide));
+  gr.dx = def.cell.width / gr.nx;
+  gr.dy = def.cell.length / gr.ny;
+
+  s.density_source = pick<DensitySource>(
+      def.render.density_source, {{"grains", DensitySource::grains}, {"grid", DensitySource::grid}},
+      "render.density_source");
+  s.start = g.from.empty() ? StartKind::generate
+                           : pick<StartKind>(g.from_kind,
+                                             {{"auto", StartKind::by_content},
+                                              {"lammps-data", StartKind::lammps_data},
+                                              {"csv", StartKind::csv},
+                                              {"grain-dump", StartKind::grain_dump},
+                                              {"checkpoint", StartKind::checkpoint}},
+                                             "grains.from_kind");
+  return s;
+}
+
+}  // namespace af

@@ -1,0 +1,121 @@
+// resolve_scene: the one translation of a scene into what the physics runs with. Its numbers
+// against the rules docs/model.md states, its modes against every choice the key table allows,
+// and the Simulation built from it against the SceneSetup it was given.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <variant>
+
+#include "coupling/simulation.hpp"
+#include "scene/scene_keys.hpp"
+#include "scene/scene_parser.hpp"
+#include "setup/setup.hpp"
+
+namespace af {
+namespace {
+
+SceneDef small_scene() {
+  SceneDef d;
+  d.cell.width = 0.003, d.cell.length = 0.004;
+  return d;
+}
+
+TEST(SceneSetup, TheAutomaticValuesFollowTheirRules) {
+  const SceneDef d = small_scene();
+  const SceneSetup s = resolve_scene(d);
+  // k = 300 h max(P_I, 1e5 Pa); W = 3 d; gas.dx = W; kappa_cap = h^2 / 12.
+  EXPECT_DOUBLE_EQ(s.grains.stiffness, 300.0 * 1e-3 * 2e5);
+  EXPECT_DOUBLE_EQ(s.gas.kernel_width, 3.0 * 140e-6);
+  EXPECT_DOUBLE_EQ(s.grid.spacing, 3.0 * 140e-6);
+  EXPECT_DOUBLE_EQ(s.gas.params.kappa_cap, 1e-6 / 12.0);
+  // The grid fitted to the cell: round(3 mm / 0.42 mm) = 7, round(4 mm / 0.42 mm) = 10.
+  EXPECT_EQ(s.grid.nx, 7);
+  EXPECT_EQ(s.grid.ny, 10);
+  EXPECT_DOUBLE_EQ(s.grid.dx, 0.003 / 7);
+  EXPECT_DOUBLE_EQ(s.grid.dy, 0.004 / 10);
+  EXPECT_DOUBLE_EQ(s.grid.cell_count, 70.0);
+  EXPECT_DOUBLE_EQ(s.grains.skin, 0.2 * 140e-6);
+  // Below 1e5 Pa the stiffness stops following P_I.
+  SceneDef low = d;
+  low.gas.injection_pressure = 5e4;
+  EXPECT_DOUBLE_EQ(resolve_scene(low).grains.stiffness, 300.0 * 1e-3 * 1e5);
+  // Given values are taken as they are.
+  SceneDef given = d;
+  given.grains.stiffness = 7e4, given.gas.kernel_width = 5e-4, given.gas.dx = 2.5e-4;
+  const SceneSetup g = resolve_scene(given);
+  EXPECT_EQ(g.grains.stiffness, 7e4);
+  EXPECT_EQ(g.gas.kernel_width, 5e-4);
+  EXPECT_EQ(g.grid.nx, 12);
+  EXPECT_EQ(g.grid.ny, 16);
+}
+
+// The linear law's contact time between two grains of mass m, radius r is pi / sqrt(k / m_eff
+// - zeta-term); the bound is that of the smallest grain the distribution allows.
+TEST(SceneSetup, TheTimeStepBoundIsThatOfTheSmallestPossibleGrain) {
+  const SceneDef d = small_scene();
+  const SceneSetup s = resolve_scene(d);
+  const double a = 0.5 * 140e-6 * (1.0 - 0.1);
+  const double m = 2500.0 * grain_volume(a, 1e-3);
+  const double k = s.grains.stiffness, z = s.grains.zeta;
+  const double w0 = std::sqrt(k / (0.5 * m));
+  const double tc = M_PI / (w0 * std::sqrt(1.0 - z * z));
+  EXPECT_NEAR(s.grains.dt_bound, tc / 20.0, 1e-12 * tc);
+  // A packing's smallest grain is at least that large: its dt is not below the bound.
+  const Simulation sim(s);
+  EXPECT_GE(sim.dt(), s.grains.dt_bound);
+  EXPECT_LT(sim.dt(), 1.05 * s.grains.dt_bound);  // ~1,400 grains reach near the bound
+}
+
+TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
+  SceneDef def = small_scene();
+  int keys = 0;
+  for (const SceneKey& k : scene_keys(def)) {
+    if (k.choices.empty() || k.name == "grains.from_kind") continue;
+    for (const std::string& c : k.choices) {
+      SceneDef d = small_scene();
+      SceneDef probe = d;
+      for (const SceneKey& kk : scene_keys(probe))
+        if (kk.name == k.name) *std::get<std::string*>(kk.target) = c;
+      EXPECT_NO_THROW((void)resolve_scene(probe)) << k.name << " = " << c;
+    }
+    ++keys;
+  }
+  EXPECT_EQ(keys, 6);  // grains.mode, contact_law, plates.stress, gas.mode, gas.solver, render
+  SceneDef d = small_scene();
+  d.grains.mode = "frozen", d.gas.mode = "linear", d.gas.solver = "implicit";
+  d.plates.stress = "sphere", d.render.density_source = "grid", d.grains.contact_law = "hertz";
+  const SceneSetup s = resolve_scene(d);
+  EXPECT_EQ(s.grains.mode, GrainMode::frozen);
+  EXPECT_FALSE(s.grains.moves());
+  EXPECT_EQ(s.gas.mode, GasMode::linear);
+  EXPECT_TRUE(s.gas.params.linear);
+  EXPECT_TRUE(s.gas.implicit());
+  EXPECT_EQ(s.grains.stress, PlateStress::sphere);
+  EXPECT_EQ(s.density_source, DensitySource::grid);
+  EXPECT_EQ(s.grains.law_kind, ContactLawKind::hertz);
+  EXPECT_TRUE(std::holds_alternative<HertzTsuji>(s.grains.law));
+  EXPECT_EQ(s.start, StartKind::generate);
+  d.gas.mode = "nonsense";
+  EXPECT_THROW((void)resolve_scene(d), std::invalid_argument);
+}
+
+// The Simulation runs with what it was given: a SceneSetup edited after resolve_scene (a tool's
+// change) is what it reads, not a second resolve of the def.
+TEST(SceneSetup, TheSimulationReadsTheSetupItIsGiven) {
+  SceneSetup s = resolve_scene(small_scene());
+  const Simulation a(s);
+  EXPECT_EQ(a.info().nx, s.grid.nx);
+  EXPECT_EQ(a.info().stiffness, s.grains.stiffness);
+  EXPECT_EQ(a.info().kernel_width, s.gas.kernel_width);
+  s.grains.steps_per_contact = 40.0;
+  const Simulation b(s);
+  EXPECT_DOUBLE_EQ(b.dt(), 0.5 * a.dt());
+  // Built from the scene or from its setup: the same state.
+  const Simulation c(small_scene());
+  EXPECT_EQ(c.state_hash(), a.state_hash());
+  EXPECT_EQ(c.dt(), a.dt());
+}
+
+}  // namespace
+}  // namespace af
