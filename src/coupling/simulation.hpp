@@ -134,6 +134,22 @@ class Simulation {
     long gas_until = 0;  // the step the current gas window ends at
   };
   State snapshot() const;
+  // What the run's start was: its packing report and the rho_s statistics of its first deposit
+  // (summary.json). A checkpoint keeps it, so that a resume, which builds the simulation from
+  // the checkpoint's grains and no packing, reports the start and not the restored state.
+  struct StartInfo {
+    PackingReport packing;
+    double rho_s_mean = 0.0, rho_s_fluctuation = 0.0, rho_s_fluctuation_interior = 0.0;
+  };
+  StartInfo start_info() const {
+    return {info_.packing, info_.rho_s_mean, info_.rho_s_fluctuation,
+            info_.rho_s_fluctuation_interior};
+  }
+  void set_start_info(const StartInfo& s) {
+    info_.packing = s.packing, info_.rho_s_mean = s.rho_s_mean;
+    info_.rho_s_fluctuation = s.rho_s_fluctuation;
+    info_.rho_s_fluctuation_interior = s.rho_s_fluctuation_interior;
+  }
   // Throws std::invalid_argument when the state does not fit this simulation (another grain
   // count or grid, gas on in one and off in the other).
   void restore(const State& s);

@@ -74,9 +74,10 @@ CheckpointHeader parse_checkpoint(std::string_view b, const std::string& name) {
               std::to_string(kCheckpointHeaderSize) + "-byte header");
   CheckpointHeader h;
   h.version = get_at<std::uint32_t>(b, 8);
-  if (h.version != kCheckpointVersion)
+  if (h.version < kOldestCheckpointVersion || h.version > kCheckpointVersion)
     throw bad("checkpoint format version " + std::to_string(h.version) +
-              ", this aerofrac reads version " + std::to_string(kCheckpointVersion) + " only (" +
+              ", this aerofrac reads versions " + std::to_string(kOldestCheckpointVersion) +
+              " to " + std::to_string(kCheckpointVersion) + " only (" +
               (h.version < kCheckpointVersion ? "written by an older" : "written by a newer") +
               " aerofrac: resume it with that version)");
   if (get_at<std::uint32_t>(b, 12) != kEndianMarker)

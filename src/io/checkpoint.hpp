@@ -42,7 +42,11 @@ class CheckpointError : public Error {
 //    simulation the step its gas window ends at.
 // 3: the run loop's state also records run.stop_after_tip_stall's reference (Y_t at its last
 //    growth, and when).
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// 4: the payload also records the run's start (its packing report and the rho_s statistics of
+//    its first deposit, section STRT), so that a resume restores without building the packing.
+//    Version 3 is still read: its resume builds the packing as before.
+inline constexpr std::uint32_t kCheckpointVersion = 4;
+inline constexpr std::uint32_t kOldestCheckpointVersion = 3;
 inline constexpr std::size_t kCheckpointHeaderSize = 88;
 inline constexpr char kCheckpointMagic[9] =
     "\x89"

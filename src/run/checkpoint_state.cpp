@@ -75,12 +75,19 @@ std::string encode_run_state(const Simulation::State& s, const LoopState& l) {
     w.put(v);
   w.put(s.t), w.put<std::int64_t>(s.steps), w.put<std::int64_t>(s.gas_until);
   put_loop(w, l);
+  w.tag("STRT");
+  w.put<std::uint8_t>(l.start_known ? 1 : 0);
+  const PackingReport& pk = l.start.packing;
+  w.put<std::uint64_t>(pk.grains), w.put(pk.area_fraction), w.put(pk.worst_overlap_rel);
+  w.put<std::int32_t>(pk.iterations);
+  w.put(l.start.rho_s_mean), w.put(l.start.rho_s_fluctuation);
+  w.put(l.start.rho_s_fluctuation_interior);
   w.tag("END.");
   return std::move(w.bytes());
 }
 
 void decode_run_state(std::string_view payload, const std::string& name, Simulation::State& s,
-                      LoopState& l) {
+                      LoopState& l, std::uint32_t version) {
   ByteReader r(payload, name);
   r.expect_tag("GRNS");
   GrainStore& g = s.grains;
@@ -116,6 +123,19 @@ void decode_run_state(std::string_view payload, const std::string& name, Simulat
   s.t = r.get<double>(), s.steps = r.get<std::int64_t>();
   s.gas_until = r.get<std::int64_t>();
   get_loop(r, l);
+  l.start_known = false, l.start = {};
+  if (version >= 4) {
+    r.expect_tag("STRT");
+    l.start_known = r.get<std::uint8_t>() != 0;
+    PackingReport& pk = l.start.packing;
+    pk.grains = r.get<std::uint64_t>();
+    pk.area_fraction = r.get<double>(), pk.worst_overlap_rel = r.get<double>();
+    pk.iterations = r.get<std::int32_t>();
+    l.start.rho_s_mean = r.get<double>(), l.start.rho_s_fluctuation = r.get<double>();
+    l.start.rho_s_fluctuation_interior = r.get<double>();
+    if (l.start_known && pk.grains != g.id.size())
+      r.fail("the start's grain count does not match the grains");
+  }
   r.expect_tag("END.");
   if (!r.at_end()) r.fail("bytes after the end marker");
   if (!upgrade_metrics_table(l.metrics)) r.fail("the metrics table has another header");

@@ -3,14 +3,16 @@
 // simulation's state, then what the run loop carries from step to step. Sections, in order:
 // GRNS (grain arrays, ids, rebuilds, per-grain coupling arrays), GRID (gradient and medium
 // fields), GAS_ (gas on/off, P, phi, kappa, mass in/out, gas counters), TIME (timers, t, step,
-// the gas window's end), LOOP (the LoopState below), END. The bytes are those of checkpoint
-// format version 3: a change here needs a new kCheckpointVersion.
+// the gas window's end), LOOP (the LoopState below), STRT (the run's start, from version 4), END.
+// The bytes are those of checkpoint format version 4: a change here needs a new
+// kCheckpointVersion.
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "coupling/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_def.hpp"
 
 namespace af::run {
@@ -28,6 +30,10 @@ struct LoopState {
   // run.stop_after_tip_stall: Y_t when it last grew by more than a grain diameter, and when.
   double stall_tip = 0.0, stall_since = 0.0;
   std::string metrics;  // metrics.csv up to this state, header included
+  // The run's start (format version 4): a resume reports it and needs no packing built first.
+  // Not known in a version-3 checkpoint.
+  bool start_known = false;
+  Simulation::StartInfo start;
 };
 
 // A new run's loop state: the metrics table holds its header only.
@@ -38,8 +44,9 @@ std::string encode_run_state(const Simulation::State& sim, const LoopState& loop
 // Reads what encode_run_state wrote into `sim` and `loop`. Throws af::CheckpointError naming
 // `name` (the file) for a truncated or inconsistent payload, trailing bytes, a metrics table of
 // another header, or output counters out of range.
+// `version` is the checkpoint's format version (its header's): 3 has no STRT section.
 void decode_run_state(std::string_view payload, const std::string& name, Simulation::State& sim,
-                      LoopState& loop);
+                      LoopState& loop, std::uint32_t version = kCheckpointVersion);
 
 // The hash a checkpoint carries of its scene: the resolved scene with the keys a resume may
 // change (resume_may_change) set to fixed values.

@@ -73,7 +73,8 @@ std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir
                           ": the checkpoint is of another scene than " + scene_file.string());
   Simulation::State state;
   LoopState loop;
-  decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop);
+  decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop,
+                   ck.header.version);
   // A run started from a file is built from its checkpoint's grains: the file is not needed.
   std::optional<StartGrains> start;
   if (!scene.grains.from.empty())

@@ -54,12 +54,16 @@ void claim_for_resume(const SceneDef& scene, const RunOptions& opt, RunClaim& c)
                           (opt.out_dir / "scene.toml").string() + " (scene hash " +
                           Hasher::to_hex(c.checkpoint.header.scene_hash) + ", the folder's scene " +
                           Hasher::to_hex(c.scene_hash) + ")");
-  if (!scene.grains.from.empty()) {
-    Simulation::State st;
-    LoopState loop;
-    decode_run_state(c.checkpoint.payload(), c.checkpoint_path.string(), st, loop);
+  // The simulation is built from the checkpoint's own grains (in id order, as the start had
+  // them), not from a new packing that restore() would overwrite; a version-3 checkpoint, which
+  // does not record the start's packing report, builds the packing as before (unless the run
+  // started from a file).
+  Simulation::State st;
+  LoopState loop;
+  decode_run_state(c.checkpoint.payload(), c.checkpoint_path.string(), st, loop,
+                   c.checkpoint.header.version);
+  if (loop.start_known || !scene.grains.from.empty())
     c.start = start_from_state(st, scene, c.checkpoint_path.string());
-  }
 }
 
 }  // namespace
@@ -121,7 +125,7 @@ void RunSession::resume_from_checkpoint() {
                      " ends before the checkpoint (t = " + fmt_t(head.time) + ", step " +
                      std::to_string(head.step) + "): on --resume run.end_time may only grow");
   Simulation::State st;
-  decode_run_state(claim_.checkpoint.payload(), name, st, ls_);
+  decode_run_state(claim_.checkpoint.payload(), name, st, ls_, head.version);
   try {
     sim_.restore(st);
   } catch (const std::invalid_argument& e) {
@@ -132,6 +136,7 @@ void RunSession::resume_from_checkpoint() {
                           ": the restored state does not match the header "
                           "(step or state hash differs)");
   res_.resumed_from_step = sim_.steps();
+  if (ls_.start_known) sim_.set_start_info(ls_.start);
   // Take over the folder: the scene (run.end_time may have grown) and the metrics rows up to
   // the checkpoint; later rows are dropped and computed again.
   if (read_text(opt_.out_dir / "scene.toml") != claim_.scene_text)
@@ -149,6 +154,8 @@ void RunSession::start_new_folder() {
   write_file_atomic(opt_.out_dir / "log.txt", "");  // a rerun's log starts anew; a resume's goes on
   write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
   ls_.mass0 = sim_.gas() ? sim_.gas()->gas_mass() : 0.0;
+  ls_.start_known = true;
+  ls_.start = sim_.start_info();
 }
 
 void RunSession::prepare_frames_and_fields() {
@@ -191,9 +198,10 @@ void RunSession::print_intro() {
                       scene_.grains.from, d, scene_.grains.diameter));
   }
   if (opt_.resume)
-    say(fmt::format("aerofrac: resuming {} from t = {:.6g} s (step {} of {}, output {})",
-                    opt_.out_dir.string(), sim_.time(), sim_.steps(), end_.step(),
-                    ls_.output_index));
+    say(fmt::format("aerofrac: resuming {} from t = {:.6g} s (step {} of {}, output {}; {})",
+                    opt_.out_dir.string(), sim_.time(), sim_.steps(), end_.step(), ls_.output_index,
+                    claim_.start ? "built from the checkpoint's grains"
+                                 : "a version-3 checkpoint: the packing was built again"));
 }
 
 // The run's console and RUN/log.txt. A line said goes to log.txt always, and to stdout unless

@@ -65,10 +65,11 @@ GrainTable read_table(const fs::path& file, const std::string& kind, const std::
       t.xhi = f.width, t.yhi = f.length;  // the dump's cell, as a box
       return t;
     }
-    (void)parse_checkpoint(bytes, name);  // magic, version, checksums
+    const CheckpointHeader head = parse_checkpoint(bytes, name);  // magic, version, checksums
     Simulation::State st;
     LoopState loop;
-    decode_run_state(std::string_view(bytes).substr(kCheckpointHeaderSize), name, st, loop);
+    decode_run_state(std::string_view(bytes).substr(kCheckpointHeaderSize), name, st, loop,
+                     head.version);
     const GrainStore& g = st.grains;
     return table_of(g.id, g.x, g.y, g.radius, g.vx, g.vy);
   } catch (const GrainFileError& e) {

@@ -174,16 +174,23 @@ inline SceneDef fuzz_cell_scene() {
 // and, when it decodes, the grains a run --from or a resumed --from run is built from
 // (start_from_state). Only a CheckpointError may refuse it; a decoded state's grain arrays must
 // all have the ids' length (issue R 1: they once did not, and the readers indexed past them).
+// Read as each format version the readers take (4, then 3: version 3 has no STRT section).
 inline std::string check_payload_input(std::string_view in) {
   Simulation::State st;
   run::LoopState loop;
-  try {
-    run::decode_run_state(in, "fuzz.bin", st, loop);
-  } catch (const CheckpointError& e) {
-    return std::string(e.what()).rfind("fuzz.bin: ", 0) == 0 ? "" : "a refusal that names no file";
-  } catch (const std::exception& e) {
-    return std::string("the payload decoder threw a non-CheckpointError: ") + e.what();
+  bool decoded = false;
+  for (const std::uint32_t version : {kCheckpointVersion, kOldestCheckpointVersion}) {
+    try {
+      run::decode_run_state(in, "fuzz.bin", st, loop, version);
+      decoded = true;
+      break;
+    } catch (const CheckpointError& e) {
+      if (std::string(e.what()).rfind("fuzz.bin: ", 0) != 0) return "a refusal that names no file";
+    } catch (const std::exception& e) {
+      return std::string("the payload decoder threw a non-CheckpointError: ") + e.what();
+    }
   }
+  if (!decoded) return "";
   const GrainStore& g = st.grains;
   const std::vector<double>& volume = st.volume;
   for (const std::vector<double>* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius, &g.mass, &volume})

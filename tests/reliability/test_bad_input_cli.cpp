@@ -213,8 +213,9 @@ TEST_F(ResumeRefusals, AnotherFormatVersion) {
   std::string bad = ck;
   bad[8] = 99, bad[9] = bad[10] = bad[11] = 0;
   write_file(run_dir / "checkpoint.bin", bad);
-  expect_refused(resume(),
-                 "checkpoint.bin: checkpoint format version 99, this aerofrac reads version 3");
+  expect_refused(
+      resume(),
+      "checkpoint.bin: checkpoint format version 99, this aerofrac reads versions 3 to 4");
 }
 
 // Issue M 5: a plain rerun into a folder whose checkpoint cannot be read (a newer format, a

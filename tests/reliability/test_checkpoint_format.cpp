@@ -112,7 +112,7 @@ TEST(CheckpointFormat, AnotherFormatVersionIsRefused) {
   h.version = kCheckpointVersion + 1;
   const std::string e = error_of(checkpoint_bytes(h, sample_payload()));
   EXPECT_NE(e.find("checkpoint format version " + std::to_string(kCheckpointVersion + 1) +
-                   ", this aerofrac reads version " + std::to_string(kCheckpointVersion)),
+                   ", this aerofrac reads versions 3 to " + std::to_string(kCheckpointVersion)),
             std::string::npos)
       << e;
 }

@@ -96,10 +96,13 @@ TEST(FuzzCorpus, EveryPayloadInputDecodesOrIsACheckpointError) {
     EXPECT_EQ(fuzz::check_payload_input(in), "") << f;
     Simulation::State st;
     run::LoopState loop;
-    try {
-      run::decode_run_state(in, "x", st, loop);
-      ++decoded;
-    } catch (const CheckpointError&) {
+    for (const std::uint32_t version : {kCheckpointVersion, kOldestCheckpointVersion}) {
+      try {
+        run::decode_run_state(in, "x", st, loop, version);
+        ++decoded;
+        break;
+      } catch (const CheckpointError&) {
+      }
     }
   }
   EXPECT_GE(files.size(), 3u) << "the payload corpus is missing";

@@ -42,11 +42,47 @@ TEST(Resume, ARunToTResumedTo2TEqualsARunTo2T) {
                           tmp / "b.log");
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("resuming " + part.string() + " from t = "), std::string::npos) << r.out;
+    // No packing is built to be overwritten: the simulation starts from the checkpoint's grains,
+    // and the summary still reports the run's start (the checkpoint keeps it).
+    EXPECT_NE(r.out.find("built from the checkpoint's grains"), std::string::npos) << r.out;
     expect_same_run(tmp / "full", part);
+    const std::string full_summary = read_file(tmp / "full" / "summary.json");
+    const std::string part_summary = read_file(part / "summary.json");
+    const auto packing = [](const std::string& s) {
+      const auto at = s.find("\"packing\"");
+      return at == std::string::npos ? std::string() : s.substr(at, s.find('}', at) - at);
+    };
+    EXPECT_FALSE(packing(full_summary).empty());
+    EXPECT_EQ(packing(part_summary), packing(full_summary));
     EXPECT_EQ(summary_value(part, "resumed_from_step"), std::to_string(h.step));
     // The resolved scene now says the new end time.
     EXPECT_EQ(read_file(part / "scene.toml"), read_file(tmp / "full" / "scene.toml"));
   }
+}
+
+// A checkpoint of format version 3 (written before the start was recorded) still resumes, to
+// the same run: the packing is built again, as it was then, and overwritten by the state.
+TEST(Resume, AVersion3CheckpointResumesToTheSameRun) {
+  TempDir tmp;
+  ASSERT_EQ(full_run(tmp, "full").code, 0);
+  const fs::path part = tmp / "part";
+  ASSERT_EQ(full_run(tmp, "part", "2e-5").code, 0);
+  // The same checkpoint in the version-3 layout: the payload without its STRT section.
+  const std::string bytes = read_file(part / "checkpoint.bin");
+  CheckpointHeader h = parse_checkpoint(bytes, "checkpoint.bin");
+  std::string payload = bytes.substr(kCheckpointHeaderSize);
+  const std::size_t at = payload.rfind("STRT");
+  ASSERT_NE(at, std::string::npos);
+  payload = payload.substr(0, at) + "END.";
+  h.version = 3;
+  write_file(part / "checkpoint.bin", checkpoint_bytes(h, payload));
+  const Outcome r = run({"run", "--resume", part.string(), "--set", "run.end_time=" + kEnd,
+                         "--dump-fields", "--threads", "1"},
+                        tmp / "b.log");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("a version-3 checkpoint: the packing was built again"), std::string::npos)
+      << r.out;
+  expect_same_run(tmp / "full", part);
 }
 
 TEST(Resume, AFinishedRunResumedAgainChangesNothingButWallClock) {

@@ -76,11 +76,17 @@ TEST(CheckpointState, EncodeDecodeEncodeGivesIdenticalBytes) {
   EXPECT_EQ(l.metrics, metrics_header() + "0,0,0\n");
 }
 
-TEST(CheckpointState, TheLoopSectionHasTheVersion3Layout) {
+TEST(CheckpointState, TheLoopAndStartSectionsHaveTheVersion4Layout) {
   // Hand-written: tag, int32 output index, int64 next output, int64 last output step, doubles
   // tip, mass0, wall_s, one byte dump_fields, doubles stall_tip, stall_since, the metrics as a
-  // uint64 length and its bytes, then the end tag.
-  const LoopState l = small_loop();
+  // uint64 length and its bytes; then STRT: one byte (the start known), uint64 grains, doubles
+  // area fraction and worst overlap, int32 iterations, doubles rho_s mean, fluctuation and
+  // interior fluctuation; then the end tag.
+  LoopState l = small_loop();
+  l.start_known = true;
+  l.start.packing = {2, 0.63, 1.5e-3, 17};
+  l.start.rho_s_mean = 0.41, l.start.rho_s_fluctuation = 0.02;
+  l.start.rho_s_fluctuation_interior = 0.01;
   std::string want = "LOOP";
   put_raw<std::int32_t>(want, 3), put_raw<std::int64_t>(want, 300);
   put_raw<std::int64_t>(want, 200);
@@ -88,7 +94,11 @@ TEST(CheckpointState, TheLoopSectionHasTheVersion3Layout) {
   put_raw<std::uint8_t>(want, 1);
   put_raw(want, 0.011), put_raw(want, 1e-4);
   put_raw<std::uint64_t>(want, l.metrics.size());
-  want += l.metrics + "END.";
+  want += l.metrics + "STRT";
+  put_raw<std::uint8_t>(want, 1), put_raw<std::uint64_t>(want, 2);
+  put_raw(want, 0.63), put_raw(want, 1.5e-3), put_raw<std::int32_t>(want, 17);
+  put_raw(want, 0.41), put_raw(want, 0.02), put_raw(want, 0.01);
+  want += "END.";
   const std::string bytes = encode_run_state(small_state(), l);
   ASSERT_GT(bytes.size(), want.size());
   EXPECT_EQ(bytes.substr(bytes.size() - want.size()), want);
@@ -101,11 +111,12 @@ TEST(CheckpointState, TheLoopSectionHasTheVersion3Layout) {
   EXPECT_EQ(bytes.size(), simulation_part + want.size());
   // Pinned (written by the run loop before the move to src/run/ too, 418845fcac2e94f2 until the
   // metrics header gained k_peak, 37ee4e7b97d54768 until it gained gap_depth, finger_length and
-  // branch_points: the table's text, not the layout, which the suffix check above holds): a
+  // branch_points: the table's text, not the layout, which the suffix check above holds;
+  // 6a8656502529189f until format 4 added the STRT section): a
   // change of the layout needs a new kCheckpointVersion.
   Hasher h;
   h.add_bytes(bytes.data(), bytes.size());
-  EXPECT_EQ(Hasher::to_hex(h.value()), "6a8656502529189f");
+  EXPECT_EQ(Hasher::to_hex(h.value()), "314d4689af331caf");
 }
 
 TEST(CheckpointState, EveryTruncationIsAClearError) {
@@ -123,15 +134,19 @@ TEST(CheckpointState, EveryTruncationIsAClearError) {
   }
 }
 
-std::string decode_error(const std::string& payload) {
+std::string decode_error_as(const std::string& payload, std::uint32_t version) {
   Simulation::State s;
   LoopState l;
   try {
-    decode_run_state(payload, kName, s, l);
+    decode_run_state(payload, kName, s, l, version);
   } catch (const CheckpointError& e) {
     return e.what();
   }
   return "";
+}
+
+std::string decode_error(const std::string& payload) {
+  return decode_error_as(payload, kCheckpointVersion);
 }
 
 TEST(CheckpointState, CorruptPayloadsSayWhatIsWrong) {
@@ -195,6 +210,42 @@ TEST(CheckpointState, TheSceneHashIgnoresOnlyTheKeysAResumeMayChange) {
             checkpoint_scene_hash(a));
   EXPECT_NE(checkpoint_scene_hash(load_scene(std::nullopt, {"gas.injection_pressure=12345"})),
             checkpoint_scene_hash(a));
+}
+
+}  // namespace
+}  // namespace af::run
+
+namespace af::run {
+namespace {
+
+// Version 3 (no STRT section) is still read, as version 3; a version-4 payload must have it,
+// and its start must count the state's grains.
+TEST(CheckpointState, AVersion3PayloadReadsWithTheStartUnknown) {
+  LoopState l = small_loop();
+  l.start_known = true;
+  l.start.packing.grains = 2;
+  l.start.rho_s_mean = 0.4;
+  const std::string v4 = encode_run_state(small_state(), l);
+  // The version-3 layout: the same bytes without the STRT section (1 + 8 + 8 + 8 + 4 + 24).
+  const std::size_t at = v4.rfind("STRT");
+  ASSERT_NE(at, std::string::npos);
+  const std::string v3 = v4.substr(0, at) + "END.";
+  Simulation::State s;
+  LoopState r;
+  decode_run_state(v3, kName, s, r, 3);
+  EXPECT_FALSE(r.start_known);
+  EXPECT_EQ(r.metrics, l.metrics);
+  decode_run_state(v4, kName, s, r, 4);
+  EXPECT_TRUE(r.start_known);
+  EXPECT_EQ(r.start.packing.grains, 2u);
+  EXPECT_EQ(r.start.rho_s_mean, 0.4);
+  EXPECT_NE(decode_error_as(v3, 4).find("section 'STRT' expected"), std::string::npos);
+  EXPECT_NE(decode_error_as(v4, 3).find("section 'END.' expected"), std::string::npos);
+  l.start.packing.grains = 3;  // the state holds 2
+  EXPECT_EQ(decode_error_as(encode_run_state(small_state(), l), 4),
+            kName +
+                ": inconsistent checkpoint payload: the start's grain count does not match "
+                "the grains");
 }
 
 }  // namespace
