@@ -66,6 +66,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
                       run::resume_changeable_text() + ")");
   cmd->callback([args, &exit_code] {
     SceneDef scene;
+    run::StartFile start_file;  // read once: resolving the scene and starting the run
     const bool resume = !args->resume.empty();
     try {
       std::optional<std::filesystem::path> file;
@@ -117,7 +118,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
         sets.push_back("grains.from=" + args->from);
       }
       scene = load_scene(file, sets);
-      if (!resume) run::resolve_start_file(scene);
+      if (!resume) start_file = run::resolve_start_file(scene);
     } catch (const SceneError& e) {
       std::fprintf(stderr, "aerofrac: %s\n", e.what());
       exit_code = 2;
@@ -138,6 +139,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
                                               : run::Progress::thermo;
     opt.quiet = args->quiet;
     opt.resume = resume;
+    opt.start_file = &start_file;
     opt.restart = args->restart;
     opt.on_step = test_hook_from_environment();
     try {

@@ -14,6 +14,8 @@ namespace af::run {
 
 enum class Progress { off, line, thermo };
 
+struct StartFile;
+
 struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 0;           // 0 = OpenMP's default
@@ -36,6 +38,9 @@ struct RunOptions {
   // Called after every step, before the step's output: the end-to-end watchdog test makes the
   // run unstable on demand through it (app/ installs it from AEROFRAC_TEST_NAN_AT_STEP).
   std::function<void(Simulation&)> on_step;
+  // The start file (grains.from) as `run` read it to resolve the scene, so that the run does not
+  // read it again; null: the run reads it. Owned by the caller.
+  const StartFile* start_file = nullptr;
 };
 
 struct RunResult {

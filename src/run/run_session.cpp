@@ -79,7 +79,7 @@ void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
     claim_for_resume(scene, opt, c);
   } else {
     // The start file is read and checked before the folder is touched: a bad one writes nothing.
-    if (!scene.grains.from.empty()) c.start = load_start_grains(scene);
+    if (!scene.grains.from.empty()) c.start = load_start_grains(scene, opt.start_file);
     check_run_dir(opt.out_dir, c.scene_text);
   }
 }

@@ -150,10 +150,24 @@ void check_grains(const GrainTable& t, double w, double l, At&& at) {
   }
 }
 
+// The kind of the file's bytes (grains.from_kind = auto: by the content), and their hash against
+// a given grains.from_hash; fills both.
+void check_start_file(SceneDef& scene, const StartFile& file) {
+  if (scene.grains.from_kind == "auto")
+    scene.grains.from_kind = grain_file_kind(scene.grains.from, file.bytes);
+  Hasher h;
+  h.add_bytes(file.bytes.data(), file.bytes.size());
+  if (!scene.grains.from_hash.empty() && scene.grains.from_hash != h.hex())
+    throw SceneError("key 'grains.from_hash': " + file.path.string() + " has the hash " + h.hex() +
+                     ", the scene says " + scene.grains.from_hash +
+                     " (the file changed since; give grains.from_hash = \"\" to take it as it is)");
+  scene.grains.from_hash = h.hex();
+}
+
 }  // namespace
 
-void resolve_start_file(SceneDef& scene) {
-  if (scene.grains.from.empty()) return;
+StartFile resolve_start_file(SceneDef& scene) {
+  if (scene.grains.from.empty()) return {};
   // Absolute: the run's scene.toml must name the file wherever the run is continued from.
   scene.grains.from = fs::absolute(scene.grains.from).lexically_normal().string();
   if (scene.grains.from.size() > 1 && scene.grains.from.back() == '/') scene.grains.from.pop_back();
@@ -167,27 +181,26 @@ void resolve_start_file(SceneDef& scene) {
                        " holds a character a scene file cannot (non-ASCII, a quote or a "
                        "backslash), so the run's scene.toml could not name it for a resume or an "
                        "export: give a path of printable ASCII (a link to the file will do)");
-  const fs::path file = start_file(scene);
-  const std::string bytes = read_bytes(file);
-  if (scene.grains.from_kind == "auto")
-    scene.grains.from_kind = grain_file_kind(scene.grains.from, bytes);
-  Hasher h;
-  h.add_bytes(bytes.data(), bytes.size());
-  if (!scene.grains.from_hash.empty() && scene.grains.from_hash != h.hex())
-    throw SceneError("key 'grains.from_hash': " + file.string() + " has the hash " + h.hex() +
-                     ", the scene says " + scene.grains.from_hash +
-                     " (the file changed since; give grains.from_hash = \"\" to take it as it is)");
-  scene.grains.from_hash = h.hex();
+  StartFile file{start_file(scene), {}};
+  file.bytes = read_bytes(file.path);
+  check_start_file(scene, file);
+  return file;
 }
 
-StartGrains load_start_grains(const SceneDef& scene_in) {
+StartGrains load_start_grains(const SceneDef& scene_in, const StartFile* read) {
   SceneDef scene = scene_in;
-  resolve_start_file(scene);  // the hash of the bytes read here, against the scene's
-  const fs::path file = start_file(scene);
+  StartFile own;
+  const StartFile* file = read;
+  if (read && !read->path.empty() && read->path == start_file(scene)) {
+    check_start_file(scene, *read);  // the hash of the bytes read, against the scene's
+  } else {
+    own = resolve_start_file(scene);
+    file = &own;
+  }
   if (scene.grains.initial_speed > 0.0)
-    throw SceneError("key 'grains.initial_speed': must be 0 with grains.from (" + file.string() +
-                     "): the grains start with the file's velocities");
-  return start_grains_of(scene, file, scene.grains.from_kind, read_bytes(file));
+    throw SceneError("key 'grains.initial_speed': must be 0 with grains.from (" +
+                     file->path.string() + "): the grains start with the file's velocities");
+  return start_grains_of(scene, file->path, scene.grains.from_kind, file->bytes);
 }
 
 StartGrains start_grains_of(const SceneDef& scene, const fs::path& file, const std::string& kind,

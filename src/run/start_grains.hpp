@@ -19,14 +19,24 @@ namespace af::run {
 
 inline constexpr double kMaxStartOverlap = 0.10;
 
+// A start file as it was read, once: the file grains.from names (a run folder's checkpoint.bin)
+// and its bytes. Empty without grains.from.
+struct StartFile {
+  std::filesystem::path path;
+  std::string bytes;
+};
+
 // Fills grains.from_kind (auto: by the content) and grains.from_hash (the file's FNV-1a 64) of a
-// scene that has grains.from; a given from_hash must be the file's. Nothing without grains.from.
+// scene that has grains.from; a given from_hash must be the file's. Returns the file as read, for
+// load_start_grains, so that a run reads its start file once. Nothing without grains.from.
 // Throws SceneError naming the file.
-void resolve_start_file(SceneDef& scene);
+StartFile resolve_start_file(SceneDef& scene);
 
 // The grains of scene.grains.from, checked against the scene (its cell; its from_hash, when
 // given, must still be the file's). Throws SceneError naming the file, line and what is wrong.
-StartGrains load_start_grains(const SceneDef& scene);
+// With `read`, the bytes resolve_start_file read are used (they are hashed again, not read);
+// without, the file is read here.
+StartGrains load_start_grains(const SceneDef& scene, const StartFile* read = nullptr);
 
 // The same from a file's bytes of a known kind ("lammps-data", "csv", "grain-dump",
 // "checkpoint"; io/grain_files.hpp's grain_file_kind tells), `file` naming it in the messages:

@@ -68,6 +68,28 @@ TEST(StartGrains, LammpsDataKeepsFileOrderRadiiAndVelocities) {
   EXPECT_EQ(sc.grains.from_hash.size(), 16u);
 }
 
+// `run --from` reads its file once: the scene is resolved with the bytes read then, and the run
+// takes its grains from those bytes. A file changed on disk in between is not read again (its
+// grains here are the first text's, three of them, not the second's one), and the hash the
+// scene was resolved with is that of the bytes used.
+TEST(StartGrains, TheBytesReadToResolveTheSceneAreTheOnesTheRunStartsFrom) {
+  const fs::path file = write("once.data", kData);
+  SceneDef scene = scene_from(file);
+  const StartFile read = resolve_start_file(scene);
+  EXPECT_EQ(read.bytes, kData);
+  EXPECT_EQ(scene.grains.from_kind, "lammps-data");
+  write("once.data", "x,y,radius\n0.002,0.002,1e-4\n");  // changed after it was read
+  const StartGrains s = load_start_grains(scene, &read);
+  EXPECT_EQ(s.grains.size(), 3u);
+  // Without the bytes, the run reads the file, and its new content fails the scene's hash.
+  try {
+    (void)load_start_grains(scene);
+    ADD_FAILURE() << "the changed file was taken";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'grains.from_hash'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StartGrains, CsvByHeaderWithOptionalColumns) {
   const StartGrains s =
       load_start_grains(scene_from(write("ok.csv",
