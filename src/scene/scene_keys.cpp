@@ -5,10 +5,6 @@
 
 namespace af {
 
-double mean_radius(const GrainsDef& g) {
-  return 0.5 * g.diameter;
-}
-
 double effective_stiffness(const SceneDef& s) {
   if (s.grains.stiffness > 0.0) return s.grains.stiffness;
   // (choice) k follows the injection pressure so that overlaps stay near 2% of d (docs/model.md

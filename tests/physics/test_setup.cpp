@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
 #include <string>
 #include <variant>
 
@@ -115,6 +119,58 @@ TEST(SceneSetup, TheSimulationReadsTheSetupItIsGiven) {
   const Simulation c(small_scene());
   EXPECT_EQ(c.state_hash(), a.state_hash());
   EXPECT_EQ(c.dt(), a.dt());
+}
+
+}  // namespace
+}  // namespace af
+
+namespace af {
+namespace {
+
+// Each key is documented once, in the key table; scene_def.hpp carries each default's unit only.
+// That unit must be the table's: every field of the def structs is a key of the table (and every
+// key a field), and its comment starts with the table's unit, or with no unit where it has none.
+TEST(SceneDefHeader, EveryFieldIsAKeyAndItsUnitIsTheKeyTables) {
+  std::ifstream in(std::string(AEROFRAC_SOURCE_DIR) + "/src/scene/scene_def.hpp");
+  ASSERT_TRUE(in) << "src/scene/scene_def.hpp";
+  const std::map<std::string, std::string> section = {
+      {"CellDef", "cell"}, {"GrainsDef", "grains"}, {"PlatesDef", "plates"},
+      {"GasDef", "gas"},   {"RunDef", "run"},       {"RenderSceneDef", "render"}};
+  const std::map<std::string, std::string> units = scene_key_units();
+  std::set<std::string> all_units;
+  for (const auto& [k, u] : units)
+    if (!u.empty()) all_units.insert(u);
+  const std::regex open(R"(^struct (\w+) \{)");
+  const std::regex field(R"(^  [\w:]+ (\w+)(?: = [^;]*)?;\s*(?://\s*(.*))?$)");
+  std::string sec;
+  std::set<std::string> seen;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, open)) {
+      const auto it = section.find(m[1]);
+      sec = it == section.end() ? "" : it->second;
+      continue;
+    }
+    if (sec.empty() || !std::regex_match(line, m, field)) continue;
+    const std::string key = sec + "." + m[1].str(), comment = m[2].str();
+    seen.insert(key);
+    const auto u = units.find(key);
+    ASSERT_NE(u, units.end()) << key << " is a field of scene_def.hpp but no key of the table";
+    auto starts_with_unit = [&](const std::string& unit) {
+      return comment.rfind(unit, 0) == 0 &&
+             (comment.size() == unit.size() || comment[unit.size()] == ',' ||
+              comment[unit.size()] == ' ');
+    };
+    if (!u->second.empty()) {
+      EXPECT_TRUE(starts_with_unit(u->second))
+          << key << ": the comment \"" << comment << "\" should start with " << u->second;
+    } else {
+      for (const std::string& other : all_units)
+        EXPECT_FALSE(starts_with_unit(other))
+            << key << " has no unit in the key table, its comment says " << other;
+    }
+  }
+  EXPECT_EQ(seen.size(), units.size()) << "keys of the table missing from scene_def.hpp";
 }
 
 }  // namespace
