@@ -152,21 +152,14 @@ FolderContent inspect_folder(const fs::path& dir, const std::string& scene_text)
 }
 
 bool is_run_file(const std::string& rel) {
-  static const std::regex re(
-      R"((scene\.toml|metrics\.csv|summary\.json|checkpoint\.bin|log\.txt|\.lock|density\.mp4|)"
-      R"(pressure\.mp4|frames/(density|pressure)_[0-9]+\.png|)"
-      R"(fields/(pressure|solid_fraction)_[0-9]+\.npy|fields/fields_[0-9]+\.json|)"
-      R"(grains/grains_[0-9]+\.afg))"
-      R"((\.tmp(\.[0-9]+)?|\.progress)?)");
-  return std::regex_match(rel, re);
+  return run_files().contains(rel);
 }
 
 bool is_run_temporary(const std::string& rel) {
-  static const std::regex re(R"(.*\.tmp(\.[0-9]+)?)");
-  return is_run_file(rel) && std::regex_match(rel, re);
+  return run_files().is_temporary(rel);
 }
 
-std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
+std::vector<std::string> remove_stale_temporaries(const fs::path& dir, const RunFileSet& files) {
   std::vector<std::string> removed;
   std::error_code ec;
   auto remove_in = [&](const fs::path& folder, const std::string& prefix) {
@@ -174,7 +167,7 @@ std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(folder, ec)) {
       const std::string rel = prefix + e.path().filename().string();
       // A link is unlinked itself, never followed; a folder by such a name is not ours.
-      if (is_run_temporary(rel) && (e.is_symlink(ec) || !e.is_directory(ec)))
+      if (files.is_temporary(rel) && (e.is_symlink(ec) || !e.is_directory(ec)))
         doomed.emplace_back(e.path(), rel);
     }
     if (ec) throw IoError(folder.string() + ": cannot list: " + ec.message());
@@ -184,9 +177,8 @@ std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
       removed.push_back(rel);
     }
   };
-  for (const char* sub : {"frames", "fields", "grains"})
-    if (fs::is_directory(fs::symlink_status(dir / sub, ec)))
-      remove_in(dir / sub, std::string(sub) + "/");
+  for (const std::string& sub : files.folders())
+    if (fs::is_directory(fs::symlink_status(dir / sub, ec))) remove_in(dir / sub, sub + "/");
   remove_in(dir, "");
   return removed;
 }
@@ -194,19 +186,20 @@ std::vector<std::string> remove_stale_temporaries(const fs::path& dir) {
 namespace {
 
 // What remove_run_files would leave in `dir` (relative paths), and with `remove` removes the rest.
-std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
+std::vector<std::string> sort_run_files(const fs::path& dir, bool remove, const RunFileSet& files) {
   std::vector<std::string> left;
   std::error_code ec;
   auto remove_in = [&](const fs::path& folder, const std::string& prefix) {
     std::vector<fs::path> doomed;
     for (const auto& e : fs::directory_iterator(folder, ec)) {
       const std::string rel = prefix + e.path().filename().string();
-      const bool sub = prefix.empty() && (rel == "frames" || rel == "fields" || rel == "grains");
+      bool sub = false;
+      for (const std::string& f : files.folders()) sub = sub || (prefix.empty() && rel == f);
       if (sub && e.is_directory(ec) && !e.is_symlink(ec)) continue;
       // A run writes regular files only; anything else by that name is not its own. The lock
       // stays: it may be ours, and its holder removes it.
       if (rel == kLockFileName) continue;
-      if (is_run_file(rel) && e.is_regular_file(ec) && !e.is_symlink(ec))
+      if (files.contains(rel) && e.is_regular_file(ec) && !e.is_symlink(ec))
         doomed.push_back(e.path());
       else
         left.push_back(rel);
@@ -217,10 +210,10 @@ std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
       if (::unlink(p.c_str()) != 0 && errno != ENOENT)
         throw IoError(p.string() + ": cannot remove: " + std::strerror(errno));
   };
-  for (const char* sub : {"frames", "fields", "grains"}) {
+  for (const std::string& sub : files.folders()) {
     const fs::path p = dir / sub;
     if (!fs::is_directory(fs::symlink_status(p, ec))) continue;
-    remove_in(p, std::string(sub) + "/");
+    remove_in(p, sub + "/");
     if (remove) ::rmdir(p.c_str());  // fails, as it should, when something was left in it
   }
   remove_in(dir, "");
@@ -229,12 +222,12 @@ std::vector<std::string> sort_run_files(const fs::path& dir, bool remove) {
 
 }  // namespace
 
-std::vector<std::string> remove_run_files(const fs::path& dir) {
-  return sort_run_files(dir, true);
+std::vector<std::string> remove_run_files(const fs::path& dir, const RunFileSet& files) {
+  return sort_run_files(dir, true, files);
 }
 
-std::vector<std::string> foreign_files(const fs::path& dir) {
-  return sort_run_files(dir, false);
+std::vector<std::string> foreign_files(const fs::path& dir, const RunFileSet& files) {
+  return sort_run_files(dir, false, files);
 }
 
 }  // namespace af

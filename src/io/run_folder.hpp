@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "core/error.hpp"
+#include "io/run_files.hpp"
 
 namespace af {
 
@@ -51,27 +52,29 @@ enum class FolderContent {
 FolderContent inspect_folder(const std::filesystem::path& dir, const std::string& scene_text);
 
 // Whether `rel` (a path relative to a run folder, '/'-separated) names a file the run loop
-// writes: scene.toml, metrics.csv, summary.json, checkpoint.bin, log.txt, the lock, the movies,
-// frames/{density,pressure}_NNNNN.png, fields/{pressure,solid_fraction}_NNNNN.npy, and the
-// temporaries of all of these.
+// writes (io/run_files.hpp's run_files(): scene.toml, metrics.csv, ..., and the temporaries of
+// all of these).
 bool is_run_file(const std::string& rel);
 
 // Whether `rel` is the temporary of a run file (NAME.tmp.<pid>, or the movies' NAME.mp4.tmp).
 bool is_run_temporary(const std::string& rel);
 
-// Removes the temporaries (is_run_temporary) in `dir`, frames/ and fields/: a writer killed in
+// Removes the temporaries (is_run_temporary) in `dir` and its subfolders: a writer killed in
 // the middle of a write leaves its NAME.tmp.<pid>. Only for the holder of the folder's lock (no
 // other writer's temporary can be in flight). Never follows a link. Returns what it removed;
 // throws IoError on a failed removal.
-std::vector<std::string> remove_stale_temporaries(const std::filesystem::path& dir);
+std::vector<std::string> remove_stale_temporaries(const std::filesystem::path& dir,
+                                                  const RunFileSet& files = run_files());
 
-// Removes the files is_run_file names from `dir` (and frames/, fields/ once empty); never
+// Removes the files of `files` from `dir` (and its subfolders once empty); never
 // follows a link, never touches anything else. Returns what it left (relative paths), for the
 // caller to say. Throws IoError on a failed removal.
-std::vector<std::string> remove_run_files(const std::filesystem::path& dir);
+std::vector<std::string> remove_run_files(const std::filesystem::path& dir,
+                                          const RunFileSet& files = run_files());
 
 // What remove_run_files(dir) would leave, without removing anything: empty when `dir` holds
 // nothing but a run's files (a folder a command may clear). Throws IoError when it cannot list.
-std::vector<std::string> foreign_files(const std::filesystem::path& dir);
+std::vector<std::string> foreign_files(const std::filesystem::path& dir,
+                                       const RunFileSet& files = run_files());
 
 }  // namespace af

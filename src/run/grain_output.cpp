@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "io/checkpoint.hpp"
+#include "io/run_files.hpp"
 #include "run/checkpoint_state.hpp"
 #include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
@@ -65,25 +66,25 @@ GrainFrame grain_frame(const Simulation& sim, const VelocitySnapshot* before) {
 }
 
 std::unique_ptr<Simulation> load_checkpoint(const std::filesystem::path& run_dir) {
-  const std::filesystem::path scene_file = run_dir / "scene.toml";
+  const std::filesystem::path scene_file = run_dir / run_file::kScene;
   const SceneDef scene = load_scene(scene_file, {});
-  const LoadedCheckpoint ck = read_checkpoint(run_dir / "checkpoint.bin");
+  const LoadedCheckpoint ck = read_checkpoint(run_dir / run_file::kCheckpoint);
   if (ck.header.scene_hash != checkpoint_scene_hash(scene))
-    throw CheckpointError((run_dir / "checkpoint.bin").string() +
+    throw CheckpointError((run_dir / run_file::kCheckpoint).string() +
                           ": the checkpoint is of another scene than " + scene_file.string());
   Simulation::State state;
   LoopState loop;
-  decode_run_state(ck.payload(), (run_dir / "checkpoint.bin").string(), state, loop,
+  decode_run_state(ck.payload(), (run_dir / run_file::kCheckpoint).string(), state, loop,
                    ck.header.version);
   // A run started from a file is built from its checkpoint's grains: the file is not needed.
   std::optional<StartGrains> start;
   if (!scene.grains.from.empty())
-    start = start_from_state(state, scene, (run_dir / "checkpoint.bin").string());
+    start = start_from_state(state, scene, (run_dir / run_file::kCheckpoint).string());
   auto sim = std::make_unique<Simulation>(scene, 0.0, start ? &*start : nullptr);
   try {
     sim->restore(state);
   } catch (const std::invalid_argument& e) {
-    throw CheckpointError((run_dir / "checkpoint.bin").string() +
+    throw CheckpointError((run_dir / run_file::kCheckpoint).string() +
                           ": the checkpoint does not fit its scene (" + scene_file.string() +
                           "): " + e.what());
   }

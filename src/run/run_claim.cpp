@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_files.hpp"
 #include "run/checkpoint_state.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -29,7 +30,7 @@ namespace {
 // default) is the same scene: compared resolved, as the sweep compares them.
 bool same_scene_resolved(const fs::path& dir, const std::string& scene_text) {
   try {
-    const fs::path f = dir / "scene.toml";
+    const fs::path f = dir / run_file::kScene;
     return resolved_scene_toml(load_scene_text(read_scene_file(f), f.string())) ==
            resolved_scene_toml(load_scene_text(scene_text, "scene"));
   } catch (const SceneError&) {
@@ -47,7 +48,7 @@ void check_run_dir(const fs::path& dir, const std::string& scene_text) {
       // (a later end time) continues the run; any other needs another folder.
       std::string what, hint = "choose another --out folder";
       try {
-        const fs::path f = dir / "scene.toml";
+        const fs::path f = dir / run_file::kScene;
         const SceneDifference d = first_scene_difference(
             load_scene_text(read_scene_file(f), f.string()), load_scene_text(scene_text, "scene"));
         if (!d.key.empty()) {
@@ -60,7 +61,7 @@ void check_run_dir(const fs::path& dir, const std::string& scene_text) {
         what = " (its scene.toml does not parse here)";
       }
       throw SceneError(dir.string() + ": this folder holds the run of a different scene (" +
-                       (dir / "scene.toml").string() + what + "); " + hint);
+                       (dir / run_file::kScene).string() + what + "); " + hint);
     }
     case FolderContent::not_a_run:
       throw SceneError(dir.string() +
@@ -87,7 +88,7 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
   // finished; they go before the first write, so that an interrupted rerun does not look
   // finished to `sweep`.
   auto forget_finished = [&] {
-    for (const char* name : {"summary.json", "density.mp4", "pressure.mp4"}) {
+    for (const char* name : {run_file::kSummary, "density.mp4", "pressure.mp4"}) {
       const fs::path f = dir / name;
       if (fs::is_regular_file(fs::symlink_status(f, ec)) && ::unlink(f.c_str()) != 0)
         throw IoError(f.string() +
@@ -95,7 +96,7 @@ void claim_run_dir(const fs::path& dir, const std::string& scene_text, bool rest
     }
   };
   // Starting over would overwrite the folder's checkpoint at the first checkpoint.
-  const fs::path ck = dir / "checkpoint.bin";
+  const fs::path ck = dir / run_file::kCheckpoint;
   if (!fs::exists(fs::symlink_status(ck, ec))) return forget_finished();
   const std::string again = "`aerofrac run ... --out " + dir.string() + " --restart`";
   if (restart) {

@@ -1,6 +1,7 @@
 #include "run/run_session.hpp"
 
 #include "io/grain_dump.hpp"
+#include "io/run_files.hpp"
 #include "run/grain_output.hpp"
 
 #include <fmt/format.h>
@@ -51,7 +52,7 @@ void claim_for_resume(const SceneDef& scene, const RunOptions& opt, RunClaim& c)
   if (c.checkpoint.header.scene_hash != c.scene_hash)
     throw CheckpointError(c.checkpoint_path.string() +
                           ": the checkpoint is of another scene than " +
-                          (opt.out_dir / "scene.toml").string() + " (scene hash " +
+                          (opt.out_dir / run_file::kScene).string() + " (scene hash " +
                           Hasher::to_hex(c.checkpoint.header.scene_hash) + ", the folder's scene " +
                           Hasher::to_hex(c.scene_hash) + ")");
   // The simulation is built from the checkpoint's own grains (in id order, as the start had
@@ -73,7 +74,7 @@ void claim_run(const SceneDef& scene, const RunOptions& opt, RunClaim& c) {
   preflight(c.setup);  // memory and frame layout, before anything is written
   check_output_count(scene);
   c.scene_text = resolved_scene_toml(scene, SceneText::readable);
-  c.checkpoint_path = opt.out_dir / "checkpoint.bin";
+  c.checkpoint_path = opt.out_dir / run_file::kCheckpoint;
   c.scene_hash = checkpoint_scene_hash(scene);
   if (opt.resume) {
     claim_for_resume(scene, opt, c);
@@ -139,9 +140,9 @@ void RunSession::resume_from_checkpoint() {
   if (ls_.start_known) sim_.set_start_info(ls_.start);
   // Take over the folder: the scene (run.end_time may have grown) and the metrics rows up to
   // the checkpoint; later rows are dropped and computed again.
-  if (read_text(opt_.out_dir / "scene.toml") != claim_.scene_text)
-    write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
-  write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
+  if (read_text(opt_.out_dir / run_file::kScene) != claim_.scene_text)
+    write_file_atomic(opt_.out_dir / run_file::kScene, claim_.scene_text);
+  write_file_atomic(opt_.out_dir / run_file::kMetrics, ls_.metrics);
   try {
     growth_.add_table(ls_.metrics);
   } catch (const std::runtime_error& e) {
@@ -150,9 +151,10 @@ void RunSession::resume_from_checkpoint() {
 }
 
 void RunSession::start_new_folder() {
-  write_file_atomic(opt_.out_dir / "scene.toml", claim_.scene_text);
-  write_file_atomic(opt_.out_dir / "log.txt", "");  // a rerun's log starts anew; a resume's goes on
-  write_file_atomic(opt_.out_dir / "metrics.csv", ls_.metrics);
+  write_file_atomic(opt_.out_dir / run_file::kScene, claim_.scene_text);
+  write_file_atomic(opt_.out_dir / run_file::kLog,
+                    "");  // a rerun's log starts anew; a resume's goes on
+  write_file_atomic(opt_.out_dir / run_file::kMetrics, ls_.metrics);
   ls_.mass0 = sim_.gas() ? sim_.gas()->gas_mass() : 0.0;
   ls_.start_known = true;
   ls_.start = sim_.start_info();
@@ -163,15 +165,15 @@ void RunSession::prepare_frames_and_fields() {
   // turns them on from there.
   dump_ = opt_.dump_fields || scene_.run.dump_fields || ls_.dump_fields;
   ls_.dump_fields = dump_;
-  if (dump_) ensure_directory(opt_.out_dir / "fields");
-  if (scene_.run.dump_grains) ensure_directory(opt_.out_dir / "grains");
+  if (dump_) ensure_directory(opt_.out_dir / run_file::kFields);
+  if (scene_.run.dump_grains) ensure_directory(opt_.out_dir / run_file::kGrains);
   if (!scene_.render.enabled) return;
   render::RenderDef rd;
   rd.long_side_px = scene_.render.long_side_px;
   rd.density_from_grid = sim_.setup().density_source == DensitySource::grid;
   rd.threads = opt_.threads > 0 ? opt_.threads : max_threads();
-  ensure_directory(opt_.out_dir / "frames");
-  frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / "frames");
+  ensure_directory(opt_.out_dir / run_file::kFrames);
+  frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / run_file::kFrames);
 }
 
 void RunSession::print_intro() {
@@ -208,7 +210,7 @@ void RunSession::print_intro() {
 // --quiet (a row of the thermo table only with --progress=thermo); on a terminal the progress
 // line is cleared first and drawn again at the next progress().
 void RunSession::say(const std::string& line, bool on_console) {
-  guarded([&] { append_file(opt_.out_dir / "log.txt", line + "\n"); });
+  guarded([&] { append_file(opt_.out_dir / run_file::kLog, line + "\n"); });
   if (!on_console || opt_.quiet) return;
   if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
   std::fputs((line + "\n").c_str(), stdout);
@@ -217,7 +219,7 @@ void RunSession::say(const std::string& line, bool on_console) {
 
 // A warning or a stop message: stderr (whatever --quiet says) and log.txt.
 void RunSession::warn(const std::string& line) {
-  guarded([&] { append_file(opt_.out_dir / "log.txt", line + "\n"); });
+  guarded([&] { append_file(opt_.out_dir / run_file::kLog, line + "\n"); });
   if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
   std::fprintf(stderr, "%s\n", line.c_str());
 }
@@ -312,7 +314,7 @@ void RunSession::metrics_only() {
 void RunSession::append_metrics_row() {
   last_sample_ = measure();
   const std::string row = metrics_row(last_sample_);
-  append_file(opt_.out_dir / "metrics.csv", row);
+  append_file(opt_.out_dir / run_file::kMetrics, row);
   ls_.metrics += row;
   growth_.add(last_sample_.t, last_sample_.tip_y);
   metrics_.due(sim_.steps());
@@ -420,15 +422,14 @@ void RunSession::write_frames_and_fields() {
     in.pressure_norm = sim_.gas() ? &pn : nullptr;
     frames_->write(ls_.output_index, in);
   }
-  const std::string idx = fmt::format("{:05d}", ls_.output_index);
+  const int k = ls_.output_index;
   if (scene_.run.dump_grains)
-    write_grain_dump(opt_.out_dir / "grains" / ("grains_" + idx + ".afg"),
-                     grain_frame(sim_, &v_before_));
+    write_grain_dump(opt_.out_dir / run_file::grain_dump(k), grain_frame(sim_, &v_before_));
   if (!dump_) return;
   if (sim_.gas())
-    write_file_atomic(opt_.out_dir / "fields" / ("pressure_" + idx + ".npy"),
+    write_file_atomic(opt_.out_dir / run_file::field("pressure", k),
                       npy_bytes(sim_.gas()->pressure().data.data(), info_.ny, info_.nx));
-  write_file_atomic(opt_.out_dir / "fields" / ("solid_fraction_" + idx + ".npy"),
+  write_file_atomic(opt_.out_dir / run_file::field("solid_fraction", k),
                     npy_bytes(sim_.medium().rho_s.data.data(), info_.ny, info_.nx));
   // A .npy holds numbers only: the sidecar says when and where they are (cell (0, 0)'s corner
   // at the origin, the inlet's left end; row j at y = (j + 1/2) dy).
@@ -438,9 +439,11 @@ void RunSession::write_frames_and_fields() {
   side["shape"] = {info_.ny, info_.nx};
   side["layout"] = "row-major, row 0 at the inlet (y = 0)";
   side["files"] = nlohmann::ordered_json::array();
-  if (sim_.gas()) side["files"].push_back("pressure_" + idx + ".npy");
-  side["files"].push_back("solid_fraction_" + idx + ".npy");
-  write_file_atomic(opt_.out_dir / "fields" / ("fields_" + idx + ".json"), json_line(side) + "\n");
+  // The sidecar names its arrays relative to fields/.
+  auto in_fields = [](const std::string& rel) { return fs::path(rel).filename().string(); };
+  if (sim_.gas()) side["files"].push_back(in_fields(run_file::field("pressure", k)));
+  side["files"].push_back(in_fields(run_file::field("solid_fraction", k)));
+  write_file_atomic(opt_.out_dir / run_file::field_side(k), json_line(side) + "\n");
 }
 
 bool RunSession::checkpoint_due() {
@@ -507,7 +510,7 @@ void RunSession::fail_unstable(const std::string& problem) {
     m += "no good state was recorded before the failure";
   // The command prints it; the log keeps it too (a failure to append must not hide it).
   try {
-    append_file(opt_.out_dir / "log.txt", "aerofrac: " + m + "\n");
+    append_file(opt_.out_dir / run_file::kLog, "aerofrac: " + m + "\n");
   } catch (const std::exception&) {
   }
   throw WatchdogError(m);
@@ -620,7 +623,7 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
   res.final_tip_y = ls_.tip;
   res.stop_reason = stop_rule.empty() ? "end_time" : stop_rule;
   const RunSummary s = summary(res, run_wall);
-  guarded([&] { write_file_atomic(opt_.out_dir / "summary.json", summary_json(s)); });
+  guarded([&] { write_file_atomic(opt_.out_dir / run_file::kSummary, summary_json(s)); });
   if (signals.signal()) {
     // Stopped during the end's output: the run is complete; only the movies are left out.
     res.stop_signal = signals.signal();

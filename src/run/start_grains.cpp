@@ -12,6 +12,7 @@
 #include "io/checkpoint.hpp"
 #include "io/grain_dump.hpp"
 #include "io/grain_files.hpp"
+#include "io/run_files.hpp"
 #include "run/checkpoint_state.hpp"
 #include "scene/scene_parser.hpp"
 
@@ -23,7 +24,7 @@ namespace {
 fs::path start_file(const SceneDef& scene) {
   const fs::path p(scene.grains.from);
   std::error_code ec;
-  return fs::is_directory(p, ec) ? p / "checkpoint.bin" : p;
+  return fs::is_directory(p, ec) ? p / run_file::kCheckpoint : p;
 }
 
 std::string read_bytes(const fs::path& file) {

@@ -2,6 +2,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_files.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af::sweep {
@@ -13,7 +14,7 @@ namespace {
 // The resolved scene of a run folder, or nullopt when it has none or it no longer parses.
 std::optional<SceneDef> folder_scene(const fs::path& dir) {
   std::error_code ec;
-  const fs::path p = dir / "scene.toml";
+  const fs::path p = dir / run_file::kScene;
   if (!fs::exists(p, ec)) return std::nullopt;
   try {
     // read_scene_file: a FIFO planted as scene.toml must not hang the sweep.
@@ -25,7 +26,7 @@ std::optional<SceneDef> folder_scene(const fs::path& dir) {
 
 bool checkpoint_readable(const fs::path& dir) {
   try {
-    (void)read_checkpoint(dir / "checkpoint.bin");
+    (void)read_checkpoint(dir / run_file::kCheckpoint);
     return true;
   } catch (const CheckpointError&) {
     return false;
@@ -35,9 +36,9 @@ bool checkpoint_readable(const fs::path& dir) {
 // Results of a run in a folder without a readable scene.toml: nothing proves whose they are.
 bool holds_results(const fs::path& dir) {
   std::error_code ec;
-  for (const char* f : {"checkpoint.bin", "summary.json", "metrics.csv"})
+  for (const char* f : {run_file::kCheckpoint, run_file::kSummary, run_file::kMetrics})
     if (fs::exists(fs::symlink_status(dir / f, ec))) return true;
-  for (const char* sub : {"frames", "fields", "grains"})
+  for (const std::string& sub : run_files().folders())
     if (fs::is_directory(dir / sub, ec) && !fs::is_empty(dir / sub, ec)) return true;
   return false;
 }
@@ -47,8 +48,8 @@ bool holds_results(const fs::path& dir) {
 RunState inspect(const PlannedRun& r) {
   std::error_code ec;
   if (!fs::exists(r.dir, ec)) return RunState::fresh;
-  const bool summary = fs::exists(r.dir / "summary.json", ec);
-  const bool checkpoint = fs::exists(r.dir / "checkpoint.bin", ec);
+  const bool summary = fs::exists(r.dir / run_file::kSummary, ec);
+  const bool checkpoint = fs::exists(r.dir / run_file::kCheckpoint, ec);
   auto readable = [&] { return checkpoint_readable(r.dir); };
   const std::optional<SceneDef> done = folder_scene(r.dir);
   // A scene this aerofrac cannot read (written by a newer one, say), or none: what the folder
@@ -124,7 +125,7 @@ std::optional<std::string> refusal(const std::vector<PlannedRun>& runs,
     if (states[i] == RunState::unreadable && !restart) {
       std::string why;
       try {
-        (void)read_checkpoint(runs[i].dir / "checkpoint.bin");
+        (void)read_checkpoint(runs[i].dir / run_file::kCheckpoint);
       } catch (const CheckpointError& e) {
         why = e.what();
       }
@@ -170,8 +171,8 @@ std::vector<std::string> prepare_folder(const PlannedRun& r, RunState state,
   if (clears(state) || state == RunState::extend) lock.emplace(r.dir);
   if (clears(state)) left = remove_run_files(r.dir);
   std::error_code ec;
-  if (state == RunState::extend) fs::remove(r.dir / "summary.json", ec);
-  if (ec) throw IoError((r.dir / "summary.json").string() + ": cannot remove: " + ec.message());
+  if (state == RunState::extend) fs::remove(r.dir / run_file::kSummary, ec);
+  if (ec) throw IoError((r.dir / run_file::kSummary).string() + ": cannot remove: " + ec.message());
   return left;
 }
 

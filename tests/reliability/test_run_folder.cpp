@@ -3,8 +3,10 @@
 // nothing is removed that a run did not write; --dump-fields survives a resume; metrics rows
 // are appended; a scene with too many outputs is refused before anything is written.
 #include <gtest/gtest.h>
+
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <algorithm>
 
 #include "cli_util.hpp"
 #include "io/atomic_file.hpp"
@@ -232,6 +234,46 @@ TEST(RunFiles, RemoveRunFilesLeavesEverythingElse) {
   EXPECT_TRUE(is_run_file("fields/solid_fraction_00012.npy.tmp.123"));
   EXPECT_FALSE(is_run_file("frames/density_1.png.orig"));
   EXPECT_FALSE(is_run_file("../metrics.csv"));
+}
+
+// The run folder's files come from one list (io/run_files.hpp): every file a run with every
+// output on writes is in it, and a new output is one entry: a toy writer's files are foreign to
+// the run's set and cleared with the set that has its entry, its subfolder with them.
+TEST(RunFiles, EveryFileARunWritesIsInTheListAndANewOutputIsOneEntry) {
+  TempDir tmp;
+  const fs::path dir = tmp / "run";
+  ASSERT_EQ(tiny_run(dir, tmp / "a.log", {"--dump-fields", "--set", "run.dump_grains=true"}).code,
+            0);
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      const std::string rel = fs::relative(e.path(), dir).generic_string();
+      EXPECT_TRUE(run_files().contains(rel)) << rel << " is written by the run but not listed";
+      ++files;
+    }
+  EXPECT_GT(files, 10);
+  for (const std::string& sub : {"frames", "fields", "grains"})
+    EXPECT_NE(std::find(run_files().folders().begin(), run_files().folders().end(), sub),
+              run_files().folders().end())
+        << sub;
+  write_file(dir / "toy.txt", "toy");
+  fs::create_directories(dir / "toy");
+  write_file(dir / "toy" / "toy_00003.dat", "toy");
+  write_file(dir / "toy" / "toy_00004.dat.tmp.77", "toy");
+  auto left = foreign_files(dir);
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"toy", "toy.txt"}));
+  const RunFileSet with_toy = run_files()
+                                  .with({"toy", R"(toy\.txt)", "a toy writer's table"})
+                                  .with({"toy", R"(toy/toy_[0-9]+\.dat)", "its numbered files"});
+  EXPECT_TRUE(with_toy.is_temporary("toy/toy_00004.dat.tmp.77"));
+  EXPECT_EQ(remove_stale_temporaries(dir, with_toy),
+            (std::vector<std::string>{"toy/toy_00004.dat.tmp.77"}));
+  EXPECT_TRUE(foreign_files(dir, with_toy).empty());
+  EXPECT_TRUE(remove_run_files(dir, with_toy).empty());
+  EXPECT_FALSE(fs::exists(dir / "toy"));
+  EXPECT_FALSE(fs::exists(dir / "toy.txt"));
+  EXPECT_FALSE(fs::exists(dir / "metrics.csv"));
 }
 
 // ---- 8: --dump-fields is kept on resume ----
