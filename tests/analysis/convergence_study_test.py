@@ -40,6 +40,12 @@ check(cs.observed_order(levels(hs, [6.44, 6.28, 6.35]), "y")["order"] is None, "
 t = [k * 1e-4 for k in range(16)]
 y = [max(0.0, 3.0 * (x - 1e-4)) for x in t]
 check(abs(cs.tip_speed(t, y) - 3.0) < 1e-9, f"tip speed {cs.tip_speed(t, y)}")
+# A window: Y_t grows at 3 m/s to 1 ms and stops (the arrest); over [2e-4, 1e-3] the slope is 3,
+# over the whole run less.
+t = [k * 1e-4 for k in range(21)]
+y = [3.0 * (min(x, 1e-3) - 1e-4) if x > 1e-4 else 0.0 for x in t]
+check(abs(cs.tip_speed(t, y, (2e-4, 1e-3)) - 3.0) < 1e-9, f"windowed {cs.tip_speed(t, y, (2e-4, 1e-3))}")
+check(cs.tip_speed(t, y) < 2.5, f"whole run {cs.tip_speed(t, y)}")
 if fails:
     print("FAIL: " + "; ".join(fails))
     sys.exit(1)
