@@ -72,6 +72,8 @@ if(NOT AEROFRAC_LIBS_ONLY)
   add_subdirectory(src/figures)
   add_subdirectory(src/sweep)
   add_subdirectory(src/run)
+  add_subdirectory(src/tradeoff)
+  add_subdirectory(src/benchmarks)
   add_subdirectory(src/app)
 endif()
 

@@ -1,5 +1,5 @@
 # Tests: one GoogleTest binary per component folder.
-set(AF_TEST_DIRS physics render analysis run cli reliability extremes sweep export workflow verify docs)
+set(AF_TEST_DIRS physics render analysis run cli reliability extremes sweep tradeoff export workflow verify docs)
 if(AEROFRAC_LIBS_ONLY)
   set(AF_TEST_DIRS physics)
 endif()

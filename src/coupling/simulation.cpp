@@ -42,12 +42,18 @@ Simulation::Simulation(const SceneDef& scene, double perturb, const StartGrains*
 
 Simulation::Simulation(SceneSetup setup, double perturb, const StartGrains* start)
     : setup_(std::move(setup)) {
+  grains_move_ = setup_.grains.moves();
+  build_grains(perturb, start);
+  build_medium();
+  if (setup_.gas.on()) build_gas();
+}
+
+// Grains: the packing (or the start's grains), masses m = rho_m V and solid volumes, the time
+// step t_c / n of the lightest pair (the smallest grains), then the grain system.
+void Simulation::build_grains(double perturb, const StartGrains* start) {
   const SceneDef& def = setup_.def;
   const GrainSetup& gs = setup_.grains;
   const double h = def.cell.gap;
-  grains_move_ = gs.moves();
-
-  // Grains: packing, masses (m = rho_m V), solid volumes.
   GrainStore g;
   if (start) g = start->grains, info_.packing = start->report;
   const PackingDef& pd = gs.packing;
@@ -85,8 +91,6 @@ Simulation::Simulation(SceneSetup setup, double perturb, const StartGrains* star
       g.vy[i] = def.grains.initial_speed * (2.0 * rng.uniform() - 1.0);
     }
   }
-
-  // Time step: t_c of the lightest pair (the smallest grains), dt = t_c / n.
   info_.stiffness = gs.stiffness;
   info_.zeta = gs.zeta;
   info_.contact_time = gs.contact_time(m_min, r_min);
@@ -101,9 +105,11 @@ Simulation::Simulation(SceneSetup setup, double perturb, const StartGrains* star
   gd.plate = gs.plate;
   // Volumes follow the grains when the store is re-sorted: keep them by id.
   grains_ = GrainSystem(gd, std::move(g));
+}
 
-  // The gas grid (resolved by the setup), and the averaging kernel: W / dx cells of the grid as
-  // asked for (1 = cloud-in-cell alone).
+// The grid (resolved by the setup) and the averaging kernel, W / dx cells of it (1 =
+// cloud-in-cell alone), then the first deposit of the sorted grains.
+void Simulation::build_medium() {
   const GridSetup& grid = setup_.grid;
   info_.nx = grid.nx, info_.ny = grid.ny, info_.dx = grid.dx, info_.dy = grid.dy;
   medium_.rho_s = Field2D(info_.nx, info_.ny, info_.dx, info_.dy);
@@ -116,25 +122,25 @@ Simulation::Simulation(SceneSetup setup, double perturb, const StartGrains* star
   deposit_medium();
   info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
   info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
+}
 
+// The gas solver on the grid, its first gradient, and the fluid-force arrays.
+void Simulation::build_gas() {
   const GasSetup& ga = setup_.gas;
-  if (ga.on()) {
-    GasParams gp = ga.params;
-    gp.grain_a = info_.grain_a;
-    if (ga.implicit())
-      gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.theta,
-                                  ga.tolerance);
-    else
-      gas_ =
-          make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.safety);
-    gas_beside_ = !ga.implicit() && info_.nx * info_.ny < kParallelCells;
-    gas_->set_medium(medium_.rho_s);
-    gas_->gradient(gx_, gy_, 0.0);
-    update_acceleration();
-    if (grains_move_) {
-      ffx_.assign(n, 0.0);
-      ffy_.assign(n, 0.0);
-    }
+  GasParams gp = ga.params;
+  gp.grain_a = info_.grain_a;
+  if (ga.implicit())
+    gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.theta,
+                                ga.tolerance);
+  else
+    gas_ = make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.safety);
+  gas_beside_ = !ga.implicit() && info_.nx * info_.ny < kParallelCells;
+  gas_->set_medium(medium_.rho_s);
+  gas_->gradient(gx_, gy_, 0.0);
+  update_acceleration();
+  if (grains_move_) {
+    ffx_.assign(grains_.store().size(), 0.0);
+    ffy_.assign(grains_.store().size(), 0.0);
   }
 }
 

@@ -155,6 +155,10 @@ class Simulation {
   void restore(const State& s);
 
  private:
+  // The constructor's three parts, in order.
+  void build_grains(double perturb, const StartGrains* start);
+  void build_medium();
+  void build_gas();
   // The solid volumes in the store's current order, from the radii.
   void update_volumes();
   void deposit_medium();

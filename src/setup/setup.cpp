@@ -18,16 +18,12 @@ E pick(const std::string& text, std::initializer_list<std::pair<const char*, E>>
                               "\" is none of its choices (the parser should have refused it)");
 }
 
-}  // namespace
-
-SceneSetup resolve_scene(const SceneDef& def) {
-  SceneSetup s;
-  s.def = def;
+// Grains: the law from k and e, the plate friction's constants, the packing to generate, and
+// the estimates made before any packing exists.
+GrainSetup resolve_grains(const SceneDef& def) {
   const GrainsDef& g = def.grains;
   const double h = def.cell.gap;
-
-  // Grains: the law from k and e, the plate friction's constants, the packing to generate.
-  GrainSetup& gs = s.grains;
+  GrainSetup gs;
   gs.mode = pick<GrainMode>(g.mode, {{"moving", GrainMode::moving}, {"frozen", GrainMode::frozen}},
                             "grains.mode");
   gs.law_kind = pick<ContactLawKind>(
@@ -58,9 +54,12 @@ SceneSetup resolve_scene(const SceneDef& def) {
   const double a_min = 0.5 * d * (1.0 - p);
   const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * h;
   gs.dt_bound = gs.time_step(m_min, a_min);
+  return gs;
+}
 
-  // Gas: its mode and solver, the boundary, and the grid (which the analysis uses with gas off).
-  GasSetup& ga = s.gas;
+// Gas: its mode and solver, the boundary and the solver's parameters.
+GasSetup resolve_gas(const SceneDef& def) {
+  GasSetup ga;
   ga.mode = pick<GasMode>(
       def.gas.mode, {{"off", GasMode::off}, {"linear", GasMode::linear}, {"full", GasMode::full}},
       "gas.mode");
@@ -70,7 +69,7 @@ SceneSetup resolve_scene(const SceneDef& def) {
       "gas.solver");
   ga.params.viscosity = def.gas.viscosity;
   ga.params.kappa_cap = kappa_cap(def);
-  ga.params.gap = h;
+  ga.params.gap = def.cell.gap;
   ga.params.linear = ga.mode == GasMode::linear;
   ga.boundary.p0 = def.gas.p0;
   ga.boundary.p_injection = def.gas.injection_pressure;
@@ -83,9 +82,13 @@ SceneSetup resolve_scene(const SceneDef& def) {
   ga.safety = def.gas.safety;
   ga.rho_s_floor = def.gas.rho_s_floor;
   ga.update_interval = def.gas.update_interval;
+  return ga;
+}
 
-  // Square-ish cells of side gas.dx fitted to the cell.
-  GridSetup& gr = s.grid;
+// The grid: square-ish cells of side gas.dx fitted to the cell (the analysis uses it with gas
+// off too).
+GridSetup resolve_grid(const SceneDef& def) {
+  GridSetup gr;
   gr.spacing = grid_spacing(def);
   const double fx = std::max(2.0, std::round(def.cell.width / gr.spacing));
   const double fy = std::max(2.0, std::round(def.cell.length / gr.spacing));
@@ -95,7 +98,18 @@ SceneSetup resolve_scene(const SceneDef& def) {
   gr.ny = static_cast<int>(std::min(fy, kMaxSide));
   gr.dx = def.cell.width / gr.nx;
   gr.dy = def.cell.length / gr.ny;
+  return gr;
+}
 
+}  // namespace
+
+SceneSetup resolve_scene(const SceneDef& def) {
+  SceneSetup s;
+  s.def = def;
+  s.grains = resolve_grains(def);
+  s.gas = resolve_gas(def);
+  s.grid = resolve_grid(def);
+  const GrainsDef& g = def.grains;
   s.density_source = pick<DensitySource>(
       def.render.density_source, {{"grains", DensitySource::grains}, {"grid", DensitySource::grid}},
       "render.density_source");

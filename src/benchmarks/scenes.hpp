@@ -3,7 +3,7 @@
 
 #include "grains/grain_system.hpp"
 
-namespace af::app {
+namespace af::benchmarks {
 
 // The grain-only benchmark scene of bench/lammps/ (in.disks2d), with its numbers:
 // polydisperse disks (140 um +- 10%), areal density 0.35 kg/m^2, Hooke contacts k = 1e3 N/m with
@@ -24,4 +24,4 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
 // std::runtime_error naming the file and line on a file it cannot read.
 BenchScene read_lammps_dense(const std::string& path);
 
-}  // namespace af::app
+}  // namespace af::benchmarks

@@ -1,4 +1,4 @@
-#include "app/bench_scenes.hpp"
+#include "benchmarks/scenes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/grain_files.hpp"
 
-namespace af::app {
+namespace af::benchmarks {
 namespace {
 constexpr double kD0 = 140e-6, kPd = 0.10, kSigma = 0.35, kK = 1.0e3, kGammaN = 1.4e5;
 constexpr double kFb = 5.0e-7, kPhi = 0.63, kPhiDense = 0.87;
@@ -132,4 +132,4 @@ BenchScene make_bench_scene(const std::string& kind, long grains, std::uint64_t 
   return s;
 }
 
-}  // namespace af::app
+}  // namespace af::benchmarks
