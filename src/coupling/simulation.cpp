@@ -239,6 +239,9 @@ void Simulation::fluid_forces(bool deposited_here) {
   }
 }
 
+// The coupled step in one piece (over 80 lines): its parts share the gas window and the
+// timers, and the gas may run beside the contact loop inside it; split, the order of the parts
+// (ARCHITECTURE.md, "One step") would be spread over functions that only make sense together.
 void Simulation::step() {
   const double dt = info_.dt;
   if (grains_move_) {

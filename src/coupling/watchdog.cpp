@@ -42,8 +42,10 @@ double Watchdog::energy_bound(const Simulation& sim) const {
   return lim_.energy_factor * (e0_ + work) + floor_;
 }
 
-HealthReport Watchdog::inspect(const Simulation& sim) const {
-  HealthReport r;
+// Each check returns the problem it finds, or "" (inspect runs them in this order).
+// Every grain's state finite and inside the cell.
+std::string Watchdog::grain_problem(const Simulation& sim) const {
+  std::string problem;
   const GrainStore& g = sim.grains().store();
   const SceneDef& s = sim.scene();
   const double W = s.cell.width, L = s.cell.length;
@@ -51,33 +53,40 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
     const double v[6] = {g.x[i], g.y[i], g.vx[i], g.vy[i], g.fx[i], g.fy[i]};
     for (double e : v)
       if (!std::isfinite(e)) {
-        r.problem = "grain " + std::to_string(g.id[i]) + " has a NaN or Inf in its state (x " +
-                    num(g.x[i]) + ", y " + num(g.y[i]) + ", vx " + num(g.vx[i]) + ", vy " +
-                    num(g.vy[i]) + ", fx " + num(g.fx[i]) + ", fy " + num(g.fy[i]) + ")";
-        return r;
+        problem = "grain " + std::to_string(g.id[i]) + " has a NaN or Inf in its state (x " +
+                  num(g.x[i]) + ", y " + num(g.y[i]) + ", vx " + num(g.vx[i]) + ", vy " +
+                  num(g.vy[i]) + ", fx " + num(g.fx[i]) + ", fy " + num(g.fy[i]) + ")";
+        return problem;
       }
     if (g.x[i] < 0.0 || g.x[i] > W || g.y[i] < 0.0 || g.y[i] > L) {
-      r.problem = "grain " + std::to_string(g.id[i]) + " left the cell (x = " + num(g.x[i]) +
-                  " m, y = " + num(g.y[i]) + " m; the cell is " + num(W) + " x " + num(L) + " m)";
-      return r;
+      problem = "grain " + std::to_string(g.id[i]) + " left the cell (x = " + num(g.x[i]) +
+                " m, y = " + num(g.y[i]) + " m; the cell is " + num(W) + " x " + num(L) + " m)";
+      return problem;
     }
   }
+  return "";
+}
+
+// The gas pressure finite, positive and within what the boundaries and the packing allow; the
+// gas mass finite and balanced against the boundary fluxes.
+std::string Watchdog::gas_problem(const Simulation& sim) const {
+  std::string problem;
+  const SceneDef& s = sim.scene();
   if (const PressureField* gas = sim.gas()) {
     const Field2D& p = gas->pressure();
     for (int j = 0; j < p.ny; ++j)
       for (int i = 0; i < p.nx; ++i) {
         const double v = p.data[static_cast<std::size_t>(j) * p.nx + i];
         if (!std::isfinite(v) || v <= 0.0) {
-          r.problem =
-              "the gas pressure is " +
-              (std::isfinite(v) ? num(v) + " Pa (not positive)" : std::string("NaN or Inf")) +
-              " in grid cell (" + std::to_string(i) + ", " + std::to_string(j) + ")";
-          return r;
+          problem = "the gas pressure is " +
+                    (std::isfinite(v) ? num(v) + " Pa (not positive)" : std::string("NaN or Inf")) +
+                    " in grid cell (" + std::to_string(i) + ", " + std::to_string(j) + ")";
+          return problem;
         }
       }
     if (!std::isfinite(gas->gas_mass())) {
-      r.problem = "the gas mass is NaN or Inf";
-      return r;
+      problem = "the gas mass is NaN or Inf";
+      return problem;
     }
     // Bounds of the pressure: the inlet's range over the ramp (P0 to P0 + P_I) and the outlet,
     // widened by the pores' compression where grains move (WatchdogLimits).
@@ -93,12 +102,12 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
       for (int i = 0; i < p.nx; ++i) {
         const double v = p.data[static_cast<std::size_t>(j) * p.nx + i];
         if (v < lo || v > hi) {
-          r.problem = "the gas pressure is " + num(v) + " Pa in grid cell (" + std::to_string(i) +
-                      ", " + std::to_string(j) + "), outside the range the boundaries and the " +
-                      "packing allow (" + num(lo) + " to " + num(hi) +
-                      " Pa): the gas step overshoots; lower gas.update_interval, or use "
-                      "gas.theta = 1";
-          return r;
+          problem = "the gas pressure is " + num(v) + " Pa in grid cell (" + std::to_string(i) +
+                    ", " + std::to_string(j) + "), outside the range the boundaries and the " +
+                    "packing allow (" + num(lo) + " to " + num(hi) +
+                    " Pa): the gas step overshoots; lower gas.update_interval, or use "
+                    "gas.theta = 1";
+          return problem;
         }
       }
     const double mass = gas->gas_mass(), in = gas->mass_in(), out = gas->mass_out();
@@ -113,48 +122,68 @@ HealthReport Watchdog::inspect(const Simulation& sim) const {
       rel +=
           10.0 * s.gas.tolerance * static_cast<double>(std::max(1L, sim.gas_solves() - solves0_));
     if (!(err <= rel * scale)) {
-      r.problem = "the gas mass balance is off by " + num(err / scale) +
-                  " of the gas handled (mass + in + out; the limit is " + num(rel) +
-                  "): the gas solve lost or made gas; lower gas.tolerance";
-      return r;
+      problem = "the gas mass balance is off by " + num(err / scale) +
+                " of the gas handled (mass + in + out; the limit is " + num(rel) +
+                "): the gas solve lost or made gas; lower gas.tolerance";
+      return problem;
     }
   }
+  return "";
+}
+
+// The solid fraction within [0, rho_s_max] and the deposit's noise.
+std::string Watchdog::solid_fraction_problem(const Simulation& sim) const {
+  std::string problem;
   {
     const Field2D& rs = sim.medium().rho_s;
     const double hi = rho_s_hi_;
     for (std::size_t c = 0; c < rs.data.size(); ++c) {
       const double v = rs.data[c];
       if (!(v >= 0.0 && v <= hi)) {
-        r.problem = "the solid fraction is " + num(v) + " in grid cell (" +
-                    std::to_string(c % rs.nx) + ", " + std::to_string(c / rs.nx) +
-                    "), outside [0, " + num(hi) +
-                    "] (more solid than the cell holds, beyond the deposit's noise): grains are "
-                    "piling through each other; raise grains.stiffness";
-        return r;
+        problem = "the solid fraction is " + num(v) + " in grid cell (" +
+                  std::to_string(c % rs.nx) + ", " + std::to_string(c / rs.nx) + "), outside [0, " +
+                  num(hi) +
+                  "] (more solid than the cell holds, beyond the deposit's noise): grains are "
+                  "piling through each other; raise grains.stiffness";
+        return problem;
       }
     }
   }
+  return "";
+}
+
+// The overlaps within the contact model's range, and no energy the sources could not give.
+std::string Watchdog::grain_energy_problem(const Simulation& sim) const {
+  std::string problem;
   const GrainSystem& gs = sim.grains();
   if (sim.grains_move()) {
     const double ov = gs.max_overlap_rel();
     if (ov > lim_.max_overlap_rel) {
-      r.problem = "a contact overlaps by " + num(100.0 * ov) +
-                  "% of the grain diameter (the limit is " + num(100.0 * lim_.max_overlap_rel) +
-                  "%): the contacts are too soft for the load; raise grains.stiffness (0 = auto, "
-                  "300 h max(P_I, 1e5 Pa))";
-      return r;
+      problem = "a contact overlaps by " + num(100.0 * ov) +
+                "% of the grain diameter (the limit is " + num(100.0 * lim_.max_overlap_rel) +
+                "%): the contacts are too soft for the load; raise grains.stiffness (0 = auto, "
+                "300 h max(P_I, 1e5 Pa))";
+      return problem;
     }
     const double e = gs.kinetic_energy() + gs.elastic_energy();
     const double bound = energy_bound(sim);
     if (!(e <= bound)) {
-      r.problem =
+      problem =
           "the grains' kinetic + elastic energy (" + num(e) +
           " J) grew beyond what could feed it (" + num(bound) + " J = " + num(lim_.energy_factor) +
           " x (initial energy + the work the injected gas can do)): the grain step is unstable; "
           "raise grains.steps_per_contact";
-      return r;
+      return problem;
     }
   }
+  return "";
+}
+
+HealthReport Watchdog::inspect(const Simulation& sim) const {
+  HealthReport r;
+  for (const auto check : {&Watchdog::grain_problem, &Watchdog::gas_problem,
+                           &Watchdog::solid_fraction_problem, &Watchdog::grain_energy_problem})
+    if (!(r.problem = (this->*check)(sim)).empty()) break;
   return r;
 }
 

@@ -69,6 +69,12 @@ class Watchdog {
   double mass_in0() const { return mass_in0_; }
 
  private:
+  // inspect()'s checks in its order, each the problem it finds or "".
+  std::string grain_problem(const Simulation& sim) const;
+  std::string gas_problem(const Simulation& sim) const;
+  std::string solid_fraction_problem(const Simulation& sim) const;
+  std::string grain_energy_problem(const Simulation& sim) const;
+
   WatchdogLimits lim_;
   double e0_ = 0.0;        // J, kinetic + elastic at construction
   double mass_in0_ = 0.0;  // Pa m^3, gas mass in at construction

@@ -24,6 +24,8 @@ double kappa_cap(const SceneDef& s) {
   return s.gas.kappa_cap > 0.0 ? s.gas.kappa_cap : s.cell.gap * s.cell.gap / 12.0;
 }
 
+// One table, a key a line (over 80 lines): the one documentation of every key, in the order
+// `aerofrac keys` and the resolved scene.toml list them.
 std::vector<SceneKey> scene_keys(SceneDef& d) {
   auto num = [](std::string name, double* p, double lo, double hi, std::string unit,
                 std::string doc, bool lo_excl = false) {
