@@ -2,6 +2,7 @@
 # summary, folder claim and preflight, the loop). Linked by the app and tests/run.
 add_library(af_run STATIC
   checkpoint_state.cpp
+  export_run.cpp
   grain_output.cpp
   metrics_row.cpp
   preflight.cpp
