@@ -3,6 +3,7 @@
 add_library(af_run STATIC
   checkpoint_state.cpp
   export_run.cpp
+  output_writers.cpp
   grain_output.cpp
   metrics_row.cpp
   preflight.cpp

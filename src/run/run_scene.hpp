@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "coupling/simulation.hpp"
 #include "scene/scene_def.hpp"
@@ -15,6 +17,7 @@ namespace af::run {
 enum class Progress { off, line, thermo };
 
 struct StartFile;
+class OutputWriter;
 
 struct RunOptions {
   std::filesystem::path out_dir;
@@ -41,6 +44,9 @@ struct RunOptions {
   // The start file (grains.from) as `run` read it to resolve the scene, so that the run does not
   // read it again; null: the run reads it. Owned by the caller.
   const StartFile* start_file = nullptr;
+  // Writers called at every output after the run's own (run/output_writers.hpp): a tool's (or
+  // a test's) extra output; their files must be in the folder rules' list to be cleared.
+  std::vector<std::shared_ptr<OutputWriter>> extra_writers;
 };
 
 struct RunResult {

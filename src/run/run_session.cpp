@@ -105,7 +105,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
     resume_from_checkpoint();
   else
     start_new_folder();
-  prepare_frames_and_fields();
+  prepare_writers();
   tty_ = opt.progress != Progress::off && !opt.quiet && ::isatty(2);
   print_intro();
   wall_before_ = ls_.wall_s;
@@ -160,20 +160,20 @@ void RunSession::start_new_folder() {
   ls_.start = sim_.start_info();
 }
 
-void RunSession::prepare_frames_and_fields() {
+void RunSession::prepare_writers() {
   // A resume keeps the fields of a run started with --dump-fields; --dump-fields on a resume
   // turns them on from there.
   dump_ = opt_.dump_fields || scene_.run.dump_fields || ls_.dump_fields;
   ls_.dump_fields = dump_;
-  if (dump_) ensure_directory(opt_.out_dir / run_file::kFields);
-  if (scene_.run.dump_grains) ensure_directory(opt_.out_dir / run_file::kGrains);
-  if (!scene_.render.enabled) return;
-  render::RenderDef rd;
-  rd.long_side_px = scene_.render.long_side_px;
-  rd.density_from_grid = sim_.setup().density_source == DensitySource::grid;
-  rd.threads = opt_.threads > 0 ? opt_.threads : max_threads();
-  ensure_directory(opt_.out_dir / run_file::kFrames);
-  frames_ = std::make_unique<render::FrameSeries>(rd, opt_.out_dir / run_file::kFrames);
+  // The writers of every output, in the order they write: frames, grain dumps, fields, then
+  // those the caller added.
+  if (scene_.render.enabled)
+    writers_.push_back(
+        make_frame_writer(sim_.setup(), opt_.threads > 0 ? opt_.threads : max_threads()));
+  if (scene_.run.dump_grains) writers_.push_back(make_grain_dump_writer());
+  if (dump_) writers_.push_back(make_field_writer());
+  for (const auto& w : opt_.extra_writers) writers_.push_back(w);
+  for (const auto& w : writers_) w->prepare(opt_.out_dir);
 }
 
 void RunSession::print_intro() {
@@ -363,7 +363,7 @@ MetricsSample RunSession::measure() {
 void RunSession::write_output() {
   // One metrics row, the frames and the fields of this output time.
   append_metrics_row();
-  write_frames_and_fields();
+  write_outputs();
   ++ls_.output_index;
   ls_.next_output = outputs_.step_of(ls_.output_index);
   ls_.last_output_step = sim_.steps();
@@ -406,44 +406,9 @@ void RunSession::log_output() {
   thermo(std::to_string(ls_.output_index - 1), omp_get_wtime());
 }
 
-void RunSession::write_frames_and_fields() {
-  Field2D pn;
-  if (sim_.gas()) pn = sim_.pressure_norm();
-  if (frames_) {
-    const auto& g = sim_.grains().store();
-    render::FrameInput in;
-    in.width_m = scene_.cell.width;
-    in.length_m = scene_.cell.length;
-    in.time_s = sim_.time();
-    in.rho_s0 = scene_.grains.rho_s0;
-    in.injection_pressure = scene_.gas.injection_pressure;
-    in.grains = {g.x, g.y, g.radius};
-    in.solid_fraction = &sim_.medium().rho_s;
-    in.pressure_norm = sim_.gas() ? &pn : nullptr;
-    frames_->write(ls_.output_index, in);
-  }
-  const int k = ls_.output_index;
-  if (scene_.run.dump_grains)
-    write_grain_dump(opt_.out_dir / run_file::grain_dump(k), grain_frame(sim_, &v_before_));
-  if (!dump_) return;
-  if (sim_.gas())
-    write_file_atomic(opt_.out_dir / run_file::field("pressure", k),
-                      npy_bytes(sim_.gas()->pressure().data.data(), info_.ny, info_.nx));
-  write_file_atomic(opt_.out_dir / run_file::field("solid_fraction", k),
-                    npy_bytes(sim_.medium().rho_s.data.data(), info_.ny, info_.nx));
-  // A .npy holds numbers only: the sidecar says when and where they are (cell (0, 0)'s corner
-  // at the origin, the inlet's left end; row j at y = (j + 1/2) dy).
-  nlohmann::ordered_json side;
-  side["t"] = sim_.time(), side["step"] = sim_.steps();
-  side["origin"] = {0.0, 0.0}, side["spacing"] = {info_.dx, info_.dy};
-  side["shape"] = {info_.ny, info_.nx};
-  side["layout"] = "row-major, row 0 at the inlet (y = 0)";
-  side["files"] = nlohmann::ordered_json::array();
-  // The sidecar names its arrays relative to fields/.
-  auto in_fields = [](const std::string& rel) { return fs::path(rel).filename().string(); };
-  if (sim_.gas()) side["files"].push_back(in_fields(run_file::field("pressure", k)));
-  side["files"].push_back(in_fields(run_file::field("solid_fraction", k)));
-  write_file_atomic(opt_.out_dir / run_file::field_side(k), json_line(side) + "\n");
+void RunSession::write_outputs() {
+  const OutputContext c{sim_, opt_.out_dir, ls_.output_index, &v_before_};
+  for (const auto& w : writers_) w->write(c);
 }
 
 bool RunSession::checkpoint_due() {
@@ -633,7 +598,7 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
   }
   // A movie that fails (bad frames, a target that is not a regular file, ffmpeg) is said by
   // encode_movies_checked; the run is complete, and its command reports the movie's failure.
-  if (frames_ && scene_.render.movie) {
+  if (scene_.render.enabled && scene_.render.movie) {
     const render::MovieOutcome m =
         render::encode_movies_checked(opt_.out_dir, scene_.render.movie_fps, std::cerr);
     res.movie_failed = !m.stop_signal && m.exit_code() != 0;

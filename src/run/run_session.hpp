@@ -16,6 +16,7 @@
 #include "run/checkpoint_state.hpp"
 #include "run/grain_output.hpp"
 #include "run/metrics_row.hpp"
+#include "run/output_writers.hpp"
 #include "run/run_scene.hpp"
 #include "run/schedule.hpp"
 #include "run/summary.hpp"
@@ -103,7 +104,7 @@ class RunSession {
  private:
   void resume_from_checkpoint();
   void start_new_folder();
-  void prepare_frames_and_fields();
+  void prepare_writers();
   void print_intro();
   void say(const std::string& line, bool on_console = true);
   void warn(const std::string& line);
@@ -112,7 +113,7 @@ class RunSession {
   MetricsSample measure();
   void write_output();      // metrics row, frames, fields; the next output planned
   void write_output_now();  // the same with the grid's rho_s brought up to date first
-  void write_frames_and_fields();
+  void write_outputs();
   void write_checkpoint_file(bool finished);
   void check_health(bool remember = true);
   // The run is unstable (`problem`): the last good state becomes the checkpoint (unless a newer
@@ -138,7 +139,8 @@ class RunSession {
   TipGrowth growth_;  // every metrics row's Y_t, for run.tip_stall_fraction
   RunResult res_;
   bool dump_ = false;
-  std::unique_ptr<render::FrameSeries> frames_;
+  // The outputs written at every output time (run/output_writers.hpp), in order.
+  std::vector<std::shared_ptr<OutputWriter>> writers_;
   analysis::FingerSpectrum spectrum_;
   bool tty_ = false;             // the progress line is drawn on stderr
   bool progress_shown_ = false;  // ... and is there now, to be cleared before a line

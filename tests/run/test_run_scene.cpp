@@ -11,7 +11,9 @@
 #include "coupling/watchdog.hpp"
 #include "io/checkpoint.hpp"
 #include "io/grain_dump.hpp"
+#include "io/run_folder.hpp"
 #include "run/metrics_row.hpp"
+#include "run/output_writers.hpp"
 #include "run/run_scene.hpp"
 #include "run/start_grains.hpp"
 #include "scene/scene_parser.hpp"
@@ -112,6 +114,46 @@ TEST(RunScene, DenserMetricsRowsKeepTheStateAndSurviveAResume) {
   EXPECT_EQ(rows_but_wall(read(parts.out_dir / "metrics.csv")), rows);
   fs::remove_all(whole.out_dir);
   fs::remove_all(parts.out_dir);
+}
+
+// A new output is one writer: a toy that writes toy/toy_NNNNN.txt (the output's time and the
+// grain count) at every output, handed to the run, is called at each output of the schedule
+// with the simulation at that output; with its one entry in the run-file list, the folder rules
+// clear its files (without it they are foreign, and a rerun is refused).
+class ToyWriter final : public OutputWriter {
+ public:
+  std::string files_of() const override { return "toy"; }
+  void prepare(const fs::path& dir) override { fs::create_directories(dir / "toy"); }
+  void write(const OutputContext& c) override {
+    char name[32];
+    std::snprintf(name, sizeof name, "toy/toy_%05d.txt", c.index);
+    std::ofstream(c.dir / name) << c.sim.time() << " " << c.sim.grains().store().size() << "\n";
+  }
+};
+
+TEST(RunScene, AToyWriterIsCalledAtEveryOutputAndItsFilesAreOneEntry) {
+  RunOptions opt = options("-toy");
+  opt.extra_writers.push_back(std::make_shared<ToyWriter>());
+  const SceneDef sc = load_scene(
+      std::nullopt, {"cell.width=0.003", "cell.length=0.003", "run.end_time=2e-5",
+                     "run.output_interval=1e-5", "render.enabled=false", "render.movie=false"});
+  const RunResult r = run_scene(sc, opt);
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "toy/toy_%05d.txt", k);
+    std::ifstream in(opt.out_dir / name);
+    double t = -1;
+    std::size_t n = 0;
+    ASSERT_TRUE(in >> t >> n) << name;
+    EXPECT_NEAR(t, k * 1e-5, 1e-7) << name;
+    EXPECT_GT(n, 100u);
+  }
+  EXPECT_FALSE(fs::exists(opt.out_dir / "toy" / "toy_00003.txt"));
+  EXPECT_GT(r.steps, 0);
+  EXPECT_EQ(foreign_files(opt.out_dir).size(), 1u);  // the toy/ folder: not the run's list
+  const RunFileSet with_toy = run_files().with({"toy", R"(toy/toy_[0-9]+\.txt)", "the toy"});
+  EXPECT_TRUE(foreign_files(opt.out_dir, with_toy).empty());
+  fs::remove_all(opt.out_dir);
 }
 
 // The grain dump's total force against the plate friction's known answer (docs/model.md,
