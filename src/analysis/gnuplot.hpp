@@ -4,15 +4,15 @@
 #include <string>
 #include <vector>
 
+#include "core/process.hpp"
+
 namespace af::analysis {
 
-// Absolute path of an executable: `name` itself when it holds a '/', else the first match in
-// PATH. Empty when not found.
-std::string find_program(const std::string& name);
+using af::find_program;  // core/process.hpp: the one PATH search
 
 // Runs `program` (a path, as find_program gives) with `args` in the folder `dir`, with no shell
-// between: every argument reaches gnuplot as it is, whatever quotes or spaces a user's folder
-// name holds. Waits for it. Returns its exit status; 127 when it could not be executed, -1 when
+// between (core/process.hpp's run_program): every argument reaches gnuplot as it is, whatever
+// quotes or spaces a user's folder name holds. Waits for it. Returns its exit status; -1 when
 // it could not be started or was killed by a signal.
 int run_gnuplot(const std::string& program, const std::filesystem::path& dir,
                 const std::vector<std::string>& args);

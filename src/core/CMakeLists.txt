@@ -1,6 +1,6 @@
 # The standard library, POSIX and nlohmann-json only: fields, random numbers, hashes, threads,
 # signals, JSON text.
-add_library(af_core STATIC signal_guard.cpp)
+add_library(af_core STATIC process.cpp signal_guard.cpp)
 target_include_directories(af_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(af_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/process.hpp"
 #include "core/signal_guard.hpp"
 #include "io/atomic_file.hpp"
 #include "render/frame_series.hpp"
@@ -33,22 +34,6 @@ namespace af::render {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::optional<fs::path> find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (!path) return std::nullopt;
-  std::string dirs = path;
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = dirs.substr(start, end - start);
-    start = end + 1;
-    if (dir.empty()) continue;  // an empty entry would mean ".": never run ./ffmpeg by accident
-    const fs::path exe = fs::path(dir) / name;
-    if (::access(exe.c_str(), X_OK) == 0 && !fs::is_directory(exe)) return exe;
-  }
-  return std::nullopt;
-}
 
 // Why the series KIND_*.png in `frames` cannot be encoded as it is, or "" when it can; `count`
 // gets its length. ffmpeg's glob takes every KIND_*.png and silently stops at (or skips) one it
@@ -148,36 +133,6 @@ std::string glob_pattern(const fs::path& frames, const std::string& kind) {
   return out + "/" + kind + "_*.png";
 }
 
-// Runs exe and waits; a stop signal (caught by `signals`) stops the child with SIGTERM. Returns the
-// exit status, or -1 when it could not start or did not exit normally.
-int run(const fs::path& exe, const std::vector<std::string>& args, const SignalGuard& signals) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  bool stopped = false;
-  // Polled rather than blocking in waitpid: a signal landing between a check of the flag and a
-  // blocking wait would otherwise go unnoticed until ffmpeg finished.
-  for (;;) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) break;
-    if (r < 0 && errno != EINTR) return -1;
-    if (signals.signal() && !stopped) {
-      ::kill(pid, SIGTERM);
-      stopped = true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 }  // namespace
 
 int MovieOutcome::exit_code() const {
@@ -221,8 +176,8 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
       return result;
     }
   }
-  const auto ffmpeg = find_on_path("ffmpeg");
-  if (!ffmpeg) {
+  const std::string ffmpeg = find_program("ffmpeg");
+  if (ffmpeg.empty()) {
     log << "movie: ffmpeg was not found on PATH, so no movie was made (Debian: apt-get install "
            "ffmpeg; then run `aerofrac movie "
         << run_dir.string() << "`)\n";
@@ -245,17 +200,35 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
     tmp += ".tmp";
     progress += ".progress";
     // H.264 in yuv420p plays everywhere; the frames' even sizes are what yuv420p needs.
-    const std::vector<std::string> args = {
-        "ffmpeg",     "-hide_banner", "-loglevel",
-        "error",      "-nostdin",     "-y",
-        "-framerate", rate,           "-pattern_type",
-        "glob",       "-i",           glob_pattern(frames, kind),
-        "-c:v",       "libx264",      "-preset",
-        "veryfast",   "-crf",         "18",
-        "-pix_fmt",   "yuv420p",      "-movflags",
-        "+faststart", "-progress",    "file:" + progress.string(),
-        "-f",         "mp4",          tmp.string()};
-    const int rc = run(*ffmpeg, args, signals);
+    const std::vector<std::string> args = {"-hide_banner",
+                                           "-loglevel",
+                                           "error",
+                                           "-nostdin",
+                                           "-y",
+                                           "-framerate",
+                                           rate,
+                                           "-pattern_type",
+                                           "glob",
+                                           "-i",
+                                           glob_pattern(frames, kind),
+                                           "-c:v",
+                                           "libx264",
+                                           "-preset",
+                                           "veryfast",
+                                           "-crf",
+                                           "18",
+                                           "-pix_fmt",
+                                           "yuv420p",
+                                           "-movflags",
+                                           "+faststart",
+                                           "-progress",
+                                           "file:" + progress.string(),
+                                           "-f",
+                                           "mp4",
+                                           tmp.string()};
+    SpawnOptions spawn;
+    spawn.stop = [&] { return signals.signal() != 0; };
+    const int rc = run_program(ffmpeg, args, spawn);
     const long encoded = progress_frames(progress);
     std::error_code ec;
     fs::remove(progress, ec);

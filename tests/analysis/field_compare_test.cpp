@@ -3,7 +3,9 @@
 #include "analysis/field_compare.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <cstdlib>
 
 #include <cmath>
 #include <filesystem>
@@ -206,7 +208,8 @@ TEST(Gnuplot, ArgumentsReachTheProgramAsTheyAre) {
   const fs::path dir = tmp.path() / "it's a folder";
   fs::create_directories(dir);
   EXPECT_EQ(run_gnuplot("/bin/false", dir, {}), 1);
-  EXPECT_EQ(run_gnuplot((tmp.path() / "no such program").string(), dir, {}), 127);
+  // A program that is not there cannot be started (posix_spawn says so): -1, not its exit.
+  EXPECT_EQ(run_gnuplot((tmp.path() / "no such program").string(), dir, {}), -1);
   const std::string gnuplot = find_program("gnuplot");
   if (gnuplot.empty()) GTEST_SKIP() << "no gnuplot here";
   const std::string script = "the 'plot'; rm -rf x.gp";
@@ -214,6 +217,33 @@ TEST(Gnuplot, ArgumentsReachTheProgramAsTheyAre) {
   EXPECT_EQ(run_gnuplot(gnuplot, dir, {"-e", "outfile='out put.png'", script}), 0);
   EXPECT_GT(fs::file_size(dir / "out put.png"), 0u);
   EXPECT_NE(run_gnuplot(gnuplot, dir, {"missing script.gp"}), 0);
+}
+
+// core/process.hpp, the one launcher of ffmpeg and gnuplot: an empty PATH entry is never the
+// working folder; a stop request ends the child (a 30 s sleep returns at once, killed: -1; were
+// it not stopped it would return 0 after 30 s); the child runs in the folder it is given.
+TEST(Process, ThePathSearchAndTheStopAndTheFolder) {
+  TempDir tmp("process");
+  const char* old_path = std::getenv("PATH");
+  const std::string saved = old_path ? old_path : "";
+  ::setenv("PATH", "", 1);
+  EXPECT_EQ(find_program("sh"), "");
+  ::setenv("PATH", ":/bin", 1);
+  EXPECT_EQ(find_program("sh"), "/bin/sh");
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(find_program("/bin/sh"), "/bin/sh");
+  EXPECT_EQ(find_program("/no/such/program"), "");
+  SpawnOptions stop;
+  stop.stop = [] { return true; };
+  EXPECT_EQ(run_program("/bin/sleep", {"30"}, stop), -1);
+  SpawnOptions in;
+  in.cwd = tmp.path();
+  EXPECT_EQ(run_program("/bin/sh", {"-c", "pwd > here.txt"}, in), 0);
+  std::ifstream f(tmp.path() / "here.txt");
+  std::string here;
+  std::getline(f, here);
+  EXPECT_EQ(fs::path(here), fs::canonical(tmp.path()));
+  EXPECT_EQ(run_program("/bin/sh", {"-c", "exit 3"}), 3);
 }
 
 }  // namespace
