@@ -7,7 +7,8 @@ namespace af {
 RunFileSet::RunFileSet(std::vector<RunFileKind> kinds) : kinds_(std::move(kinds)) {
   std::string alt;
   for (const RunFileKind& k : kinds_) {
-    alt += (alt.empty() ? "" : "|") + ("(?:" + k.pattern + ")");
+    if (!alt.empty()) alt += '|';
+    alt.append("(?:").append(k.pattern).append(")");
     const auto slash = k.pattern.find('/');
     if (slash != std::string::npos) {
       const std::string folder = k.pattern.substr(0, slash);

@@ -252,7 +252,7 @@ TEST(RunFiles, EveryFileARunWritesIsInTheListAndANewOutputIsOneEntry) {
       ++files;
     }
   EXPECT_GT(files, 10);
-  for (const std::string& sub : {"frames", "fields", "grains"})
+  for (const char* sub : {"frames", "fields", "grains"})
     EXPECT_NE(std::find(run_files().folders().begin(), run_files().folders().end(), sub),
               run_files().folders().end())
         << sub;
