@@ -26,9 +26,6 @@ GrainSetup resolve_grains(const SceneDef& def) {
   GrainSetup gs;
   gs.mode = pick<GrainMode>(g.mode, {{"moving", GrainMode::moving}, {"frozen", GrainMode::frozen}},
                             "grains.mode");
-  gs.law_kind = pick<ContactLawKind>(
-      g.contact_law, {{"linear", ContactLawKind::linear}, {"hertz", ContactLawKind::hertz}},
-      "grains.contact_law");
   gs.stiffness = effective_stiffness(def);
   gs.law = make_contact_law(g.contact_law, gs.stiffness, g.restitution, g.diameter);
   gs.zeta = SpringDashpot::zeta_from_restitution(g.restitution);
@@ -109,18 +106,9 @@ SceneSetup resolve_scene(const SceneDef& def) {
   s.grains = resolve_grains(def);
   s.gas = resolve_gas(def);
   s.grid = resolve_grid(def);
-  const GrainsDef& g = def.grains;
   s.density_source = pick<DensitySource>(
       def.render.density_source, {{"grains", DensitySource::grains}, {"grid", DensitySource::grid}},
       "render.density_source");
-  s.start = g.from.empty() ? StartKind::generate
-                           : pick<StartKind>(g.from_kind,
-                                             {{"auto", StartKind::by_content},
-                                              {"lammps-data", StartKind::lammps_data},
-                                              {"csv", StartKind::csv},
-                                              {"grain-dump", StartKind::grain_dump},
-                                              {"checkpoint", StartKind::checkpoint}},
-                                             "grains.from_kind");
   return s;
 }
 

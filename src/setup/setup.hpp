@@ -17,13 +17,10 @@ namespace af {
 
 // Every mode of the scene keys, typed: the strings are compared once, in resolve_scene.
 enum class GrainMode { moving, frozen };                      // grains.mode
-enum class ContactLawKind { linear, hertz };                  // grains.contact_law
 enum class PlateStress { column, sphere };                    // plates.stress
 enum class GasMode { off, linear, full };                     // gas.mode
 enum class GasSolverKind { explicit_euler, implicit_theta };  // gas.solver
 enum class DensitySource { grains, grid };                    // render.density_source
-// grains.from_kind; `generate` when there is no grains.from.
-enum class StartKind { generate, by_content, lammps_data, csv, grain_dump, checkpoint };
 
 // The gas grid: cells of dx x dy fitted to the cell (nx = round(W / gas.dx), at least 2). It
 // exists with gas off too: the analysis and the density frames deposit rho_s on it.
@@ -38,7 +35,6 @@ struct GridSetup {
 
 struct GrainSetup {
   GrainMode mode = GrainMode::moving;
-  ContactLawKind law_kind = ContactLawKind::linear;
   double stiffness = 0.0;  // N/m, k (auto: 300 h max(P_I, 1e5 Pa))
   ContactLaw law;          // k and e as the law's own parameters
   // Damping ratio of e for the linear law (reported in summary.json; for the Hertz law, the
@@ -89,7 +85,6 @@ struct SceneSetup {
   GasSetup gas;
   GridSetup grid;
   DensitySource density_source = DensitySource::grains;
-  StartKind start = StartKind::generate;
 };
 
 // The setup of a valid scene (load_scene validated it). Pure: reads no file.

@@ -97,9 +97,7 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
   EXPECT_TRUE(s.gas.implicit());
   EXPECT_EQ(s.grains.stress, PlateStress::sphere);
   EXPECT_EQ(s.density_source, DensitySource::grid);
-  EXPECT_EQ(s.grains.law_kind, ContactLawKind::hertz);
   EXPECT_TRUE(std::holds_alternative<HertzTsuji>(s.grains.law));
-  EXPECT_EQ(s.start, StartKind::generate);
   d.gas.mode = "nonsense";
   EXPECT_THROW((void)resolve_scene(d), std::invalid_argument);
 }
