@@ -60,10 +60,6 @@ std::string index_text(int index) {
   return b;
 }
 
-std::string frame(std::string_view kind, int index) {
-  return std::string(kFrames) + "/" + std::string(kind) + "_" + index_text(index) + ".png";
-}
-
 std::string field(std::string_view name, int index) {
   return std::string(kFields) + "/" + std::string(name) + "_" + index_text(index) + ".npy";
 }
@@ -74,10 +70,6 @@ std::string field_side(int index) {
 
 std::string grain_dump(int index) {
   return std::string(kGrains) + "/grains_" + index_text(index) + ".afg";
-}
-
-std::string movie(std::string_view kind) {
-  return std::string(kind) + ".mp4";
 }
 
 }  // namespace run_file

@@ -51,13 +51,11 @@ inline constexpr const char* kFields = "fields";
 inline constexpr const char* kGrains = "grains";
 // "00012": the output index as every numbered file carries it.
 std::string index_text(int index);
-// frames/KIND_NNNNN.png (KIND density or pressure), fields/NAME_NNNNN.npy (pressure,
-// solid_fraction), fields/fields_NNNNN.json, grains/grains_NNNNN.afg, KIND.mp4.
-std::string frame(std::string_view kind, int index);
+// fields/NAME_NNNNN.npy (pressure, solid_fraction), fields/fields_NNNNN.json,
+// grains/grains_NNNNN.afg. (The frames and movies are named by render/: frame_path, movie.cpp.)
 std::string field(std::string_view name, int index);
 std::string field_side(int index);
 std::string grain_dump(int index);
-std::string movie(std::string_view kind);
 }  // namespace run_file
 
 }  // namespace af
