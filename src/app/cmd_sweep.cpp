@@ -5,31 +5,19 @@
 //
 // The sweep file's format (sweep/sweep_file.hpp), its plan of runs (sweep/sweep_plan.hpp) and
 // what each run folder's state means (sweep/run_state.hpp) are library code; this file parses
-// the command line and launches the runs. Each run folder is locked (RUN/.lock) by its run from
-// before it is cleared to the end. Each run is a child process (fork) calling run_scene, so one
-// run's crash does not end the sweep; SIGINT/SIGTERM to the sweep stop every running run at a
-// checkpoint.
-#include <fcntl.h>
+// the command line and calls. Each run folder is locked (RUN/.lock) by its run from before it
+// is cleared to the end. Each run is another aerofrac process, `aerofrac sweep FILE --only NAME`
+// (sweep/run_pool.hpp: logs, signals), so one run's crash does not end the sweep; SIGINT/SIGTERM
+// to the sweep stop every running run at a checkpoint.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstring>
-#include <deque>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -40,7 +28,7 @@
 #include "app/report_error.hpp"
 #include "app/run_loop.hpp"
 #include "core/parallel.hpp"
-#include "core/signal_guard.hpp"
+#include "core/process.hpp"
 #include "figures/make_figures.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -50,6 +38,7 @@
 #include "scene/presets.hpp"
 #include "scene/scene_keys.hpp"
 #include "scene/scene_parser.hpp"
+#include "sweep/run_pool.hpp"
 #include "sweep/run_state.hpp"
 #include "sweep/sweep_file.hpp"
 #include "sweep/sweep_plan.hpp"
@@ -103,44 +92,6 @@ int run_child(const PlannedRun& r, int threads, RunState state) {
   }
 }
 
-// The child: run_scene into the run folder (continued from its checkpoint when it resumes),
-// stdout and stderr into the log. Exits 0, 1 (failed), 2 (refused) or 128 + signal (stopped by
-// the sweep, checkpoint written). Never returns.
-[[noreturn]] void child_run(const PlannedRun& r, const fs::path& log, int threads, RunState state,
-                            pid_t parent) {
-  // Its own process group: a terminal's Ctrl-C reaches the sweep only, which then sends each run
-  // one SIGTERM (the run loop takes a second signal as "stop at once, no checkpoint").
-  ::setpgid(0, 0);
-  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (::getppid() != parent) ::_exit(1);
-  // Never through a link: a planted logs/NAME.log must not send the run's output elsewhere.
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd >= 0) {
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::close(fd);
-  } else {
-    std::fprintf(stderr, "aerofrac sweep: %s: cannot open the log (%s); the run's output follows\n",
-                 log.c_str(), std::strerror(errno));
-  }
-  const int rc = run_child(r, threads, state);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  ::_exit(rc);
-}
-
-std::string last_line(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::string line;
-  for (std::string l; std::getline(f, l);)
-    if (!l.empty()) line = l;
-  return line;
-}
-
-// SIGINT/SIGTERM while the sweep runs (core/signal_guard.hpp, no SA_RESTART, so waitpid returns
-// EINTR; a second signal stops the sweep at once): stop starting runs, send each running one
-// SIGTERM (it writes a checkpoint and stops), wait for them.
-
 struct SweepArgs {
   std::string file;
   std::string out;
@@ -188,146 +139,6 @@ void report_plan(const Plan& p) {
                   p.jobs, p.threads, p.threads == 1 ? "" : "s"));
 }
 
-// Runs the plan's unfinished runs, `jobs` at a time, each a child process; stops them at a
-// checkpoint on SIGINT/SIGTERM.
-class RunPool {
- public:
-  explicit RunPool(const Plan& p) : p_(p) {
-    for (std::size_t i = 0; i < p.runs.size(); ++i) {
-      if (p.states[i] == RunState::finished) {
-        say(fmt::format("{}: finished before (summary.json, same scene): skipped", p.runs[i].name));
-        continue;
-      }
-      todo_.push_back(i);
-    }
-    to_run_ = todo_.size();
-  }
-  // The sweep's exit code: 0, 1 (a run failed or was stopped from outside), 128 + signal.
-  int run();
-
- private:
-  using Clock = std::chrono::steady_clock;
-  void check_signal();
-  void start_more();
-  bool wait_one();  // false: nothing more to wait for
-  void finished(std::size_t i, int status, double wall);
-  fs::path log_of(std::size_t i) const { return p_.out / "logs" / (p_.runs[i].name + ".log"); }
-
-  const Plan& p_;
-  std::deque<std::size_t> todo_;
-  std::size_t to_run_ = 0;
-  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running_;
-  int failed_ = 0, stopped_ = 0, done_now_ = 0, started_ = 0;
-  const pid_t self_ = ::getpid();
-  int stop_signal_ = 0;
-  const SignalGuard* signals_ = nullptr;  // while run() runs
-  bool forwarded_ = false;
-  Clock::time_point stop_at_;
-};
-
-int RunPool::run() {
-  const auto sweep_start = Clock::now();
-  {
-    SignalGuard signals;
-    signals_ = &signals;
-    while (!todo_.empty() || !running_.empty()) {
-      check_signal();
-      start_more();
-      if (running_.empty() || !wait_one()) break;
-    }
-    signals_ = nullptr;
-  }
-  const double sweep_wall = std::chrono::duration<double>(Clock::now() - sweep_start).count();
-  say(fmt::format("{} run{} done now, {} skipped, {} stopped, {} failed; {:.0f} s", done_now_,
-                  done_now_ == 1 ? "" : "s", p_.runs.size() - to_run_, stopped_, failed_,
-                  sweep_wall));
-  if (stop_signal_) return 128 + stop_signal_;
-  // A run stopped from outside (its own SIGTERM) is unfinished too: the next sweep resumes it.
-  return failed_ || stopped_ ? 1 : 0;
-}
-
-void RunPool::check_signal() {
-  if (signals_ && signals_->signal() && !stop_signal_) {
-    stop_signal_ = signals_->signal();
-    stop_at_ = Clock::now();
-    say(fmt::format(
-        "{}: stopping; each running run writes a checkpoint (the next sweep resumes it)",
-        stop_signal_ == SIGINT ? "SIGINT" : "SIGTERM"));
-    todo_.clear();
-  }
-  // The runs get their SIGTERM after a grace time: a signal sent to every aerofrac process
-  // (kill by name) has reached them already, and the run loop takes a second one as "stop
-  // at once, without a checkpoint".
-  constexpr auto kForwardDelay = std::chrono::seconds(3);
-  if (stop_signal_ && !forwarded_ && Clock::now() - stop_at_ >= kForwardDelay) {
-    for (const auto& [pid, run] : running_) ::kill(pid, SIGTERM);
-    forwarded_ = true;
-  }
-}
-
-void RunPool::start_more() {
-  while (!stop_signal_ && static_cast<int>(running_.size()) < p_.jobs && !todo_.empty()) {
-    const std::size_t i = todo_.front();
-    todo_.pop_front();
-    const PlannedRun& r = p_.runs[i];
-    const fs::path log = log_of(i);
-    // A fresh log for a fresh run; a resumed run's log goes on.
-    std::error_code ec;
-    if (!sweep::resumes(p_.states[i])) fs::remove(log, ec);
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      std::fprintf(stderr, "aerofrac sweep: fork failed for %s\n", r.name.c_str());
-      ++failed_;
-      continue;
-    }
-    if (pid == 0) child_run(r, log, p_.threads, p_.states[i], self_);
-    ::setpgid(pid, pid);  // also here, so that a signal sent right away finds the group
-    running_[pid] = {i, Clock::now()};
-    ++started_;
-    say(fmt::format("{}: {} -> started, pid {} ({} of {}; log {})", r.name,
-                    sweep::state_text(p_.states[i]), pid, started_, to_run_, log.string()));
-  }
-}
-
-bool RunPool::wait_one() {
-  int status = 0;
-  // Blocks until a run ends, except while a stop waits for its grace time to pass.
-  const bool waiting = stop_signal_ && !forwarded_;
-  const pid_t pid = ::waitpid(-1, &status, waiting ? WNOHANG : 0);
-  if (pid == 0) {
-    ::usleep(100000);
-    return true;
-  }
-  if (pid < 0) return errno == EINTR;
-  auto it = running_.find(pid);
-  if (it == running_.end()) return true;
-  const auto [i, t0] = it->second;
-  running_.erase(it);
-  finished(i, status, std::chrono::duration<double>(Clock::now() - t0).count());
-  return true;
-}
-
-void RunPool::finished(std::size_t i, int status, double wall) {
-  const std::string& name = p_.runs[i].name;
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::error_code ec;
-  if (code == 0 && fs::exists(p_.runs[i].dir / "summary.json", ec)) {
-    ++done_now_;
-    say(fmt::format("{}: done in {:.0f} s", name, wall));
-  } else if (code == 128 + SIGTERM || code == 128 + SIGINT) {
-    ++stopped_;
-    say(fmt::format("{}: stopped after {:.0f} s, checkpoint written: {}", name, wall,
-                    last_line(log_of(i))));
-  } else {
-    ++failed_;
-    const std::string why = WIFSIGNALED(status)
-                                ? fmt::format("killed by signal {}", WTERMSIG(status))
-                                : fmt::format("exit {}", code);
-    say(fmt::format("{}: FAILED ({}) after {:.0f} s: {}", name, why, wall, last_line(log_of(i))));
-  }
-}
-
 // The figures of every finished run into OUT/figures, as `aerofrac figures` with the sweep
 // file's [figures] keys makes them; the line said names that command. Returns its exit code.
 int sweep_figures(const Plan& p, const std::string& gnuplot) {
@@ -363,20 +174,19 @@ int sweep_figures(const Plan& p, const std::string& gnuplot) {
 
 // Keeps only the run called `name` (nothing when the sweep has none: run_only says so).
 void restrict_to(Plan& p, const std::string& name) {
-  for (std::size_t i = 0; i < p.runs.size(); ++i)
-    if (p.runs[i].name == name) {
-      p.runs = {p.runs[i]};
-      p.states = {p.states[i]};
+  for (const PlannedRun& r : p.runs)
+    if (r.name == name) {
+      p.runs = {r};
       return;
     }
   p.runs.clear();
-  p.states.clear();
 }
 
 // One run of the sweep in this process, with the sweep's own rules (a finished run is left
 // alone, a stopped one resumes, the folder's lock against a second writer), its output on this
 // process's stdout and stderr: a workflow job. Exit codes as a sweep's child: 0, 1, 2, 128 + sig.
 int run_only(const Plan& p, const std::string& name, int threads) {
+  sweep::follow_pool_parent();
   if (p.runs.empty()) {
     std::fprintf(stderr,
                  "aerofrac sweep: --only %s: no run of that name in this sweep (see --plan)\n",
@@ -423,9 +233,10 @@ int run_sweep(const SweepArgs& a) {
   const int total_threads = a.threads > 0 ? a.threads : max_threads();
   p.jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(p.runs.size())));
   p.threads = std::max(1, total_threads / p.jobs);
-  for (const PlannedRun& r : p.runs) p.states.push_back(sweep::inspect(r));
-  if (!a.plan) report_plan(p);  // --plan's stdout is the JSON alone
+  // One run (a workflow's job, a run of the pool): only its folder is looked at.
   if (!a.only.empty()) restrict_to(p, a.only);
+  for (const PlannedRun& r : p.runs) p.states.push_back(sweep::inspect(r));
+  if (!a.plan && a.only.empty()) report_plan(p);  // --plan's stdout is the JSON alone
   if (auto why = sweep::refusal(p.runs, p.states, a.restart)) {
     std::fprintf(stderr, "aerofrac sweep: %s\n", why->c_str());
     return 2;
@@ -465,7 +276,15 @@ int run_sweep(const SweepArgs& a) {
                  ec.message().c_str());
     return 1;
   }
-  const int rc = RunPool(p).run();
+  // Each run is this aerofrac again, on the same sweep file with the same choices, `--only` it.
+  sweep::PoolOptions pool;
+  pool.out = p.out;
+  pool.jobs = p.jobs;
+  pool.program = this_program();
+  pool.args = {"sweep", a.file, "--out", p.out.string(), "--threads", std::to_string(p.threads)};
+  if (!a.preset.empty()) pool.args.insert(pool.args.end(), {"--preset", a.preset});
+  if (a.restart) pool.args.push_back("--restart");
+  const int rc = sweep::run_pool(p.runs, p.states, pool);
   if (rc > 1 || a.no_figures) return rc;
   const int fig_rc = sweep_figures(p, a.gnuplot);
   return rc ? rc : fig_rc ? 1 : 0;

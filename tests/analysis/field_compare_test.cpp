@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <cstdlib>
 
@@ -244,6 +246,51 @@ TEST(Process, ThePathSearchAndTheStopAndTheFolder) {
   std::getline(f, here);
   EXPECT_EQ(fs::path(here), fs::canonical(tmp.path()));
   EXPECT_EQ(run_program("/bin/sh", {"-c", "exit 3"}), 3);
+}
+
+// The sweep's pool starts each run with spawn_program: the output appended to the log (never
+// through a link), the environment entry added, a process group of the child's own, SIGTERM at
+// its default action even where this process ignores it; a waitpid gets the status.
+TEST(Process, SpawnedChildsLogEnvironmentGroupAndSignals) {
+  TempDir tmp("spawn");
+  const fs::path log = tmp.path() / "run.log";
+  { std::ofstream(log) << "before\n"; }
+  SpawnOptions o;
+  o.output = log;
+  o.own_group = true;
+  o.env = {"AF_SPAWN_TEST=seen"};
+  const pid_t pid = spawn_program(
+      "/bin/sh",
+      {"-c",
+       "echo out $AF_SPAWN_TEST; echo err >&2; read -r a b c d g r < /proc/$$/stat; [ $g -eq $$ ]"},
+      o);
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "not the leader of its own process group";
+  std::ifstream f(log);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "before\nout seen\nerr\n");
+  // A log that is a link: nothing started, nothing written where it points.
+  const fs::path target = tmp.path() / "elsewhere.txt";
+  { std::ofstream(target) << ""; }
+  fs::create_symlink(target, tmp.path() / "link.log");
+  o.output = tmp.path() / "link.log";
+  EXPECT_EQ(spawn_program("/bin/sh", {"-c", "echo x"}, o), -1);
+  EXPECT_EQ(fs::file_size(target), 0u);
+  // SIGTERM ignored here, default in the child: a kill ends its sleep.
+  struct sigaction ignore {
+  }, old{};
+  ignore.sa_handler = SIG_IGN;
+  ::sigaction(SIGTERM, &ignore, &old);
+  const pid_t sleeper = spawn_program("/bin/sleep", {"30"});
+  ::sigaction(SIGTERM, &old, nullptr);
+  ASSERT_GT(sleeper, 0);
+  ::kill(sleeper, SIGTERM);
+  ASSERT_EQ(::waitpid(sleeper, &status, 0), sleeper);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+  EXPECT_FALSE(this_program().empty());
 }
 
 }  // namespace
