@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "core/rng.hpp"
 #include "core/signal_guard.hpp"
@@ -11,8 +12,11 @@
 
 namespace af {
 
-PackingReport make_packing(const PackingDef& def, GrainStore& g) {
-  Rng rng(def.seed * 0x9E3779B97F4A7C15ULL + 17);
+namespace {
+
+// The radii, uniform in r0 (1 +- p), as many as fill the area fraction at the mean r^2; returns
+// their area and the largest radius.
+std::pair<double, double> draw_radii(const PackingDef& def, Rng& rng, GrainStore& g) {
   const double r0 = 0.5 * def.diameter, p = def.polydispersity;
   const double mean_r2 = r0 * r0 * (1.0 + p * p / 3.0);
   const auto n = static_cast<std::size_t>(
@@ -24,8 +28,13 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
     area += M_PI * g.radius[i] * g.radius[i];
     r_max = std::max(r_max, g.radius[i]);
   }
+  return {area, r_max};
+}
 
-  // Strata: a grid of at least n cells with the cell's aspect ratio, visited in random order.
+// Strata: a grid of at least n cells with the cell's aspect ratio, visited in random order, one
+// grain at a random point of each (kept a radius from the walls).
+void place_stratified(const PackingDef& def, Rng& rng, GrainStore& g) {
+  const std::size_t n = g.size();
   int sx = std::max(1, static_cast<int>(std::ceil(std::sqrt(n * def.width / def.length))));
   int sy = std::max(1, static_cast<int>(std::ceil(static_cast<double>(n) / sx)));
   std::vector<std::uint32_t> strata(static_cast<std::size_t>(sx) * sy);
@@ -39,16 +48,19 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
     g.x[i] = std::clamp((s % sx + rng.uniform()) * cw, r, def.width - r);
     g.y[i] = std::clamp((s / sx + rng.uniform()) * ch, r, def.length - r);
   }
+}
 
-  // Relaxation. The neighbour list (skin 0.3 d) is rebuilt when a grain has moved half of it.
+// Relaxation: each grain moved by 0.55 of each of its overlaps (grains and walls) at once, until
+// the worst overlap is below the tolerance. The neighbour list (skin 0.3 d) is rebuilt when a
+// grain has moved half of it. One piece: the sweep and the move share the list and its
+// reference positions.
+void relax(const PackingDef& def, double r_max, GrainStore& g, PackingReport& rep) {
+  const std::size_t n = g.size();
   const Walls walls{def.width, def.length};
   const double skin = 0.3 * def.diameter;
   CellList cells;
   NeighborList nl;
   std::vector<double> dx(n), dy(n), xr, yr;
-  PackingReport rep;
-  rep.grains = n;
-  rep.area_fraction = area / (def.width * def.length);
   bool need_build = true;
   for (int it = 0; it < def.max_iterations; ++it) {
     // A large packing relaxes for minutes: a stop signal ends it (nothing is written yet).
@@ -100,6 +112,18 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
     }
     need_build = moved > 0.25 * skin * skin;
   }
+}
+
+}  // namespace
+
+PackingReport make_packing(const PackingDef& def, GrainStore& g) {
+  Rng rng(def.seed * 0x9E3779B97F4A7C15ULL + 17);
+  const auto [area, r_max] = draw_radii(def, rng, g);
+  place_stratified(def, rng, g);
+  PackingReport rep;
+  rep.grains = g.size();
+  rep.area_fraction = area / (def.width * def.length);
+  relax(def, r_max, g, rep);
   std::fill(g.vx.begin(), g.vx.end(), 0.0);
   std::fill(g.vy.begin(), g.vy.end(), 0.0);
   return rep;

@@ -37,17 +37,24 @@ RunFileSet RunFileSet::with(RunFileKind kind) const {
 
 const RunFileSet& run_files() {
   static const RunFileSet set({
-      {"scene", R"(scene\.toml)", "the resolved scene: every key with the value the run used"},
-      {"metrics", R"(metrics\.csv)", "one row per output (and per run.metrics_interval)"},
-      {"summary", R"(summary\.json)", "what the run was and how it ended"},
-      {"checkpoint", R"(checkpoint\.bin)", "the state to resume from"},
-      {"log", R"(log\.txt)", "what the run said"},
-      {"lock", R"(\.lock)", "the writer's lock"},
-      {"movies", R"((density|pressure)\.mp4)", "the frames as movies"},
-      {"frames", R"(frames/(density|pressure)_[0-9]+\.png)", "density and pressure frames"},
-      {"fields", R"(fields/(pressure|solid_fraction)_[0-9]+\.npy)", "P and rho_s on the grid"},
-      {"fields", R"(fields/fields_[0-9]+\.json)", "the fields' time and grid"},
-      {"grains", R"(grains/grains_[0-9]+\.afg)", "every grain at an output (run.dump_grains)"},
+      {"scene", R"(scene\.toml)", "the resolved scene: every key with the value the run used",
+       "the start (a resume: when run.end_time grew)"},
+      {"metrics", R"(metrics\.csv)", "one row per output (and per run.metrics_interval)",
+       "every output and every run.metrics_interval"},
+      {"summary", R"(summary\.json)", "what the run was and how it ended", "the end"},
+      {"checkpoint", R"(checkpoint\.bin)", "the state to resume from",
+       "run.checkpoint_interval, run.checkpoint_wall_minutes, a stop signal, the end"},
+      {"log", R"(log\.txt)", "what the run said", "every line the run says"},
+      {"lock", R"(\.lock)", "the writer's lock", "held from the claim to the end"},
+      {"movies", R"((density|pressure)\.mp4)", "the frames as movies", "after the end"},
+      {"frames", R"(frames/(density|pressure)_[0-9]+\.png)", "density and pressure frames",
+       "every output (render.enabled)"},
+      {"fields", R"(fields/(pressure|solid_fraction)_[0-9]+\.npy)", "P and rho_s on the grid",
+       "every output (run.dump_fields, --dump-fields)"},
+      {"fields", R"(fields/fields_[0-9]+\.json)", "the fields' time and grid",
+       "every output (run.dump_fields, --dump-fields)"},
+      {"grains", R"(grains/grains_[0-9]+\.afg)", "every grain at an output (run.dump_grains)",
+       "every output (run.dump_grains)"},
   });
   return set;
 }

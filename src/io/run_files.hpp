@@ -15,6 +15,7 @@ struct RunFileKind {
   std::string writer;   // the part of the run that writes it: "metrics", "frames", ...
   std::string pattern;  // ECMAScript regex of the '/'-separated relative path
   std::string what;     // for the guide and messages
+  std::string when;     // its trigger, in the run's schedule
 };
 
 // A set of run-file kinds; a file is the set's when its path, or its temporary (NAME.tmp,

@@ -141,41 +141,141 @@ int MovieOutcome::exit_code() const {
   return failed || movies == 0 ? 1 : 0;
 }
 
-MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ostream& log) {
-  MovieOutcome result;
-  g_last_stop_signal = 0;
+namespace {
+
+const std::string kKinds[2] = {"density", "pressure"};
+
+// Everything checked before ffmpeg runs, both series first and then both targets: a bad frame
+// or target of the second must not leave only the first movie new. False: `result` says why.
+bool check_movie_inputs(const fs::path& run_dir, double fps, int counts[2], MovieOutcome& result,
+                        std::ostream& log) {
   if (!(fps > 0.0) || !std::isfinite(fps)) {
     log << "movie: --fps: the frame rate must be a positive finite number (got " << fps << ")\n";
     result.bad_input = true;
-    return result;
+    return false;
   }
   const fs::path frames = run_dir / "frames";
   if (!fs::is_directory(frames)) {
     log << "movie: " << frames.string() << " does not exist: no frames to encode\n";
     result.failed = true;
-    return result;
+    return false;
   }
-  // Both series first: a bad frame in the second must not leave only the first movie new.
-  int counts[2] = {0, 0};
-  const std::string kinds[2] = {"density", "pressure"};
   for (int i = 0; i < 2; ++i) {
-    const std::string why = check_series(frames, kinds[i], &counts[i]);
+    const std::string why = check_series(frames, kKinds[i], &counts[i]);
     if (!why.empty()) {
       log << "movie: " << why << "; no movie was encoded\n";
       result.bad_input = true;
-      return result;
+      return false;
     }
   }
-  // Both targets before ffmpeg runs, for the same reason.
   for (int i = 0; i < 2; ++i) {
     if (counts[i] == 0) continue;
-    const std::string why = prepare_target(run_dir / (kinds[i] + ".mp4"));
+    const std::string why = prepare_target(run_dir / (kKinds[i] + ".mp4"));
     if (!why.empty()) {
       log << "movie: " << why << "; no movie was encoded\n";
       result.bad_input = true;
-      return result;
+      return false;
     }
   }
+  return true;
+}
+
+// H.264 in yuv420p plays everywhere; the frames' even sizes are what yuv420p needs.
+std::vector<std::string> ffmpeg_args(const fs::path& frames, const std::string& kind,
+                                     const std::string& rate, const fs::path& progress,
+                                     const fs::path& tmp) {
+  return {"-hide_banner",
+          "-loglevel",
+          "error",
+          "-nostdin",
+          "-y",
+          "-framerate",
+          rate,
+          "-pattern_type",
+          "glob",
+          "-i",
+          glob_pattern(frames, kind),
+          "-c:v",
+          "libx264",
+          "-preset",
+          "veryfast",
+          "-crf",
+          "18",
+          "-pix_fmt",
+          "yuv420p",
+          "-movflags",
+          "+faststart",
+          "-progress",
+          "file:" + progress.string(),
+          "-f",
+          "mp4",
+          tmp.string()};
+}
+
+// One movie of `n` frames: encoded to OUT.tmp, checked (ffmpeg's exit, the frames it counted,
+// a non-empty file, the target still a regular file), renamed over OUT.
+void encode_one(const std::string& ffmpeg, const fs::path& run_dir, const std::string& kind, int n,
+                const std::string& rate, const SignalGuard& signals, MovieOutcome& result,
+                std::ostream& log) {
+  const fs::path frames = run_dir / "frames";
+  const fs::path out = run_dir / (kind + ".mp4");
+  fs::path tmp = out, progress = out;
+  tmp += ".tmp";
+  progress += ".progress";
+  SpawnOptions spawn;
+  spawn.stop = [&] { return signals.signal() != 0; };
+  const int rc = run_program(ffmpeg, ffmpeg_args(frames, kind, rate, progress, tmp), spawn);
+  const long encoded = progress_frames(progress);
+  std::error_code ec;
+  fs::remove(progress, ec);
+  if (signals.signal()) {
+    fs::remove(tmp, ec);
+    result.stop_signal = signals.signal();
+    log << "movie: stopped by " << signal_name(result.stop_signal) << " while encoding "
+        << out.string() << "; it was not written\n";
+    return;
+  }
+  const auto size = fs::file_size(tmp, ec);
+  if (rc != 0 || ec || size == 0 || encoded != n) {
+    fs::remove(tmp, ec);
+    log << "movie: ffmpeg ";
+    if (rc != 0)
+      log << "failed (exit " << rc << ")";
+    else if (encoded != n)
+      log << "encoded " << std::max(encoded, 0L) << " of the " << n << " frames";
+    else
+      log << "wrote no output";
+    log << " on " << frames.string() << "/" << kind << "_*.png; no " << out.string() << "\n";
+    result.failed = true;
+    return;
+  }
+  // Checked again: `out` may have been replaced while ffmpeg ran.
+  try {
+    check_regular_target(out);
+  } catch (const IoError& e) {
+    log << "movie: " << e.what() << "\n";
+    fs::remove(tmp, ec);
+    result.failed = true;
+    return;
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    log << "movie: cannot rename " << tmp.string() << ": " << ec.message() << "\n";
+    fs::remove(tmp, ec);
+    result.failed = true;
+    return;
+  }
+  log << "movie: " << out.string() << " (" << encoded << " frames at " << rate << " fps)\n";
+  ++result.movies;
+}
+
+}  // namespace
+
+MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ostream& log) {
+  MovieOutcome result;
+  g_last_stop_signal = 0;
+  int counts[2] = {0, 0};
+  if (!check_movie_inputs(run_dir, fps, counts, result, log)) return result;
   const std::string ffmpeg = find_program("ffmpeg");
   if (ffmpeg.empty()) {
     log << "movie: ffmpeg was not found on PATH, so no movie was made (Debian: apt-get install "
@@ -184,93 +284,17 @@ MovieOutcome encode_movies_checked(const fs::path& run_dir, double fps, std::ost
     result.failed = true;
     return result;
   }
-
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", fps);
   const SignalGuard signals(kMovieSignals);
   for (int i = 0; i < 2 && !signals.signal(); ++i) {
-    const std::string& kind = kinds[i];
-    const int n = counts[i];
-    if (n == 0) {
-      log << "movie: no " << kind << " frames in " << frames.string() << "; skipped\n";
+    if (counts[i] == 0) {
+      log << "movie: no " << kKinds[i] << " frames in " << (run_dir / "frames").string()
+          << "; skipped\n";
       continue;
     }
-    const fs::path out = run_dir / (kind + ".mp4");
-    fs::path tmp = out, progress = out;
-    tmp += ".tmp";
-    progress += ".progress";
-    // H.264 in yuv420p plays everywhere; the frames' even sizes are what yuv420p needs.
-    const std::vector<std::string> args = {"-hide_banner",
-                                           "-loglevel",
-                                           "error",
-                                           "-nostdin",
-                                           "-y",
-                                           "-framerate",
-                                           rate,
-                                           "-pattern_type",
-                                           "glob",
-                                           "-i",
-                                           glob_pattern(frames, kind),
-                                           "-c:v",
-                                           "libx264",
-                                           "-preset",
-                                           "veryfast",
-                                           "-crf",
-                                           "18",
-                                           "-pix_fmt",
-                                           "yuv420p",
-                                           "-movflags",
-                                           "+faststart",
-                                           "-progress",
-                                           "file:" + progress.string(),
-                                           "-f",
-                                           "mp4",
-                                           tmp.string()};
-    SpawnOptions spawn;
-    spawn.stop = [&] { return signals.signal() != 0; };
-    const int rc = run_program(ffmpeg, args, spawn);
-    const long encoded = progress_frames(progress);
-    std::error_code ec;
-    fs::remove(progress, ec);
-    if (signals.signal()) {
-      fs::remove(tmp, ec);
-      result.stop_signal = signals.signal();
-      log << "movie: stopped by " << signal_name(result.stop_signal) << " while encoding "
-          << out.string() << "; it was not written\n";
-      break;
-    }
-    const auto size = fs::file_size(tmp, ec);
-    if (rc != 0 || ec || size == 0 || encoded != n) {
-      fs::remove(tmp, ec);
-      log << "movie: ffmpeg ";
-      if (rc != 0)
-        log << "failed (exit " << rc << ")";
-      else if (encoded != n)
-        log << "encoded " << std::max(encoded, 0L) << " of the " << n << " frames";
-      else
-        log << "wrote no output";
-      log << " on " << frames.string() << "/" << kind << "_*.png; no " << out.string() << "\n";
-      result.failed = true;
-      continue;
-    }
-    // Checked again: `out` may have been replaced while ffmpeg ran.
-    try {
-      check_regular_target(out);
-    } catch (const IoError& e) {
-      log << "movie: " << e.what() << "\n";
-      fs::remove(tmp, ec);
-      result.failed = true;
-      continue;
-    }
-    fs::rename(tmp, out, ec);
-    if (ec) {
-      log << "movie: cannot rename " << tmp.string() << ": " << ec.message() << "\n";
-      fs::remove(tmp, ec);
-      result.failed = true;
-      continue;
-    }
-    log << "movie: " << out.string() << " (" << encoded << " frames at " << rate << " fps)\n";
-    ++result.movies;
+    encode_one(ffmpeg, run_dir, kKinds[i], counts[i], rate, signals, result, log);
+    if (result.stop_signal) break;
   }
   if (signals.signal() && !result.stop_signal) result.stop_signal = signals.signal();
   g_last_stop_signal = result.stop_signal;

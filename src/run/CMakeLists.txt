@@ -2,13 +2,16 @@
 # summary, folder claim and preflight, the loop). Linked by the app and tests/run.
 add_library(af_run STATIC
   checkpoint_state.cpp
+  checkpoint_writer.cpp
   export_run.cpp
   output_writers.cpp
   grain_output.cpp
   metrics_row.cpp
+  metrics_writer.cpp
   preflight.cpp
   run_claim.cpp
   run_limits.cpp
+  run_log.cpp
   run_scene.cpp
   run_session.cpp
   schedule.cpp

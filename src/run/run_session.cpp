@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 #include <omp.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,7 +14,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/finger_shape.hpp"
 #include "core/hash.hpp"
 #include "core/json_text.hpp"
 #include "core/parallel.hpp"
@@ -94,11 +92,9 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
       info_(sim_.info()),
       end_(scene.run.end_time, info_.dt),
       outputs_(scene.run.output_interval, info_.dt),
-      metrics_(scene.run.metrics_interval, info_.dt, 0),
-      growth_(scene.run.stop_after_tip_stall, 0.5 * info_.dt),
-      spectrum_(info_.nx),
-      sim_checkpoints_(0.0, info_.dt, 0),
-      wall_checkpoints_(scene.run.checkpoint_wall_minutes, 0.0) {
+      log_(opt.out_dir / run_file::kLog, opt),
+      metrics_(scene, info_),
+      checkpoint_(claim.checkpoint_path, claim.scene_hash, scene, info_.dt) {
   check_run_limits(scene_, sim_);  // before the folder is touched
   if (!opt.resume) claim_run_dir(opt.out_dir, claim_.scene_text, opt.restart, claim_.lock);
   if (opt.resume)
@@ -106,15 +102,11 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
   else
     start_new_folder();
   prepare_writers();
-  tty_ = opt.progress != Progress::off && !opt.quiet && ::isatty(2);
   print_intro();
   wall_before_ = ls_.wall_s;
-  have_checkpoint_ = opt.resume;
-  // Every row up to the checkpoint's step is in its table: the next is the first after it.
-  metrics_ = MetricsTrigger(scene.run.metrics_interval, info_.dt, sim_.steps());
-  ck_time_ = opt.resume ? claim.checkpoint.header.time : 0.0;
-  ck_step_ = opt.resume ? claim.checkpoint.header.step : 0;
-  wall_checkpoints_.reset(omp_get_wtime());
+  if (opt.resume)
+    checkpoint_.resumed_from(claim.checkpoint.header.time, claim.checkpoint.header.step);
+  checkpoint_.clock_from(omp_get_wtime());
   watchdog_.emplace(sim_);  // its reference energy is that of the state now
 }
 
@@ -142,9 +134,9 @@ void RunSession::resume_from_checkpoint() {
   // the checkpoint; later rows are dropped and computed again.
   if (read_text(opt_.out_dir / run_file::kScene) != claim_.scene_text)
     write_file_atomic(opt_.out_dir / run_file::kScene, claim_.scene_text);
-  write_file_atomic(opt_.out_dir / run_file::kMetrics, ls_.metrics);
+  metrics_.start(opt_.out_dir, ls_, sim_.steps());
   try {
-    growth_.add_table(ls_.metrics);
+    metrics_.take_rows(ls_);
   } catch (const std::runtime_error& e) {
     throw CheckpointError(name + ": " + e.what());
   }
@@ -152,9 +144,8 @@ void RunSession::resume_from_checkpoint() {
 
 void RunSession::start_new_folder() {
   write_file_atomic(opt_.out_dir / run_file::kScene, claim_.scene_text);
-  write_file_atomic(opt_.out_dir / run_file::kLog,
-                    "");  // a rerun's log starts anew; a resume's goes on
-  write_file_atomic(opt_.out_dir / run_file::kMetrics, ls_.metrics);
+  log_.start_new();  // a rerun's log starts anew; a resume's goes on
+  metrics_.start(opt_.out_dir, ls_, sim_.steps());
   ls_.mass0 = sim_.gas() ? sim_.gas()->gas_mass() : 0.0;
   ls_.start_known = true;
   ls_.start = sim_.start_info();
@@ -206,22 +197,14 @@ void RunSession::print_intro() {
                                  : "a version-3 checkpoint: the packing was built again"));
 }
 
-// The run's console and RUN/log.txt. A line said goes to log.txt always, and to stdout unless
-// --quiet (a row of the thermo table only with --progress=thermo); on a terminal the progress
-// line is cleared first and drawn again at the next progress().
+// The run's console and RUN/log.txt (run/run_log.hpp); a line that cannot be appended stops
+// the run as any failed write does.
 void RunSession::say(const std::string& line, bool on_console) {
-  guarded([&] { append_file(opt_.out_dir / run_file::kLog, line + "\n"); });
-  if (!on_console || opt_.quiet) return;
-  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
-  std::fputs((line + "\n").c_str(), stdout);
-  std::fflush(stdout);
+  guarded([&] { log_.say(line, on_console); });
 }
 
-// A warning or a stop message: stderr (whatever --quiet says) and log.txt.
 void RunSession::warn(const std::string& line) {
-  guarded([&] { append_file(opt_.out_dir / run_file::kLog, line + "\n"); });
-  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
-  std::fprintf(stderr, "%s\n", line.c_str());
+  guarded([&] { log_.warn(line); });
 }
 
 double RunSession::wall_now() const {
@@ -232,9 +215,9 @@ double RunSession::wall_now() const {
 IoError RunSession::stopped_error(const std::string& what) const {
   std::string m = what + "\naerofrac: the run stopped at t = " + fmt_t(sim_.time()) + " (step " +
                   std::to_string(sim_.steps()) + "); ";
-  if (have_checkpoint_)
-    m += "its last checkpoint (t = " + fmt_t(ck_time_) + ", step " + std::to_string(ck_step_) +
-         ") is intact in " + claim_.checkpoint_path.string() +
+  if (checkpoint_.have())
+    m += "its last checkpoint (t = " + fmt_t(checkpoint_.time()) + ", step " +
+         std::to_string(checkpoint_.step()) + ") is intact in " + checkpoint_.path().string() +
          ": make room and continue with `aerofrac run --resume " + opt_.out_dir.string() + "`";
   else
     m += "no checkpoint had been written yet";
@@ -259,8 +242,7 @@ void RunSession::start() {
   if (!opt_.resume) guarded([&] { write_output(); });
   run_wall0_ = omp_get_wtime();
   first_step_ = sim_.steps();
-  sim_checkpoints_ =
-      SimTimeCheckpointTrigger(scene_.run.checkpoint_interval, info_.dt, sim_.steps());
+  checkpoint_.start(sim_.steps());
 }
 
 std::string RunSession::stop_rule_at_output() const {
@@ -274,7 +256,7 @@ std::string RunSession::stop_rule_at_output() const {
   if (sim_.time() - ls_.stall_since >= stall - 0.5 * info_.dt) return "tip_stall";
   // run.tip_stall_fraction: the tips still grow, but only creep against their fastest window.
   const double f = scene_.run.tip_stall_fraction;
-  if (f > 0.0 && growth_.slowed(f)) return "tip_slowed";
+  if (f > 0.0 && metrics_.growth().slowed(f)) return "tip_slowed";
   return "";
 }
 
@@ -309,55 +291,8 @@ void RunSession::metrics_only() {
   guarded([&] { append_metrics_row(); });
 }
 
-// One row appended, not the table rewritten: a crash can leave a torn last row, which a resume
-// replaces with the checkpoint's rows. A metrics row due at this step too is this one.
 void RunSession::append_metrics_row() {
-  last_sample_ = measure();
-  const std::string row = metrics_row(last_sample_);
-  append_file(opt_.out_dir / run_file::kMetrics, row);
-  ls_.metrics += row;
-  growth_.add(last_sample_.t, last_sample_.tip_y);
-  metrics_.due(sim_.steps());
-}
-
-MetricsSample RunSession::measure() {
-  const GrainSystem& gs = sim_.grains();
-  const Simulation::GasCounters gc = sim_.take_gas_counters();
-  MetricsSample m;
-  m.t = sim_.time(), m.step = sim_.steps();
-  m.kinetic_energy = gs.kinetic_energy();
-  m.max_overlap_rel = gs.max_overlap_rel();
-  m.contacts_per_grain = gs.contacts_per_grain();
-  if (const PressureField* gas = sim_.gas()) {
-    const auto& p = gas->pressure().data;
-    m.gas_mass = gas->gas_mass();
-    for (double v : p) m.p_max = std::max(m.p_max, v), m.p_mean += v;
-    m.p_mean /= static_cast<double>(p.size());
-    m.gas_mass_in = gas->mass_in(), m.gas_mass_out = gas->mass_out();
-    const double expect = ls_.mass0 + gas->mass_in() - gas->mass_out();
-    m.mass_balance_rel = (m.gas_mass - expect) / ls_.mass0;
-  }
-  m.gas_substeps = gc.substeps, m.solver_iterations = gc.iterations;
-  m.solver_residual = gc.max_residual;
-  Field2D rho = sim_.medium().rho_s;
-  const analysis::TipRegion region = analysis::inlet_region(rho, 0.5 * scene_.grains.rho_s0);
-  ls_.tip = m.tip_y = region.tip_y;
-  if (ls_.tip > ls_.stall_tip + scene_.grains.diameter)
-    ls_.stall_tip = ls_.tip, ls_.stall_since = sim_.time();
-  const int tip_rows = analysis::rows_to_tip(region);
-  if (tip_rows > 0) {
-    const analysis::FingerSpectrum::Stats k = spectrum_.stats(rho, 0, tip_rows);
-    m.k_mean = k.k_mean, m.k_peak = k.k_peak;
-  }
-  const analysis::FingerRows fingers = analysis::finger_rows_outer_half(region, rho);
-  m.finger_count = fingers.count, m.finger_width = fingers.width;
-  const analysis::FingerShape shape =
-      analysis::finger_shape(region, rho.nx, rho.dx, rho.dy, fingers.width);
-  m.gap_depth = shape.gap_depth, m.finger_length = shape.finger_length;
-  m.branch_points = shape.branch_points;
-  m.rebuilds = gs.rebuilds();
-  m.wall_s = wall_now();
-  return m;
+  metrics_.write(opt_.out_dir, sim_, ls_, wall_now());
 }
 
 void RunSession::write_output() {
@@ -392,14 +327,12 @@ std::string RunSession::thermo_row(const std::string& output, double now) const 
     eta = fmt::format("{:.0f}", (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9));
   }
   return fmt::format("{:>7} {:>13.6g} {:>9} {:>11.4g} {:>12.6g} {:>10.3g} {:>13} {:>8}", output,
-                     sim_.time(), sim_.steps(), ls_.tip, last_sample_.p_max,
-                     last_sample_.kinetic_energy, speed, eta);
+                     sim_.time(), sim_.steps(), ls_.tip, metrics_.last().p_max,
+                     metrics_.last().kinetic_energy, speed, eta);
 }
 
 void RunSession::thermo(const std::string& output, double now) {
-  const bool console = opt_.progress == Progress::thermo;
-  if (!thermo_header_said_) say(thermo_header(), console), thermo_header_said_ = true;
-  say(thermo_row(output, now), console);
+  guarded([&] { log_.thermo(thermo_header(), thermo_row(output, now)); });
 }
 
 void RunSession::log_output() {
@@ -412,9 +345,7 @@ void RunSession::write_outputs() {
 }
 
 bool RunSession::checkpoint_due() {
-  bool due = sim_checkpoints_.due(sim_.steps());
-  if (wall_checkpoints_.due(omp_get_wtime())) due = true;
-  return due;
+  return checkpoint_.due(sim_.steps(), omp_get_wtime());
 }
 
 void RunSession::checkpoint_now() {
@@ -423,21 +354,7 @@ void RunSession::checkpoint_now() {
 }
 
 void RunSession::write_checkpoint_file(bool finished) {
-  CheckpointHeader h;
-  h.scene_hash = claim_.scene_hash;
-  h.step = sim_.steps();
-  h.time = sim_.time();
-  h.state_hash = sim_.state_hash();
-  h.finished = finished;
-  LoopState l = ls_;
-  l.wall_s = wall_now();
-  // A second signal (one that would stop at once) waits for the write's end: the checkpoint is
-  // never cut half way, and the previous one stays until the new one is renamed over it.
-  const SignalCriticalSection writing;
-  write_checkpoint(claim_.checkpoint_path, h, encode_run_state(sim_.snapshot(), l));
-  have_checkpoint_ = true;
-  ck_time_ = sim_.time(), ck_step_ = sim_.steps();
-  wall_checkpoints_.reset(omp_get_wtime());
+  checkpoint_.write(sim_, ls_, wall_now(), finished, omp_get_wtime());
 }
 
 void RunSession::remember_good() {
@@ -456,7 +373,7 @@ void RunSession::check_health(bool remember) {
 }
 
 void RunSession::keep_good_state_as_checkpoint() {
-  if (good_step_ >= 0 && (!have_checkpoint_ || good_step_ > ck_step_)) {
+  if (good_step_ >= 0 && (!checkpoint_.have() || good_step_ > checkpoint_.step())) {
     sim_.restore(good_state_);
     ls_ = good_loop_;
     guarded([&] { write_checkpoint_file(false); });
@@ -464,20 +381,17 @@ void RunSession::keep_good_state_as_checkpoint() {
 }
 
 void RunSession::fail_unstable(const std::string& problem) {
-  if (tty_ && progress_shown_) std::fputs("\n", stderr), progress_shown_ = false;
+  log_.end_progress(true);
   std::string m = fmt::format("unstable at t = {} (step {}): {}\naerofrac: the run stopped; ",
                               fmt_t(sim_.time()), sim_.steps(), problem);
   keep_good_state_as_checkpoint();
-  if (have_checkpoint_)
-    m += "the last good state (t = " + fmt_t(ck_time_) + ", step " + std::to_string(ck_step_) +
-         ") is kept in " + claim_.checkpoint_path.string();
+  if (checkpoint_.have())
+    m += "the last good state (t = " + fmt_t(checkpoint_.time()) + ", step " +
+         std::to_string(checkpoint_.step()) + ") is kept in " + checkpoint_.path().string();
   else
     m += "no good state was recorded before the failure";
   // The command prints it; the log keeps it too (a failure to append must not hide it).
-  try {
-    append_file(opt_.out_dir / run_file::kLog, "aerofrac: " + m + "\n");
-  } catch (const std::exception&) {
-  }
+  log_.append_quietly("aerofrac: " + m);
   throw WatchdogError(m);
 }
 
@@ -485,13 +399,13 @@ RunResult RunSession::stopped_inside_step(int sig) {
   const double t_sig = sim_.time();
   const long step_sig = sim_.steps();
   keep_good_state_as_checkpoint();
-  if (have_checkpoint_)
+  if (checkpoint_.have())
     warn(
         fmt::format("aerofrac: {}: arrived inside a long gas update at t = {:.6g} s (step {}), "
                     "which was given up; the last good state (t = {:.6g} s, step {}) is the "
                     "checkpoint in {}; continue with `aerofrac run --resume {}`",
-                    signal_name(sig), t_sig, step_sig, ck_time_, ck_step_,
-                    claim_.checkpoint_path.string(), opt_.out_dir.string()));
+                    signal_name(sig), t_sig, step_sig, checkpoint_.time(), checkpoint_.step(),
+                    checkpoint_.path().string(), opt_.out_dir.string()));
   else
     warn(
         fmt::format("aerofrac: {}: arrived inside a long gas update at t = {:.6g} s (step {}), "
@@ -500,8 +414,8 @@ RunResult RunSession::stopped_inside_step(int sig) {
                     signal_name(sig), t_sig, step_sig));
   RunResult res = res_;
   res.stop_signal = sig;
-  res.steps = ck_step_;
-  res.sim_time = ck_time_;
+  res.steps = checkpoint_.step();
+  res.sim_time = checkpoint_.time();
   res.wall_s = wall_now();
   res.final_tip_y = ls_.tip;
   return res;
@@ -525,7 +439,7 @@ RunResult RunSession::stopped_by(int sig) {
 
 void RunSession::progress() {
   const double now = omp_get_wtime();
-  if (!tty_) {
+  if (!log_.on_terminal()) {
     // A batch job's log shows a live run: a row every kLogSeconds between outputs.
     if (last_log_ == 0.0) last_log_ = now;
     if (now - last_log_ < kLogSeconds) return;
@@ -533,15 +447,14 @@ void RunSession::progress() {
     thermo("-", now);
     return;
   }
-  if (opt_.progress == Progress::off || opt_.quiet || now - last_progress_ <= 0.5) return;
+  if (!log_.draws_progress() || now - last_progress_ <= 0.5) return;
   last_progress_ = now;
   const double frac =
       static_cast<double>(sim_.steps() - first_step_) / std::max(1L, end_.step() - first_step_);
   const double eta = (now - run_wall0_) * (1.0 - frac) / std::max(frac, 1e-9);
-  std::fprintf(stderr, "\r  t = %.4g s  step %ld/%ld  %5.1f%%  ETA %.0f s   ", sim_.time(),
-               sim_.steps(), end_.step(), 100.0 * static_cast<double>(sim_.steps()) / end_.step(),
-               eta);
-  progress_shown_ = true;
+  log_.progress_line(fmt::format("  t = {:.4g} s  step {}/{}  {:5.1f}%  ETA {:.0f} s   ",
+                                 sim_.time(), sim_.steps(), end_.step(),
+                                 100.0 * static_cast<double>(sim_.steps()) / end_.step(), eta));
 }
 
 RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
@@ -572,7 +485,7 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
 }
 
 RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& signals) {
-  if (tty_ && progress_shown_) std::fputs("\r\033[K", stderr), progress_shown_ = false;
+  log_.end_progress();
   // The end: a checkpoint of the state an uninterrupted longer run would also have here (so that
   // `--resume RUN --set run.end_time=...` can extend the run), then the end's own output when
   // the end is not an output time.
@@ -588,7 +501,7 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
   res.final_tip_y = ls_.tip;
   res.stop_reason = stop_rule.empty() ? "end_time" : stop_rule;
   const RunSummary s = summary(res, run_wall);
-  guarded([&] { write_file_atomic(opt_.out_dir / run_file::kSummary, summary_json(s)); });
+  guarded([&] { write_summary(opt_.out_dir, s); });
   if (signals.signal()) {
     // Stopped during the end's output: the run is complete; only the movies are left out.
     res.stop_signal = signals.signal();

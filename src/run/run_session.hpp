@@ -14,13 +14,14 @@
 #include "io/run_folder.hpp"
 #include "render/frame_series.hpp"
 #include "run/checkpoint_state.hpp"
+#include "run/checkpoint_writer.hpp"
 #include "run/grain_output.hpp"
-#include "run/metrics_row.hpp"
+#include "run/metrics_writer.hpp"
 #include "run/output_writers.hpp"
+#include "run/run_log.hpp"
 #include "run/run_scene.hpp"
 #include "run/schedule.hpp"
 #include "run/summary.hpp"
-#include "run/tip_growth.hpp"
 
 namespace af {
 class SignalGuard;
@@ -69,9 +70,7 @@ class RunSession {
   bool step();
   bool output_due() const { return OutputTrigger::due(sim_.steps(), ls_.next_output); }
   // run.metrics_interval: a metrics row between outputs is due (never when it is 0).
-  bool metrics_due() const {
-    return metrics_.next_step() >= 0 && sim_.steps() >= metrics_.next_step();
-  }
+  bool metrics_due() const { return metrics_.due(sim_.steps()); }
   // A metrics row alone (no frames, fields or grain dumps).
   void metrics_only();
   // The output of this step: watchdog, metrics row, frames, fields; the state is then the last
@@ -110,7 +109,6 @@ class RunSession {
   void warn(const std::string& line);
   void thermo(const std::string& output, double now);
   double wall_now() const;
-  MetricsSample measure();
   void write_output();      // metrics row, frames, fields; the next output planned
   void write_output_now();  // the same with the grid's rho_s brought up to date first
   void write_outputs();
@@ -134,27 +132,19 @@ class RunSession {
   const SimulationInfo& info_;
   const EndTrigger end_;
   const OutputTrigger outputs_;
-  MetricsTrigger metrics_;
   LoopState ls_ = initial_loop_state();
-  TipGrowth growth_;  // every metrics row's Y_t, for run.tip_stall_fraction
   RunResult res_;
   bool dump_ = false;
-  // The outputs written at every output time (run/output_writers.hpp), in order.
+  // The run's writers (io/run_files.hpp's list names their files): the log, the metrics table,
+  // the checkpoint, and those of every output time (run/output_writers.hpp), in order; the
+  // summary and the movies are written by finish().
+  RunLog log_;
+  MetricsWriter metrics_;
+  CheckpointWriter checkpoint_;
   std::vector<std::shared_ptr<OutputWriter>> writers_;
-  analysis::FingerSpectrum spectrum_;
-  bool tty_ = false;             // the progress line is drawn on stderr
-  bool progress_shown_ = false;  // ... and is there now, to be cleared before a line
-  bool thermo_header_said_ = false;
   double last_progress_ = 0.0;
-  double last_log_ = 0.0;      // wall time of the last log line (no terminal)
-  MetricsSample last_sample_;  // the last metrics row's numbers, for the log lines
-  double wall_before_ = 0.0;   // earlier sessions
-  // Where the last good checkpoint is, for the messages.
-  bool have_checkpoint_ = false;
-  double ck_time_ = 0.0;
-  long ck_step_ = 0;
-  SimTimeCheckpointTrigger sim_checkpoints_;
-  WallClockCheckpointTrigger wall_checkpoints_;
+  double last_log_ = 0.0;     // wall time of the last log line (no terminal)
+  double wall_before_ = 0.0;  // earlier sessions
   // Watchdog (issue E): at every output time and before every checkpoint. The last state that
   // passed is kept in memory; on a failure it is written as the checkpoint (unless a newer good
   // checkpoint exists) and the run stops with the problem.

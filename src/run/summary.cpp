@@ -3,6 +3,8 @@
 #include "core/hash.hpp"
 #include "core/json_text.hpp"
 #include "core/version.hpp"
+#include "io/atomic_file.hpp"
+#include "io/run_files.hpp"
 
 namespace af::run {
 
@@ -57,6 +59,10 @@ std::string summary_json(const RunSummary& s) {
                    {"integration_and_plate_friction", tm.integration}};
   j["sleeping_skipped_fraction"] = s.sleeping_skipped_fraction;
   return json_file_text(j);
+}
+
+void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
+  write_file_atomic(dir / run_file::kSummary, summary_json(s));
 }
 
 }  // namespace af::run

@@ -2,6 +2,7 @@
 // RUN/summary.json: what a finished run reports (the keys are listed in docs/guide/run-folder.md;
 // scripts and `aerofrac tradeoff` read them by name).
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -33,5 +34,10 @@ struct RunSummary {
 // The JSON text (nlohmann-json, indented by 2; a number that is not finite is null),
 // "\n"-terminated.
 std::string summary_json(const RunSummary& s);
+
+// The summary writer (io/run_files.hpp's "summary"): RUN/summary.json at the run's end, the
+// last file a run writes before its movies; a folder with it holds a finished run.
+inline constexpr const char* kSummaryFiles = "summary";
+void write_summary(const std::filesystem::path& dir, const RunSummary& s);
 
 }  // namespace af::run

@@ -263,9 +263,10 @@ TEST(RunFiles, EveryFileARunWritesIsInTheListAndANewOutputIsOneEntry) {
   auto left = foreign_files(dir);
   std::sort(left.begin(), left.end());
   EXPECT_EQ(left, (std::vector<std::string>{"toy", "toy.txt"}));
-  const RunFileSet with_toy = run_files()
-                                  .with({"toy", R"(toy\.txt)", "a toy writer's table"})
-                                  .with({"toy", R"(toy/toy_[0-9]+\.dat)", "its numbered files"});
+  const RunFileSet with_toy =
+      run_files()
+          .with({"toy", R"(toy\.txt)", "a toy writer's table", "every output"})
+          .with({"toy", R"(toy/toy_[0-9]+\.dat)", "its numbered files", "every output"});
   EXPECT_TRUE(with_toy.is_temporary("toy/toy_00004.dat.tmp.77"));
   EXPECT_EQ(remove_stale_temporaries(dir, with_toy),
             (std::vector<std::string>{"toy/toy_00004.dat.tmp.77"}));

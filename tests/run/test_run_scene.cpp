@@ -6,17 +6,24 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "coupling/watchdog.hpp"
 #include "io/checkpoint.hpp"
 #include "io/grain_dump.hpp"
+#include "io/run_files.hpp"
 #include "io/run_folder.hpp"
+#include "run/checkpoint_writer.hpp"
 #include "run/metrics_row.hpp"
+#include "run/metrics_writer.hpp"
 #include "run/output_writers.hpp"
+#include "run/run_log.hpp"
 #include "run/run_scene.hpp"
 #include "run/start_grains.hpp"
+#include "run/summary.hpp"
 #include "scene/scene_parser.hpp"
+#include "setup/setup.hpp"
 
 namespace af::run {
 namespace {
@@ -151,9 +158,31 @@ TEST(RunScene, AToyWriterIsCalledAtEveryOutputAndItsFilesAreOneEntry) {
   EXPECT_FALSE(fs::exists(opt.out_dir / "toy" / "toy_00003.txt"));
   EXPECT_GT(r.steps, 0);
   EXPECT_EQ(foreign_files(opt.out_dir).size(), 1u);  // the toy/ folder: not the run's list
-  const RunFileSet with_toy = run_files().with({"toy", R"(toy/toy_[0-9]+\.txt)", "the toy"});
+  const RunFileSet with_toy =
+      run_files().with({"toy", R"(toy/toy_[0-9]+\.txt)", "the toy", "every output"});
   EXPECT_TRUE(foreign_files(opt.out_dir, with_toy).empty());
   fs::remove_all(opt.out_dir);
+}
+
+// The writers and the run-file list agree: every writer's files are entries of the list (with a
+// trigger said), and every entry is written by one of the run's writers or by the session
+// itself (the scene at the start, the lock, the movies after the end). A writer renamed on one
+// side only, or an entry no writer writes, fails here.
+TEST(RunFiles, EveryWriterHasItsEntriesAndEveryEntryItsWriter) {
+  std::set<std::string> listed;
+  for (const RunFileKind& k : run_files().kinds()) {
+    listed.insert(k.writer);
+    EXPECT_FALSE(k.when.empty()) << k.writer << ": no trigger said";
+  }
+  const SceneSetup setup = resolve_scene(load_scene(std::nullopt, {}));
+  std::set<std::string> writers = {RunLog::kFiles, MetricsWriter::kFiles, CheckpointWriter::kFiles,
+                                   kSummaryFiles};
+  for (const auto& w : {make_frame_writer(setup, 1), make_grain_dump_writer(), make_field_writer()})
+    writers.insert(w->files_of());
+  for (const std::string& w : writers) EXPECT_EQ(listed.count(w), 1u) << w << " has no entry";
+  std::set<std::string> by_session = listed;
+  for (const std::string& w : writers) by_session.erase(w);
+  EXPECT_EQ(by_session, (std::set<std::string>{"scene", "lock", "movies"}));
 }
 
 // The grain dump's total force against the plate friction's known answer (docs/model.md,
