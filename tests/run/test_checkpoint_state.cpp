@@ -248,5 +248,17 @@ TEST(CheckpointState, AVersion3PayloadReadsWithTheStartUnknown) {
                 "the grains");
 }
 
+// The scene hash of the built-in scene and of a paper scene, pinned: every checkpoint written
+// so far carries one, and a resume refuses another. A new scene key must leave the canonical
+// text while at its default (resolved_scene_toml; ARCHITECTURE.md, "How to add a scene key"),
+// or every existing run would be refused its resume: this fails first.
+TEST(CheckpointState, TheSceneHashOfExistingScenesStaysPinned) {
+  EXPECT_EQ(Hasher::to_hex(checkpoint_scene_hash(load_scene(std::nullopt, {}))),
+            "68c141203acbc130");
+  EXPECT_EQ(Hasher::to_hex(checkpoint_scene_hash(
+                load_scene(std::string(AF_SOURCE_DIR) + "/configs/paper/PI100kPa.toml", {}))),
+            "a48fc35a657a44e0");
+}
+
 }  // namespace
 }  // namespace af::run
