@@ -97,7 +97,7 @@ void Simulation::build_grains(double perturb, const StartGrains* start) {
   info_.dt = info_.contact_time / gs.steps_per_contact;
 
   GrainSystemDef gd;
-  gd.walls = {def.cell.width, def.cell.length};
+  gd.walls = setup_.domain.walls;
   gd.law = gs.law;
   gd.skin = gs.skin;
   gd.friction = gs.friction;

@@ -1,5 +1,9 @@
 #pragma once
 // gas/ may include core/ only: it knows nothing of grains (coupling/ joins the two).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
 #include "core/field2d.hpp"
 
 namespace af {
@@ -23,6 +27,31 @@ struct GasBoundary {
   double inlet_pressure(double t) const {
     const double f = (ramp_time > 0.0 && t < ramp_time) ? t / ramp_time : 1.0;
     return p0 + p_injection * f;
+  }
+};
+
+// What each face of the gas grid is: between two cells of the domain (interior), sealed (wall),
+// or an open boundary held at the inlet or the outlet pressure half a cell beyond it. A face
+// on the grid's edge, or between a cell of the domain and one outside it, is one of the last
+// three; a face between two cells outside the domain is a wall. The domain's cell of an open
+// face is the one inside (domain/ builds the table from the scene's shape).
+enum class FaceKind : std::uint8_t { interior, wall, inlet, outlet };
+
+struct FaceTable {
+  int nx = 0, ny = 0;
+  std::vector<FaceKind> x;           // (nx + 1) ny: face i of row j, left of cell (i, j)
+  std::vector<FaceKind> y;           // nx (ny + 1): face j of column i, below cell (i, j)
+  std::vector<std::uint8_t> inside;  // nx ny: 1 for a cell of the domain
+
+  FaceKind x_face(int i, int j) const {
+    return x[static_cast<std::size_t>(j) * (nx + 1) + static_cast<std::size_t>(i)];
+  }
+  FaceKind y_face(int i, int j) const {
+    return y[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)];
+  }
+  bool in(int i, int j) const {
+    return i >= 0 && j >= 0 && i < nx && j < ny &&
+           inside[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] != 0;
   }
 };
 

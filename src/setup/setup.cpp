@@ -103,6 +103,8 @@ GridSetup resolve_grid(const SceneDef& def) {
 SceneSetup resolve_scene(const SceneDef& def) {
   SceneSetup s;
   s.def = def;
+  s.domain =
+      channel_domain(def.cell.width, def.cell.length, def.gas.inlet_open, def.gas.outlet_open);
   s.grains = resolve_grains(def);
   s.gas = resolve_gas(def);
   s.grid = resolve_grid(def);

@@ -1,12 +1,13 @@
 #pragma once
-// setup/ may include core/, scene/, grains/ and gas/ (their parameter types only). It is the one
-// place that turns what the user wrote (a SceneDef: strings, 0 = auto) into what the physics
-// runs with: typed modes, the resolved lengths and stiffness, the contact law, the gas grid and
-// the gas's parameters. The Simulation, the preflight, the run limits, the watchdog, the
+// setup/ may include core/, scene/, domain/, grains/ and gas/ (their parameter types only). It is
+// the one place that turns what the user wrote (a SceneDef: strings, 0 = auto) into what the
+// physics runs with: typed modes, the resolved lengths and stiffness, the contact law, the gas grid
+// and the gas's parameters. The Simulation, the preflight, the run limits, the watchdog, the
 // summary, the sweep's estimates and the tradeoff read a SceneSetup; none of them derives a
 // physical parameter of its own.
 #include <cstddef>
 
+#include "domain/domain.hpp"
 #include "gas/gas_grid.hpp"
 #include "grains/contact_law.hpp"
 #include "grains/packing.hpp"
@@ -81,6 +82,9 @@ struct GasSetup {
 
 struct SceneSetup {
   SceneDef def;  // what the user wrote, for scene.toml, the scene hash and the run's own keys
+  // The geometry (domain/domain.hpp): the grains' walls from it, the gas grid's face table
+  // (face_table) over its bounding box. Today always the channel of cell.width x cell.length.
+  Domain domain;
   GrainSetup grains;
   GasSetup gas;
   GridSetup grid;

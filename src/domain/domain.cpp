@@ -1,0 +1,108 @@
+#include "domain/domain.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace af {
+
+double Domain::distance_from_source(double x, double y) const {
+  if (shape == DomainShape::channel) return y;
+  return std::hypot(x - cx, y - cy) - hole_radius;
+}
+
+double Domain::area() const {
+  if (shape == DomainShape::channel) return walls.width * walls.length;
+  return M_PI * (outer_radius * outer_radius - hole_radius * hole_radius);
+}
+
+namespace {
+
+// The face between cells a and b (either may lie off the grid): interior when both are the
+// domain's, wall when neither is, else what the outside cell is (`outside_kind(i, j)`).
+template <class Kind>
+FaceKind face_between(const FaceTable& t, int ia, int ja, int ib, int jb, Kind&& outside_kind) {
+  const bool a = t.in(ia, ja), b = t.in(ib, jb);
+  if (a && b) return FaceKind::interior;
+  if (!a && !b) return FaceKind::wall;
+  return a ? outside_kind(ib, jb) : outside_kind(ia, ja);
+}
+
+template <class Kind>
+void fill_faces(FaceTable& t, Kind&& outside_kind) {
+  const int nx = t.nx, ny = t.ny;
+  t.x.assign(static_cast<std::size_t>(nx + 1) * ny, FaceKind::wall);
+  t.y.assign(static_cast<std::size_t>(nx) * (ny + 1), FaceKind::wall);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      t.x[static_cast<std::size_t>(j) * (nx + 1) + i] =
+          face_between(t, i - 1, j, i, j, outside_kind);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      t.y[static_cast<std::size_t>(j) * nx + i] = face_between(t, i, j - 1, i, j, outside_kind);
+}
+
+}  // namespace
+
+Domain channel_domain(double width, double length, bool inlet_open, bool outlet_open) {
+  Domain d;
+  d.shape = DomainShape::channel;
+  d.walls = Walls(width, length);
+  d.inlet_open = inlet_open, d.outlet_open = outlet_open;
+  return d;
+}
+
+Domain radial_domain(double outer_radius, double hole_radius, bool rim_open) {
+  if (!(hole_radius > 0.0 && hole_radius < outer_radius))
+    throw std::invalid_argument("radial_domain: the hole must lie inside the rim");
+  Domain d;
+  d.shape = DomainShape::radial;
+  const double side = 2.0 * outer_radius;
+  d.walls = Walls(side, side);
+  d.walls.box = false;
+  d.cx = d.cy = outer_radius;
+  d.hole_radius = hole_radius, d.outer_radius = outer_radius;
+  d.inlet_open = true, d.outlet_open = rim_open;
+  d.walls.circles.push_back({d.cx, d.cy, outer_radius, true});
+  d.walls.circles.push_back({d.cx, d.cy, hole_radius, false});
+  return d;
+}
+
+FaceTable face_table(const Domain& d, int nx, int ny) {
+  if (nx < 1 || ny < 1) throw std::invalid_argument("face_table: an empty grid");
+  FaceTable t;
+  t.nx = nx, t.ny = ny;
+  const double dx = d.walls.width / nx, dy = d.walls.length / ny;
+  if (d.shape == DomainShape::channel) {
+    t.inside.assign(static_cast<std::size_t>(nx) * ny, 1);
+    // Beyond the grid: below row 0 the inlet, above row ny - 1 the outlet, at the sides walls.
+    fill_faces(t, [&](int i, int j) {
+      if (i < 0 || i >= nx) return FaceKind::wall;
+      if (j < 0) return d.inlet_open ? FaceKind::inlet : FaceKind::wall;
+      return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
+    });
+    return t;
+  }
+  auto radius_of = [&](int i, int j) {
+    return std::hypot((i + 0.5) * dx - d.cx, (j + 0.5) * dy - d.cy);
+  };
+  t.inside.assign(static_cast<std::size_t>(nx) * ny, 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double r = radius_of(i, j);
+      t.inside[static_cast<std::size_t>(j) * nx + i] = r > d.hole_radius && r < d.outer_radius;
+    }
+  // An outside cell nearer the centre than the domain is the hole's: the inlet.
+  fill_faces(t, [&](int i, int j) {
+    if (radius_of(i, j) <= d.hole_radius) return FaceKind::inlet;
+    return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
+  });
+  return t;
+}
+
+double cell_area(const Domain& d, const FaceTable& t) {
+  std::size_t n = 0;
+  for (std::uint8_t c : t.inside) n += c;
+  return static_cast<double>(n) * (d.walls.width / t.nx) * (d.walls.length / t.ny);
+}
+
+}  // namespace af
