@@ -7,9 +7,11 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/hash.hpp"
 #include "core/rng.hpp"
+#include "domain/domain.hpp"
 #include "scene/scene_parser.hpp"
 
 namespace af {
@@ -129,11 +131,14 @@ void Simulation::build_gas() {
   const GasSetup& ga = setup_.gas;
   GasParams gp = ga.params;
   gp.grain_a = info_.grain_a;
+  // The domain on the grid: which faces are interior, walls, the inlet and the outlet.
+  FaceTable faces = face_table(setup_.domain, info_.nx, info_.ny);
   if (ga.implicit())
     gas_ = make_implicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.theta,
-                                ga.tolerance);
+                                ga.tolerance, std::move(faces));
   else
-    gas_ = make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.safety);
+    gas_ = make_explicit_solver(info_.nx, info_.ny, info_.dx, info_.dy, gp, ga.boundary, ga.safety,
+                                std::move(faces));
   gas_beside_ = !ga.implicit() && info_.nx * info_.ny < kParallelCells;
   gas_->set_medium(medium_.rho_s);
   gas_->gradient(gx_, gy_, 0.0);

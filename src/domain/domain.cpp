@@ -72,16 +72,7 @@ FaceTable face_table(const Domain& d, int nx, int ny) {
   FaceTable t;
   t.nx = nx, t.ny = ny;
   const double dx = d.walls.width / nx, dy = d.walls.length / ny;
-  if (d.shape == DomainShape::channel) {
-    t.inside.assign(static_cast<std::size_t>(nx) * ny, 1);
-    // Beyond the grid: below row 0 the inlet, above row ny - 1 the outlet, at the sides walls.
-    fill_faces(t, [&](int i, int j) {
-      if (i < 0 || i >= nx) return FaceKind::wall;
-      if (j < 0) return d.inlet_open ? FaceKind::inlet : FaceKind::wall;
-      return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
-    });
-    return t;
-  }
+  if (d.shape == DomainShape::channel) return channel_faces(nx, ny, d.inlet_open, d.outlet_open);
   auto radius_of = [&](int i, int j) {
     return std::hypot((i + 0.5) * dx - d.cx, (j + 0.5) * dy - d.cy);
   };

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/signal_guard.hpp"
@@ -16,8 +18,9 @@ namespace {
 // conserves the content to round-off and gives the same bits for any thread count.
 class ExplicitSolver final : public PressureField {
  public:
-  ExplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double safety)
-      : PressureField(nx, ny, dx, dy, p, bc),
+  ExplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double safety,
+                 FaceTable faces)
+      : PressureField(nx, ny, dx, dy, p, bc, std::move(faces)),
         safety_(safety),
         fx_(static_cast<std::size_t>(nx + 1) * ny),
         fy_(static_cast<std::size_t>(nx) * (ny + 1)) {}
@@ -96,6 +99,36 @@ class ExplicitSolver final : public PressureField {
       const double pf = linear ? p0 : 0.5 * (pa + pb);
       return kf * pf / visc;
     };
+    // An open face's flux in +x or +y: D between the domain's cell and the boundary value, half
+    // a cell away, positive from the low side to the high side.
+    auto open_flux = [=, this](FaceKind k, std::size_t cell, bool cell_high, double half) {
+      const double pb = k == FaceKind::inlet ? p_in : p_out;
+      return cell_high ? boundary_d(cell, pb) * (pb - p[cell]) / half
+                       : boundary_d(cell, pb) * (p[cell] - pb) / half;
+    };
+    // The faces of a row that is not plain, one by one: interior ones as the plain loop forms
+    // them, walls none, open ones by open_flux.
+    auto x_faces_general = [=, this](int j) {
+      double* __restrict f = fxa + static_cast<std::size_t>(j) * (sx + 1);
+      const double* __restrict kf = kfxa + static_cast<std::size_t>(j) * (sx + 1);
+      const double* __restrict pr = p + static_cast<std::size_t>(j) * sx;
+      const double* __restrict phr = phi + static_cast<std::size_t>(j) * sx;
+      const double* __restrict ur = ux + static_cast<std::size_t>(j) * sx;
+      for (int i = 0; i <= nx; ++i) {
+        const FaceKind k = faces_.x_face(i, j);
+        if (k == FaceKind::interior) {
+          const double pa = pr[i - 1], pb = pr[i];
+          const double u = 0.5 * (ur[i - 1] + ur[i]);
+          const double adv = u * (u > 0.0 ? phr[i - 1] * pa : phr[i] * pb);
+          f[i] = d_face(kf[i], pa, pb) * (pa - pb) / dx + adv;
+        } else if (k == FaceKind::wall) {
+          f[i] = 0.0;
+        } else {
+          const bool high = faces_.in(i, j);
+          f[i] = open_flux(k, p_.index(high ? i : i - 1, j), high, 0.5 * dx);
+        }
+      }
+    };
     // x faces of row j: face i sits left of cell i; faces 0 and nx are the sealed sides.
     auto x_faces = [=](int j) {
       double* __restrict f = fxa + static_cast<std::size_t>(j) * (sx + 1);
@@ -115,15 +148,22 @@ class ExplicitSolver final : public PressureField {
     // y faces of row j: face j sits below row j; face 0 is the inlet, face ny the outlet.
     auto y_faces = [=, this](int j) {
       double* __restrict f = fya + static_cast<std::size_t>(j) * sx;
-      if (j == 0) {
+      if (!y_row_plain(j)) {
+        const double* __restrict kf = kfya + static_cast<std::size_t>(j) * sx;
         for (int i = 0; i < nx; ++i) {
-          const std::size_t b = p_.index(i, 0);
-          f[i] = bc_.inlet_open ? boundary_d(b, p_in) * (p_in - p[b]) / (0.5 * dy) : 0.0;
-        }
-      } else if (j == ny) {
-        for (int i = 0; i < nx; ++i) {
-          const std::size_t a = p_.index(i, ny - 1);
-          f[i] = bc_.outlet_open ? boundary_d(a, p_out) * (p[a] - p_out) / (0.5 * dy) : 0.0;
+          const FaceKind k = faces_.y_face(i, j);
+          if (k == FaceKind::interior) {
+            const std::size_t a = p_.index(i, j - 1), b = a + sx;
+            const double pa = p[a], pb = p[b];
+            const double u = 0.5 * (uy[a] + uy[b]);
+            const double adv = u * (u > 0.0 ? phi[a] * pa : phi[b] * pb);
+            f[i] = d_face(kf[i], pa, pb) * (pa - pb) / dy + adv;
+          } else if (k == FaceKind::wall) {
+            f[i] = 0.0;
+          } else {
+            const bool high = faces_.in(i, j);
+            f[i] = open_flux(k, p_.index(i, high ? j : j - 1), high, 0.5 * dy);
+          }
         }
       } else {
         const double* __restrict kf = kfya + static_cast<std::size_t>(j) * sx;
@@ -141,13 +181,16 @@ class ExplicitSolver final : public PressureField {
         }
       }
     };
-    auto update_row = [=](int j) {
+    // `inside`: the row's cells of the domain (null: all of them, the loop vectorises); a cell
+    // outside keeps its pressure.
+    auto update_row = [=](int j, const std::uint8_t* inside) {
       const double* __restrict fxr = fxa + static_cast<std::size_t>(j) * (sx + 1);
       const double* __restrict fyl = fya + static_cast<std::size_t>(j) * sx;
       const double* __restrict fyu = fyl + sx;
       double* __restrict pr = p + static_cast<std::size_t>(j) * sx;
       const double* __restrict phr = phi + static_cast<std::size_t>(j) * sx;
       for (int i = 0; i < nx; ++i) {
+        if (inside && !inside[i]) continue;
         const double dq = (fxr[i] - fxr[i + 1]) / dx + (fyl[i] - fyu[i]) / dy;
         pr[i] = (phr[i] * pr[i] + h * dq) / phr[i];
       }
@@ -160,18 +203,31 @@ class ExplicitSolver final : public PressureField {
       if (th + 1 == nt) y_faces(ny);
 #pragma omp barrier
       for (int j = j_lo; j < j_hi; ++j) {
-        x_faces(j);
+        if (x_row_plain(j))
+          x_faces(j);
+        else
+          x_faces_general(j);
         if (j + 1 < j_hi) y_faces(j + 1);
-        update_row(j);
+        update_row(j, x_row_plain(j) ? nullptr : faces_.inside.data() + j * sx);
       }
     }
-    double in = 0.0, out = 0.0;
-    for (int i = 0; i < nx; ++i) {
-      in += fy_[i];
-      out += fy_[static_cast<std::size_t>(ny) * nx + i];
+    // What crossed the open faces, into the domain at the inlet and out of it at the outlet,
+    // face by face in the table's order (the channel's: the inlet row, then the outlet row).
+    double in_x = 0.0, out_x = 0.0, in_y = 0.0, out_y = 0.0;
+    for (const BoundaryFace& b : boundary_) {
+      const double f = b.x ? fx_[b.face] : fy_[b.face];
+      const double into = b.cell_high ? f : -f;
+      if (b.x)
+        (b.inlet ? in_x : out_x) += b.inlet ? into : -into;
+      else
+        (b.inlet ? in_y : out_y) += b.inlet ? into : -into;
     }
-    mass_in_ += in * dx_ * par_.gap * h;
-    mass_out_ += out * dx_ * par_.gap * h;
+    mass_in_ += in_y * dx_ * par_.gap * h;
+    mass_out_ += out_y * dx_ * par_.gap * h;
+    if (x_boundary_) {
+      mass_in_ += in_x * dy_ * par_.gap * h;
+      mass_out_ += out_x * dy_ * par_.gap * h;
+    }
   }
 
   double safety_;
@@ -182,9 +238,9 @@ class ExplicitSolver final : public PressureField {
 }  // namespace
 
 std::unique_ptr<PressureField> make_explicit_solver(int nx, int ny, double dx, double dy,
-                                                    GasParams params, GasBoundary bc,
-                                                    double safety) {
-  return std::make_unique<ExplicitSolver>(nx, ny, dx, dy, params, bc, safety);
+                                                    GasParams params, GasBoundary bc, double safety,
+                                                    FaceTable faces) {
+  return std::make_unique<ExplicitSolver>(nx, ny, dx, dy, params, bc, safety, std::move(faces));
 }
 
 }  // namespace af

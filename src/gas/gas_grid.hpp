@@ -55,6 +55,10 @@ struct FaceTable {
   }
 };
 
+// The channel's table: every cell inside, sides sealed, the inlet below row 0 and the outlet
+// above row ny - 1 (a sealed end: walls).
+FaceTable channel_faces(int nx, int ny, bool inlet_open, bool outlet_open);
+
 struct GasParams {
   double viscosity = 18e-3;        // Pa s
   double grain_a = 70e-6;          // m, <r^3>/<r^2> for Carman-Kozeny

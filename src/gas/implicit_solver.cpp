@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gas/pressure_solver.hpp"
@@ -24,8 +25,8 @@ class ImplicitSolver final : public PressureField {
  public:
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   ImplicitSolver(int nx, int ny, double dx, double dy, GasParams p, GasBoundary bc, double theta,
-                 double tol)
-      : PressureField(nx, ny, dx, dy, p, bc),
+                 double tol, FaceTable faces)
+      : PressureField(nx, ny, dx, dy, p, bc, std::move(faces)),
         theta_(theta),
         tol_(tol),
         a_(static_cast<Eigen::Index>(nx) * ny, static_cast<Eigen::Index>(nx) * ny) {}
@@ -71,20 +72,22 @@ class ImplicitSolver final : public PressureField {
     const double p_in0 = bc_.inlet_pressure(t), p_in1 = bc_.inlet_pressure(t + dt);
     const double p_out = bc_.p0;
     const double cx = 1.0 / (dx_ * dx_), cy = 1.0 / (dy_ * dy_), cb = 2.0 / (dy_ * dy_);
+    const double cbx = 2.0 / (dx_ * dx_);
     Eigen::VectorXd rhs(static_cast<Eigen::Index>(n)), guess(static_cast<Eigen::Index>(n));
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(5 * n);
-    // Lagged boundary coefficients, shared by both halves of the theta step.
-    std::vector<double> d_in(nx), d_out(nx);
-    for (int i = 0; i < nx; ++i) {
-      d_in[i] = bc_.inlet_open ? boundary_d(p_.index(i, 0), p_in0) : 0.0;
-      d_out[i] = bc_.outlet_open ? boundary_d(p_.index(i, ny - 1), p_out) : 0.0;
-    }
+    const FaceTable& ft = faces_;
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = p_.index(i, j);
         const double pc = p_.data[c];
         double diag = phi_.data[c], lp = 0.0, adv = 0.0;
+        if (!all_inside_ && !cell_in(c)) {  // outside the domain: P' = P
+          trip.emplace_back(c, c, diag);
+          rhs[c] = diag * pc;
+          guess[c] = pc;
+          continue;
+        }
         // w = 1 / h^2 for the diffusive flux, 1 / h for the advective one (h the cell size
         // across the face): both turn a face flux density into a change of the cell content.
         auto link = [&](std::size_t b, double w, double w_adv, double u_face, bool c_is_left) {
@@ -97,21 +100,28 @@ class ImplicitSolver final : public PressureField {
           adv += w_adv * un * (un > 0.0 ? phi_.data[c] * pc : phi_.data[b] * p_.data[b]);
         };
         const double ax = 1.0 / dx_, ay = 1.0 / dy_;
-        if (i > 0) link(c - 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c - 1]), false);
-        if (i < nx - 1) link(c + 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c + 1]), true);
-        if (j > 0) link(c - nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c - nx]), false);
-        if (j < ny - 1) link(c + nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c + nx]), true);
+        const FaceKind fw = ft.x_face(i, j), fe = ft.x_face(i + 1, j);
+        const FaceKind fs = ft.y_face(i, j), fn = ft.y_face(i, j + 1);
+        constexpr FaceKind inner = FaceKind::interior;
+        if (fw == inner) link(c - 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c - 1]), false);
+        if (fe == inner) link(c + 1, cx, ax, 0.5 * (m.ux.data[c] + m.ux.data[c + 1]), true);
+        if (fs == inner) link(c - nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c - nx]), false);
+        if (fn == inner) link(c + nx, cy, ay, 0.5 * (m.uy.data[c] + m.uy.data[c + nx]), true);
+        // Open faces, half a cell away, with D lagged from the step's start (shared by both
+        // halves of the theta step); the boundary value at the step's end on the implicit half.
         double bnd = 0.0;
-        if (j == 0) {
-          diag += theta_ * dt * d_in[i] * cb;
-          bnd += theta_ * dt * d_in[i] * cb * p_in1;
-          lp += d_in[i] * cb * (p_in0 - pc);
-        }
-        if (j == ny - 1) {
-          diag += theta_ * dt * d_out[i] * cb;
-          bnd += theta_ * dt * d_out[i] * cb * p_out;
-          lp += d_out[i] * cb * (p_out - pc);
-        }
+        auto open = [&](FaceKind k, double w) {
+          if (k != FaceKind::inlet && k != FaceKind::outlet) return;
+          const bool in = k == FaceKind::inlet;
+          const double d = boundary_d(c, in ? p_in0 : p_out);
+          diag += theta_ * dt * d * w;
+          bnd += theta_ * dt * d * w * (in ? p_in1 : p_out);
+          lp += d * w * ((in ? p_in0 : p_out) - pc);
+        };
+        open(fw, cbx);
+        open(fe, cbx);
+        open(fs, cb);
+        open(fn, cb);
         trip.emplace_back(c, c, diag);
         rhs[c] = phi_.data[c] * pc + (1.0 - theta_) * dt * lp - dt * adv + bnd;
         guess[c] = pc;
@@ -122,17 +132,29 @@ class ImplicitSolver final : public PressureField {
     cg_.setMaxIterations(std::max<int>(1000, static_cast<int>(2 * n)));
     cg_.compute(a_);
     Eigen::VectorXd x = cg_.solveWithGuess(rhs, guess);
-    // Boundary fluxes of the theta step, for the mass balance.
-    double in = 0.0, out = 0.0;
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t b = p_.index(i, 0), a = p_.index(i, ny - 1);
-      in += d_in[i] * (theta_ * (p_in1 - x[b]) + (1 - theta_) * (p_in0 - p_.data[b])) / (0.5 * dy_);
-      out +=
-          d_out[i] * (theta_ * (x[a] - p_out) + (1 - theta_) * (p_.data[a] - p_out)) / (0.5 * dy_);
+    // Boundary fluxes of the theta step, for the mass balance: into the domain at the inlet,
+    // out of it at the outlet, face by face in the table's order.
+    double in_x = 0.0, out_x = 0.0, in_y = 0.0, out_y = 0.0;
+    for (const BoundaryFace& f : boundary_) {
+      const std::size_t b = f.cell;
+      const double half = f.x ? 0.5 * dx_ : 0.5 * dy_;
+      if (f.inlet)
+        (f.x ? in_x : in_y) += boundary_d(b, p_in0) *
+                               (theta_ * (p_in1 - x[b]) + (1 - theta_) * (p_in0 - p_.data[b])) /
+                               half;
+      else
+        (f.x ? out_x : out_y) += boundary_d(b, p_out) *
+                                 (theta_ * (x[b] - p_out) + (1 - theta_) * (p_.data[b] - p_out)) /
+                                 half;
     }
-    mass_in_ += in * dx_ * par_.gap * dt;
-    mass_out_ += out * dx_ * par_.gap * dt;
-    for (std::size_t c = 0; c < n; ++c) p_.data[c] = x[static_cast<Eigen::Index>(c)];
+    mass_in_ += in_y * dx_ * par_.gap * dt;
+    mass_out_ += out_y * dx_ * par_.gap * dt;
+    if (x_boundary_) {
+      mass_in_ += in_x * dy_ * par_.gap * dt;
+      mass_out_ += out_x * dy_ * par_.gap * dt;
+    }
+    for (std::size_t c = 0; c < n; ++c)
+      if (all_inside_ || cell_in(c)) p_.data[c] = x[static_cast<Eigen::Index>(c)];
     return {1, static_cast<int>(cg_.iterations()), cg_.error()};
   }
 
@@ -148,8 +170,9 @@ class ImplicitSolver final : public PressureField {
 
 std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
                                                     GasParams params, GasBoundary bc, double theta,
-                                                    double tolerance) {
-  return std::make_unique<ImplicitSolver>(nx, ny, dx, dy, params, bc, theta, tolerance);
+                                                    double tolerance, FaceTable faces) {
+  return std::make_unique<ImplicitSolver>(nx, ny, dx, dy, params, bc, theta, tolerance,
+                                          std::move(faces));
 }
 
 }  // namespace af

@@ -9,16 +9,72 @@
 
 namespace af {
 
-PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc)
+FaceTable channel_faces(int nx, int ny, bool inlet_open, bool outlet_open) {
+  FaceTable t;
+  t.nx = nx, t.ny = ny;
+  t.inside.assign(static_cast<std::size_t>(nx) * ny, 1);
+  t.x.assign(static_cast<std::size_t>(nx + 1) * ny, FaceKind::interior);
+  t.y.assign(static_cast<std::size_t>(nx) * (ny + 1), FaceKind::interior);
+  for (int j = 0; j < ny; ++j) {
+    t.x[static_cast<std::size_t>(j) * (nx + 1)] = FaceKind::wall;
+    t.x[static_cast<std::size_t>(j) * (nx + 1) + nx] = FaceKind::wall;
+  }
+  for (int i = 0; i < nx; ++i) {
+    t.y[static_cast<std::size_t>(i)] = inlet_open ? FaceKind::inlet : FaceKind::wall;
+    t.y[static_cast<std::size_t>(ny) * nx + i] = outlet_open ? FaceKind::outlet : FaceKind::wall;
+  }
+  return t;
+}
+
+PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc,
+                             FaceTable faces)
     : nx_(nx),
       ny_(ny),
       dx_(dx),
       dy_(dy),
       par_(params),
       bc_(bc),
+      faces_(faces.nx == 0 ? channel_faces(nx, ny, bc.inlet_open, bc.outlet_open)
+                           : std::move(faces)),
       p_(nx, ny, dx, dy, bc.p0),
       phi_(nx, ny, dx, dy, 1.0),
-      kappa_(nx, ny, dx, dy, params.kappa_cap) {}
+      kappa_(nx, ny, dx, dy, params.kappa_cap) {
+  if (faces_.nx != nx || faces_.ny != ny ||
+      faces_.inside.size() != static_cast<std::size_t>(nx) * ny ||
+      faces_.x.size() != static_cast<std::size_t>(nx + 1) * ny ||
+      faces_.y.size() != static_cast<std::size_t>(nx) * (ny + 1))
+    throw std::invalid_argument("the gas grid's face table is not of its " + std::to_string(nx) +
+                                " x " + std::to_string(ny) + " cells");
+  plain_x_.assign(static_cast<std::size_t>(ny), 1);
+  plain_y_.assign(static_cast<std::size_t>(ny) + 1, 1);
+  for (int j = 0; j < ny; ++j) {
+    bool plain = faces_.x_face(0, j) == FaceKind::wall && faces_.x_face(nx, j) == FaceKind::wall;
+    for (int i = 1; i < nx; ++i) plain = plain && faces_.x_face(i, j) == FaceKind::interior;
+    for (int i = 0; i < nx; ++i) plain = plain && faces_.in(i, j);
+    plain_x_[static_cast<std::size_t>(j)] = plain;
+    for (int i = 0; i <= nx; ++i) {
+      const FaceKind k = faces_.x_face(i, j);
+      if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
+      const bool high = faces_.in(i, j);
+      boundary_.push_back({static_cast<std::size_t>(j) * (nx + 1) + i,
+                           p_.index(high ? i : i - 1, j), true, k == FaceKind::inlet, high});
+      x_boundary_ = true;
+    }
+  }
+  for (int j = 0; j <= ny; ++j) {
+    bool plain = true;
+    for (int i = 0; i < nx; ++i) {
+      const FaceKind k = faces_.y_face(i, j);
+      plain = plain && k == FaceKind::interior;
+      if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
+      const bool high = faces_.in(i, j);
+      boundary_.push_back({static_cast<std::size_t>(j) * nx + i, p_.index(i, high ? j : j - 1),
+                           false, k == FaceKind::inlet, high});
+    }
+    plain_y_[static_cast<std::size_t>(j)] = plain;
+  }
+  for (std::uint8_t c : faces_.inside) all_inside_ = all_inside_ && c != 0;
+}
 
 void PressureField::set_medium(const Field2D& rho_s) {
   take_medium(rho_s);
@@ -41,8 +97,11 @@ void PressureField::restore_state(const Field2D& p, const Field2D& phi, const Fi
 
 void PressureField::take_medium(const Field2D& rho_s) {
   const std::size_t n = p_.size();
+  // A cell outside the domain keeps its pressure and its medium: no gas enters it.
+  const std::uint8_t* inside = all_inside_ ? nullptr : faces_.inside.data();
 #pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
   for (std::size_t c = 0; c < n; ++c) {
+    if (inside && !inside[c]) continue;
     // The cell keeps its gas content q = phi P; the pressure follows the new pore volume. phi
     // is floored at 0.05 so that a transiently overfilled cell cannot divide by zero.
     const double q = phi_.data[c] * p_.data[c];
@@ -68,7 +127,11 @@ double PressureField::boundary_d(std::size_t a, double p_b) const {
 double PressureField::gas_mass() const {
   // Summed row by row in a fixed order: the same bits for any thread count.
   double m = 0.0;
-  for (std::size_t c = 0; c < p_.size(); ++c) m += phi_.data[c] * p_.data[c];
+  if (all_inside_)
+    for (std::size_t c = 0; c < p_.size(); ++c) m += phi_.data[c] * p_.data[c];
+  else
+    for (std::size_t c = 0; c < p_.size(); ++c)
+      if (cell_in(c)) m += phi_.data[c] * p_.data[c];
   return m * dx_ * dy_ * par_.gap;
 }
 
@@ -78,25 +141,39 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
   const double p_in = bc_.inlet_pressure(t), p_out = bc_.p0;
   const int nx = nx_, ny = ny_;
   const double dx = dx_, dy = dy_;
-  const bool inlet = bc_.inlet_open, outlet = bc_.outlet_open;
   const double* __restrict p = p_.data.data();
   double* __restrict gxa = gx.data.data();
   double* __restrict gya = gy.data.data();
+  const FaceTable& ft = faces_;
+  // A face's value: the mean of its two cells, the boundary's pressure, or at a wall the
+  // cell's own.
+  auto face_value = [=, &ft](FaceKind k, double pc, std::size_t nb) {
+    switch (k) {
+      case FaceKind::interior:
+        return 0.5 * (pc + p[nb]);
+      case FaceKind::inlet:
+        return p_in;
+      case FaceKind::outlet:
+        return p_out;
+      default:
+        return pc;
+    }
+  };
   // Cell (i, j) from its four face values, the same expressions for every cell; the interior of
-  // a row runs without the edge tests, so that it vectorises (the same bits, lane by lane).
-  auto cell = [=](int i, int j) {
+  // a plain row runs without the face tests, so that it vectorises (the same bits, lane by lane).
+  auto cell = [=, &ft](int i, int j) {
     const std::size_t c = static_cast<std::size_t>(j) * nx + i;
     const double pc = p[c];
-    const double w = i > 0 ? 0.5 * (pc + p[c - 1]) : pc;
-    const double e = i < nx - 1 ? 0.5 * (pc + p[c + 1]) : pc;
-    const double s = j > 0 ? 0.5 * (pc + p[c - nx]) : (inlet ? p_in : pc);
-    const double n = j < ny - 1 ? 0.5 * (pc + p[c + nx]) : (outlet ? p_out : pc);
+    const double w = face_value(ft.x_face(i, j), pc, c - 1);
+    const double e = face_value(ft.x_face(i + 1, j), pc, c + 1);
+    const double s = face_value(ft.y_face(i, j), pc, c - nx);
+    const double n = face_value(ft.y_face(i, j + 1), pc, c + nx);
     gxa[c] = (e - w) / dx;
     gya[c] = (n - s) / dy;
   };
 #pragma omp parallel for schedule(static) if (nx_ * ny_ >= kParallelCells)
   for (int j = 0; j < ny; ++j) {
-    if (j == 0 || j == ny - 1 || nx < 3) {
+    if (!x_row_plain(j) || !y_row_plain(j) || !y_row_plain(j + 1) || nx < 3) {
       for (int i = 0; i < nx; ++i) cell(i, j);
       continue;
     }
@@ -125,8 +202,8 @@ double PressureField::explicit_limit(const MediumFields& medium) const {
   const double pf = par_.linear ? bc_.p0 : p_bound;
   const int nx = nx_, ny = ny_;
   const double dx = dx_, dy = dy_, visc = par_.viscosity;
-  const bool inlet = bc_.inlet_open, outlet = bc_.outlet_open;
   const double* __restrict kap = kappa_.data.data();
+  const FaceTable& ft = faces_;
   const double* __restrict phi = phi_.data.data();
   const double* __restrict ux = medium.ux.data.data();
   const double* __restrict uy = medium.uy.data.data();
@@ -143,16 +220,23 @@ double PressureField::explicit_limit(const MediumFields& medium) const {
     return u > 0.0 ? 1.0 / u : HUGE_VAL;
   };
   auto kf = [=](std::size_t c, std::size_t b) { return 2.0 * kap[c] * kap[b] / (kap[c] + kap[b]); };
-  auto edge_sum = [=](int i, int j) {
+  // A cell outside the domain sets no bound (its faces are walls: the sum stays 0).
+  auto edge_sum = [=, &ft](int i, int j) {
     const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+    const FaceKind w = ft.x_face(i, j), e = ft.x_face(i + 1, j);
+    const FaceKind s = ft.y_face(i, j), n = ft.y_face(i, j + 1);
+    auto open = [](FaceKind k) { return k == FaceKind::inlet || k == FaceKind::outlet; };
     double sum = 0.0;
-    if (i > 0) sum += kf(c, c - 1) / (dx * dx);
-    if (i < nx - 1) sum += kf(c, c + 1) / (dx * dx);
-    if (j > 0) sum += kf(c, c - nx) / (dy * dy);
-    if (j < ny - 1) sum += kf(c, c + nx) / (dy * dy);
+    if (!ft.in(i, j)) return sum;
+    if (w == FaceKind::interior) sum += kf(c, c - 1) / (dx * dx);
+    if (e == FaceKind::interior) sum += kf(c, c + 1) / (dx * dx);
+    if (s == FaceKind::interior) sum += kf(c, c - nx) / (dy * dy);
+    if (n == FaceKind::interior) sum += kf(c, c + nx) / (dy * dy);
     // Boundary faces sit half a cell away.
-    if (j == 0 && inlet) sum += kap[c] / (0.5 * dy * dy);
-    if (j == ny - 1 && outlet) sum += kap[c] / (0.5 * dy * dy);
+    if (open(w)) sum += kap[c] / (0.5 * dx * dx);
+    if (open(e)) sum += kap[c] / (0.5 * dx * dx);
+    if (open(s)) sum += kap[c] / (0.5 * dy * dy);
+    if (open(n)) sum += kap[c] / (0.5 * dy * dy);
     return sum;
   };
   double limit = HUGE_VAL;
@@ -164,7 +248,7 @@ double PressureField::explicit_limit(const MediumFields& medium) const {
 #pragma omp for schedule(static) reduction(min : limit)
     for (int j = 0; j < ny; ++j) {
       const std::size_t r = static_cast<std::size_t>(j) * nx;
-      if (j == 0 || j == ny - 1 || nx < 3) {
+      if (!x_row_plain(j) || !y_row_plain(j) || !y_row_plain(j + 1) || nx < 3) {
         for (int i = 0; i < nx; ++i) bdp[i] = diffusive(i, j, edge_sum(i, j));
       } else {
         bdp[0] = diffusive(0, j, edge_sum(0, j));

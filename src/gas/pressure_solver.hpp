@@ -1,7 +1,9 @@
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include "core/error.hpp"
 
 #include "core/field2d.hpp"
@@ -50,9 +52,17 @@ struct GasStepStats {
 // kappa_f / (2 mu) (P_a^2 - P_b^2): the steady profile with P^2 linear in y is exact on any grid.
 // Advective face flux: q of the upwind cell times the face velocity (mean of the two cells);
 // grains cannot cross the walls, so no advection through the boundary.
+//
+// The domain is the face table's (gas/gas_grid.hpp): a face is interior, a wall (no flux), or an
+// open boundary at the inlet or outlet pressure half a cell beyond it; cells outside the domain
+// keep their pressure and count in no sum. Rows whose faces are the channel's interior run the
+// vectorised loops; the others, and the boundary faces, are taken face by face, with the same
+// expressions, so the channel's bits are those of the loops written for it alone.
 class PressureField {
  public:
-  PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc);
+  // An empty table (nx = 0) is the channel's of `bc` (channel_faces).
+  PressureField(int nx, int ny, double dx, double dy, GasParams params, GasBoundary bc,
+                FaceTable faces = {});
   virtual ~PressureField() = default;
 
   // Advances from t to t + dt with the medium given (its rho_s replaces the previous one: the
@@ -65,6 +75,7 @@ class PressureField {
   const Field2D& kappa() const { return kappa_; }
   const GasBoundary& boundary() const { return bc_; }
   const GasParams& params() const { return par_; }
+  const FaceTable& faces() const { return faces_; }
   double gas_mass() const;                       // integral of phi P over the cell volume (Pa m^3)
   double mass_in() const { return mass_in_; }    // through the inlet since the start (Pa m^3)
   double mass_out() const { return mass_out_; }  // through the outlet since the start
@@ -87,19 +98,37 @@ class PressureField {
   double face_d(std::size_t a, std::size_t b) const;   // D_f between two cells
   double boundary_d(std::size_t a, double p_b) const;  // D_f between a cell and a boundary value
 
+  // An open face of the domain: the face's index (in the x or the y face array), its cell (the
+  // domain's), inlet or outlet, and whether the domain's cell lies on the face's high side
+  // (right of an x face, above a y face), where a flux across it in +x or +y enters the domain.
+  struct BoundaryFace {
+    std::size_t face, cell;
+    bool x, inlet, cell_high;
+  };
+  bool x_row_plain(int j) const { return plain_x_[static_cast<std::size_t>(j)] != 0; }
+  bool y_row_plain(int j) const { return plain_y_[static_cast<std::size_t>(j)] != 0; }
+  bool cell_in(std::size_t c) const { return faces_.inside[c] != 0; }
+
   int nx_, ny_;
   double dx_, dy_;
   GasParams par_;
   GasBoundary bc_;
+  FaceTable faces_;
+  // Row j's x faces are the channel's (sides walls, the rest interior, every cell inside);
+  // y face row j is all interior. The boundary faces: x faces first, then y faces, row by row.
+  std::vector<std::uint8_t> plain_x_, plain_y_;
+  std::vector<BoundaryFace> boundary_;
+  bool all_inside_ = true;
+  bool x_boundary_ = false;  // an open x face exists (never in the channel)
   Field2D p_, phi_, kappa_;
   double mass_in_ = 0.0, mass_out_ = 0.0;
 };
 
 std::unique_ptr<PressureField> make_explicit_solver(int nx, int ny, double dx, double dy,
-                                                    GasParams params, GasBoundary bc,
-                                                    double safety);
+                                                    GasParams params, GasBoundary bc, double safety,
+                                                    FaceTable faces = {});
 std::unique_ptr<PressureField> make_implicit_solver(int nx, int ny, double dx, double dy,
                                                     GasParams params, GasBoundary bc, double theta,
-                                                    double tolerance);
+                                                    double tolerance, FaceTable faces = {});
 
 }  // namespace af

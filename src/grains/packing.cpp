@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "core/rng.hpp"
@@ -20,7 +22,8 @@ std::pair<double, double> draw_radii(const PackingDef& def, Rng& rng, GrainStore
   const double r0 = 0.5 * def.diameter, p = def.polydispersity;
   const double mean_r2 = r0 * r0 * (1.0 + p * p / 3.0);
   const auto n = static_cast<std::size_t>(
-      std::llround(def.area_fraction * def.width * def.length / (M_PI * mean_r2)));
+      std::llround(def.area > 0.0 ? def.area_fraction * def.area / (M_PI * mean_r2)
+                                  : def.area_fraction * def.width * def.length / (M_PI * mean_r2)));
   g.resize(n);
   double area = 0.0, r_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -31,9 +34,39 @@ std::pair<double, double> draw_radii(const PackingDef& def, Rng& rng, GrainStore
   return {area, r_max};
 }
 
+// The strata of a domain: a grid over the box with about 1.2 n cells in the domain, in random
+// order; the first n whose centre the domain holds get a grain each, at a random point of the
+// stratum, or at its centre where that point falls outside the domain.
+void place_in_domain(const PackingDef& def, Rng& rng, GrainStore& g) {
+  const std::size_t n = g.size();
+  const double box = def.width * def.length;
+  const double want = 1.2 * static_cast<double>(n) * box / def.area;
+  const int sx = std::max(1, static_cast<int>(std::ceil(std::sqrt(want * def.width / def.length))));
+  const int sy = std::max(1, static_cast<int>(std::ceil(want / sx)));
+  std::vector<std::uint32_t> strata(static_cast<std::size_t>(sx) * sy);
+  std::iota(strata.begin(), strata.end(), 0u);
+  for (std::size_t i = strata.size() - 1; i > 0; --i)
+    std::swap(strata[i], strata[rng.below(i + 1)]);
+  const double cw = def.width / sx, ch = def.length / sy;
+  std::size_t placed = 0;
+  for (std::size_t k = 0; k < strata.size() && placed < n; ++k) {
+    const std::uint32_t s = strata[k];
+    const double x0 = (s % sx + 0.5) * cw, y0 = (s / sx + 0.5) * ch;
+    if (!def.walls.holds(x0, y0, 0.0)) continue;
+    double x = (s % sx + rng.uniform()) * cw, y = (s / sx + rng.uniform()) * ch;
+    if (!def.walls.holds(x, y, 0.0)) x = x0, y = y0;
+    g.x[placed] = x, g.y[placed] = y;
+    ++placed;
+  }
+  if (placed < n)
+    throw std::runtime_error("make_packing: the domain holds " + std::to_string(placed) +
+                             " strata for " + std::to_string(n) + " grains");
+}
+
 // Strata: a grid of at least n cells with the cell's aspect ratio, visited in random order, one
 // grain at a random point of each (kept a radius from the walls).
 void place_stratified(const PackingDef& def, Rng& rng, GrainStore& g) {
+  if (def.area > 0.0) return place_in_domain(def, rng, g);
   const std::size_t n = g.size();
   int sx = std::max(1, static_cast<int>(std::ceil(std::sqrt(n * def.width / def.length))));
   int sy = std::max(1, static_cast<int>(std::ceil(static_cast<double>(n) / sx)));
@@ -56,7 +89,7 @@ void place_stratified(const PackingDef& def, Rng& rng, GrainStore& g) {
 // reference positions.
 void relax(const PackingDef& def, double r_max, GrainStore& g, PackingReport& rep) {
   const std::size_t n = g.size();
-  const Walls walls{def.width, def.length};
+  const Walls walls = def.area > 0.0 ? def.walls : Walls(def.width, def.length);
   const double skin = 0.3 * def.diameter;
   CellList cells;
   NeighborList nl;
@@ -122,7 +155,7 @@ PackingReport make_packing(const PackingDef& def, GrainStore& g) {
   place_stratified(def, rng, g);
   PackingReport rep;
   rep.grains = g.size();
-  rep.area_fraction = area / (def.width * def.length);
+  rep.area_fraction = area / (def.area > 0.0 ? def.area : def.width * def.length);
   relax(def, r_max, g, rep);
   std::fill(g.vx.begin(), g.vx.end(), 0.0);
   std::fill(g.vy.begin(), g.vy.end(), 0.0);

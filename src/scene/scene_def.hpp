@@ -16,6 +16,10 @@ struct CellDef {
   double width = 0.02;   // m (choice: 2 cm for a 2 min run; the paper's cell is ~7 cm)
   double length = 0.02;  // m (choice)
   double gap = 1.0e-3;   // m
+  std::string shape = "channel";
+  double radius = 0.01;         // m (choice)
+  double hole_radius = 1.0e-3;  // m (choice)
+  std::string rim = "open";
 };
 
 struct GrainsDef {

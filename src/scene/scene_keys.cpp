@@ -44,6 +44,15 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       num("cell.width", &d.cell.width, 0, 10, "m", "W, width across the cell (x)", true),
       num("cell.length", &d.cell.length, 0, 10, "m", "L, inlet (y = 0) to outlet (y = L)", true),
       num("cell.gap", &d.cell.gap, 0, 0.1, "m", "h, gap between the plates", true),
+      pick("cell.shape", &d.cell.shape, {"channel", "radial"},
+           "channel: the paper's cell, inlet along y = 0, outlet net at y = L; radial: a disk "
+           "of cell.radius with the gas injected through a hole of cell.hole_radius at its "
+           "centre (cell.width and cell.length are then its box, 2 cell.radius)"),
+      num("cell.radius", &d.cell.radius, 0, 5, "m", "R, the radial cell's rim radius", true),
+      num("cell.hole_radius", &d.cell.hole_radius, 0, 5, "m",
+          "r_h, the radial cell's injection hole radius (its net keeps the grains out)", true),
+      pick("cell.rim", &d.cell.rim, {"open", "closed"},
+           "the radial cell's rim: an open net (grains held, gas out at P0) or a closed wall"),
 
       pick("grains.mode", &d.grains.mode, {"moving", "frozen"}, "frozen grains never move"),
       num("grains.diameter", &d.grains.diameter, 0, 0.01, "m", "mean grain diameter", true),

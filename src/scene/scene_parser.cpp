@@ -321,6 +321,22 @@ void validate(const SceneDef& d, const Origins& o) {
   auto bad = [&](const std::string& key, const std::string& what) {
     throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
   };
+  if (d.cell.shape == "radial") {
+    if (d.cell.hole_radius >= 0.5 * d.cell.radius)
+      bad("cell.hole_radius",
+          "must be under half of cell.radius (" + number_for_message(d.cell.radius) + " m)");
+    if (d.cell.radius - d.cell.hole_radius < 4.0 * d_max)
+      bad("cell.radius",
+          "the annulus between the hole and the rim is narrower than four of the "
+          "largest grains (d_max = " +
+              number_for_message(d_max) + " m)");
+    // The hole must hold cells of the gas grid, or no face of the grid is the inlet.
+    if (d.gas.mode != "off" && d.cell.hole_radius < grid_spacing(d))
+      bad("cell.hole_radius",
+          "is " + number_for_message(d.cell.hole_radius) +
+              " m, less than a gas cell (gas.dx resolved: " + number_for_message(grid_spacing(d)) +
+              " m): the hole would have no cell on the gas grid");
+  }
   if (d.cell.width < 2.0 * d_max || d.cell.length < 2.0 * d_max)
     bad("cell.width", "the cell (" + number_for_message(d.cell.width) + " x " +
                           number_for_message(d.cell.length) +
@@ -403,8 +419,29 @@ void validate(const SceneDef& d, const Origins& o) {
                           " grains; grain ids count to 4e9");
 }
 
+// The radial cell's box is 2 R x 2 R: cell.width and cell.length follow cell.radius, and a
+// value given for either must be that one (a resolved scene.toml carries it).
+void derive_box(SceneDef& def, const Origins& o) {
+  if (def.cell.shape != "radial") return;
+  const double side = 2.0 * def.cell.radius;
+  for (auto [key, value] :
+       {std::pair{"cell.width", &def.cell.width}, std::pair{"cell.length", &def.cell.length}}) {
+    if (o.count(key) && *value != side)
+      throw SceneError(origin_of(o, key) + ": key '" + key + "': the radial cell's box is 2 " +
+                       "cell.radius = " + number_for_message(side) + " m; leave " + key +
+                       " out (it follows cell.radius)");
+    *value = side;
+  }
+  for (const char* key : {"gas.inlet_open", "gas.outlet_open"})
+    if (o.count(key))
+      throw SceneError(origin_of(o, key) + ": key '" + key +
+                       "': the channel's ends; the radial cell's hole is its inlet and its rim "
+                       "is cell.rim");
+}
+
 SceneDef finish(SceneDef def, Origins& origins, const std::vector<std::string>& overrides) {
   for (const auto& kv : overrides) apply_override(def, kv, origins);
+  derive_box(def, origins);
   validate(def, origins);
   return def;
 }
@@ -608,6 +645,11 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
       continue;
     if (!readable && k.name == "grains.contact_law" && def.grains.contact_law == "linear") continue;
+    // The channel writes none of the radial cell's keys, in either style: a channel's scene
+    // text (and its checkpoints' scene hash) is what it was before the radial cell existed.
+    if (def.cell.shape == "channel" && (k.name == "cell.shape" || k.name == "cell.radius" ||
+                                        k.name == "cell.hole_radius" || k.name == "cell.rim"))
+      continue;
     // A generated packing (no grains.from) writes none of the start-file keys, in either style.
     if (k.name.starts_with("grains.from") && def.grains.from.empty()) continue;
     const auto dot = k.name.find('.');

@@ -8,7 +8,6 @@
 namespace af {
 namespace {
 
-// The one comparison of each mode's text; the parser allowed only these.
 template <class E>
 E pick(const std::string& text, std::initializer_list<std::pair<const char*, E>> choices,
        const char* key) {
@@ -20,7 +19,19 @@ E pick(const std::string& text, std::initializer_list<std::pair<const char*, E>>
 
 // Grains: the law from k and e, the plate friction's constants, the packing to generate, and
 // the estimates made before any packing exists.
-GrainSetup resolve_grains(const SceneDef& def) {
+// The geometry of the cell keys: the channel of cell.width x cell.length with its ends, or the
+// radial cell (its box 2 cell.radius, derived by the parser).
+Domain domain_of(const SceneDef& def) {
+  const DomainShape shape = pick<DomainShape>(
+      def.cell.shape, {{"channel", DomainShape::channel}, {"radial", DomainShape::radial}},
+      "cell.shape");
+  if (shape == DomainShape::channel)
+    return channel_domain(def.cell.width, def.cell.length, def.gas.inlet_open, def.gas.outlet_open);
+  const bool open = pick<bool>(def.cell.rim, {{"open", true}, {"closed", false}}, "cell.rim");
+  return radial_domain(def.cell.radius, def.cell.hole_radius, open);
+}
+
+GrainSetup resolve_grains(const SceneDef& def, const Domain& dom) {
   const GrainsDef& g = def.grains;
   const double h = def.cell.gap;
   GrainSetup gs;
@@ -47,7 +58,13 @@ GrainSetup resolve_grains(const SceneDef& def) {
   pd.seed = def.run.seed;
   const double d = g.diameter, p = g.polydispersity;
   const double disk = M_PI / 4.0 * d * d * (1.0 + p * p / 3.0);
-  gs.expected_count = 1.5 * g.rho_s0 * def.cell.width * def.cell.length / disk;
+  if (dom.shape == DomainShape::radial) {
+    pd.walls = dom.walls;
+    pd.area = dom.area();
+    gs.expected_count = 1.5 * g.rho_s0 * pd.area / disk;
+  } else {
+    gs.expected_count = 1.5 * g.rho_s0 * def.cell.width * def.cell.length / disk;
+  }
   const double a_min = 0.5 * d * (1.0 - p);
   const double m_min = g.density * 2.0 / 3.0 * M_PI * a_min * a_min * h;
   gs.dt_bound = gs.time_step(m_min, a_min);
@@ -103,9 +120,8 @@ GridSetup resolve_grid(const SceneDef& def) {
 SceneSetup resolve_scene(const SceneDef& def) {
   SceneSetup s;
   s.def = def;
-  s.domain =
-      channel_domain(def.cell.width, def.cell.length, def.gas.inlet_open, def.gas.outlet_open);
-  s.grains = resolve_grains(def);
+  s.domain = domain_of(def);
+  s.grains = resolve_grains(def, s.domain);
   s.gas = resolve_gas(def);
   s.grid = resolve_grid(def);
   s.density_source = pick<DensitySource>(

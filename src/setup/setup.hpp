@@ -83,7 +83,8 @@ struct GasSetup {
 struct SceneSetup {
   SceneDef def;  // what the user wrote, for scene.toml, the scene hash and the run's own keys
   // The geometry (domain/domain.hpp): the grains' walls from it, the gas grid's face table
-  // (face_table) over its bounding box. Today always the channel of cell.width x cell.length.
+  // (face_table) over its bounding box: the channel of cell.width x cell.length, or the radial
+  // cell (cell.shape).
   Domain domain;
   GrainSetup grains;
   GasSetup gas;

@@ -85,7 +85,8 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
     }
     ++keys;
   }
-  EXPECT_EQ(keys, 6);  // grains.mode, contact_law, plates.stress, gas.mode, gas.solver, render
+  // cell.shape, cell.rim, grains.mode, contact_law, plates.stress, gas.mode, gas.solver, render
+  EXPECT_EQ(keys, 8);
   SceneDef d = small_scene();
   d.grains.mode = "frozen", d.gas.mode = "linear", d.gas.solver = "implicit";
   d.plates.stress = "sphere", d.render.density_source = "grid", d.grains.contact_law = "hertz";
@@ -98,6 +99,13 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
   EXPECT_EQ(s.grains.stress, PlateStress::sphere);
   EXPECT_EQ(s.density_source, DensitySource::grid);
   EXPECT_TRUE(std::holds_alternative<HertzTsuji>(s.grains.law));
+  EXPECT_EQ(s.domain.shape, DomainShape::channel);
+  d.cell.shape = "radial", d.cell.rim = "closed";
+  const SceneSetup r = resolve_scene(d);
+  EXPECT_EQ(r.domain.shape, DomainShape::radial);
+  EXPECT_FALSE(r.domain.outlet_open);
+  EXPECT_EQ(r.domain.walls.circles.size(), 2u);
+  d.cell.shape = "channel";
   d.gas.mode = "nonsense";
   EXPECT_THROW((void)resolve_scene(d), std::invalid_argument);
 }
