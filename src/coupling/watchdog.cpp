@@ -49,6 +49,7 @@ std::string Watchdog::grain_problem(const Simulation& sim) const {
   const GrainStore& g = sim.grains().store();
   const SceneDef& s = sim.scene();
   const double W = s.cell.width, L = s.cell.length;
+  const Walls& walls = sim.setup().domain.walls;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double v[6] = {g.x[i], g.y[i], g.vx[i], g.vy[i], g.fx[i], g.fy[i]};
     for (double e : v)
@@ -61,6 +62,15 @@ std::string Watchdog::grain_problem(const Simulation& sim) const {
     if (g.x[i] < 0.0 || g.x[i] > W || g.y[i] < 0.0 || g.y[i] > L) {
       problem = "grain " + std::to_string(g.id[i]) + " left the cell (x = " + num(g.x[i]) +
                 " m, y = " + num(g.y[i]) + " m; the cell is " + num(W) + " x " + num(L) + " m)";
+      return problem;
+    }
+    // A domain that is not the box (the radial cell): its walls must hold the grain's centre.
+    if (!walls.box && !walls.holds(g.x[i], g.y[i], 0.0)) {
+      const Domain& dom = sim.setup().domain;
+      problem = "grain " + std::to_string(g.id[i]) +
+                " left the cell (r = " + num(std::hypot(g.x[i] - dom.cx, g.y[i] - dom.cy)) +
+                " m from the centre; the grains' annulus is " + num(dom.hole_radius) + " to " +
+                num(dom.outer_radius) + " m)";
       return problem;
     }
   }

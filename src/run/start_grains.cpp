@@ -15,6 +15,7 @@
 #include "io/run_files.hpp"
 #include "run/checkpoint_state.hpp"
 #include "scene/scene_parser.hpp"
+#include "setup/setup.hpp"
 
 namespace af::run {
 namespace fs = std::filesystem;
@@ -203,6 +204,19 @@ StartGrains load_start_grains(const SceneDef& scene_in, const StartFile* read) {
                      file->path.string() + "): the grains start with the file's velocities");
   return start_grains_of(scene, file->path, scene.grains.from_kind, file->bytes);
 }
+// The radial cell: every grain's centre in the annulus (the box check above passed already).
+template <class At>
+void check_in_domain(const GrainTable& t, const SceneDef& scene, At&& at) {
+  if (scene.cell.shape != "radial") return;
+  const Domain dom = resolve_scene(scene).domain;
+  for (std::size_t i = 0; i < t.x.size(); ++i)
+    if (!dom.walls.holds(t.x[i], t.y[i], 0.0))
+      throw SceneError(at(i) + ": the grain is outside the radial cell (r = " +
+                       number_for_message(std::hypot(t.x[i] - dom.cx, t.y[i] - dom.cy)) +
+                       " m from its centre; grains lie between cell.hole_radius = " +
+                       number_for_message(dom.hole_radius) +
+                       " m and cell.radius = " + number_for_message(dom.outer_radius) + " m)");
+}
 
 StartGrains start_grains_of(const SceneDef& scene, const fs::path& file, const std::string& kind,
                             const std::string& bytes) {
@@ -238,6 +252,7 @@ StartGrains start_grains_of(const SceneDef& scene, const fs::path& file, const s
                    " --set cell.length=" + number_for_message(by1)
              : ": aerofrac's cell starts at 0; shift the file's grains and box there"));
   check_grains(t, w, l, at);
+  check_in_domain(t, scene, at);
   StartGrains s;
   GrainStore& g = s.grains;
   g.resize(n);  // ids 0..n-1 in file order
@@ -259,8 +274,9 @@ StartGrains start_from_state(const Simulation::State& state, const SceneDef& sce
   const GrainStore& c = state.grains;
   const GrainTable t = table_of(c.id, c.x, c.y, c.radius, c.vx, c.vy);
   // A checkpoint's grains passed the watchdog when it was written; a crafted one's did not.
-  check_grains(t, scene.cell.width, scene.cell.length,
-               [&](std::size_t i) { return name + ": grain id " + std::to_string(t.id[i]); });
+  auto at = [&](std::size_t i) { return name + ": grain id " + std::to_string(t.id[i]); };
+  check_grains(t, scene.cell.width, scene.cell.length, at);
+  check_in_domain(t, scene, at);
   StartGrains s;
   s.grains.resize(t.x.size());
   s.grains.x = t.x, s.grains.y = t.y, s.grains.radius = t.radius;

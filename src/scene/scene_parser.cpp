@@ -314,29 +314,38 @@ std::string origin_of(const Origins& o, const std::string& key) {
   return it == o.end() ? std::string("built-in default") : it->second;
 }
 
+[[noreturn]] void bad_key(const Origins& o, const std::string& key, const std::string& what) {
+  throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
+}
+
+// The radial cell's own checks: the hole inside the rim, an annulus grains fit in, a hole the
+// gas grid resolves.
+void validate_radial(const SceneDef& d, const Origins& o) {
+  if (d.cell.shape != "radial") return;
+  const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
+  auto bad = [&](const std::string& key, const std::string& what) { bad_key(o, key, what); };
+  if (d.cell.hole_radius >= 0.5 * d.cell.radius)
+    bad("cell.hole_radius",
+        "must be under half of cell.radius (" + number_for_message(d.cell.radius) + " m)");
+  if (d.cell.radius - d.cell.hole_radius < 4.0 * d_max)
+    bad("cell.radius",
+        "the annulus between the hole and the rim is narrower than four of the "
+        "largest grains (d_max = " +
+            number_for_message(d_max) + " m)");
+  // The hole must hold cells of the gas grid, or no face of the grid is the inlet.
+  if (d.gas.mode != "off" && d.cell.hole_radius < grid_spacing(d))
+    bad("cell.hole_radius",
+        "is " + number_for_message(d.cell.hole_radius) +
+            " m, less than a gas cell (gas.dx resolved: " + number_for_message(grid_spacing(d)) +
+            " m): the hole would have no cell on the gas grid");
+}
+
 // Checks that involve several keys; single-key ranges were checked on assignment.
 void validate(const SceneDef& d, const Origins& o) {
   constexpr double kStiffnessPerLoadMin = 150.0;  // k >= 150 h P_I (tests/extremes)
   const double d_max = d.grains.diameter * (1.0 + d.grains.polydispersity);
-  auto bad = [&](const std::string& key, const std::string& what) {
-    throw SceneError(origin_of(o, key) + ": key '" + key + "': " + what);
-  };
-  if (d.cell.shape == "radial") {
-    if (d.cell.hole_radius >= 0.5 * d.cell.radius)
-      bad("cell.hole_radius",
-          "must be under half of cell.radius (" + number_for_message(d.cell.radius) + " m)");
-    if (d.cell.radius - d.cell.hole_radius < 4.0 * d_max)
-      bad("cell.radius",
-          "the annulus between the hole and the rim is narrower than four of the "
-          "largest grains (d_max = " +
-              number_for_message(d_max) + " m)");
-    // The hole must hold cells of the gas grid, or no face of the grid is the inlet.
-    if (d.gas.mode != "off" && d.cell.hole_radius < grid_spacing(d))
-      bad("cell.hole_radius",
-          "is " + number_for_message(d.cell.hole_radius) +
-              " m, less than a gas cell (gas.dx resolved: " + number_for_message(grid_spacing(d)) +
-              " m): the hole would have no cell on the gas grid");
-  }
+  auto bad = [&](const std::string& key, const std::string& what) { bad_key(o, key, what); };
+  validate_radial(d, o);
   if (d.cell.width < 2.0 * d_max || d.cell.length < 2.0 * d_max)
     bad("cell.width", "the cell (" + number_for_message(d.cell.width) + " x " +
                           number_for_message(d.cell.length) +
@@ -432,8 +441,10 @@ void derive_box(SceneDef& def, const Origins& o) {
                        " out (it follows cell.radius)");
     *value = side;
   }
-  for (const char* key : {"gas.inlet_open", "gas.outlet_open"})
-    if (o.count(key))
+  // A resolved scene.toml writes them at their default (true): only a sealed end is refused.
+  for (auto [key, open] : {std::pair{"gas.inlet_open", def.gas.inlet_open},
+                           std::pair{"gas.outlet_open", def.gas.outlet_open}})
+    if (!open)
       throw SceneError(origin_of(o, key) + ": key '" + key +
                        "': the channel's ends; the radial cell's hole is its inlet and its rim "
                        "is cell.rim");

@@ -59,6 +59,8 @@ constexpr Hashes kGoldenGrainsOnly{0x8a57ebfc690774d5, 0xcbf29ce484222325};
 constexpr Hashes kGoldenCoupledExplicit{0x6229577738f98b97, 0xb7686902ec51f877};
 constexpr Hashes kGoldenFineGridKernel{0xccec363d6759be76, 0xe80959d81bf7d074};
 constexpr Hashes kGoldenThreadedGridKernel{0xf9342fad2eb50b4b, 0x514cdc5ac396f7f1};
+constexpr Hashes kGoldenRadialExplicit{0x9c55d8c595fb85d2, 0x3a06ba118b2ee76b};
+constexpr Hashes kGoldenRadialImplicit{0x4dee3e021b564c50, 0xda5de36f6e704644};
 
 TEST(Determinism, GrainsOnlyAt124Threads) {
   SceneDef sc;
@@ -79,6 +81,21 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
     if (solver == "explicit") {
       EXPECT_EQ(h, kGoldenCoupledExplicit);
     }
+  }
+}
+
+// The radial cell: the gas over its face table (rows of masked cells and open faces taken face
+// by face), the grains against circular walls; explicit and implicit.
+TEST(Determinism, RadialCellAt124Threads) {
+  for (std::string solver : {"explicit", "implicit"}) {
+    SceneDef sc;
+    sc.cell.shape = "radial";
+    sc.cell.radius = 3e-3, sc.cell.hole_radius = 6e-4;
+    sc.cell.width = sc.cell.length = 6e-3;
+    sc.gas.solver = solver;
+    sc.render.enabled = false;
+    const Hashes h = same_at_1_2_4(("radial " + solver).c_str(), sc, 800);
+    EXPECT_EQ(h, solver == "explicit" ? kGoldenRadialExplicit : kGoldenRadialImplicit);
   }
 }
 

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "domain/domain.hpp"
+#include "scene/scene_parser.hpp"
+#include "setup/setup.hpp"
 
 namespace af {
 namespace {
@@ -154,6 +158,48 @@ TEST(Domain, TheRadialWallsHoldGrainsInTheAnnulus) {
   EXPECT_TRUE(d.walls.holds(R + 0.005, R + 0.002, r));
   EXPECT_FALSE(d.walls.holds(R + 0.5 * rh, R, r));                   // in the hole
   EXPECT_FALSE(d.walls.holds(R + 1.2 * R * s, R + 1.2 * R * s, r));  // beyond the rim
+}
+
+// The radial keys' refusals, each naming its key: a box given that is not 2 R, the channel's
+// end keys, a hole that is not well inside the rim or that the gas grid cannot resolve; and a
+// radial scene resolves to its box and its domain.
+TEST(Domain, TheRadialKeysAreCheckedAndTheBoxFollowsTheRadius) {
+  auto refused = [](std::vector<std::string> keys) {
+    keys.insert(keys.begin(), "cell.shape=\"radial\"");
+    try {
+      (void)load_scene(std::nullopt, keys);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refused({"cell.width=0.05"})
+                .find("key 'cell.width': the radial cell's box is 2 "
+                      "cell.radius = 0.02 m"),
+            std::string::npos);
+  EXPECT_NE(refused({"gas.outlet_open=false"}).find("key 'gas.outlet_open'"), std::string::npos);
+  EXPECT_NE(refused({"cell.hole_radius=0.006"}).find("key 'cell.hole_radius': must be under half"),
+            std::string::npos);
+  EXPECT_NE(refused({"cell.hole_radius=2e-4"}).find("less than a gas cell"), std::string::npos);
+  EXPECT_NE(refused({"cell.radius=0.0008", "cell.hole_radius=3e-4", "gas.mode=\"off\""})
+                .find("key 'cell.radius': the annulus"),
+            std::string::npos);
+  EXPECT_EQ(refused({"cell.width=0.02", "cell.length=0.02"}), "accepted");
+  const SceneDef d = load_scene(std::nullopt, {"cell.shape=\"radial\"", "cell.radius=0.004"});
+  EXPECT_EQ(d.cell.width, 0.008);
+  EXPECT_EQ(d.cell.length, 0.008);
+  const SceneSetup s = resolve_scene(d);
+  EXPECT_EQ(s.domain.shape, DomainShape::radial);
+  EXPECT_EQ(s.domain.area(), M_PI * (0.004 * 0.004 - 1e-3 * 1e-3));
+  EXPECT_EQ(s.grid.nx, s.grid.ny);
+  // Its scene text names the shape and reads back to the same scene.
+  const std::string text = resolved_scene_toml(d, SceneText::readable);
+  EXPECT_NE(text.find("shape = \"radial\""), std::string::npos);
+  EXPECT_EQ(resolved_scene_toml(load_scene_text(text, "scene.toml", {}), SceneText::readable),
+            text);
+  // The channel's text has none of the radial keys.
+  EXPECT_EQ(resolved_scene_toml(load_scene(std::nullopt, {}), SceneText::readable).find("shape"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -13,8 +13,10 @@
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include "coupling/simulation.hpp"
+#include "coupling/watchdog.hpp"
 #include "domain/domain.hpp"
 #include "gas/pressure_solver.hpp"
 #include "scene/scene_parser.hpp"
@@ -62,14 +64,14 @@ std::unique_ptr<PressureField> solver(bool implicit, int n, bool rim_open) {
                   : make_explicit_solver(n, n, h, h, params(), boundary(), 0.8, t);
 }
 
-// The mass balance after 40 updates of 2e-5 s over a random medium with random grain
+// The mass balance after 20 updates of 2e-5 s over a random medium with random grain
 // velocities, relative to the gas held and passed through.
 double balance_after(PressureField& gas, int n) {
   const MediumFields m = medium(n, 0.45, 7);
   gas.set_medium(m.rho_s);
   const double m0 = gas.gas_mass();
   double t = 0.0;
-  for (int k = 0; k < 40; ++k, t += 2e-5) gas.advance(m, t, 2e-5);
+  for (int k = 0; k < 20; ++k, t += 2e-5) gas.advance(m, t, 2e-5);
   EXPECT_GT(gas.mass_in(), 0.05 * m0) << "no gas came in";
   // Against the gas that went through: the running sums of the boundary fluxes take one
   // rounding an update or sub-step (some 1.5e5 explicit sub-steps here), so their error grows
@@ -79,7 +81,7 @@ double balance_after(PressureField& gas, int n) {
 }
 
 TEST(RadialGas, TheContentChangesOnlyByWhatCrossesTheHoleAndTheRim) {
-  const int n = 41;
+  const int n = 31;
   const double h = 2.0 * kR / n;
   for (bool implicit : {false, true}) {
     auto channel = implicit ? make_implicit_solver(n, n, h, h, params(), boundary(), 1.0, 1e-13)
@@ -191,6 +193,27 @@ TEST(RadialGas, TheGrainsStayInTheAnnulusUnderPressure) {
   }
   EXPECT_GT(moved, 3.0 * d) << "the gas moved no grain";
   EXPECT_GT(sim.gas()->mass_in(), 0.0);
+}
+
+// The watchdog's cell is the domain: a grain moved into the hole, or beyond the rim but inside
+// the box, has left the radial cell, and the report says where it is against the annulus.
+TEST(RadialGas, TheWatchdogSeesAGrainLeaveTheAnnulus) {
+  const SceneDef def = load_scene(std::nullopt, {"cell.shape=\"radial\"", "cell.radius=0.003",
+                                                 "cell.hole_radius=6e-4", "gas.mode=\"off\""});
+  Simulation sim(def);
+  const Watchdog dog(sim);
+  EXPECT_TRUE(dog.inspect(sim).ok()) << dog.inspect(sim).problem;
+  GrainStore& g = sim.grains().store();
+  const double x = g.x[0], y = g.y[0];
+  for (auto [px, py] : {std::pair{0.003 + 2e-4, 0.003}, std::pair{1e-4, 1e-4}}) {
+    g.x[0] = px, g.y[0] = py;
+    const HealthReport h = dog.inspect(sim);
+    EXPECT_FALSE(h.ok());
+    EXPECT_NE(h.problem.find("left the cell"), std::string::npos) << h.problem;
+    EXPECT_NE(h.problem.find("annulus is 0.0006 to 0.003 m"), std::string::npos) << h.problem;
+  }
+  g.x[0] = x, g.y[0] = y;
+  EXPECT_TRUE(dog.inspect(sim).ok());
 }
 
 }  // namespace

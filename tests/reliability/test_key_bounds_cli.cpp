@@ -81,7 +81,7 @@ TEST(KeyBounds, EveryNumericKeyAtItsBoundsRunsSanelyOrIsRefusedUntouched) {
   int refused = 0, ran = 0;
   auto judge = [&](const Outcome& o, std::size_t i) {
     const Case& c = cases[i];
-    const fs::path out = tmp / ("r" + std::to_string(i));
+    const fs::path out = tmp / std::string("r").append(std::to_string(i));
     const std::string what = std::string(c.key).append("=").append(c.value);
     if (o.code == 2) {
       ++refused;

@@ -103,7 +103,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"implicit_every_3", {"gas.solver=implicit", "gas.update_interval=3"}},
                       Case{"linear_sealed", {"gas.mode=linear", "gas.outlet_open=false"}},
                       Case{"gas_off", {"gas.mode=off"}}, Case{"frozen", {"grains.mode=frozen"}},
-                      Case{"no_friction", {"plates.friction=false", "gas.update_interval=4"}}),
+                      Case{"no_friction", {"plates.friction=false", "gas.update_interval=4"}},
+                      Case{"radial",
+                           {"cell.shape=radial", "cell.radius=0.0015", "cell.hole_radius=5e-4"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(SnapshotRestore, AStateOfAnotherSceneIsRefused) {

@@ -1,0 +1,67 @@
+#pragma once
+// analysis/ may include core/ and its own headers only.
+//
+// The pattern of a radial run in its own coordinate, the distance from the injection hole
+// (issue P, item 3): the invaded region is the low-density region (solid fraction below a
+// threshold) connected to the hole, as the channel's is connected to its inlet row. From it:
+// the tip radius R_t (the most advanced finger, measured from the hole's edge), the number of
+// fingers and their width on circles of growing radius, the outer radius of the compacted
+// annulus ahead of the pattern, and the pattern's fractal dimension by box counting and by
+// mass-radius. Johnsen et al. (2006) report the last from their experiments.
+#include <cstdint>
+#include <vector>
+
+#include "core/field2d.hpp"
+
+namespace af::analysis {
+
+// Where the hole is and how far the domain reaches (m).
+struct RadialFrame {
+  double cx = 0.0, cy = 0.0;
+  double hole_radius = 0.0, outer_radius = 0.0;
+  double r(const Field2D& f, int i, int j) const;  // the cell centre's distance from (cx, cy)
+};
+
+struct RadialRegion {
+  std::vector<std::uint8_t> in;  // per cell, row-major as the field: 1 in the invaded region
+  std::size_t cells = 0;
+  double tip_radius = 0.0;  // m, R_t: the farthest cell centre's r minus the hole radius
+};
+
+// Flood fill (4-connected) over the domain's cells with solid_fraction < threshold, from those
+// within a cell diagonal of the hole's edge. Cells outside the domain (r <= r_h or r >= R)
+// never count.
+RadialRegion hole_region(const Field2D& solid_fraction, const RadialFrame& frame, double threshold);
+
+// The fingers the circle of radius r crosses: the runs of the region along it, sampled every
+// quarter cell; their number and mean width (m, arc length). A circle inside the region all
+// round is one run of width 2 pi r and count 0 fingers (no gap between fingers).
+struct CircleCrossing {
+  double count = 0.0;
+  double width = 0.0;
+};
+CircleCrossing fingers_on_circle(const RadialRegion& region, const Field2D& field,
+                                 const RadialFrame& frame, double r);
+
+// The outer radius (m) of the compacted annulus: the largest radius whose ring (one cell wide)
+// has a mean solid fraction over `compacted` (a value above the packing's rho_s0), scanning out
+// from the pattern's tip; the tip's radius when no ring ahead of it is compacted.
+double compacted_radius(const Field2D& solid_fraction, const RadialFrame& frame,
+                        const RadialRegion& region, double compacted);
+
+// A fractal dimension and the points it was fitted on.
+struct Dimension {
+  double value = 0.0;
+  double stderr_ = 0.0;
+  int points = 0;
+};
+// Box counting on a binary image (nx x ny, row-major): boxes of `sizes` cells (each at least
+// 1), the count of boxes holding any set cell; the slope of log N against log (1 / size).
+Dimension box_counting(const std::vector<std::uint8_t>& set, int nx, int ny,
+                       const std::vector<int>& sizes);
+// Mass-radius about (ci, cj) in cells: M(r) the set cells within r, over the radii given (in
+// cells); the slope of log M against log r.
+Dimension mass_radius(const std::vector<std::uint8_t>& set, int nx, int ny, double ci, double cj,
+                      const std::vector<double>& radii);
+
+}  // namespace af::analysis
