@@ -1,6 +1,7 @@
 #include "domain/domain.hpp"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 namespace af {
@@ -87,6 +88,18 @@ FaceTable face_table(const Domain& d, int nx, int ny) {
     if (radius_of(i, j) <= d.hole_radius) return FaceKind::inlet;
     return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
   });
+  return t;
+}
+
+FaceTable make_face_table(int nx, int ny, const std::function<bool(int, int)>& inside,
+                          const std::function<FaceKind(int, int)>& outside_kind) {
+  if (nx < 1 || ny < 1) throw std::invalid_argument("make_face_table: an empty grid");
+  FaceTable t;
+  t.nx = nx, t.ny = ny;
+  t.inside.assign(static_cast<std::size_t>(nx) * ny, 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) t.inside[static_cast<std::size_t>(j) * nx + i] = inside(i, j);
+  fill_faces(t, outside_kind);
   return t;
 }
 

@@ -11,6 +11,7 @@
 // radius R with gas injected through a hole of radius r_h at its centre, its rim an open net
 // or a closed wall. On the Cartesian gas grid a circle is a staircase: a cell belongs to the
 // domain when its centre does.
+#include <functional>
 #include <string>
 
 #include "gas/gas_grid.hpp"
@@ -44,6 +45,13 @@ Domain radial_domain(double outer_radius, double hole_radius, bool rim_open);
 // The domain on an nx x ny gas grid over its bounding box: a cell is the domain's when its
 // centre is; built where the grid is allocated (after the preflight has weighed its size).
 FaceTable face_table(const Domain& d, int nx, int ny);
+// Any domain's table on an nx x ny grid from two answers: whether cell (i, j) is the domain's,
+// and what an outside cell (i, j) is (FaceKind::inlet, outlet or wall; the cell may lie off the
+// grid: i or j out of range). A face between two domain cells is interior, between two outside
+// cells a wall, else what the outside cell is. A third geometry is these two functions and its
+// walls (tests/physics/test_domain.cpp builds a channel with an obstacle this way).
+FaceTable make_face_table(int nx, int ny, const std::function<bool(int, int)>& inside,
+                          const std::function<FaceKind(int, int)>& outside_kind);
 // m^2: the area of the table's domain cells, for the staircase's error.
 double cell_area(const Domain& d, const FaceTable& t);
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "domain/domain.hpp"
+#include "gas/pressure_solver.hpp"
 #include "scene/scene_parser.hpp"
 #include "setup/setup.hpp"
 
@@ -200,6 +201,62 @@ TEST(Domain, TheRadialKeysAreCheckedAndTheBoxFollowsTheRadius) {
   // The channel's text has none of the radial keys.
   EXPECT_EQ(resolved_scene_toml(load_scene(std::nullopt, {}), SceneText::readable).find("shape"),
             std::string::npos);
+}
+
+// A third geometry from primitives, built where a test can: the channel with a round obstacle
+// in its middle (box walls and a circle the grains stay out of; the obstacle's cells masked,
+// their faces walls). The gas solver and the grains' walls take it as they are: the gas goes
+// round the obstacle conserving its content, no gas enters the obstacle, and a grain at the
+// obstacle is pushed away from its centre.
+TEST(Domain, AThirdDomainFromPrimitivesNeedsNothingElse) {
+  const double W = 0.004, L = 0.006, ox = 0.002, oy = 0.003, orad = 8e-4;
+  const int nx = 20, ny = 30;
+  const double h = W / nx;
+  Domain d = channel_domain(W, L, true, true);
+  d.walls.circles.push_back({ox, oy, orad, false});
+  auto in_obstacle = [&](int i, int j) {
+    return std::hypot((i + 0.5) * h - ox, (j + 0.5) * h - oy) < orad;
+  };
+  const FaceTable t = make_face_table(
+      nx, ny, [&](int i, int j) { return !in_obstacle(i, j); },
+      [&](int i, int j) {
+        if (j < 0) return FaceKind::inlet;
+        if (j >= ny) return FaceKind::outlet;
+        return FaceKind::wall;  // the sides and the obstacle
+      });
+  // Away from the obstacle the table is the channel's.
+  const FaceTable c = channel_faces(nx, ny, true, true);
+  EXPECT_EQ(t.y_face(3, 0), c.y_face(3, 0));
+  EXPECT_EQ(t.y_face(3, ny), c.y_face(3, ny));
+  EXPECT_EQ(t.x_face(0, 5), FaceKind::wall);
+  EXPECT_EQ(t.x_face(10, 2), FaceKind::interior);
+  EXPECT_EQ(t.x_face(10, 15), FaceKind::wall);  // beside an obstacle cell
+  GasParams gp;  // the paper's viscosity, 18 mPa s: a few sub-steps an update
+  GasBoundary bc;
+  bc.p0 = 1e5, bc.p_injection = 1e5;
+  auto gas = make_explicit_solver(nx, ny, h, h, gp, bc, 0.8, t);
+  MediumFields m{Field2D(nx, ny, h, h, 0.5), Field2D(nx, ny, h, h), Field2D(nx, ny, h, h)};
+  gas->set_medium(m.rho_s);
+  const double m0 = gas->gas_mass();
+  for (int k = 0; k < 20; ++k) gas->advance(m, 1e-4 * k, 1e-4);
+  EXPECT_GT(gas->mass_in(), 0.0);
+  EXPECT_GT(gas->mass_out(), 0.0);
+  EXPECT_LT(std::abs(gas->gas_mass() - (m0 + gas->mass_in() - gas->mass_out())) /
+                (m0 + gas->mass_in() + gas->mass_out()),
+            1e-12);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      if (in_obstacle(i, j)) {
+        ASSERT_EQ(gas->pressure()(i, j), 1e5);
+      }
+  // A grain touching the obstacle on its right is pushed to +x.
+  std::vector<double> got;
+  d.walls.for_each_contact(ox + orad + 5e-5, oy, 1e-4,
+                           [&](double ov, double nxv, double nyv) { push3(got, ov, nxv, nyv); });
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_NEAR(got[0], 5e-5, 1e-12);
+  EXPECT_NEAR(got[1], 1.0, 1e-12);
+  EXPECT_FALSE(d.walls.holds(ox, oy + 0.5 * orad, 1e-4));
 }
 
 }  // namespace
