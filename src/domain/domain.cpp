@@ -70,25 +70,22 @@ Domain radial_domain(double outer_radius, double hole_radius, bool rim_open) {
 
 FaceTable face_table(const Domain& d, int nx, int ny) {
   if (nx < 1 || ny < 1) throw std::invalid_argument("face_table: an empty grid");
-  FaceTable t;
-  t.nx = nx, t.ny = ny;
-  const double dx = d.walls.width / nx, dy = d.walls.length / ny;
   if (d.shape == DomainShape::channel) return channel_faces(nx, ny, d.inlet_open, d.outlet_open);
+  const double dx = d.walls.width / nx, dy = d.walls.length / ny;
   auto radius_of = [&](int i, int j) {
     return std::hypot((i + 0.5) * dx - d.cx, (j + 0.5) * dy - d.cy);
   };
-  t.inside.assign(static_cast<std::size_t>(nx) * ny, 0);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double r = radius_of(i, j);
-      t.inside[static_cast<std::size_t>(j) * nx + i] = r > d.hole_radius && r < d.outer_radius;
-    }
-  // An outside cell nearer the centre than the domain is the hole's: the inlet.
-  fill_faces(t, [&](int i, int j) {
-    if (radius_of(i, j) <= d.hole_radius) return FaceKind::inlet;
-    return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
-  });
-  return t;
+  return make_face_table(
+      nx, ny,
+      [&](int i, int j) {
+        const double r = radius_of(i, j);
+        return r > d.hole_radius && r < d.outer_radius;
+      },
+      // An outside cell nearer the centre than the domain is the hole's: the inlet.
+      [&](int i, int j) {
+        if (radius_of(i, j) <= d.hole_radius) return FaceKind::inlet;
+        return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
+      });
 }
 
 FaceTable make_face_table(int nx, int ny, const std::function<bool(int, int)>& inside,
