@@ -74,7 +74,10 @@ if ! "$src/scripts/local-slurm" start > slurm-start.log 2>&1; then
   cat slurm-start.log
   exit 1
 fi
-prof=(--profile "$src/workflow/profiles/slurm" --config "${cfg[@]}" out="$tmp/slurm")
+echo "workflow: Slurm up at $((SECONDS - t0)) s"
+# A status check every second rather than the profile's every 10 s: most of this test's time
+# was Snakemake waiting to look again at jobs that had ended.
+prof=(--profile "$src/workflow/profiles/slurm" --max-status-checks-per-second 1 --config "${cfg[@]}" out="$tmp/slurm")
 "${smk[@]}" "${prof[@]}" > slurm1.log 2>&1 &
 wf=$!
 # Wait until b's job runs and has written its first output, then cancel it.
@@ -90,6 +93,7 @@ if [[ -z $jid ]]; then
   squeue
 else
   scancel "$jid"
+  echo "workflow: b-s1 cancelled at $((SECONDS - t0)) s"
 fi
 wait $wf
 rc1=$?
@@ -98,6 +102,7 @@ rc1=$?
 [[ ! -e slurm/b-s1/summary.json ]] || no "slurm: b-s1 finished before it was cancelled; make it longer"
 [[ -s slurm/b-s1/checkpoint.bin ]] || no "slurm: the cancelled b-s1 left no checkpoint"
 a_mtime=$(stat -c %Y slurm/a-s1/summary.json 2> /dev/null)
+echo "workflow: first Slurm workflow run ended at $((SECONDS - t0)) s"
 
 # Run the workflow again: b resumes, a is not redone.
 if ! "${smk[@]}" "${prof[@]}" > slurm2.log 2>&1; then

@@ -14,4 +14,6 @@ latency-wait: 60
 rerun-incomplete: true
 keep-going: true
 printshellcmds: true
-max-status-checks-per-second: 2
+# Snakemake 7 checks every running job once per interval. Above 1 a second it replaces the value
+# with 0.03 (a check every 33 s, whatever is written here); 0.1 is a check every 10 s.
+max-status-checks-per-second: 0.1
