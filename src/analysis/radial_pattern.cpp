@@ -97,10 +97,14 @@ double compacted_radius(const Field2D& solid_fraction, const RadialFrame& frame,
       sum[k] += f(i, j);
       count[k] += 1.0;
     }
+  // The annulus is the rings from the tip out to the first that is not compacted: one noisy
+  // ring far ahead of an uncompacted gap is not the pattern's.
   double out = r_tip;
-  for (std::size_t k = 0; k < sum.size(); ++k)
-    if (count[k] > 0.0 && sum[k] / count[k] > compacted)
-      out = r_tip + (static_cast<double>(k) + 1.0) * ring;
+  for (std::size_t k = 0; k < sum.size(); ++k) {
+    if (count[k] <= 0.0) continue;
+    if (sum[k] / count[k] <= compacted) break;
+    out = r_tip + (static_cast<double>(k) + 1.0) * ring;
+  }
   return out;
 }
 
@@ -159,6 +163,54 @@ Dimension mass_radius(const std::vector<std::uint8_t>& set, int nx, int ny, doub
     y.push_back(std::log(m));
   }
   return slope_of(x, y);
+}
+
+RadialMeasures measure_radial(const Field2D& solid_fraction, const RadialFrame& frame,
+                              double threshold, double compacted) {
+  const Field2D& f = solid_fraction;
+  const double nan = std::nan("");
+  const RadialRegion reg = hole_region(f, frame, threshold);
+  RadialMeasures m;
+  m.tip_radius = reg.tip_radius;
+  m.invaded_area = static_cast<double>(reg.cells) * f.dx * f.dy;
+  m.compacted_radius = compacted_radius(f, frame, reg, compacted);
+  const double h = std::min(f.dx, f.dy);
+  const double r_tip = frame.hole_radius + reg.tip_radius;
+  m.finger_count = m.finger_width = nan;
+  if (reg.tip_radius >= 4.0 * h) {
+    // Circles a cell apart through the outer half: the count over those the region touches (a
+    // circle inside it all round has none: a compact pattern counts 0), the width over those
+    // with fingers.
+    double count = 0.0, width = 0.0;
+    int touched = 0, fingered = 0;
+    for (double r = frame.hole_radius + 0.5 * reg.tip_radius; r <= r_tip; r += h) {
+      const CircleCrossing c = fingers_on_circle(reg, f, frame, r);
+      if (c.width <= 0.0) continue;
+      count += c.count, ++touched;
+      if (c.count > 0.0) width += c.width, ++fingered;
+    }
+    if (touched > 0) m.finger_count = count / touched;
+    if (fingered > 0) m.finger_width = width / fingered;
+  }
+  // The pattern: the region and the hole it grew from.
+  std::vector<std::uint8_t> set = reg.in;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i)
+      if (frame.r(f, i, j) <= frame.hole_radius) set[f.index(i, j)] = 1;
+  // Boxes up to an eighth of the pattern's radius: larger ones see its outline, not its fill
+  // (a disk 140 cells across counts 1.95 on boxes of 1 to 16 cells, 1.83 on 1 to 128).
+  std::vector<int> sizes;
+  for (int s = 1; s <= r_tip / (8.0 * h); s *= 2) sizes.push_back(s);
+  m.dimension_box = m.dimension_mass = nan;
+  if (reg.tip_radius < 4.0 * h) return m;
+  if (sizes.size() >= 3) m.dimension_box = box_counting(set, f.nx, f.ny, sizes).value;
+  const double r0 = std::max(frame.hole_radius, 2.0 * h) / h, r1 = r_tip / h;
+  if (r1 >= 2.0 * r0) {
+    std::vector<double> radii;
+    for (int k = 0; k < 8; ++k) radii.push_back(r0 * std::pow(r1 / r0, k / 7.0));
+    m.dimension_mass = mass_radius(set, f.nx, f.ny, frame.cx / f.dx, frame.cy / f.dy, radii).value;
+  }
+  return m;
 }
 
 }  // namespace af::analysis

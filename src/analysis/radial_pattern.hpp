@@ -43,9 +43,10 @@ struct CircleCrossing {
 CircleCrossing fingers_on_circle(const RadialRegion& region, const Field2D& field,
                                  const RadialFrame& frame, double r);
 
-// The outer radius (m) of the compacted annulus: the largest radius whose ring (one cell wide)
-// has a mean solid fraction over `compacted` (a value above the packing's rho_s0), scanning out
-// from the pattern's tip; the tip's radius when no ring ahead of it is compacted.
+// The outer radius (m) of the compacted annulus: scanning out from the pattern's tip in rings
+// one cell wide, the outer edge of the last ring before the first whose mean solid fraction is
+// not over `compacted` (a value above the packing's rho_s0); the tip's radius when the ring
+// ahead of it is not compacted.
 double compacted_radius(const Field2D& solid_fraction, const RadialFrame& frame,
                         const RadialRegion& region, double compacted);
 
@@ -63,5 +64,26 @@ Dimension box_counting(const std::vector<std::uint8_t>& set, int nx, int ny,
 // cells); the slope of log M against log r.
 Dimension mass_radius(const std::vector<std::uint8_t>& set, int nx, int ny, double ci, double cj,
                       const std::vector<double>& radii);
+
+// What a radial run's metrics table reports of one state (run/metrics_row.hpp's radial columns),
+// from the solid fraction on the gas grid: the region under `threshold` connected to the hole
+// (the channel's 0.5 rho_s0), the fingers on circles through its outer half (their mean count
+// and width, as the channel counts them on the rows of its outer half), the compacted annulus
+// (rings over `compacted`), and both dimensions of the pattern, the region with the hole: boxes
+// of 1, 2, 4, ... cells up to an eighth of its radius and eight radii from the larger of the
+// hole and two cells out to its tip. Before the region is four cells deep everything but R_t,
+// the area and the annulus is NaN; box counting needs three sizes (a pattern 32 cells in
+// radius), mass-radius a range of 2 in radius, the fingers' width a circle with fingers (a
+// compact pattern has none: count 0).
+struct RadialMeasures {
+  double tip_radius = 0.0;                           // m, R_t from the hole's edge
+  double invaded_area = 0.0;                         // m^2, the region's cells
+  double finger_count = 0.0;                         // 1, on circles through the outer half
+  double finger_width = 0.0;                         // m, arc length
+  double compacted_radius = 0.0;                     // m, from the centre
+  double dimension_box = 0.0, dimension_mass = 0.0;  // 1
+};
+RadialMeasures measure_radial(const Field2D& solid_fraction, const RadialFrame& frame,
+                              double threshold, double compacted);
 
 }  // namespace af::analysis

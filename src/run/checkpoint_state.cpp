@@ -44,9 +44,9 @@ void get_loop(ByteReader& r, LoopState& l) {
 
 }  // namespace
 
-LoopState initial_loop_state() {
+LoopState initial_loop_state(MetricsTable table) {
   LoopState l;
-  l.metrics = metrics_header();
+  l.metrics = metrics_header(table);
   return l;
 }
 

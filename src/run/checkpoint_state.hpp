@@ -13,6 +13,7 @@
 
 #include "coupling/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "run/metrics_row.hpp"
 #include "scene/scene_def.hpp"
 
 namespace af::run {
@@ -37,7 +38,7 @@ struct LoopState {
 };
 
 // A new run's loop state: the metrics table holds its header only.
-LoopState initial_loop_state();
+LoopState initial_loop_state(MetricsTable table = MetricsTable::channel);
 
 std::string encode_run_state(const Simulation::State& sim, const LoopState& loop);
 

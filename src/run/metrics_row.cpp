@@ -40,22 +40,61 @@ constexpr MetricsColumn kMetricsColumns[] = {
     {"wall_s", "s", "{:.3f}", &S::wall_s},
 };
 
+// The channel's first 14 columns, the pattern in the distance from the hole, the last two.
+constexpr MetricsColumn kRadialColumns[] = {
+    kMetricsColumns[0],
+    kMetricsColumns[1],
+    kMetricsColumns[2],
+    kMetricsColumns[3],
+    kMetricsColumns[4],
+    kMetricsColumns[5],
+    kMetricsColumns[6],
+    kMetricsColumns[7],
+    kMetricsColumns[8],
+    kMetricsColumns[9],
+    kMetricsColumns[10],
+    kMetricsColumns[11],
+    kMetricsColumns[12],
+    kMetricsColumns[13],
+    {"tip_radius", "m", "{:.6g}", &S::tip_radius},
+    {"invaded_area", "m^2", "{:.6g}", &S::invaded_area},
+    {"finger_count", "1", "{:.4g}", &S::finger_count},
+    {"finger_width", "m", "{:.4g}", &S::finger_width},
+    {"compacted_radius", "m", "{:.6g}", &S::compacted_radius},
+    {"dimension_box", "1", "{:.4g}", &S::dimension_box},
+    {"dimension_mass", "1", "{:.4g}", &S::dimension_mass},
+    kMetricsColumns[22],
+    kMetricsColumns[23],
+};
+
+std::string header_of(std::span<const MetricsColumn> cols) {
+  std::string h;
+  for (const MetricsColumn& c : cols) {
+    if (!h.empty()) h += ',';
+    h += c.name;
+  }
+  return h + "\n";
+}
+
 }  // namespace
 
-std::span<const MetricsColumn> metrics_columns() {
+MetricsTable metrics_table_for(const std::string& shape) {
+  return shape == "radial" ? MetricsTable::radial : MetricsTable::channel;
+}
+
+std::span<const MetricsColumn> metrics_columns(MetricsTable t) {
+  if (t == MetricsTable::radial) return kRadialColumns;
   return kMetricsColumns;
 }
 
-const std::string& metrics_header() {
-  static const std::string header = [] {
-    std::string h;
-    for (const MetricsColumn& c : kMetricsColumns) {
-      if (!h.empty()) h += ',';
-      h += c.name;
-    }
-    return h + "\n";
-  }();
-  return header;
+const std::string& metrics_header(MetricsTable t) {
+  static const std::string channel = header_of(kMetricsColumns);
+  static const std::string radial = header_of(kRadialColumns);
+  return t == MetricsTable::radial ? radial : channel;
+}
+
+const char* metrics_tip_column(MetricsTable t) {
+  return t == MetricsTable::radial ? "tip_radius" : "tip_y";
 }
 
 namespace {
@@ -95,6 +134,7 @@ std::vector<std::string> earlier_headers() {
 bool upgrade_metrics_table(std::string& table) {
   const std::string& now = metrics_header();
   if (table.rfind(now, 0) == 0) return true;
+  if (table.rfind(metrics_header(MetricsTable::radial), 0) == 0) return true;
   static const std::vector<std::string> earlier = earlier_headers();
   const auto old = std::find_if(earlier.begin(), earlier.end(),
                                 [&](const std::string& h) { return table.rfind(h, 0) == 0; });
@@ -128,9 +168,9 @@ bool upgrade_metrics_table(std::string& table) {
   return true;
 }
 
-std::string metrics_row(const MetricsSample& s) {
+std::string metrics_row(const MetricsSample& s, MetricsTable t) {
   std::string row;
-  for (const MetricsColumn& c : kMetricsColumns) {
+  for (const MetricsColumn& c : metrics_columns(t)) {
     if (!row.empty()) row += ',';
     std::visit([&](auto member) { row += fmt::format(fmt::runtime(c.format), s.*member); },
                c.field);

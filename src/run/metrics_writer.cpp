@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "analysis/finger_shape.hpp"
+#include "analysis/radial_pattern.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_files.hpp"
 
@@ -11,7 +12,8 @@ namespace af::run {
 namespace fs = std::filesystem;
 
 MetricsWriter::MetricsWriter(const SceneDef& scene, const SimulationInfo& info)
-    : rho_s0_(scene.grains.rho_s0),
+    : table_(metrics_table_for(scene.cell.shape)),
+      rho_s0_(scene.grains.rho_s0),
       diameter_(scene.grains.diameter),
       interval_(scene.run.metrics_interval),
       dt_(info.dt),
@@ -28,7 +30,7 @@ void MetricsWriter::start(const fs::path& dir, const LoopState& ls, long step) {
 const MetricsSample& MetricsWriter::write(const fs::path& dir, Simulation& sim, LoopState& ls,
                                           double wall_s) {
   last_ = measure(sim, ls, wall_s);
-  const std::string row = metrics_row(last_);
+  const std::string row = metrics_row(last_, table_);
   append_file(dir / run_file::kMetrics, row);
   ls.metrics += row;
   growth_.add(last_.t, last_.tip_y);
@@ -47,18 +49,35 @@ MetricsSample MetricsWriter::measure(Simulation& sim, LoopState& ls, double wall
   if (const PressureField* gas = sim.gas()) {
     const auto& p = gas->pressure().data;
     m.gas_mass = gas->gas_mass();
-    for (double v : p) m.p_max = std::max(m.p_max, v), m.p_mean += v;
-    m.p_mean /= static_cast<double>(p.size());
+    // Over the domain's cells (all of the channel's; a radial cell's outside keeps P0).
+    const std::vector<std::uint8_t>& inside = gas->faces().inside;
+    double cells = 0.0;
+    for (std::size_t c = 0; c < p.size(); ++c) {
+      if (c < inside.size() && !inside[c]) continue;
+      m.p_max = std::max(m.p_max, p[c]), m.p_mean += p[c], cells += 1.0;
+    }
+    m.p_mean /= cells;
     m.gas_mass_in = gas->mass_in(), m.gas_mass_out = gas->mass_out();
     const double expect = ls.mass0 + gas->mass_in() - gas->mass_out();
     m.mass_balance_rel = (m.gas_mass - expect) / ls.mass0;
   }
   m.gas_substeps = gc.substeps, m.solver_iterations = gc.iterations;
   m.solver_residual = gc.max_residual;
-  Field2D rho = sim.medium().rho_s;
-  const analysis::TipRegion region = analysis::inlet_region(rho, 0.5 * rho_s0_);
-  ls.tip = m.tip_y = region.tip_y;
+  const Field2D& rho = sim.medium().rho_s;
+  if (table_ == MetricsTable::radial)
+    measure_radial(sim, rho, m);
+  else
+    measure_channel(rho, m);
+  ls.tip = table_ == MetricsTable::radial ? m.tip_radius : m.tip_y;
   if (ls.tip > ls.stall_tip + diameter_) ls.stall_tip = ls.tip, ls.stall_since = sim.time();
+  m.rebuilds = gs.rebuilds();
+  m.wall_s = wall_s;
+  return m;
+}
+
+void MetricsWriter::measure_channel(const Field2D& rho, MetricsSample& m) {
+  const analysis::TipRegion region = analysis::inlet_region(rho, 0.5 * rho_s0_);
+  m.tip_y = region.tip_y;
   const int tip_rows = analysis::rows_to_tip(region);
   if (tip_rows > 0) {
     const analysis::FingerSpectrum::Stats k = spectrum_.stats(rho, 0, tip_rows);
@@ -70,9 +89,20 @@ MetricsSample MetricsWriter::measure(Simulation& sim, LoopState& ls, double wall
       analysis::finger_shape(region, rho.nx, rho.dx, rho.dy, fingers.width);
   m.gap_depth = shape.gap_depth, m.finger_length = shape.finger_length;
   m.branch_points = shape.branch_points;
-  m.rebuilds = gs.rebuilds();
-  m.wall_s = wall_s;
-  return m;
+}
+
+// A ring is compacted when its mean solid fraction is 2 % over rho_s0: a ring of a hundred cells
+// averages a fresh packing's 5 % cell-to-cell fluctuation down to about 0.5 %.
+void MetricsWriter::measure_radial(const Simulation& sim, const Field2D& rho,
+                                   MetricsSample& m) const {
+  const Domain& d = sim.setup().domain;
+  const analysis::RadialFrame frame{d.cx, d.cy, d.hole_radius, d.outer_radius};
+  const analysis::RadialMeasures r =
+      analysis::measure_radial(rho, frame, 0.5 * rho_s0_, 1.02 * rho_s0_);
+  m.tip_radius = r.tip_radius, m.invaded_area = r.invaded_area;
+  m.finger_count = r.finger_count, m.finger_width = r.finger_width;
+  m.compacted_radius = r.compacted_radius;
+  m.dimension_box = r.dimension_box, m.dimension_mass = r.dimension_mass;
 }
 
 }  // namespace af::run

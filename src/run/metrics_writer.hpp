@@ -26,7 +26,7 @@ class MetricsWriter {
   void start(const std::filesystem::path& dir, const LoopState& ls, long step);
   // A resume: the checkpoint's rows' Y_t into the growth; throws std::runtime_error on a table
   // without Y_t.
-  void take_rows(const LoopState& ls) { growth_.add_table(ls.metrics); }
+  void take_rows(const LoopState& ls) { growth_.add_table(ls.metrics, metrics_tip_column(table_)); }
   // A row between outputs is due (never with run.metrics_interval = 0).
   bool due(long step) const { return trigger_.next_step() >= 0 && step >= trigger_.next_step(); }
   // Measures `sim` and appends its row: one row appended, not the table rewritten, so a crash
@@ -39,7 +39,11 @@ class MetricsWriter {
 
  private:
   MetricsSample measure(Simulation& sim, LoopState& ls, double wall_s);
+  // The pattern's columns: the channel's from the inlet, a radial run's from the hole.
+  void measure_channel(const Field2D& rho, MetricsSample& m);
+  void measure_radial(const Simulation& sim, const Field2D& rho, MetricsSample& m) const;
 
+  MetricsTable table_;
   double rho_s0_, diameter_;
   double interval_, dt_;
   MetricsTrigger trigger_;

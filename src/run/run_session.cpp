@@ -96,6 +96,7 @@ RunSession::RunSession(const SceneDef& scene, const RunOptions& opt, RunClaim& c
       metrics_(scene, info_),
       checkpoint_(claim.checkpoint_path, claim.scene_hash, scene, info_.dt) {
   check_run_limits(scene_, sim_);  // before the folder is touched
+  ls_ = initial_loop_state(metrics_table_for(scene.cell.shape));
   if (!opt.resume) claim_run_dir(opt.out_dir, claim_.scene_text, opt.restart, claim_.lock);
   if (opt.resume)
     resume_from_checkpoint();
@@ -310,9 +311,10 @@ void RunSession::write_output() {
 // row per output (and, between outputs without a terminal, one every kLogSeconds of wall time,
 // its output column "-"): t, step, what the last metrics row measured, the speed of this
 // session and its ETA.
-std::string RunSession::thermo_header() {
+std::string RunSession::thermo_header() const {
   return fmt::format("{:>7} {:>13} {:>9} {:>11} {:>12} {:>10} {:>13} {:>8}", "output", "t (s)",
-                     "step", "Y_t (m)", "p_max (Pa)", "KE (J)", "grain-steps/s", "ETA (s)");
+                     "step", scene_.cell.shape == "radial" ? "R_t (m)" : "Y_t (m)", "p_max (Pa)",
+                     "KE (J)", "grain-steps/s", "ETA (s)");
 }
 
 std::string RunSession::thermo_row(const std::string& output, double now) const {
@@ -468,6 +470,7 @@ RunSummary RunSession::summary(const RunResult& res, double run_wall) const {
   s.threads = max_threads();
   s.state_hash = res.state_hash, s.gas_hash = sim_.gas_hash();
   s.final_tip_y = ls_.tip;
+  s.radial = sim_.setup().domain.shape == DomainShape::radial;
   s.resumed_from_step = res.resumed_from_step;
   s.wall_s_earlier_sessions = wall_before_;
   s.stop_reason = res.stop_reason;

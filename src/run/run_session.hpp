@@ -93,7 +93,7 @@ class RunSession {
   // log both show a live run.
   void log_output();
   static constexpr double kLogSeconds = 60.0;
-  static std::string thermo_header();
+  std::string thermo_header() const;
   std::string thermo_row(const std::string& output, double now) const;
   void append_metrics_row();
   // The end: the final checkpoint and output, summary.json, the movies.

@@ -33,7 +33,7 @@ std::string summary_json(const RunSummary& s) {
   j["dt"] = info.dt;
   j["contact_time"] = info.contact_time;
   j["stiffness"] = info.stiffness;
-  j["final_tip_y"] = s.final_tip_y;
+  j[s.radial ? "final_tip_radius" : "final_tip_y"] = s.final_tip_y;
   j["resumed_from_step"] = s.resumed_from_step;
   j["wall_s_earlier_sessions"] = s.wall_s_earlier_sessions;
   j["stop"] = {{"reason", s.stop_reason},

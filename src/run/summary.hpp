@@ -18,7 +18,8 @@ struct RunSummary {
   double grain_steps_per_s = 0.0;
   int threads = 0;
   std::uint64_t state_hash = 0, gas_hash = 0;
-  double final_tip_y = 0.0;
+  double final_tip_y = 0.0;  // the tip in the domain's coordinate: Y_t, or a radial run's R_t
+  bool radial = false;       // which: the key final_tip_y, or final_tip_radius
   long resumed_from_step = -1;
   double wall_s_earlier_sessions = 0.0;
   std::string stop_reason;          // "end_time", "tip_stall" or "tip_slowed"

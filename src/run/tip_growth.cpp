@@ -18,13 +18,14 @@ void TipGrowth::add(double t, double tip_y) {
   }
 }
 
-void TipGrowth::add_table(const std::string& csv_text) {
+void TipGrowth::add_table(const std::string& csv_text, const std::string& tip) {
   std::istringstream in(csv_text);
   std::string line;
   if (!std::getline(in, line)) return;
   const std::vector<std::string> head = split_csv_line(line);
-  const int ct = csv_column(head, "t"), cy = csv_column(head, "tip_y");
-  if (ct < 0 || cy < 0) throw std::runtime_error("the metrics table has no t or tip_y column");
+  const int ct = csv_column(head, "t"), cy = csv_column(head, tip);
+  if (ct < 0 || cy < 0)
+    throw std::runtime_error("the metrics table has no t or " + tip + " column");
   int row = 1;
   while (std::getline(in, line)) {
     ++row;
@@ -34,7 +35,7 @@ void TipGrowth::add_table(const std::string& csv_text) {
     if (static_cast<int>(f.size()) <= std::max(ct, cy) || !parse_csv_number(f[ct], &t) ||
         !parse_csv_number(f[cy], &y))
       throw std::runtime_error("the metrics table's row " + std::to_string(row) +
-                               " has no readable t and tip_y");
+                               " has no readable t and " + tip);
     add(t, y);
   }
 }

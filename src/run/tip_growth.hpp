@@ -22,9 +22,10 @@ class TipGrowth {
 
   // One metrics row, in time order.
   void add(double t, double tip_y);
-  // Every row of a metrics table (its header names the columns t and tip_y). Throws
-  // std::runtime_error on a table without them or with a bad number.
-  void add_table(const std::string& csv_text);
+  // Every row of a metrics table (its header names the columns t and `tip`: tip_y, or a
+  // radial table's tip_radius). Throws std::runtime_error on a table without them or with a
+  // bad number.
+  void add_table(const std::string& csv_text, const std::string& tip = "tip_y");
 
   // Y_t now minus Y_t one window ago (the last row at or before then); negative before a whole
   // window has passed.

@@ -116,8 +116,12 @@ std::string sweep_csv(const std::vector<PlannedRun>& runs,
   const std::vector<std::string> varied = varied_keys(runs);
   std::string c = "run,scene,seed,";
   for (const std::string& k : varied) c += csv_cell(k) + ",";
+  // A sweep with radial runs has their R_t beside the channel runs' Y_t.
+  const bool radial = std::any_of(
+      runs.begin(), runs.end(), [](const PlannedRun& r) { return r.scene.cell.shape == "radial"; });
   c += "injection_pressure_pa,cell_width_m,cell_length_m,end_time_s,steps,"
-       "sim_time_s,stop_reason,final_tip_y_m,wall_s,state_hash\n";
+       "sim_time_s,stop_reason,final_tip_y_m,";
+  c += radial ? "final_tip_radius_m,wall_s,state_hash\n" : "wall_s,state_hash\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PlannedRun& r = runs[i];
     c += fmt::format("{},{},{},", csv_cell(r.name),
@@ -135,9 +139,10 @@ std::string sweep_csv(const std::vector<PlannedRun>& runs,
       const auto v = s ? s->text(key) : std::nullopt;
       return v ? csv_cell(*v) : std::string();
     };
-    c += fmt::format(",{},{},{},{},{},{}\n", number("steps"), number("sim_time_s"),
-                     text("stop.reason"), number("final_tip_y"), number("wall_s"),
-                     text("state_hash"));
+    c += fmt::format(",{},{},{},{},", number("steps"), number("sim_time_s"), text("stop.reason"),
+                     number("final_tip_y"));
+    if (radial) c += number("final_tip_radius") + ",";
+    c += fmt::format("{},{}\n", number("wall_s"), text("state_hash"));
   }
   return c;
 }

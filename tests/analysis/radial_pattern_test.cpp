@@ -113,6 +113,14 @@ TEST(RadialPattern, TheTipTheFingersOnCirclesAndTheCompactedRing) {
   EXPECT_EQ(fingers_on_circle(reg, f, frame, 0.007).width, 0.0);
   // The compacted ring ends at 8 mm (one ring width of slack), and without it at the tip.
   EXPECT_NEAR(compacted_radius(f, frame, reg, 0.65), 0.008, 2.0 * f.dx);
+  // A compacted ring beyond an uncompacted gap is not the annulus.
+  Field2D gap = f;
+  for (int j = 0; j < gap.ny; ++j)
+    for (int i = 0; i < gap.nx; ++i) {
+      const double r = frame.r(gap, i, j);
+      if (r > 0.0066 && r < 0.007 && gap(i, j) > 0.5) gap(i, j) = 0.6;
+    }
+  EXPECT_NEAR(compacted_radius(gap, frame, reg, 0.65), 0.0066, 2.0 * f.dx);
   const Field2D plain = star(400, R, 6, 2e-4, 0.006, 0.0);
   EXPECT_NEAR(compacted_radius(plain, frame, hole_region(plain, frame, 0.3), 0.65),
               hole + reg.tip_radius, 1e-12);
@@ -120,6 +128,48 @@ TEST(RadialPattern, TheTipTheFingersOnCirclesAndTheCompactedRing) {
   Field2D pocket = f;
   pocket(390, 200) = 0.0;
   EXPECT_EQ(hole_region(pocket, frame, 0.3).cells, reg.cells);
+}
+
+// What the metrics table reports of a state: the six-armed star's tip, fingers and width on the
+// outer half's circles, its dimensions between a line's and a disk's; a compact disk has no
+// fingers and dimension 2; a pattern still in the hole's cells has no dimension yet.
+TEST(RadialPattern, TheMeasuresOfAStateForTheMetricsTable) {
+  const double R = 0.01, hole = 0.001;
+  const RadialFrame frame{R, R, hole, R};
+  const Field2D f = star(400, R, 6, 2e-4, 0.006, 0.008);
+  const RadialMeasures m = measure_radial(f, frame, 0.3, 0.65);
+  EXPECT_NEAR(m.tip_radius, 0.006 - hole, std::hypot(f.dx, f.dy));
+  EXPECT_NEAR(m.finger_count, 6.0, 1e-9);
+  EXPECT_NEAR(m.finger_width, 4e-4, 2.0 * f.dx);
+  EXPECT_NEAR(m.compacted_radius, 0.008, 2.0 * f.dx);
+  // Thin arms off a compact cavity: below a disk's dimension both ways (mass-radius from the
+  // cavity's edge, where the arms add mass only linearly, even below 1).
+  EXPECT_GT(m.dimension_box, 1.0);
+  EXPECT_LT(m.dimension_box, 1.9);
+  EXPECT_GT(m.dimension_mass, 0.5);
+  EXPECT_LT(m.dimension_mass, 1.5);
+  // The cavity and the arms' cells, counted.
+  double cells = 0.0;
+  const RadialRegion reg = hole_region(f, frame, 0.3);
+  for (std::uint8_t c : reg.in) cells += c;
+  EXPECT_NEAR(m.invaded_area, cells * f.dx * f.dy, 1e-18);
+
+  Field2D disk(400, 400, 2.0 * R / 400, 2.0 * R / 400, 0.6);
+  for (int j = 0; j < disk.ny; ++j)
+    for (int i = 0; i < disk.nx; ++i)
+      if (frame.r(disk, i, j) < 0.007) disk(i, j) = 0.05;
+  const RadialMeasures d = measure_radial(disk, frame, 0.3, 0.65);
+  EXPECT_EQ(d.finger_count, 0.0);
+  EXPECT_TRUE(std::isnan(d.finger_width));
+  EXPECT_NEAR(d.dimension_box, 2.0, 0.06);
+  EXPECT_NEAR(d.dimension_mass, 2.0, 0.05);
+
+  Field2D fresh(400, 400, 2.0 * R / 400, 2.0 * R / 400, 0.6);
+  const RadialMeasures z = measure_radial(fresh, frame, 0.3, 0.65);
+  EXPECT_EQ(z.tip_radius, 0.0);
+  EXPECT_TRUE(std::isnan(z.finger_count));
+  EXPECT_TRUE(std::isnan(z.dimension_box));
+  EXPECT_TRUE(std::isnan(z.dimension_mass));
 }
 
 }  // namespace

@@ -39,6 +39,32 @@ TEST(MetricsRow, HeaderIsTheDocumentedColumnList) {
   EXPECT_EQ(metrics_columns().size(), 24u);
 }
 
+// A radial run's table: the channel's shared columns, the pattern from the hole in place of
+// the channel's rows and spectrum; a checkpoint's radial table is today's, not an old one.
+TEST(MetricsRow, TheRadialTableSharesTheChannelsColumnsButThePattern) {
+  EXPECT_EQ(metrics_header(MetricsTable::radial),
+            "t,step,kinetic_energy,max_overlap_rel,contacts_per_grain,gas_mass,gas_mass_in,"
+            "gas_mass_out,mass_balance_rel,p_max,p_mean,gas_substeps,solver_iterations,"
+            "solver_residual,tip_radius,invaded_area,finger_count,finger_width,"
+            "compacted_radius,dimension_box,dimension_mass,rebuilds,wall_s\n");
+  EXPECT_EQ(metrics_table_for("radial"), MetricsTable::radial);
+  EXPECT_EQ(metrics_table_for("channel"), MetricsTable::channel);
+  EXPECT_STREQ(metrics_tip_column(MetricsTable::radial), "tip_radius");
+  EXPECT_STREQ(metrics_tip_column(MetricsTable::channel), "tip_y");
+  MetricsSample s = known_sample();
+  s.tip_radius = 2.5e-3, s.invaded_area = 1.25e-5, s.compacted_radius = 4.5e-3;
+  s.dimension_box = 1.6543, s.dimension_mass = NAN;
+  const std::string row = metrics_row(s, MetricsTable::radial);
+  EXPECT_EQ(row,
+            "0.00125,4200,3.14159265e-09,0.0123457,3.9876,1.23456789012e-07,2.5e-09,"
+            "3.33333333e-10,-1.500e-12,201325,150000.123,17,123456,9.877e-11,0.0025,1.25e-05,"
+            "2.5,0.001235,0.0045,1.654,nan,99,12.346\n");
+  std::string table = metrics_header(MetricsTable::radial) + row;
+  const std::string before = table;
+  EXPECT_TRUE(upgrade_metrics_table(table));
+  EXPECT_EQ(table, before);
+}
+
 TEST(MetricsRow, RowHasTheHeadersColumnsAndKnownValues) {
   const std::string row = metrics_row(known_sample());
   EXPECT_EQ(columns(row), columns(metrics_header()));

@@ -123,6 +123,49 @@ TEST(RunScene, DenserMetricsRowsKeepTheStateAndSurviveAResume) {
   fs::remove_all(parts.out_dir);
 }
 
+// A radial run's table has the radial columns (issue P, item 3), the pattern growing from the
+// hole, and a resume rebuilds it from the checkpoint (the stall rule reads its tip_radius).
+TEST(RunScene, ARadialRunsTableHasTheRadialColumnsAndResumes) {
+  auto scene = [](double end) {
+    return load_scene(std::nullopt,
+                      {"cell.shape=\"radial\"", "cell.radius=0.003", "cell.hole_radius=6e-4",
+                       "gas.injection_pressure=2e5", "run.end_time=" + std::to_string(end),
+                       "run.output_interval=1e-4", "render.enabled=false", "render.movie=false"});
+  };
+  auto rows_but_wall = [](const std::string& csv) {
+    std::vector<std::string> rows;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
+    return rows;
+  };
+  RunOptions whole = options("-radial");
+  run_scene(scene(3e-4), whole);
+  const std::string table = read(whole.out_dir / "metrics.csv");
+  ASSERT_EQ(table.rfind(metrics_header(MetricsTable::radial), 0), 0u) << table;
+  EXPECT_EQ(table.find("tip_y"), std::string::npos);
+  const std::vector<std::string> rows = rows_but_wall(table);
+  ASSERT_EQ(rows.size(), 1u + 4u) << table;
+  // tip_radius is column 15: the pattern has left the hole by the last row.
+  auto column = [](const std::string& row, int k) {
+    std::size_t at = 0;
+    for (int c = 0; c < k; ++c) at = row.find(',', at) + 1;
+    return std::stod(row.substr(at));
+  };
+  EXPECT_GT(column(rows.back(), 14), 2e-4) << rows.back();
+  EXPECT_GE(column(rows.back(), 14), column(rows[1], 14));
+  // The summary names the tip by its coordinate too.
+  const std::string summary = read(whole.out_dir / "summary.json");
+  EXPECT_NE(summary.find("\"final_tip_radius\""), std::string::npos);
+  EXPECT_EQ(summary.find("\"final_tip_y\""), std::string::npos);
+  RunOptions parts = options("-radial-resumed");
+  run_scene(scene(1.5e-4), parts);
+  parts.resume = true;
+  run_scene(scene(3e-4), parts);
+  EXPECT_EQ(rows_but_wall(read(parts.out_dir / "metrics.csv")), rows);
+  fs::remove_all(whole.out_dir);
+  fs::remove_all(parts.out_dir);
+}
+
 // A new output is one writer: a toy that writes toy/toy_NNNNN.txt (the output's time and the
 // grain count) at every output, handed to the run, is called at each output of the schedule
 // with the simulation at that output; with its one entry in the run-file list, the folder rules
