@@ -73,6 +73,9 @@ struct FrameSeries::Impl {
     timing.draw_ms += ms_since(t);
     gl.read_into(frame, l.plot.x, l.plot.y);
     timing.readback_ms += ms_since(t);
+    if (in.disk)
+      paint_disk(frame, l.plot, in.width_m, in.length_m, *in.disk,
+                 s == Scale::pressure ? scale_colour(Scale::pressure, 1.0) : k_white, l.line_px);
     decorate_frame(frame, font, l, bar_scale(s, !grid, in.rho_s0), in.width_m, in.length_m,
                    in.time_s, in.injection_pressure);
     timing.decorate_ms += ms_since(t);
@@ -87,7 +90,7 @@ struct FrameSeries::Impl {
         {"aerofrac:cell_m", fmt_g(in.width_m) + " " + fmt_g(in.length_m)},
         {"aerofrac:plot", std::to_string(p.x) + " " + std::to_string(p.y) + " " +
                               std::to_string(p.w) + " " + std::to_string(p.h)},
-        {"aerofrac:inlet", "top"},
+        {"aerofrac:inlet", in.disk ? "centre" : "top"},
         {"aerofrac:injection_pressure_pa", fmt_g(in.injection_pressure)},
         {"aerofrac:rho_s0", fmt_g(in.rho_s0)},
         {"aerofrac:density_source", s == Scale::pressure ? ""
@@ -110,7 +113,8 @@ void FrameSeries::write(int output_index, const FrameInput& in) {
   if (output_index < 0) throw std::invalid_argument("FrameSeries::write: negative output index");
   check_input(in);
   impl_->timing = {};
-  const FrameLayout l = frame_layout(in.width_m, in.length_m, impl_->def.long_side_px);
+  const FrameLayout l =
+      frame_layout(in.width_m, in.length_m, impl_->def.long_side_px, in.disk.has_value());
   impl_->one(output_index, in, Scale::density, l);
   if (in.pressure_norm) impl_->one(output_index, in, Scale::pressure, l);
 }

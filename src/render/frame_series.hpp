@@ -4,11 +4,13 @@
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 
 #include "core/field2d.hpp"
+#include "render/layout.hpp"
 
 namespace af::render {
 
@@ -35,6 +37,9 @@ struct FrameInput {
   GrainsView grains;
   const Field2D* solid_fraction = nullptr;  // rho_s on the gas grid
   const Field2D* pressure_norm = nullptr;   // (P - P0) / P_I, nominally in [0, 1]
+  // A radial cell: axes centred on its hole, what lies outside the rim drawn as background, the
+  // hole and the rim as circles (render/frame_decor.hpp's paint_disk).
+  std::optional<PlotDisk> disk;
 };
 
 // Milliseconds spent in the last write(), both frame kinds together.

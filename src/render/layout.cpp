@@ -100,7 +100,16 @@ std::string injection_text(double pa) {
   return buf;
 }
 
-FrameLayout frame_layout(double width_m, double length_m, int long_side_px) {
+std::vector<double> centred_ticks(double half, int max_ticks, double* step) {
+  const std::vector<double> up = nice_ticks(half, std::max(2, (max_ticks + 1) / 2), step);
+  std::vector<double> out;
+  for (auto it = up.rbegin(); it != up.rend(); ++it)
+    if (*it > 0.0) out.push_back(-*it);
+  out.insert(out.end(), up.begin(), up.end());
+  return out;
+}
+
+FrameLayout frame_layout(double width_m, double length_m, int long_side_px, bool centred) {
   if (!(width_m > 0.0) || !(length_m > 0.0))
     throw std::invalid_argument("frame_layout: the cell must have a positive width and length");
   FrameLayout l;
@@ -112,8 +121,15 @@ FrameLayout frame_layout(double width_m, double length_m, int long_side_px) {
   l.tick_px = px(0.45 * f);
   l.gap_px = std::max(2, px(0.3 * f));
   l.margin_px = px(0.5 * f);
-  l.x_ticks_cm = nice_ticks(width_m * 100.0, 8, &l.x_step_cm);
-  l.y_ticks_cm = nice_ticks(length_m * 100.0, 8, &l.y_step_cm);
+  l.centred = centred;
+  if (centred) {
+    l.x_ticks_cm = centred_ticks(width_m * 50.0, 8, &l.x_step_cm);
+    l.y_ticks_cm = centred_ticks(length_m * 50.0, 8, &l.y_step_cm);
+    l.x0_cm = -width_m * 50.0, l.y0_cm = -length_m * 50.0;
+  } else {
+    l.x_ticks_cm = nice_ticks(width_m * 100.0, 8, &l.x_step_cm);
+    l.y_ticks_cm = nice_ticks(length_m * 100.0, 8, &l.y_step_cm);
+  }
 
   // Margins from the text they hold: rotated labels take a line height (cap + descender is
   // about 0.97 em in DejaVu Sans; 1.2 em leaves air), horizontal tick labels their width.

@@ -12,6 +12,12 @@
 
 namespace af::render {
 
+// A radial cell in the plot (m, in the cell's coordinates: x from the plot's left edge, y from
+// its top): its centre, its injection hole's radius and its rim's.
+struct PlotDisk {
+  double cx = 0.0, cy = 0.0, hole_radius = 0.0, outer_radius = 0.0;
+};
+
 struct FrameLayout {
   int width = 0, height = 0;  // frame (px), both even
   int font_px = 0;            // tick labels and colour-bar numbers
@@ -24,14 +30,21 @@ struct FrameLayout {
   Rect bar;                   // colour bar gradient, value 0 at its bottom
   std::vector<double> x_ticks_cm, y_ticks_cm;
   double x_step_cm = 1.0, y_step_cm = 1.0;
+  // The coordinates at the plot's left and top edges: 0 for the channel (x from its side, y from
+  // the inlet); a radial cell's axes are centred on the hole, -W/2 and -L/2.
+  bool centred = false;
+  double x0_cm = 0.0, y0_cm = 0.0;
 };
 
 // Throws std::invalid_argument for a non-positive cell or a frame too small to hold a plot.
-// long_side_px is rounded up to even and is the frame's longer side.
-FrameLayout frame_layout(double width_m, double length_m, int long_side_px);
+// long_side_px is rounded up to even and is the frame's longer side. centred: the axes' 0 at
+// the plot's centre.
+FrameLayout frame_layout(double width_m, double length_m, int long_side_px, bool centred = false);
 
 // 0, step, 2 step, ... <= extent with step in {1, 2, 2.5, 5} x 10^k, at most max_ticks of them.
 std::vector<double> nice_ticks(double extent, int max_ticks, double* step = nullptr);
+// -n step, ..., 0, ..., n step within [-half, half], step as nice_ticks' over half.
+std::vector<double> centred_ticks(double half, int max_ticks, double* step = nullptr);
 // A tick value with as many decimals as the step needs ("0", "2.5", "0.2").
 std::string tick_text(double value, double step);
 // "t = 12.5 ms", "t = 0.25 ms", "t = 1.500 s".

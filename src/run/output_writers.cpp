@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "core/json_text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/grain_dump.hpp"
@@ -41,6 +43,21 @@ class FrameWriter final : public OutputWriter {
     in.grains = {g.x, g.y, g.radius};
     in.solid_fraction = &sim.medium().rho_s;
     in.pressure_norm = sim.gas() ? &pn : nullptr;
+    const Domain& d = setup_.domain;
+    if (d.shape == DomainShape::radial) {
+      in.disk = render::PlotDisk{d.cx, d.cy, d.hole_radius, d.outer_radius};
+      // The cells outside the disk keep P0 in the solver; drawn, the hole's are at P_I and the
+      // rest at P0, so that the colours blend into the hole as the gas does.
+      if (sim.gas()) {
+        const std::vector<std::uint8_t>& inside = sim.gas()->faces().inside;
+        for (int j = 0; j < pn.ny; ++j)
+          for (int i = 0; i < pn.nx; ++i) {
+            if (inside[pn.index(i, j)]) continue;
+            const double r = std::hypot((i + 0.5) * pn.dx - d.cx, (j + 0.5) * pn.dy - d.cy);
+            pn(i, j) = r < 0.5 * (d.hole_radius + d.outer_radius) ? 1.0 : 0.0;
+          }
+      }
+    }
     frames_->write(c.index, in);
   }
 

@@ -2,6 +2,7 @@
 // pixels at places the layout names.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -10,6 +11,7 @@
 
 #include "core/field2d.hpp"
 #include "render/colormap.hpp"
+#include "render/frame_decor.hpp"
 #include "render/frame_series.hpp"
 #include "render/layout.hpp"
 #include "test_util.hpp"
@@ -255,6 +257,71 @@ TEST(Frames, LabelsAxesAndColourBarWhereTheLayoutSays) {
   // The corners are margin: white.
   EXPECT_EQ(img.pixel(0, 0), k_white);
   EXPECT_EQ(img.pixel(lay.width - 1, lay.height - 1), k_white);
+}
+
+// A radial cell (issue P, item 4): axes centred on the hole, the outside of the rim drawn as
+// background (not as gas or grains), the hole at P_I on the pressure frame and empty on the
+// density frame, both circles drawn.
+TEST(Frames, ARadialCellShowsTheDiskTheHoleAndBackgroundOutside) {
+  const auto dir = fresh_dir();
+  const double R = 0.006, hole = 0.001;
+  Field2D f(24, 24, 2 * R / 24, 2 * R / 24, 0.4);  // a uniform 0.4 everywhere
+  Grains g;
+  g.add(R + 0.003, R, 0.0004);  // inside the annulus, right of the hole
+  FrameInput in = input(2 * R, 2 * R, g, &f);
+  in.disk = PlotDisk{R, R, hole, R};
+  {
+    FrameSeries fs({.long_side_px = 512}, dir);
+    fs.write(0, in);
+  }
+  const FrameLayout lay = frame_layout(2 * R, 2 * R, 512, true);
+  const Rect& p = lay.plot;
+  auto px_at = [&](double x, double y) {
+    return std::pair{p.x + static_cast<int>(x / (2 * R) * p.w),
+                     p.y + static_cast<int>(y / (2 * R) * p.h)};
+  };
+  PngText text;
+  for (const char* kind : {"pressure", "density"}) {
+    const Image img = load(dir / (std::string(kind) + "_00000.png"), &text);
+    ASSERT_EQ(img.width, lay.width) << kind;
+    EXPECT_EQ(find_text(text, "aerofrac:inlet"), "centre");
+    const bool pressure = std::string(kind) == "pressure";
+    // The plot's corners lie outside the rim.
+    for (auto [x, y] : {px_at(0.0002, 0.0002), px_at(2 * R - 0.0002, 2 * R - 0.0002)})
+      EXPECT_EQ(img.pixel(x, y), k_outside) << kind;
+    // The hole's centre: P_I, or no grains.
+    auto [hx, hy] = px_at(R, R);
+    EXPECT_LE(colour_diff(img.pixel(hx, hy), pressure ? viridis(1.0) : k_white), 3) << kind;
+    // Inside the annulus: the field (0.4) or the grain (black).
+    auto [ax, ay] = px_at(R - 0.003, R);
+    if (pressure) {
+      EXPECT_LE(colour_diff(img.pixel(ax, ay), viridis(0.4)), 3);
+    }
+    auto [gx, gy] = px_at(R + 0.003, R);
+    if (!pressure) {
+      EXPECT_EQ(img.pixel(gx, gy), k_black);
+    }
+    // The rim and the hole's edge are drawn: along the diagonal through the centre, a line at
+    // each under half as bright as what lies a few pixels either side of it.
+    const double m_px = 2 * R / p.w;
+    auto brightness = [&](double r) {
+      const auto [x, y] = px_at(R + r * M_SQRT1_2, R + r * M_SQRT1_2);
+      const Rgb c = img.pixel(x, y);
+      return c.r + c.g + c.b;
+    };
+    for (double ring : {hole, R}) {
+      int darkest = 255 * 3;
+      for (int k = -3; k <= 3; ++k) darkest = std::min(darkest, brightness(ring + k * 0.5 * m_px));
+      const int beside = std::min(brightness(ring - 6 * m_px), brightness(ring + 6 * m_px));
+      EXPECT_LT(2 * darkest, beside) << kind << " circle at r = " << ring;
+    }
+  }
+  // Ticks from -0.6 cm to 0.6 cm, 0 in the middle.
+  ASSERT_FALSE(lay.x_ticks_cm.empty());
+  EXPECT_DOUBLE_EQ(lay.x_ticks_cm.front(), -lay.x_ticks_cm.back());
+  EXPECT_NEAR(lay.x_ticks_cm.back(), 0.6, 1e-12);
+  EXPECT_EQ(std::count(lay.x_ticks_cm.begin(), lay.x_ticks_cm.end(), 0.0), 1);
+  EXPECT_NEAR(lay.x0_cm, -0.6, 1e-12);
 }
 
 TEST(Frames, BadInputIsRefused) {
