@@ -11,6 +11,7 @@
 #include <ostream>
 #include <system_error>
 
+#include "analysis/figure_files.hpp"
 #include "analysis/fingering.hpp"
 #include "analysis/tip_speed.hpp"
 #include "io/atomic_file.hpp"
@@ -28,49 +29,6 @@ constexpr double kPressureRef = 1e5;
 
 bool same_pressure(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
-}
-
-bool write_atomic(const fs::path& path, const std::string& text, std::ostream& log) {
-  try {
-    write_file_atomic(path, text);
-  } catch (const IoError& e) {
-    log << "aerofrac figures: cannot write: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
-
-std::string gnuplot_string(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-// Text for gnuplot's enhanced mode: its markup characters printed as themselves.
-std::string enhanced_literal(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~')
-      out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-// A curve's label as a paper prints it: P_I with its subscript, the rest literally.
-std::string typeset_label(const std::string& label) {
-  std::string out = enhanced_literal(label);
-  const std::string plain = enhanced_literal("P_I");
-  for (std::size_t at = out.find(plain); at != std::string::npos; at = out.find(plain, at))
-    out.replace(at, plain.size(), "{/:Italic P}_{I}");
-  return out;
 }
 
 std::string pressure_label(double p) {
@@ -233,7 +191,7 @@ SeedStats seed_stats(const RunGroup& g, Metric m) {
   lo -= tol;
   hi += tol;
   auto values = [&](const RunData& r) -> const std::vector<double>& {
-    return k ? r.k_mean : r.tip_y;
+    return k ? r.k_mean : m == Metric::tip_radius ? r.tip_radius : r.tip_y;
   };
   std::vector<double> v(g.runs.size());
   for (double t : g.runs.front()->t) {
@@ -263,51 +221,6 @@ SeedStats seed_stats(const RunGroup& g, Metric m) {
 }
 
 namespace {
-
-// Draws `script` in `dir` into `image` (its format: "png" or "pdf") through a temporary file.
-// False, with a message, on failure.
-bool draw(const std::string& gnuplot, const fs::path& dir, const std::string& script,
-          const std::string& image, const std::string& format, std::ostream& log) {
-  const fs::path final_image = dir / image;
-  const std::string tmp = temp_path(final_image).filename().string();
-  std::error_code ec;
-  const fs::path tmp_path = dir / tmp;
-  // gnuplot opens its output following links: only a fresh name, and only over a regular file.
-  try {
-    check_regular_target(final_image);
-    if (fs::is_symlink(tmp_path, ec) || fs::exists(tmp_path, ec)) fs::remove(tmp_path, ec);
-  } catch (const IoError& e) {
-    log << "aerofrac figures: " << e.what() << "\n";
-    return false;
-  }
-  log.flush();
-  const int status =
-      run_gnuplot(gnuplot, dir, {"-e", "outfile='" + tmp + "'; format='" + format + "'", script});
-  if (status != 0) {
-    log << "aerofrac figures: gnuplot failed on " << (dir / script).string() << " (exit " << status
-        << ")\n";
-    fs::remove(tmp_path, ec);
-    return false;
-  }
-  if (!fs::is_regular_file(tmp_path, ec) || fs::file_size(tmp_path, ec) == 0) {
-    log << "aerofrac figures: gnuplot wrote no image for " << (dir / script).string() << "\n";
-    fs::remove(tmp_path, ec);
-    return false;
-  }
-  fs::rename(tmp_path, final_image, ec);
-  if (ec) {
-    log << "aerofrac figures: cannot rename " << tmp_path.string() << ": " << ec.message() << "\n";
-    fs::remove(tmp_path, ec);
-    return false;
-  }
-  return true;
-}
-
-struct PlotOutcome {
-  FigureRecord record;
-  bool write_failed = false;
-  bool plot_failed = false;
-};
 
 // A line figure's CSV: one block of rows per group with data; *labels gets the key of each block.
 std::string plot_csv(const LinePlot& lp, const std::vector<RunGroup>& groups,
@@ -394,58 +307,6 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
         lp.stem);
   }
   return gp;
-}
-
-// Writes a figure's CSV and script, then draws them (PNG and PDF) when there is data and a
-// gnuplot: the common tail of every figure.
-PlotOutcome emit_plot(FigureRecord record, const std::string& csv, const std::string& gp,
-                      bool has_data, const FiguresOptions& opt, const std::string& gnuplot,
-                      std::ostream& log) {
-  PlotOutcome o;
-  o.record = std::move(record);
-  const std::string note = o.record.note;
-  const std::string stem = o.record.script.substr(0, o.record.script.rfind('.'));
-  const fs::path dir = opt.out_dir;
-  if (!write_atomic(dir / o.record.csv, csv, log) ||
-      !write_atomic(dir / o.record.script, gp, log)) {
-    o.write_failed = true;
-    o.record.note = "could not write its files";
-    return o;
-  }
-  if (!has_data) {
-    o.record.note = "no data to draw: " + note;
-    log << "aerofrac figures: " << stem << ": no run has data for it; CSV and script written, "
-        << "no image\n";
-    return o;
-  }
-  if (gnuplot.empty()) {
-    // --gnuplot "" asks for the data and scripts only: not a failure. A gnuplot that was asked
-    // for and not found is.
-    o.plot_failed = !opt.gnuplot.empty();
-    o.record.note = std::string(opt.gnuplot.empty() ? "drawing turned off" : "gnuplot not found") +
-                    ": run `gnuplot " + o.record.script + "` in this folder";
-    return o;
-  }
-  if (!draw(gnuplot, dir, o.record.script, o.record.png, "png", log) ||
-      !draw(gnuplot, dir, o.record.script, o.record.pdf, "pdf", log)) {
-    o.plot_failed = true;
-    o.record.note = "gnuplot failed: " + note;
-    return o;
-  }
-  o.record.drawn = true;
-  return o;
-}
-
-FigureRecord figure_record(const std::string& id, const std::string& stem,
-                           const std::string& note) {
-  FigureRecord r;
-  r.id = id;
-  r.png = stem + ".png";
-  r.pdf = stem + ".pdf";
-  r.csv = stem + ".csv";
-  r.script = stem + ".gp";
-  r.note = note;
-  return r;
 }
 
 PlotOutcome make_line_plot(const LinePlot& lp, const std::vector<RunGroup>& groups,
@@ -684,22 +545,6 @@ ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
                     {"drawn", f.drawn},
                     {"note", f.note}});
   return list;
-}
-
-// The opening of a figure's gnuplot script: how to redraw it, what its CSV holds, the
-// terminals, the output file and the common style.
-std::string script_head(const std::string& stem, const std::string& data) {
-  std::string gp = fmt::format(
-      "# {0}.gp, written by `aerofrac figures`. Restyle it freely, then redraw in this folder:\n"
-      "#   gnuplot {0}.gp                       (the PNG)\n"
-      "#   gnuplot -e \"format='pdf'\" {0}.gp    (the PDF)\n"
-      "# Data: {0}.csv: {1}\n",
-      stem, data);
-  gp += format_terminals("1200,640", 12, "17cm,9cm", 9);
-  gp += fmt::format("if (!exists(\"outfile\")) outfile = \"{}.\" . format\n", stem);
-  gp += "set output outfile\nset datafile separator comma\nset grid\n";
-  gp += "set key outside right top Left reverse samplen 2\n";
-  return gp;
 }
 
 // beta(t) as a curve (fig7): the slope of log Y_t on log P_I at each output time, with its

@@ -48,7 +48,7 @@ struct SeedStats {
   std::vector<double> t, mean, min, max, stddev;  // stddev: sample (n - 1), 0 for one seed
   int seeds = 0;
 };
-enum class Metric { tip_y, k_mean };
+enum class Metric { tip_y, k_mean, tip_radius };  // tip_radius: a radial run's R_t
 SeedStats seed_stats(const RunGroup& g, Metric m);
 
 // One figure the command produced or tried to produce.

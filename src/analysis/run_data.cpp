@@ -58,6 +58,9 @@ bool read_scene(const std::filesystem::path& file, RunData& run, std::string* er
       }
   if (auto l = number("cell", "length")) run.length = *l;
   if (auto w = number("cell", "width")) run.width = *w;
+  run.radial = tbl["cell"]["shape"].value<std::string>().value_or("channel") == "radial";
+  if (auto h = number("cell", "hole_radius")) run.hole_radius = *h;
+  if (auto r = number("cell", "radius")) run.outer_radius = *r;
   return true;
 }
 
@@ -81,15 +84,27 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
   };
   const int ct = column("t"), cy = column("tip_y"), ck = column("k_mean");
   const int cb = column("mass_balance_rel");  // optional
-  // Optional too: the finger shape's columns, with the vector each fills.
+  // Optional too: the finger shape's columns, with the vector each fills; a radial table's
+  // pattern columns all but tip_radius, which it needs.
   const std::pair<int, std::vector<double>*> shape[] = {
       {column("gap_depth"), &run.gap_depth},
       {column("finger_length"), &run.finger_length},
-      {column("branch_points"), &run.branch_points}};
-  for (auto [c, name] : {std::pair{ct, "t"}, {cy, "tip_y"}, {ck, "k_mean"}})
+      {column("branch_points"), &run.branch_points},
+      {column("tip_radius"), &run.tip_radius},
+      {column("finger_count"), &run.finger_count},
+      {column("compacted_radius"), &run.compacted_radius},
+      {column("dimension_box"), &run.dimension_box},
+      {column("dimension_mass"), &run.dimension_mass}};
+  const std::vector<std::pair<int, const char*>> needed =
+      run.radial
+          ? std::vector<std::pair<int, const char*>>{{ct, "t"},
+                                                     {column("tip_radius"), "tip_radius"}}
+          : std::vector<std::pair<int, const char*>>{{ct, "t"}, {cy, "tip_y"}, {ck, "k_mean"}};
+  for (auto [c, name] : needed)
     if (c < 0)
-      return fail(error,
-                  file.string() + ": no column '" + name + "' in the header (" + lines[0] + ")");
+      return fail(error, file.string() + ": no column '" + name + "' in the header (" + lines[0] +
+                             ")" +
+                             (run.radial ? " (scene.toml says cell.shape = \"radial\")" : ""));
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const std::string& line = lines[l];
     if (line.find_first_not_of(" \t\r\"") == std::string::npos) continue;
@@ -103,17 +118,17 @@ bool read_metrics(const std::filesystem::path& file, RunData& run, std::string* 
       return fail(error, where + ": " + std::to_string(f.size()) + " fields, the header has " +
                              std::to_string(header.size()));
     }
-    double t, y, k, b = 0.0;
-    if (!parse_csv_number(f[ct], &t) || !parse_csv_number(f[cy], &y) ||
-        !parse_csv_number(f[ck], &k))
-      return fail(error, where + ": t, tip_y or k_mean is not a number");
+    double t, y = 0.0, k = 0.0, b = 0.0;
+    if (!parse_csv_number(f[ct], &t) ||
+        (!run.radial && (!parse_csv_number(f[cy], &y) || !parse_csv_number(f[ck], &k))))
+      return fail(error, where + (run.radial ? ": t is not a number"
+                                             : ": t, tip_y or k_mean is not a number"));
     if (cb >= 0 && !parse_csv_number(f[cb], &b))
       return fail(error, where + ": mass_balance_rel is not a number");
     if (!run.t.empty() && !(t > run.t.back()))
       return fail(error, where + ": t = " + f[ct] + " does not increase");
     run.t.push_back(t);
-    run.tip_y.push_back(y);
-    run.k_mean.push_back(k);
+    if (!run.radial) run.tip_y.push_back(y), run.k_mean.push_back(k);
     if (cb >= 0) run.mass_balance.push_back(b);
     for (auto [c, values] : shape) {
       if (c < 0) continue;

@@ -13,13 +13,19 @@ namespace af::analysis {
 // RUN/scene.toml, the resolved scene, and RUN/metrics.csv, one row per output time.
 struct RunData {
   std::filesystem::path dir;
-  double injection_pressure = 0.0;   // Pa, gas.injection_pressure (required)
-  std::uint64_t seed = 0;            // run.seed (0 when the scene has none)
-  double length = 0.0;               // m, cell.length; 0 when the scene has none
-  double width = 0.0;                // m, cell.width; 0 when the scene has none
-  std::vector<double> t;             // s
-  std::vector<double> tip_y;         // m
-  std::vector<double> k_mean;        // rad/m; 0 where there were no fingers
+  double injection_pressure = 0.0;  // Pa, gas.injection_pressure (required)
+  std::uint64_t seed = 0;           // run.seed (0 when the scene has none)
+  double length = 0.0;              // m, cell.length; 0 when the scene has none
+  double width = 0.0;               // m, cell.width; 0 when the scene has none
+  // cell.shape = "radial": the table has the pattern from the hole (tip_radius and the rest
+  // below) and no tip_y or k_mean.
+  bool radial = false;
+  double hole_radius = 0.0, outer_radius = 0.0;  // m, a radial run's cell.hole_radius, .radius
+  std::vector<double> t;                         // s
+  std::vector<double> tip_y;                     // m
+  std::vector<double> k_mean;                    // rad/m; 0 where there were no fingers
+  // A radial run's (run/metrics_row.hpp's radial columns; NaN where the table has NaN).
+  std::vector<double> tip_radius, finger_count, compacted_radius, dimension_box, dimension_mass;
   std::vector<double> mass_balance;  // mass_balance_rel, when the file has that column
   // The shape of the fingers (analysis/finger_shape.hpp), when the file has the columns (runs
   // from before them do not; NaN in rows a resumed run wrote before them).

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <tuple>
 
+#include "analysis/radial_figures.hpp"
 #include "core/version.hpp"
 #include "render/montage.hpp"
 
@@ -76,6 +77,16 @@ int make_figures(const FiguresRequest& req, std::ostream& log) {
     log << "aerofrac figures: " << error << "\n";
     return 2;
   }
+  // A radial run's table has its own columns and figures: the runs given are one shape or the
+  // other.
+  const auto radial = std::count_if(runs->begin(), runs->end(),
+                                    [](const analysis::RunData& r) { return r.radial; });
+  if (radial > 0 && radial < static_cast<long>(runs->size())) {
+    log << "aerofrac figures: " << radial << " of the " << runs->size()
+        << " runs are radial (cell.shape = \"radial\") and the rest channels: make the figures "
+           "of each shape apart\n";
+    return 2;
+  }
   analysis::FiguresOptions opt;
   opt.out_dir = req.out_dir;
   opt.window = req.window;
@@ -83,6 +94,7 @@ int make_figures(const FiguresRequest& req, std::ostream& log) {
   opt.key_units = req.key_units;
   opt.extra = make_montages(*runs, req.montage_times, opt.out_dir, log);
   opt.provenance = provenance_object();
+  if (radial > 0) return analysis::write_radial_figures(*runs, opt, log).exit_code;
   return analysis::write_figures(*runs, opt, log).exit_code;
 }
 

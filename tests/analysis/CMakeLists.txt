@@ -5,7 +5,8 @@ add_executable(analysis_tests
   power_law_fit_test.cpp
   figures_test.cpp
   field_compare_test.cpp
-  radial_pattern_test.cpp)
+  radial_pattern_test.cpp
+  radial_figures_test.cpp)
 # figures_test.cpp draws figs. 2 and 3 through the figures library (the renderer's montage).
 target_link_libraries(analysis_tests PRIVATE af_figures fmt::fmt GTest::gtest_main)
 include(GoogleTest)
