@@ -23,12 +23,17 @@ struct Stopwatch {
   ~Stopwatch() { acc += omp_get_wtime() - t0; }
 };
 
-double rms_fluctuation(const Field2D& f, bool interior, double* mean_out) {
+// Over the domain's cells (`faces`: the channel's are every cell); interior: those whose four
+// neighbours are the domain's too (no wall, inlet or outlet beside them).
+double rms_fluctuation(const Field2D& f, const FaceTable& faces, bool interior, double* mean_out) {
   double s = 0, s2 = 0;
   long n = 0;
   for (int j = 0; j < f.ny; ++j)
     for (int i = 0; i < f.nx; ++i) {
-      if (interior && (i == 0 || j == 0 || i == f.nx - 1 || j == f.ny - 1)) continue;
+      if (!faces.in(i, j)) continue;
+      if (interior &&
+          !(faces.in(i - 1, j) && faces.in(i + 1, j) && faces.in(i, j - 1) && faces.in(i, j + 1)))
+        continue;
       s += f(i, j), s2 += f(i, j) * f(i, j), ++n;
     }
   if (n == 0) return 0.0;
@@ -122,8 +127,9 @@ void Simulation::build_medium() {
   grains_.prepare();  // sorts the grains; volumes are recomputed in sorted order below
   update_volumes();
   deposit_medium();
-  info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, false, &info_.rho_s_mean);
-  info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, true, nullptr);
+  const FaceTable cells = face_table(setup_.domain, info_.nx, info_.ny);
+  info_.rho_s_fluctuation = rms_fluctuation(medium_.rho_s, cells, false, &info_.rho_s_mean);
+  info_.rho_s_fluctuation_interior = rms_fluctuation(medium_.rho_s, cells, true, nullptr);
 }
 
 // The gas solver on the grid, its first gradient, and the fluid-force arrays.

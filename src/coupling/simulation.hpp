@@ -22,9 +22,9 @@ struct SimulationInfo {
   double contact_time = 0.0;  // s, lightest pair
   double dt = 0.0;            // s, grain step
   PackingReport packing;
-  double rho_s_mean = 0.0;                  // deposited on the gas-scale grid
-  double rho_s_fluctuation = 0.0;           // std / mean over grid cells (dx = 3 d)
-  double rho_s_fluctuation_interior = 0.0;  // same, cells not touching a wall
+  double rho_s_mean = 0.0;                  // deposited on the gas-scale grid, the domain's cells
+  double rho_s_fluctuation = 0.0;           // std / mean over the domain's cells (dx = 3 d)
+  double rho_s_fluctuation_interior = 0.0;  // same, cells not beside a boundary face
   int nx = 0, ny = 0;                       // gas grid
   double dx = 0.0, dy = 0.0;                // m
   double grain_a = 0.0;                     // m, <r^3>/<r^2>

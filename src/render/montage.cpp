@@ -92,6 +92,7 @@ struct Row {
   double width_m = 0.0, length_m = 0.0;
   double rho_s0 = 0.0;         // from the frames; sets the density scale's top
   std::string density_source;  // "grains" or "grid", from the frames (what the grey means)
+  bool centred = false;        // a radial cell's frames: axes centred on the hole
   std::vector<Panel> panels;
 };
 
@@ -251,6 +252,7 @@ Row load_row(const fs::path& run, const std::vector<double>& times, const std::s
     if (row.width_m == 0.0) row.width_m = w, row.length_m = l;
     if (row.rho_s0 == 0.0) row.rho_s0 = number(text, "aerofrac:rho_s0", f);
     if (row.density_source.empty()) row.density_source = find_text(text, "aerofrac:density_source");
+    if (row.panels.empty()) row.centred = find_text(text, "aerofrac:inlet") == "centre";
     if (!have_pi) {
       row.injection_pressure = number(text, "aerofrac:injection_pressure_pa", f);
       have_pi = true;
@@ -323,8 +325,14 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   const int space = std::max(3 * st.line_px, px(0.6 * f));  // between panels
 
   double xstep = 1, ystep = 1;
-  const auto xticks = nice_ticks(wm * 100.0, std::clamp(pw / px(2.2 * f), 3, 8), &xstep);
-  const auto yticks = nice_ticks(lm * 100.0, std::clamp(ph / px(1.8 * f), 3, 8), &ystep);
+  const bool centred = rows[0].centred;
+  const int nx_ticks = std::clamp(pw / px(2.2 * f), 3, 8),
+            ny_ticks = std::clamp(ph / px(1.8 * f), 3, 8);
+  const auto xticks = centred ? centred_ticks(wm * 50.0, nx_ticks, &xstep)
+                              : nice_ticks(wm * 100.0, nx_ticks, &xstep);
+  const auto yticks = centred ? centred_ticks(lm * 50.0, ny_ticks, &ystep)
+                              : nice_ticks(lm * 100.0, ny_ticks, &ystep);
+  const double x0 = centred ? -wm * 50.0 : 0.0, y0 = centred ? -lm * 50.0 : 0.0;
   std::size_t ylabel_chars = 1;
   for (double t : yticks) ylabel_chars = std::max(ylabel_chars, tick_text(t, ystep).size());
 
@@ -373,9 +381,9 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
         font.draw(canvas, headings[c], st.label_px, p.x + pw / 2, top - st.line_px - st.gap_px,
                   HAlign::centre, VAlign::bottom);
       if (r == n_rows - 1)
-        draw_x_ticks(canvas, font, p, wm * 100.0, xticks, xstep, st, true, c == n_cols - 1);
+        draw_x_ticks(canvas, font, p, wm * 100.0, xticks, xstep, st, true, c == n_cols - 1, x0);
       if (c == 0)
-        draw_y_ticks(canvas, font, p, lm * 100.0, yticks, ystep, st, true, r == n_rows - 1);
+        draw_y_ticks(canvas, font, p, lm * 100.0, yticks, ystep, st, true, r == n_rows - 1, y0);
     }
     // Row label at the right end of the row, as a facet strip.
     font.draw_vertical(canvas, injection_text(rows[r].injection_pressure), st.label_px,
@@ -385,8 +393,8 @@ Image compose(const std::vector<Row>& rows, const std::vector<double>& times, Sc
   // Shared axis labels and the one colour bar.
   font.draw(canvas, "x (cm)", st.label_px, left + grid_w / 2, canvas.height - margin,
             HAlign::centre, VAlign::bottom);
-  font.draw_vertical(canvas, "distance from inlet (cm)", st.label_px, margin + text_line / 2,
-                     top + grid_h / 2);
+  font.draw_vertical(canvas, centred ? "y (cm)" : "distance from inlet (cm)", st.label_px,
+                     margin + text_line / 2, top + grid_h / 2);
   const BarScale b = bar_scale(scale, rows[0].density_source != "grid", rows[0].rho_s0);
   draw_colour_bar(canvas, font, bar, b, st, canvas.width - margin - text_line / 2);
   return canvas;

@@ -197,6 +197,19 @@ TEST(RadialGas, TheGrainsStayInTheAnnulusUnderPressure) {
 
 // The watchdog's cell is the domain: a grain moved into the hole, or beyond the rim but inside
 // the box, has left the radial cell, and the report says where it is against the annulus.
+// The packing's report is over the domain's cells: the box's corners outside the rim (about a
+// fifth of the box) would pull the mean solid fraction down to 0.79 rho_s0 and report a 50 %
+// "fluctuation" of a uniform packing.
+TEST(RadialGas, ThePackingsSolidFractionIsReportedOverTheDisk) {
+  const SceneDef def = load_scene(std::nullopt, {"cell.shape=\"radial\"", "cell.radius=0.008",
+                                                 "cell.hole_radius=1e-3", "run.end_time=1e-4"});
+  Simulation sim(def);
+  const SimulationInfo& info = sim.info();
+  EXPECT_NEAR(info.rho_s_mean, def.grains.rho_s0, 0.05 * def.grains.rho_s0);
+  EXPECT_LT(info.rho_s_fluctuation, 0.2);
+  EXPECT_LT(info.rho_s_fluctuation_interior, 0.12);
+}
+
 TEST(RadialGas, TheWatchdogSeesAGrainLeaveTheAnnulus) {
   const SceneDef def = load_scene(std::nullopt, {"cell.shape=\"radial\"", "cell.radius=0.003",
                                                  "cell.hole_radius=6e-4", "gas.mode=\"off\""});
