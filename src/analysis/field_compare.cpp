@@ -84,10 +84,14 @@ std::optional<RunFields> read_run_fields(const fs::path& dir, int outputs, std::
   return f;
 }
 
+const std::vector<double>& tip_of(const RunData& r) {
+  return r.radial ? r.tip_radius : r.tip_y;
+}
+
 std::vector<double> tip_on(const RunFields& a, const RunFields& ref) {
   std::vector<double> v;
   constexpr double kHeld = std::numeric_limits<double>::infinity();  // no time is too far out
-  for (double t : ref.metrics.t) v.push_back(interpolate(a.metrics.t, a.metrics.tip_y, t, kHeld));
+  for (double t : ref.metrics.t) v.push_back(interpolate(a.metrics.t, tip_of(a.metrics), t, kHeld));
   return v;
 }
 
@@ -105,6 +109,25 @@ std::vector<double> profile_on(const RunFields& a, const RunFields& ref) {
     const NpyArray& pa = a.pressure[k];
     if (pb.empty() || pa.empty()) continue;
     const double base = outlet_pressure(pb);
+    if (ref.metrics.radial) {
+      // Rings a cell wide about the centre, from the hole's edge to the rim (fractions of the
+      // box: the hole and rim radii over 2 R).
+      const double R = ref.metrics.outer_radius, h = 2.0 * R / pb.nx;
+      const int rings = static_cast<int>((R - ref.metrics.hole_radius) / h);
+      std::vector<double> sum(static_cast<std::size_t>(std::max(rings, 0)), 0.0);
+      std::vector<double> count(sum.size(), 0.0);
+      for (int j = 0; j < pb.ny; ++j)
+        for (int i = 0; i < pb.nx; ++i) {
+          const double r = std::hypot((i + 0.5) * h - R, (j + 0.5) * h - R);
+          const int k = static_cast<int>((r - ref.metrics.hole_radius) / h);
+          if (r <= ref.metrics.hole_radius || k >= rings) continue;
+          sum[k] += sample_bilinear(pa, (i + 0.5) / pb.nx, (j + 0.5) / pb.ny) - base;
+          count[k] += 1.0;
+        }
+      for (std::size_t k = 0; k < sum.size(); ++k)
+        if (count[k] > 0.0) v.push_back(sum[k] / count[k]);
+      continue;
+    }
     for (int j = 0; j < pb.ny; ++j) {
       double sum = 0;
       for (int i = 0; i < pb.nx; ++i)
@@ -117,7 +140,7 @@ std::vector<double> profile_on(const RunFields& a, const RunFields& ref) {
 
 RunErrors compare_runs(const RunFields& a, const RunFields& b) {
   RunErrors e;
-  e.tip = relative_l2(tip_on(a, b), b.metrics.tip_y);
+  e.tip = relative_l2(tip_on(a, b), tip_of(b.metrics));
   for (double v : a.metrics.mass_balance) e.balance = std::max(e.balance, std::abs(v));
   // Fields at every output time, sampled on the reference grid. The pressure error is on P - P0.
   ErrorNorms p, rho;

@@ -54,13 +54,17 @@ struct RunFields {
 std::optional<RunFields> read_run_fields(const std::filesystem::path& dir, int outputs,
                                          std::string* error);
 
-// Y_t of run a at the reference's output times (interpolated linearly, held at its end values
-// outside its times).
+// The tip in the run's own coordinate: Y_t, or a radial run's R_t.
+const std::vector<double>& tip_of(const RunData& r);
+
+// The tip of run a at the reference's output times (interpolated linearly, held at its end
+// values outside its times).
 std::vector<double> tip_on(const RunFields& a, const RunFields& ref);
 
 // The width-averaged excess pressure P(y) - P0 of every output time, on the reference's rows
 // (P0: the reference's outlet row), concatenated: the gas profile along the cell, which does not
-// care where across it a finger is.
+// care where across it a finger is. A radial reference: the averages over rings a cell wide
+// around the hole, P(r) - P0, from the hole to the rim.
 std::vector<double> profile_on(const RunFields& a, const RunFields& ref);
 
 // Pointwise errors of run a against the reference run of the same seed.

@@ -27,9 +27,23 @@ void accumulate(std::vector<double>& sum, const std::vector<double>& v, std::siz
 
 bool Tradeoff::setup() {
   base_ = a_.sets;
-  if (a_.size > 0)
-    base_.push_back(fmt::format("cell.width={:.9g}", a_.size)),
-        base_.push_back(fmt::format("cell.length={:.9g}", a_.size));
+  if (a_.size > 0) {
+    // A radial cell's box follows its radius: --size is its diameter.
+    bool radial = false;
+    try {
+      const std::optional<fs::path> f =
+          a_.scene.empty() ? file_ : std::optional<fs::path>(a_.scene);
+      radial = load_scene(f, a_.sets).cell.shape == "radial";
+    } catch (const SceneError&) {
+      // reported below, with the size's keys
+    }
+    if (radial) {
+      base_.push_back(fmt::format("cell.radius={:.9g}", 0.5 * a_.size));
+    } else {
+      base_.push_back(fmt::format("cell.width={:.9g}", a_.size));
+      base_.push_back(fmt::format("cell.length={:.9g}", a_.size));
+    }
+  }
   if (a_.end_time > 0) {
     base_.push_back(fmt::format("run.end_time={:.9g}", a_.end_time));
     base_.push_back(fmt::format("run.output_interval={:.9g}", a_.end_time / 10));
@@ -143,7 +157,7 @@ std::optional<Row> Tradeoff::run_rung(const Rung& rung) {
     accumulate(tip_mean, analysis::tip_on(*run, ref), n);
     accumulate(prof_mean, analysis::profile_on(*run, ref), n);
     if (rung.name == "reference")
-      accumulate(ref_tip_mean_, ref.metrics.tip_y, n),
+      accumulate(ref_tip_mean_, analysis::tip_of(ref.metrics), n),
           accumulate(ref_prof_mean_, analysis::profile_on(ref, ref), n);
   }
   r.wall /= n, r.steps /= n;

@@ -109,6 +109,44 @@ TEST(CompareRuns, ErrorsOfSyntheticRunsAgainstAReference) {
   EXPECT_DOUBLE_EQ(nb.tip, 1.0 / std::sqrt(5.0));
 }
 
+// A radial run (the tradeoff's radial case): the tip is R_t, the profile the averages over rings
+// a cell wide from the hole to the rim, P(r) - P0 of a field that depends on r alone.
+TEST(CompareRuns, ARadialRunsTipIsRtAndItsProfileIsOverRings) {
+  const int n = 60;
+  const double R = 0.006, hole = 0.001, h = 2 * R / n, p0 = 1e5;
+  auto field = [&](double scale) {
+    NpyArray g = grid(n, n, std::vector<double>(static_cast<std::size_t>(n) * n, p0));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double r = std::hypot((i + 0.5) * h - R, (j + 0.5) * h - R);
+        if (r > hole && r < R) g.values[static_cast<std::size_t>(j) * n + i] += scale * (R - r);
+      }
+    return g;
+  };
+  RunFields ref = run_with({0, 1}, {}, {field(1e7)}, {grid(n, n, std::vector<double>(n * n, 0.4))});
+  ref.metrics.radial = true, ref.metrics.outer_radius = R, ref.metrics.hole_radius = hole;
+  ref.metrics.tip_radius = {0.001, 0.002};
+  RunFields a = ref;
+  a.metrics.tip_radius = {0.001, 0.003};
+  EXPECT_DOUBLE_EQ(compare_runs(a, ref).tip, std::hypot(0.0, 0.001) / std::hypot(0.001, 0.002));
+  EXPECT_EQ(tip_on(a, ref), a.metrics.tip_radius);
+  // The rings' means of 1e7 (R - r): within a cell's spread of the value at their mid radius,
+  // falling outward; (R - hole) / h rings.
+  const std::vector<double> prof = profile_on(ref, ref);
+  ASSERT_EQ(prof.size(), static_cast<std::size_t>((R - hole) / h));
+  for (std::size_t k = 0; k < prof.size(); ++k) {
+    const double r_mid = hole + (k + 0.5) * h;
+    EXPECT_NEAR(prof[k], 1e7 * (R - r_mid), 1e7 * h) << "ring " << k;
+    if (k > 0) {
+      EXPECT_LT(prof[k], prof[k - 1]);
+    }
+  }
+  // Twice the field: twice the profile.
+  a.pressure = {field(2e7)};
+  const std::vector<double> twice = profile_on(a, ref);
+  for (std::size_t k = 0; k < prof.size(); ++k) EXPECT_NEAR(twice[k], 2 * prof[k], 1e-6 * prof[0]);
+}
+
 TEST(Npy, ReadsWhatNpyBytesWritesAndRefusesOtherFiles) {
   const std::vector<double> v = {1.5, -2, 3, 4, 5, 6e-300};
   const NpyArray g = parse_npy(npy_bytes(v.data(), 2, 3), "a.npy");

@@ -21,3 +21,6 @@ add_test(NAME export.paraview_view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/para
                                    $<TARGET_FILE:aerofrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(export.paraview_view PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
                      ENVIRONMENT "OMP_NUM_THREADS=1")
+# A radial run's export read by VTK and LAMMPS, run --from its data file, a channel's refused.
+add_test(NAME export.radial_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radial_export_test.sh $<TARGET_FILE:aerofrac>)
+set_tests_properties(export.radial_run PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -22,8 +22,15 @@ struct Case {
   double k = 0.0;     // N/m, 0 = auto
   double d = 140e-6;  // m
   std::string solver = "explicit";
-  double ramp = 0.0;  // s, gas.ramp_time; 0 = the full P_I at once, the harshest start
+  double ramp = 0.0;    // s, gas.ramp_time; 0 = the full P_I at once, the harshest start
+  bool radial = false;  // the radial cell: a disk of the same size, gas in through its hole
 };
+
+// The radial cell of a case: a disk of radius 1.5 mm or 10 d, its hole the larger of 0.6 mm and
+// 3.2 d (it must hold a gas cell, 3 d, and stay under half the radius).
+inline double radial_hole(const Case& c) {
+  return std::max(6e-4, 3.2 * c.d);
+}
 
 struct Outcome {
   bool refused = false;
@@ -47,12 +54,20 @@ inline std::vector<std::string> overrides(const Case& c) {
     std::snprintf(b, sizeof b, "%.9g", v);
     return std::string(b);
   };
-  return {"cell.width=" + s(cell),      "cell.length=" + s(cell),
-          "grains.diameter=" + s(c.d),  "grains.rho_s0=" + s(c.rho_s0),
-          "grains.stiffness=" + s(c.k), "gas.injection_pressure=" + s(c.p_i),
-          "gas.viscosity=" + s(c.mu),   "gas.solver=\"" + c.solver + "\"",
-          "gas.ramp_time=" + s(c.ramp), "render.enabled=false",
-          "render.movie=false"};
+  std::vector<std::string> o = {"grains.diameter=" + s(c.d),  "grains.rho_s0=" + s(c.rho_s0),
+                                "grains.stiffness=" + s(c.k), "gas.injection_pressure=" + s(c.p_i),
+                                "gas.viscosity=" + s(c.mu),   "gas.solver=\"" + c.solver + "\"",
+                                "gas.ramp_time=" + s(c.ramp), "render.enabled=false",
+                                "render.movie=false"};
+  if (c.radial) {
+    o.push_back("cell.shape=\"radial\"");
+    o.push_back("cell.radius=" + s(std::max(1.5e-3, 10.0 * c.d)));
+    o.push_back("cell.hole_radius=" + s(radial_hole(c)));
+  } else {
+    o.push_back("cell.width=" + s(cell));
+    o.push_back("cell.length=" + s(cell));
+  }
+  return o;
 }
 
 inline Outcome run_case(const Case& c, long steps = 400) {
@@ -86,6 +101,9 @@ inline Outcome run_case(const Case& c, long steps = 400) {
           !std::isfinite(g.vy[i]))
         o.finite = false;
       if (!(g.x[i] >= 0 && g.x[i] <= W && g.y[i] >= 0 && g.y[i] <= L)) o.inside = false;
+      // A radial cell's grains stay in its annulus.
+      const double r = std::hypot(g.x[i] - 0.5 * W, g.y[i] - 0.5 * L);
+      if (c.radial && !(r > scene.cell.hole_radius && r < scene.cell.radius)) o.inside = false;
     }
     if (const PressureField* gas = sim.gas()) {
       for (double p : gas->pressure().data)
@@ -110,8 +128,8 @@ inline Outcome run_case(const Case& c, long steps = 400) {
 
 inline std::string describe(const Case& c) {
   char b[200];
-  std::snprintf(b, sizeof b, "P_I=%.3g mu=%.3g rho_s0=%.3g k=%.3g d=%.3g %s", c.p_i, c.mu, c.rho_s0,
-                c.k, c.d, c.solver.c_str());
+  std::snprintf(b, sizeof b, "P_I=%.3g mu=%.3g rho_s0=%.3g k=%.3g d=%.3g %s%s", c.p_i, c.mu,
+                c.rho_s0, c.k, c.d, c.solver.c_str(), c.radial ? " radial" : "");
   return b;
 }
 

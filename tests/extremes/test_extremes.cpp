@@ -165,5 +165,24 @@ TEST(Extremes, ExplicitGasBugCornersRunWithImplicitOrRamp) {
 
 INSTANTIATE_TEST_SUITE_P(Extremes, Corner, ::testing::Range(0, 32));
 
+// The radial cell at the corners' ends of P_I, the viscosity, the stiffness and the grain size,
+// with both gas solvers: healthy (every grain in the annulus, the gas through the hole and the
+// rim balanced) or refused at the start. (With the automatic stiffness, P_I = 3e6 Pa at once
+// through the hole of a 1.5 mm disk of 50 um grains in air reaches an overlap of 5.1 % of d, the
+// channel's 1.6 %: the hole concentrates the gradient. The corners' soft end is twice the rule.)
+TEST(Extremes, RadialCellAtTheEnds) {
+  for (double p : {1e3, 3e6})
+    for (double mu : {1.8e-5, 1.0})
+      for (bool stiff : {false, true})
+        for (double d : {50e-6, 500e-6})
+          for (const char* solver : {"explicit", "implicit"}) {
+            Case c;
+            c.radial = true;
+            c.p_i = p, c.mu = mu, c.d = d, c.solver = solver;
+            c.k = stiff ? 1e6 : 2.0 * auto_stiffness(c.p_i);
+            expect_healthy_or_refused(c);
+          }
+}
+
 }  // namespace
 }  // namespace af::extremes

@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "cli_util.hpp"
+#include "io/csv.hpp"
 
 namespace af::test {
 namespace {
@@ -103,6 +104,42 @@ TEST(TradeoffFolders, AUsersFileInARunFolderSurvivesAndIsNamed) {
   ASSERT_EQ(c.code, 0) << c.out;
   EXPECT_EQ(summary_value(out / "runs" / "n20", "state_hash"), hash);
   EXPECT_FALSE(fs::exists(out / "runs" / "n20" / ".lock"));  // released at the end
+}
+
+// The tradeoff on a radial cell (issue P, item 6): --size is the disk's diameter, the tip its
+// R_t, the profile over rings; the chaos floor (a 1e-9 d move of every grain) barely moves the
+// tip, a gas grid twice as fine moves it more.
+TEST(TradeoffFolders, ARadialCellHasItsTradeoff) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  const Outcome o = run_bounded(
+      {"tradeoff", "--out", out.string(), "--size", "0.006", "--end-time", "1.5e-4", "--only",
+       "perturbed", "dx_half", "--threads", "1", "--set", "cell.shape=\"radial\"", "--set",
+       "cell.hole_radius=8e-4", "--set", "gas.injection_pressure=2e5"},
+      tmp / "a.log");
+  ASSERT_EQ(o.code, 0) << o.out;
+  const std::string scene = read_file(out / "runs" / "reference" / "scene.toml");
+  EXPECT_NE(scene.find("radius = 0.003"), std::string::npos) << scene;
+  EXPECT_NE(read_file(out / "runs" / "reference" / "metrics.csv").find("tip_radius"),
+            std::string::npos);
+  // tradeoff.csv's tip error: the perturbed run's under dx_half's.
+  const std::string csv = read_file(out / "tradeoff.csv");
+  // Counted from the row's end: the description before it is quoted and holds commas.
+  auto tip_error = [&](const std::string& name) {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> head = split_csv_line(line);
+    const int from_end = static_cast<int>(head.size()) - csv_column(head, "err_tip_l2");
+    while (std::getline(in, line)) {
+      const std::vector<std::string> f = split_csv_line(line);
+      if (!f.empty() && f[0] == name && static_cast<int>(f.size()) >= from_end)
+        return std::stod(f[f.size() - static_cast<std::size_t>(from_end)]);
+    }
+    return std::nan("");
+  };
+  EXPECT_LT(tip_error("perturbed"), 0.05) << csv;
+  EXPECT_GT(tip_error("dx_half"), tip_error("perturbed")) << csv;
 }
 
 // A tradeoff into a run folder another process writes is refused, naming its pid, and removes

@@ -18,6 +18,7 @@
 #include "run/metrics_row.hpp"
 #include "run/metrics_writer.hpp"
 #include "run/output_writers.hpp"
+#include "run/preflight.hpp"
 #include "run/run_log.hpp"
 #include "run/run_scene.hpp"
 #include "run/start_grains.hpp"
@@ -164,6 +165,24 @@ TEST(RunScene, ARadialRunsTableHasTheRadialColumnsAndResumes) {
   EXPECT_EQ(rows_but_wall(read(parts.out_dir / "metrics.csv")), rows);
   fs::remove_all(whole.out_dir);
   fs::remove_all(parts.out_dir);
+}
+
+// The preflight weighs a radial cell by the annulus it fills, not the box around it: its count of
+// grains is the packing's within 3 %, as the channel's is, and its memory for grains follows.
+TEST(RunScene, ThePreflightCountsTheGrainsOfTheDomain) {
+  for (const std::vector<std::string>& keys :
+       {std::vector<std::string>{"cell.width=0.008", "cell.length=0.008"},
+        std::vector<std::string>{"cell.shape=\"radial\"", "cell.radius=0.004",
+                                 "cell.hole_radius=8e-4"}}) {
+    const SceneSetup setup = resolve_scene(load_scene(std::nullopt, keys));
+    const Simulation sim(setup);
+    const double n = static_cast<double>(sim.info().grains);
+    EXPECT_NEAR(setup.grains.expected_count, n, 0.03 * n) << keys.front();
+    const MemoryEstimate m = estimate_memory(setup);
+    EXPECT_DOUBLE_EQ(m.grains / setup.grains.expected_count,
+                     estimate_memory(resolve_scene(load_scene(std::nullopt, {}))).grains /
+                         resolve_scene(load_scene(std::nullopt, {})).grains.expected_count);
+  }
 }
 
 // A new output is one writer: a toy that writes toy/toy_NNNNN.txt (the output's time and the
