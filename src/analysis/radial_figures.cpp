@@ -56,6 +56,17 @@ double tip_at(const RunData& r, double t) {
   return r.tip_radius[k - 1] + w * (r.tip_radius[k] - r.tip_radius[k - 1]);
 }
 
+// A log P_I axis over the runs' pressures, a factor 1.5 beyond them: gnuplot cannot size one
+// from a single pressure.
+std::string pressure_range(const std::vector<RunData>& runs) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const RunData& r : runs)
+    if (r.injection_pressure > 0.0)
+      lo = std::min(lo, r.injection_pressure), hi = std::max(hi, r.injection_pressure);
+  if (!(hi > 0.0)) return "";
+  return fmt::format("set xrange [{:.6g}:{:.6g}]\n", lo / 1.5e3, hi * 1.5 / 1e3);
+}
+
 PlotOutcome tip_t_plot(const std::vector<RunGroup>& groups, const FiguresOptions& opt,
                        const std::string& gnuplot, std::ostream& log) {
   std::string csv = "group,P_I_Pa,t_ms,R_t_mm_mean,R_t_mm_min,R_t_mm_max,seeds\n";
@@ -107,8 +118,8 @@ PlotOutcome tip_pi_plot(const std::vector<RunData>& runs, double t_common,
   std::string gp = script_head("radial_tip_pi",
                                "a row per run: P_I, seed, R_t at the latest time every run\n"
                                "# reached, R_t at the run's end and that end's time.");
-  gp += "set logscale x\nset xlabel \"{/:Italic P}_{I} (kPa)\"\n";
-  gp += "set ylabel \"{/:Italic R}_{t} (mm)\"\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  gp += "set logscale x\nset xlabel \"{/:Italic P}_{I} (kPa)\"\n" + pressure_range(runs);
+  gp += "set ylabel \"{/:Italic R}_{t} (mm)\"\nset yrange [0:*]\n";
   gp += fmt::format(
       "plot \"radial_tip_pi.csv\" skip 1 using 1:3 with points pt 7 ps 1.3 lc 1 title "
       "\"at {{/:Italic t}} = {:.3g} ms\", \\\n"
@@ -190,7 +201,7 @@ PlotOutcome dimension_plot(const std::vector<RunData>& runs, const FiguresOption
                                "# mass-radius dimensions at its last row that has them (NaN: "
                                "too small a pattern).");
   gp += "set logscale x\nset xlabel \"{/:Italic P}_{I} (kPa)\"\nset ylabel \"dimension\"\n";
-  gp += "set yrange [1:2.1]\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  gp += pressure_range(runs) + "set yrange [1:2.1]\n";
   gp +=
       "plot \"radial_dimension.csv\" skip 1 using 1:3 with points pt 7 ps 1.3 lc 1 title "
       "\"box counting\", \\\n"

@@ -47,6 +47,8 @@ const RunFileSet& run_files() {
       {"log", R"(log\.txt)", "what the run said", "every line the run says"},
       {"lock", R"(\.lock)", "the writer's lock", "held from the claim to the end"},
       {"movies", R"((density|pressure)\.mp4)", "the frames as movies", "after the end"},
+      {"figures", R"(figures/[A-Za-z0-9_]+\.(png|pdf|csv|gp|json))", "the run's own figures",
+       "after the end (run.figures)"},
       {"frames", R"(frames/(density|pressure)_[0-9]+\.png)", "density and pressure frames",
        "every output (render.enabled)"},
       {"fields", R"(fields/(pressure|solid_fraction)_[0-9]+\.npy)", "P and rho_s on the grid",

@@ -50,6 +50,7 @@ inline constexpr const char* kLog = "log.txt";
 inline constexpr const char* kFrames = "frames";
 inline constexpr const char* kFields = "fields";
 inline constexpr const char* kGrains = "grains";
+inline constexpr const char* kFigures = "figures";
 // "00012": the output index as every numbered file carries it.
 std::string index_text(int index);
 // fields/NAME_NNNNN.npy (pressure, solid_fraction), fields/fields_NNNNN.json,

@@ -3,6 +3,7 @@
 add_library(af_run STATIC
   checkpoint_state.cpp
   checkpoint_writer.cpp
+  figures_writer.cpp
   export_run.cpp
   output_writers.cpp
   grain_output.cpp
@@ -18,4 +19,5 @@ add_library(af_run STATIC
   start_grains.cpp
   summary.cpp
   tip_growth.cpp)
-target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE af_version fmt::fmt)
+target_link_libraries(af_run PUBLIC af_coupling af_io af_analysis af_render PRIVATE af_figures af_version
+                      fmt::fmt)

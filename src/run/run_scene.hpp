@@ -1,7 +1,8 @@
 #pragma once
 // run/ is the run layer: one scene run into its run folder. It may include core, grains, gas,
-// coupling, scene, io and analysis; render only for the frames and movies of a run; never app
-// (the command line parses options and calls run_scene).
+// coupling, scene, io and analysis; render only for the frames and movies of a run, figures only
+// for its own figures (run.figures); never app (the command line parses options and calls
+// run_scene).
 #include <cstdint>
 #include <filesystem>
 #include <functional>

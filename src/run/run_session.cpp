@@ -19,6 +19,7 @@
 #include "core/parallel.hpp"
 #include "core/signal_guard.hpp"
 #include "io/atomic_file.hpp"
+#include "run/figures_writer.hpp"
 #include "run/preflight.hpp"
 #include "run/run_claim.hpp"
 #include "run/run_limits.hpp"
@@ -519,6 +520,9 @@ RunResult RunSession::finish(const std::string& stop_rule, const SignalGuard& si
         render::encode_movies_checked(opt_.out_dir, scene_.render.movie_fps, std::cerr);
     res.movie_failed = !m.stop_signal && m.exit_code() != 0;
   }
+  // The run's own figures, from the folder as it now is (its metrics, fields and frames).
+  if (scene_.run.figures && FiguresWriter::write(opt_.out_dir, std::cerr) != 0)
+    warn("aerofrac: the run is complete; its figures (run.figures) were not all drawn");
   say(
       fmt::format("aerofrac: {} steps to t = {:.4g} s in {:.1f} s ({:.3g} grain-steps/s), "
                   "state_hash {}, tip {:.3g} m -> {}",

@@ -77,6 +77,7 @@ struct RunDef {
   std::uint64_t seed = 1;
   bool dump_fields = false;
   bool dump_grains = false;
+  bool figures = false;                   // the run's own figures into RUN/figures at the end
   double checkpoint_interval = 0.0;       // s, 0 = none
   double checkpoint_wall_minutes = 10.0;  // min
   double stop_after_tip_stall = 0.0;      // s, 0 = off

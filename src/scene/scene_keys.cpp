@@ -135,6 +135,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
            "write grains/grains_NNNNN.afg at every output: every grain's position, radius, "
            "velocity, forces, contacts and P_par (`aerofrac export` turns them into VTK or LAMMPS "
            "files)"),
+      flag("run.figures", &d.run.figures,
+           "at the end, draw the run's own figures into figures/ as `aerofrac figures RUN` does "
+           "(for a radial run R_t(t), the fingers against the radius and the dimensions; needs "
+           "gnuplot to draw, else the CSVs and scripts)"),
       num("run.checkpoint_interval", &d.run.checkpoint_interval, 0, 1e3, "s",
           "simulated time between checkpoints (RUN/checkpoint.bin); 0 = none (one is still "
           "written every run.checkpoint_wall_minutes, on SIGINT/SIGTERM and at the end)"),

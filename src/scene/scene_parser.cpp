@@ -652,6 +652,7 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     // Keys added after checkpoint format 3 leave the canonical text (the checkpoints' scene
     // hash) while at their default, so that runs made before them still resume.
     if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
+    if (!readable && k.name == "run.figures" && !def.run.figures) continue;
     if (!readable && k.name == "run.metrics_interval" && def.run.metrics_interval == 0.0) continue;
     if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
       continue;

@@ -15,6 +15,7 @@
 #include "io/run_files.hpp"
 #include "io/run_folder.hpp"
 #include "run/checkpoint_writer.hpp"
+#include "run/figures_writer.hpp"
 #include "run/metrics_row.hpp"
 #include "run/metrics_writer.hpp"
 #include "run/output_writers.hpp"
@@ -167,6 +168,31 @@ TEST(RunScene, ARadialRunsTableHasTheRadialColumnsAndResumes) {
   fs::remove_all(parts.out_dir);
 }
 
+// run.figures: the run draws its own figures at the end (a radial run's four, with the fingers
+// against the radius from its last field), and a rerun over the folder replaces them: they are
+// the run's files, not a user's.
+TEST(RunScene, ARunWithFiguresDrawsItsOwnAndARerunReplacesThem) {
+  const SceneDef sc = load_scene(
+      std::nullopt,
+      {"cell.shape=\"radial\"", "cell.radius=0.003", "cell.hole_radius=6e-4",
+       "gas.injection_pressure=2e5", "run.end_time=3e-4", "run.output_interval=1e-4",
+       "run.dump_fields=true", "run.figures=true", "render.enabled=false", "render.movie=false"});
+  RunOptions opt = options("-figures");
+  run_scene(sc, opt);
+  const fs::path fig = opt.out_dir / "figures";
+  for (const char* f : {"radial_tip_t.csv", "radial_tip_pi.csv", "radial_fingers_r.csv",
+                        "radial_dimension.csv", "figures.json", "radial_tip_t.gp"})
+    EXPECT_TRUE(fs::exists(fig / f)) << f;
+  EXPECT_NE(read(fig / "figures.json").find("\"shape\": \"radial\""), std::string::npos);
+  // The fingers' profile from the last field: at least one circle.
+  const std::string fingers = read(fig / "radial_fingers_r.csv");
+  EXPECT_GE(std::count(fingers.begin(), fingers.end(), '\n'), 2) << fingers;
+  opt.restart = true;
+  run_scene(sc, opt);
+  EXPECT_TRUE(fs::exists(fig / "radial_tip_t.csv"));
+  fs::remove_all(opt.out_dir);
+}
+
 // The preflight weighs a radial cell by the annulus it fills, not the box around it: its count of
 // grains is the packing's within 3 %, as the channel's is, and its memory for grains follows.
 TEST(RunScene, ThePreflightCountsTheGrainsOfTheDomain) {
@@ -238,7 +264,7 @@ TEST(RunFiles, EveryWriterHasItsEntriesAndEveryEntryItsWriter) {
   }
   const SceneSetup setup = resolve_scene(load_scene(std::nullopt, {}));
   std::set<std::string> writers = {RunLog::kFiles, MetricsWriter::kFiles, CheckpointWriter::kFiles,
-                                   kSummaryFiles};
+                                   kSummaryFiles, FiguresWriter::kFiles};
   for (const auto& w : {make_frame_writer(setup, 1), make_grain_dump_writer(), make_field_writer()})
     writers.insert(w->files_of());
   for (const std::string& w : writers) EXPECT_EQ(listed.count(w), 1u) << w << " has no entry";
