@@ -153,4 +153,37 @@ std::string script_head(const std::string& stem, const std::string& data) {
   return gp;
 }
 
+std::string label_array(const std::vector<std::string>& labels) {
+  std::string a = fmt::format("array label[{}] = [", labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    a += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
+  return a + "]\n";
+}
+
+nlohmann::ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
+  auto file_or_null = [](const std::string& name) {
+    return name.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(name);
+  };
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const FigureRecord& f : all)
+    list.push_back({{"id", f.id},
+                    {"png", file_or_null(f.png)},
+                    {"pdf", file_or_null(f.pdf)},
+                    {"csv", file_or_null(f.csv)},
+                    {"script", file_or_null(f.script)},
+                    {"drawn", f.drawn},
+                    {"note", f.note}});
+  return list;
+}
+
+bool make_out_dir(const FiguresOptions& opt, std::ostream& log) {
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec || !fs::is_directory(opt.out_dir)) {
+    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace af::analysis

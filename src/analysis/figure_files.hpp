@@ -8,6 +8,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "analysis/figures.hpp"
 
@@ -42,5 +43,11 @@ FigureRecord figure_record(const std::string& id, const std::string& stem, const
 // The opening of a figure's gnuplot script: how to redraw it, what its CSV holds, the
 // terminals, the output file and the common style.
 std::string script_head(const std::string& stem, const std::string& data);
+// "array label[N] = [...]\n": the curves' labels, typeset, for `title label[g+1]`.
+std::string label_array(const std::vector<std::string>& labels);
+// figures.json's "figures" list.
+nlohmann::ordered_json figure_list_json(const std::vector<FigureRecord>& all);
+// Makes opt.out_dir; false, with a message, when it cannot.
+bool make_out_dir(const FiguresOptions& opt, std::ostream& log);
 
 }  // namespace af::analysis

@@ -293,10 +293,7 @@ std::string plot_script(const LinePlot& lp, const std::vector<std::string>& labe
   if (!heading.empty()) gp += "set key title " + gnuplot_string(heading) + " left\n";
   gp += fmt::format("ngroups = {}\n", labels.size());
   if (!labels.empty()) {
-    gp += fmt::format("array label[{}] = [", labels.size());
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
-    gp += "]\n";
+    gp += label_array(labels);
     // Rows of other groups evaluate to NaN, which gnuplot skips.
     gp += fmt::format(
         "plot for [g=0:ngroups-1] \"{0}.csv\" skip 1 using 3:(column(1)==g ? column(5) : NaN):"
@@ -419,11 +416,6 @@ ordered_json or_null(bool applies, double v) {
   return applies ? ordered_json(v) : ordered_json(nullptr);
 }
 
-// A file name inside the output folder; null when not applicable.
-ordered_json file_or_null(const std::string& name) {
-  return name.empty() ? ordered_json(nullptr) : ordered_json(name);
-}
-
 // figures.json's beta_fit.by_seed: each seed's own fit over the ensemble fit's window.
 ordered_json seed_betas_json(const SeedBetas& s) {
   const bool any = !s.betas.empty();
@@ -533,20 +525,6 @@ ordered_json runs_json(const std::vector<RunData>& runs) {
   return list;
 }
 
-// figures.json's "figures" list.
-ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
-  ordered_json list = ordered_json::array();
-  for (const FigureRecord& f : all)
-    list.push_back({{"id", f.id},
-                    {"png", file_or_null(f.png)},
-                    {"pdf", file_or_null(f.pdf)},
-                    {"csv", file_or_null(f.csv)},
-                    {"script", file_or_null(f.script)},
-                    {"drawn", f.drawn},
-                    {"note", f.note}});
-  return list;
-}
-
 // beta(t) as a curve (fig7): the slope of log Y_t on log P_I at each output time, with its
 // standard error, over every time where all fitted runs have a tip (not only the fit window:
 // the drift of beta(t) is what the window's mean hides). Set 0 is the runs that finger; set 1,
@@ -587,10 +565,7 @@ PlotOutcome make_beta_t_plot(const BetaFit& window_fit, const BetaFit& fingers, 
   }
   gp += fmt::format("nsets = {}\n", labels.size());
   if (!labels.empty()) {
-    gp += fmt::format("array label[{}] = [", labels.size());
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
-    gp += "]\n";
+    gp += label_array(labels);
     gp +=
         "plot for [g=0:nsets-1] \"fig7_beta_t.csv\" skip 1 using 2:(column(1)==g ? "
         "column(3)-column(4) : NaN):(column(1)==g ? column(3)+column(4) : NaN) \\\n"
@@ -759,10 +734,7 @@ std::string figures_json(const ordered_json& provenance, const BetaFit& b, const
 FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
                             std::ostream& log) {
   FiguresResult res;
-  std::error_code ec;
-  fs::create_directories(opt.out_dir, ec);
-  if (ec || !fs::is_directory(opt.out_dir)) {
-    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
+  if (!make_out_dir(opt, log)) {
     res.exit_code = 1;
     return res;
   }

@@ -87,10 +87,7 @@ PlotOutcome tip_t_plot(const std::vector<RunGroup>& groups, const FiguresOptions
   gp += "set ylabel \"{/:Italic R}_{t} (mm), from the hole's edge\"\n";
   gp += fmt::format("nsets = {}\n", labels.size());
   if (!labels.empty()) {
-    gp += fmt::format("array label[{}] = [", labels.size());
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
-    gp += "]\n";
+    gp += label_array(labels);
     gp +=
         "plot for [g=0:nsets-1] \"radial_tip_t.csv\" skip 1 using 3:(column(1)==g ? column(5) : "
         "NaN):(column(1)==g ? column(6) : NaN) \\\n"
@@ -167,10 +164,7 @@ PlotOutcome fingers_plot(const std::vector<RunGroup>& groups,
   gp += "set yrange [0:*]\n";
   gp += fmt::format("nsets = {}\n", labels.size());
   if (!labels.empty()) {
-    gp += fmt::format("array label[{}] = [", labels.size());
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      gp += (i ? ", " : "") + gnuplot_string(typeset_label(labels[i]));
-    gp += "]\n";
+    gp += label_array(labels);
     gp +=
         "plot for [g=0:nsets-1] \"radial_fingers_r.csv\" skip 1 using 3:(column(1)==g ? "
         "column(5) : NaN):(column(1)==g ? column(6) : NaN) \\\n"
@@ -246,10 +240,7 @@ FingerProfile finger_profile(const RunData& run, double rho_s0) {
 FiguresResult write_radial_figures(const std::vector<RunData>& runs, const FiguresOptions& opt,
                                    std::ostream& log) {
   FiguresResult res;
-  std::error_code ec;
-  fs::create_directories(opt.out_dir, ec);
-  if (ec || !fs::is_directory(opt.out_dir)) {
-    log << "aerofrac figures: cannot make the output folder " << opt.out_dir.string() << "\n";
+  if (!make_out_dir(opt, log)) {
     res.exit_code = 1;
     return res;
   }
@@ -305,14 +296,7 @@ FiguresResult write_radial_figures(const std::vector<RunData>& runs, const Figur
                     {"fields_profile_t_s", number_or_null(profiles[k].t)}});
   }
   j["runs"] = list;
-  ordered_json figs = ordered_json::array();
-  for (const FigureRecord& f : all)
-    figs.push_back({{"id", f.id},
-                    {"png", f.png.empty() ? ordered_json(nullptr) : ordered_json(f.png)},
-                    {"csv", f.csv.empty() ? ordered_json(nullptr) : ordered_json(f.csv)},
-                    {"drawn", f.drawn},
-                    {"note", f.note}});
-  j["figures"] = figs;
+  j["figures"] = figure_list_json(all);
   if (!write_atomic(opt.out_dir / "figures.json", json_file_text(j), log)) write_failed = true;
   res.exit_code = (write_failed || plot_failed) ? 1 : 0;
   return res;

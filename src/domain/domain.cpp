@@ -1,5 +1,6 @@
 #include "domain/domain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -75,7 +76,7 @@ FaceTable face_table(const Domain& d, int nx, int ny) {
   auto radius_of = [&](int i, int j) {
     return std::hypot((i + 0.5) * dx - d.cx, (j + 0.5) * dy - d.cy);
   };
-  return make_face_table(
+  FaceTable t = make_face_table(
       nx, ny,
       [&](int i, int j) {
         const double r = radius_of(i, j);
@@ -86,6 +87,46 @@ FaceTable face_table(const Domain& d, int nx, int ny) {
         if (radius_of(i, j) <= d.hole_radius) return FaceKind::inlet;
         return d.outlet_open ? FaceKind::outlet : FaceKind::wall;
       });
+  if (d.boundary_at_distance) set_circle_gaps(t, d, dx, dy);
+  return t;
+}
+
+void set_circle_gaps(FaceTable& t, const Domain& d, double dx, double dy) {
+  t.x_gap.assign(t.x.size(), 0.5 * dx);
+  t.y_gap.assign(t.y.size(), 0.5 * dy);
+  // From the domain cell's centre (px, py) along (ex, ey), the first crossing of the circle of
+  // radius rc about the centre, at least a quarter and at most a whole cell away: a boundary
+  // nearer than that would make the face's conductance, and the explicit step's bound, large.
+  auto gap = [&](double px, double py, double ex, double ey, double rc, double h) {
+    const double ox = px - d.cx, oy = py - d.cy;
+    const double b = ox * ex + oy * ey, c = ox * ox + oy * oy - rc * rc;
+    const double disc = std::sqrt(std::max(0.0, b * b - c));
+    // Inside the rim (c < 0) the crossing ahead is -b + disc; outside the hole (c > 0) the
+    // nearer one, -b - disc.
+    const double s = c < 0.0 ? -b + disc : -b - disc;
+    return std::clamp(s, 0.25 * h, h);
+  };
+  auto circle_of = [&](FaceKind k) {
+    return k == FaceKind::inlet ? d.hole_radius : d.outer_radius;
+  };
+  for (int j = 0; j < t.ny; ++j)
+    for (int i = 0; i <= t.nx; ++i) {
+      const FaceKind k = t.x_face(i, j);
+      if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
+      const bool high = t.in(i, j);  // the domain's cell right of the face
+      const int ci = high ? i : i - 1;
+      t.x_gap[static_cast<std::size_t>(j) * (t.nx + 1) + i] =
+          gap((ci + 0.5) * dx, (j + 0.5) * dy, high ? -1.0 : 1.0, 0.0, circle_of(k), dx);
+    }
+  for (int j = 0; j <= t.ny; ++j)
+    for (int i = 0; i < t.nx; ++i) {
+      const FaceKind k = t.y_face(i, j);
+      if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
+      const bool high = t.in(i, j);  // the domain's cell above the face
+      const int cj = high ? j : j - 1;
+      t.y_gap[static_cast<std::size_t>(j) * t.nx + i] =
+          gap((i + 0.5) * dx, (cj + 0.5) * dy, 0.0, high ? -1.0 : 1.0, circle_of(k), dy);
+    }
 }
 
 FaceTable make_face_table(int nx, int ny, const std::function<bool(int, int)>& inside,

@@ -29,6 +29,9 @@ struct Domain {
   bool inlet_open = true, outlet_open = true;
   // Radial: the hole's centre and radius, and the rim's radius (m).
   double cx = 0.0, cy = 0.0, hole_radius = 0.0, outer_radius = 0.0;
+  // Radial: the gas's open faces hold their boundary value at the circle's distance from the
+  // cell's centre along the face's normal (FaceTable's x_gap, y_gap) instead of half a cell.
+  bool boundary_at_distance = false;
 
   // m: from the source to (x, y) in the domain's own coordinate: y in the channel (from the
   // inlet), the distance from the hole's edge in the radial cell.
@@ -45,6 +48,10 @@ Domain radial_domain(double outer_radius, double hole_radius, bool rim_open);
 // The domain on an nx x ny gas grid over its bounding box: a cell is the domain's when its
 // centre is; built where the grid is allocated (after the preflight has weighed its size).
 FaceTable face_table(const Domain& d, int nx, int ny);
+// The radial domain's open faces at the circles' own distance (Domain::boundary_at_distance):
+// each open face's gap from its cell's centre to the hole or the rim along the face's normal,
+// clamped to [h / 4, h]; other faces keep half a cell.
+void set_circle_gaps(FaceTable& t, const Domain& d, double dx, double dy);
 // Any domain's table on an nx x ny grid from two answers: whether cell (i, j) is the domain's,
 // and what an outside cell (i, j) is (FaceKind::inlet, outlet or wall; the cell may lie off the
 // grid: i or j out of range). A face between two domain cells is interior, between two outside

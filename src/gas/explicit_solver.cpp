@@ -100,7 +100,7 @@ class ExplicitSolver final : public PressureField {
       return kf * pf / visc;
     };
     // An open face's flux in +x or +y: D between the domain's cell and the boundary value, half
-    // a cell away, positive from the low side to the high side.
+    // a cell away (or at the table's gap), positive from the low side to the high side.
     auto open_flux = [=, this](FaceKind k, std::size_t cell, bool cell_high, double half) {
       const double pb = k == FaceKind::inlet ? p_in : p_out;
       return cell_high ? boundary_d(cell, pb) * (pb - p[cell]) / half
@@ -125,7 +125,8 @@ class ExplicitSolver final : public PressureField {
           f[i] = 0.0;
         } else {
           const bool high = faces_.in(i, j);
-          f[i] = open_flux(k, p_.index(high ? i : i - 1, j), high, 0.5 * dx);
+          f[i] = open_flux(k, p_.index(high ? i : i - 1, j), high,
+                           faces_.gaps() ? faces_.x_gap_at(i, j) : 0.5 * dx);
         }
       }
     };
@@ -162,7 +163,8 @@ class ExplicitSolver final : public PressureField {
             f[i] = 0.0;
           } else {
             const bool high = faces_.in(i, j);
-            f[i] = open_flux(k, p_.index(i, high ? j : j - 1), high, 0.5 * dy);
+            f[i] = open_flux(k, p_.index(i, high ? j : j - 1), high,
+                             faces_.gaps() ? faces_.y_gap_at(i, j) : 0.5 * dy);
           }
         }
       } else {

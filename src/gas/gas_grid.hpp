@@ -42,12 +42,22 @@ struct FaceTable {
   std::vector<FaceKind> x;           // (nx + 1) ny: face i of row j, left of cell (i, j)
   std::vector<FaceKind> y;           // nx (ny + 1): face j of column i, below cell (i, j)
   std::vector<std::uint8_t> inside;  // nx ny: 1 for a cell of the domain
+  // m, per x and y face, where an open face's boundary value sits from its domain cell's centre
+  // along the face's normal; empty: half a cell (the staircase), as for every grid-aligned edge.
+  std::vector<double> x_gap, y_gap;
 
   FaceKind x_face(int i, int j) const {
     return x[static_cast<std::size_t>(j) * (nx + 1) + static_cast<std::size_t>(i)];
   }
   FaceKind y_face(int i, int j) const {
     return y[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)];
+  }
+  bool gaps() const { return !x_gap.empty(); }
+  double x_gap_at(int i, int j) const {
+    return x_gap[static_cast<std::size_t>(j) * (nx + 1) + static_cast<std::size_t>(i)];
+  }
+  double y_gap_at(int i, int j) const {
+    return y_gap[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)];
   }
   bool in(int i, int j) const {
     return i >= 0 && j >= 0 && i < nx && j < ny &&

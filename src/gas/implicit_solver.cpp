@@ -118,10 +118,12 @@ class ImplicitSolver final : public PressureField {
           bnd += theta_ * dt * d * w * (in ? p_in1 : p_out);
           lp += d * w * ((in ? p_in0 : p_out) - pc);
         };
-        open(fw, cbx);
-        open(fe, cbx);
-        open(fs, cb);
-        open(fn, cb);
+        // At the table's gaps, where it has them: 1 / (gap h) in place of 2 / h^2.
+        const bool g = ft.gaps();
+        open(fw, g ? 1.0 / (ft.x_gap_at(i, j) * dx_) : cbx);
+        open(fe, g ? 1.0 / (ft.x_gap_at(i + 1, j) * dx_) : cbx);
+        open(fs, g ? 1.0 / (ft.y_gap_at(i, j) * dy_) : cb);
+        open(fn, g ? 1.0 / (ft.y_gap_at(i, j + 1) * dy_) : cb);
         trip.emplace_back(c, c, diag);
         rhs[c] = phi_.data[c] * pc + (1.0 - theta_) * dt * lp - dt * adv + bnd;
         guess[c] = pc;
@@ -137,7 +139,7 @@ class ImplicitSolver final : public PressureField {
     double in_x = 0.0, out_x = 0.0, in_y = 0.0, out_y = 0.0;
     for (const BoundaryFace& f : boundary_) {
       const std::size_t b = f.cell;
-      const double half = f.x ? 0.5 * dx_ : 0.5 * dy_;
+      const double half = f.gap;
       if (f.inlet)
         (f.x ? in_x : in_y) += boundary_d(b, p_in0) *
                                (theta_ * (p_in1 - x[b]) + (1 - theta_) * (p_in0 - p_.data[b])) /

@@ -57,7 +57,8 @@ PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams par
       if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
       const bool high = faces_.in(i, j);
       boundary_.push_back({static_cast<std::size_t>(j) * (nx + 1) + i,
-                           p_.index(high ? i : i - 1, j), true, k == FaceKind::inlet, high});
+                           p_.index(high ? i : i - 1, j), true, k == FaceKind::inlet, high,
+                           faces_.gaps() ? faces_.x_gap_at(i, j) : 0.5 * dx});
       x_boundary_ = true;
     }
   }
@@ -69,7 +70,8 @@ PressureField::PressureField(int nx, int ny, double dx, double dy, GasParams par
       if (k != FaceKind::inlet && k != FaceKind::outlet) continue;
       const bool high = faces_.in(i, j);
       boundary_.push_back({static_cast<std::size_t>(j) * nx + i, p_.index(i, high ? j : j - 1),
-                           false, k == FaceKind::inlet, high});
+                           false, k == FaceKind::inlet, high,
+                           faces_.gaps() ? faces_.y_gap_at(i, j) : 0.5 * dy});
     }
     plain_y_[static_cast<std::size_t>(j)] = plain;
   }
@@ -146,28 +148,31 @@ void PressureField::gradient(Field2D& gx, Field2D& gy, double t) const {
   double* __restrict gya = gy.data.data();
   const FaceTable& ft = faces_;
   // A face's value: the mean of its two cells, the boundary's pressure, or at a wall the
-  // cell's own.
-  auto face_value = [=, &ft](FaceKind k, double pc, std::size_t nb) {
+  // cell's own. A boundary value at a gap other than half a cell (`half_over_gap` != 1) is
+  // carried to the face along the line from the cell.
+  auto face_value = [=, &ft](FaceKind k, double pc, std::size_t nb, double half_over_gap) {
     switch (k) {
       case FaceKind::interior:
         return 0.5 * (pc + p[nb]);
       case FaceKind::inlet:
-        return p_in;
+        return ft.gaps() ? pc + (p_in - pc) * half_over_gap : p_in;
       case FaceKind::outlet:
-        return p_out;
+        return ft.gaps() ? pc + (p_out - pc) * half_over_gap : p_out;
       default:
         return pc;
     }
   };
+  auto x_ratio = [=, &ft](int i, int j) { return ft.gaps() ? 0.5 * dx / ft.x_gap_at(i, j) : 1.0; };
+  auto y_ratio = [=, &ft](int i, int j) { return ft.gaps() ? 0.5 * dy / ft.y_gap_at(i, j) : 1.0; };
   // Cell (i, j) from its four face values, the same expressions for every cell; the interior of
   // a plain row runs without the face tests, so that it vectorises (the same bits, lane by lane).
   auto cell = [=, &ft](int i, int j) {
     const std::size_t c = static_cast<std::size_t>(j) * nx + i;
     const double pc = p[c];
-    const double w = face_value(ft.x_face(i, j), pc, c - 1);
-    const double e = face_value(ft.x_face(i + 1, j), pc, c + 1);
-    const double s = face_value(ft.y_face(i, j), pc, c - nx);
-    const double n = face_value(ft.y_face(i, j + 1), pc, c + nx);
+    const double w = face_value(ft.x_face(i, j), pc, c - 1, x_ratio(i, j));
+    const double e = face_value(ft.x_face(i + 1, j), pc, c + 1, x_ratio(i + 1, j));
+    const double s = face_value(ft.y_face(i, j), pc, c - nx, y_ratio(i, j));
+    const double n = face_value(ft.y_face(i, j + 1), pc, c + nx, y_ratio(i, j + 1));
     gxa[c] = (e - w) / dx;
     gya[c] = (n - s) / dy;
   };
@@ -232,11 +237,12 @@ double PressureField::explicit_limit(const MediumFields& medium) const {
     if (e == FaceKind::interior) sum += kf(c, c + 1) / (dx * dx);
     if (s == FaceKind::interior) sum += kf(c, c - nx) / (dy * dy);
     if (n == FaceKind::interior) sum += kf(c, c + nx) / (dy * dy);
-    // Boundary faces sit half a cell away.
-    if (open(w)) sum += kap[c] / (0.5 * dx * dx);
-    if (open(e)) sum += kap[c] / (0.5 * dx * dx);
-    if (open(s)) sum += kap[c] / (0.5 * dy * dy);
-    if (open(n)) sum += kap[c] / (0.5 * dy * dy);
+    // Boundary values sit half a cell away, or at the table's gap.
+    const bool g = ft.gaps();
+    if (open(w)) sum += kap[c] / ((g ? ft.x_gap_at(i, j) : 0.5 * dx) * dx);
+    if (open(e)) sum += kap[c] / ((g ? ft.x_gap_at(i + 1, j) : 0.5 * dx) * dx);
+    if (open(s)) sum += kap[c] / ((g ? ft.y_gap_at(i, j) : 0.5 * dy) * dy);
+    if (open(n)) sum += kap[c] / ((g ? ft.y_gap_at(i, j + 1) : 0.5 * dy) * dy);
     return sum;
   };
   double limit = HUGE_VAL;

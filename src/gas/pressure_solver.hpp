@@ -104,6 +104,7 @@ class PressureField {
   struct BoundaryFace {
     std::size_t face, cell;
     bool x, inlet, cell_high;
+    double gap;  // m, from the cell's centre to the boundary value (half a cell, or the table's)
   };
   bool x_row_plain(int j) const { return plain_x_[static_cast<std::size_t>(j)] != 0; }
   bool y_row_plain(int j) const { return plain_y_[static_cast<std::size_t>(j)] != 0; }

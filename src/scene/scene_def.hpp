@@ -20,6 +20,7 @@ struct CellDef {
   double radius = 0.01;         // m (choice)
   double hole_radius = 1.0e-3;  // m (choice)
   std::string rim = "open";
+  std::string curved_boundary = "staircase";
 };
 
 struct GrainsDef {

@@ -53,6 +53,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
           "r_h, the radial cell's injection hole radius (its net keeps the grains out)", true),
       pick("cell.rim", &d.cell.rim, {"open", "closed"},
            "the radial cell's rim: an open net (grains held, gas out at P0) or a closed wall"),
+      pick("cell.curved_boundary", &d.cell.curved_boundary, {"staircase", "distance"},
+           "the gas at the radial cell's hole and open rim: staircase (the boundary value half a "
+           "cell beyond the last cell, first order) or distance (at the circle's own distance "
+           "along the face, at least a quarter cell; docs/model.md section 9)"),
 
       pick("grains.mode", &d.grains.mode, {"moving", "frozen"}, "frozen grains never move"),
       num("grains.diameter", &d.grains.diameter, 0, 0.01, "m", "mean grain diameter", true),

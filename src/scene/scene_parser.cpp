@@ -653,14 +653,17 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     // hash) while at their default, so that runs made before them still resume.
     if (!readable && k.name == "run.dump_grains" && !def.run.dump_grains) continue;
     if (!readable && k.name == "run.figures" && !def.run.figures) continue;
+    if (!readable && k.name == "cell.curved_boundary" && def.cell.curved_boundary == "staircase")
+      continue;
     if (!readable && k.name == "run.metrics_interval" && def.run.metrics_interval == 0.0) continue;
     if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
       continue;
     if (!readable && k.name == "grains.contact_law" && def.grains.contact_law == "linear") continue;
     // The channel writes none of the radial cell's keys, in either style: a channel's scene
     // text (and its checkpoints' scene hash) is what it was before the radial cell existed.
-    if (def.cell.shape == "channel" && (k.name == "cell.shape" || k.name == "cell.radius" ||
-                                        k.name == "cell.hole_radius" || k.name == "cell.rim"))
+    if (def.cell.shape == "channel" &&
+        (k.name == "cell.shape" || k.name == "cell.radius" || k.name == "cell.hole_radius" ||
+         k.name == "cell.rim" || k.name == "cell.curved_boundary"))
       continue;
     // A generated packing (no grains.from) writes none of the start-file keys, in either style.
     if (k.name.starts_with("grains.from") && def.grains.from.empty()) continue;

@@ -28,7 +28,10 @@ Domain domain_of(const SceneDef& def) {
   if (shape == DomainShape::channel)
     return channel_domain(def.cell.width, def.cell.length, def.gas.inlet_open, def.gas.outlet_open);
   const bool open = pick<bool>(def.cell.rim, {{"open", true}, {"closed", false}}, "cell.rim");
-  return radial_domain(def.cell.radius, def.cell.hole_radius, open);
+  Domain d = radial_domain(def.cell.radius, def.cell.hole_radius, open);
+  d.boundary_at_distance = pick<bool>(
+      def.cell.curved_boundary, {{"staircase", false}, {"distance", true}}, "cell.curved_boundary");
+  return d;
 }
 
 GrainSetup resolve_grains(const SceneDef& def, const Domain& dom) {

@@ -23,17 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A run folder like `aerofrac run` writes: Y_t = c sqrt(P_I) (t - t0), capped at 0.9 L, with a
 // seed-dependent factor; <k> falling in time, faster at higher P_I. t_shift moves every output
 // time but the first, as a seed's different grain step does.

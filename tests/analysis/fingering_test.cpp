@@ -18,13 +18,6 @@
 namespace af::analysis {
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 RunData run_with_gap(double gap_fraction, int rows = 40) {
   RunData r;
   for (int k = 0; k < rows; ++k) {

@@ -19,17 +19,6 @@
 namespace af::analysis {
 namespace {
 
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 constexpr double kR = 0.01, kHole = 0.001;
 
 // A radial run folder: R_t = v t (v grows with P_I), dimensions 1.5 then 1.6, and, when `arms`,

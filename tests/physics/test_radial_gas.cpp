@@ -56,8 +56,10 @@ MediumFields medium(int n, double rho_s, unsigned seed) {
   return m;
 }
 
-std::unique_ptr<PressureField> solver(bool implicit, int n, bool rim_open) {
-  const Domain d = radial_domain(kR, kHole, rim_open);
+std::unique_ptr<PressureField> solver(bool implicit, int n, bool rim_open,
+                                      bool at_distance = false) {
+  Domain d = radial_domain(kR, kHole, rim_open);
+  d.boundary_at_distance = at_distance;
   const double h = 2.0 * kR / n;
   FaceTable t = face_table(d, n, n);
   return implicit ? make_implicit_solver(n, n, h, h, params(), boundary(), 1.0, 1e-13, t)
@@ -115,8 +117,8 @@ TEST(RadialGas, TheContentChangesOnlyByWhatCrossesTheHoleAndTheRim) {
 // uniform, div(P grad P) = 0 in the annulus gives P^2 = P_h^2 + (P_R^2 - P_h^2) ln(r/r_h) /
 // ln(R/r_h). The staircase places the hole's and the rim's boundary faces up to half a cell off
 // the circles: an error of first order in the spacing, measured here at two spacings.
-double steady_error(int n) {
-  auto gas = solver(true, n, true);
+double steady_error(int n, bool at_distance = false) {
+  auto gas = solver(true, n, true, at_distance);
   const MediumFields m = medium(n, 0.5, 0);
   gas->set_medium(m.rho_s);
   // Diffusion time over R: phi mu R^2 / (kappa P0) ~ 1e-3 s; steps of 10 s are steady, and
@@ -146,6 +148,30 @@ TEST(RadialGas, TheSteadyProfileIsPSquaredLinearInLogR) {
   EXPECT_LT(fine, coarse);
   EXPECT_LT(fine, 0.05);
   EXPECT_GT(order, 0.5);
+}
+
+// The alternative to the staircase (cell.curved_boundary = "distance"): the hole's and the
+// rim's values at the circles' own distance along each open face. The same steady profile at
+// the same two spacings, against the staircase's (measured: 0.42 % and 0.71 % of P_I against
+// 2.84 % and 1.31 %; at R/10, R/30, R/60 and R/80 too it is 1.8 to 6.7 times lower, and
+// neither converges smoothly in this norm, the error following how the circles cut the grid:
+// docs/model.md section 9); and the content still changes only by what crosses the hole and the
+// rim, explicit and implicit.
+TEST(RadialGas, TheBoundaryAtTheCirclesDistance) {
+  const double coarse = steady_error(40, true), fine = steady_error(80, true);
+  const double stair_coarse = steady_error(40), stair_fine = steady_error(80);
+  std::printf(
+      "steady radial profile, max |P - P_exact| / P_I: at the circles' distance %.4f at R/20, "
+      "%.4f at R/40; the staircase %.4f and %.4f\n",
+      coarse, fine, stair_coarse, stair_fine);
+  EXPECT_LT(coarse, 0.5 * stair_coarse);
+  EXPECT_LT(fine, 0.75 * stair_fine);
+  EXPECT_LT(std::max(coarse, fine), 0.01);
+  for (bool implicit : {false, true}) {
+    auto gas = solver(implicit, 40, true, true);
+    EXPECT_LT(balance_after(*gas, 40), implicit ? 1e-10 : 1e-11)
+        << (implicit ? "implicit" : "explicit");
+  }
 }
 
 // The grains of a radial cell under the gas stay in the annulus: no grain leaks through the rim
