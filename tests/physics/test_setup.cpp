@@ -85,8 +85,9 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
     }
     ++keys;
   }
-  // cell.shape, cell.rim, grains.mode, contact_law, plates.stress, gas.mode, gas.solver, render
-  EXPECT_EQ(keys, 8);
+  // cell.shape, cell.rim, cell.curved_boundary, grains.mode, contact_law, plates.stress,
+  // gas.mode, gas.solver, render
+  EXPECT_EQ(keys, 9);
   SceneDef d = small_scene();
   d.grains.mode = "frozen", d.gas.mode = "linear", d.gas.solver = "implicit";
   d.plates.stress = "sphere", d.render.density_source = "grid", d.grains.contact_law = "hertz";
