@@ -33,7 +33,7 @@ const MetricsSample& MetricsWriter::write(const fs::path& dir, Simulation& sim, 
   const std::string row = metrics_row(last_, table_);
   append_file(dir / run_file::kMetrics, row);
   ls.metrics += row;
-  growth_.add(last_.t, last_.tip_y);
+  growth_.add(last_.t, ls.tip);  // the tip in the table's coordinate: Y_t or R_t
   trigger_.due(sim.steps());
   return last_;
 }

@@ -168,6 +168,33 @@ TEST(RunScene, ARadialRunsTableHasTheRadialColumnsAndResumes) {
   fs::remove_all(parts.out_dir);
 }
 
+// The tip-slowed rule reads a radial run's R_t, in the uninterrupted run as in a resumed one
+// (whose growth comes back from the checkpoint's table): once Y_t's column (0 in a radial run)
+// fed the first and R_t the second, and only the resumed run stopped early.
+TEST(RunScene, ARadialRunsTipSlowedRuleIsTheSameResumed) {
+  auto scene = [](double end) {
+    return load_scene(
+        std::nullopt,
+        {"cell.shape=\"radial\"", "cell.radius=0.003", "cell.hole_radius=6e-4",
+         "gas.injection_pressure=2e5", "run.end_time=" + std::to_string(end),
+         "run.output_interval=5e-5", "run.stop_after_tip_stall=3e-4", "run.tip_stall_fraction=0.99",
+         "render.enabled=false", "render.movie=false"});
+  };
+  RunOptions whole = options("-slowed");
+  const RunResult a = run_scene(scene(1.2e-3), whole);
+  EXPECT_EQ(a.stop_reason, "tip_slowed") << "the rule should end this run before 1.2 ms";
+  EXPECT_LT(a.sim_time, 1.1e-3);
+  RunOptions parts = options("-slowed-resumed");
+  run_scene(scene(1.5e-4), parts);
+  parts.resume = true;
+  const RunResult b = run_scene(scene(1.2e-3), parts);
+  EXPECT_EQ(b.stop_reason, a.stop_reason);
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.state_hash, a.state_hash);
+  fs::remove_all(whole.out_dir);
+  fs::remove_all(parts.out_dir);
+}
+
 // run.figures: the run draws its own figures at the end (a radial run's four, with the fingers
 // against the radius from its last field), and a rerun over the folder replaces them: they are
 // the run's files, not a user's.
