@@ -176,6 +176,19 @@ nlohmann::ordered_json figure_list_json(const std::vector<FigureRecord>& all) {
   return list;
 }
 
+std::string find_gnuplot(const FiguresOptions& opt, std::ostream& log) {
+  std::string gnuplot = find_program(opt.gnuplot);
+  if (gnuplot.empty()) {
+    log << "aerofrac figures: "
+        << (opt.gnuplot.empty() ? std::string("drawing turned off")
+                                : "gnuplot not found (looked for '" + opt.gnuplot +
+                                      "'; on Debian: sudo apt-get install gnuplot-nox)")
+        << ": writing the CSVs and gnuplot scripts only; draw later with `gnuplot FILE.gp` in "
+        << opt.out_dir.string() << "\n";
+  }
+  return gnuplot;
+}
+
 bool make_out_dir(const FiguresOptions& opt, std::ostream& log) {
   std::error_code ec;
   fs::create_directories(opt.out_dir, ec);

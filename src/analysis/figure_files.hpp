@@ -47,6 +47,9 @@ std::string script_head(const std::string& stem, const std::string& data);
 std::string label_array(const std::vector<std::string>& labels);
 // figures.json's "figures" list.
 nlohmann::ordered_json figure_list_json(const std::vector<FigureRecord>& all);
+// The gnuplot program opt.gnuplot names, found; empty, saying so on `log` (drawing turned off,
+// or not found with how to install it), when the figures get their CSVs and scripts only.
+std::string find_gnuplot(const FiguresOptions& opt, std::ostream& log);
 // Makes opt.out_dir; false, with a message, when it cannot.
 bool make_out_dir(const FiguresOptions& opt, std::ostream& log);
 

@@ -816,15 +816,7 @@ FiguresResult write_figures(const std::vector<RunData>& runs, const FiguresOptio
         speed_fit->beta, speed_fit->beta_stderr, speed_fit->points);
   for (const std::string& w : warnings) log << "aerofrac figures: warning: " << w << "\n";
 
-  std::string gnuplot = find_program(opt.gnuplot);
-  if (gnuplot.empty()) {
-    log << "aerofrac figures: "
-        << (opt.gnuplot.empty() ? std::string("drawing turned off")
-                                : "gnuplot not found (looked for '" + opt.gnuplot +
-                                      "'; on Debian: sudo apt-get install gnuplot-nox)")
-        << ": writing the CSVs and gnuplot scripts only; draw later with `gnuplot FILE.gp` in "
-        << opt.out_dir.string() << "\n";
-  }
+  const std::string gnuplot = find_gnuplot(opt, log);
 
   bool write_failed = false, plot_failed = false;
   for (const LinePlot& lp : line_plots()) {

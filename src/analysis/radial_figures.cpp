@@ -67,6 +67,23 @@ std::string pressure_range(const std::vector<RunData>& runs) {
   return fmt::format("set xrange [{:.6g}:{:.6g}]\n", lo / 1.5e3, hi * 1.5 / 1e3);
 }
 
+// A curve per group of `csv` (group, P_I, x, mean, min, max, ...): the mean drawn `with`
+// lines or steps over the band of the seeds' range.
+std::string band_plot(const std::string& csv, const std::vector<std::string>& labels,
+                      const std::string& with) {
+  std::string gp = fmt::format("nsets = {}\n", labels.size());
+  if (labels.empty()) return gp;
+  gp += label_array(labels);
+  gp += fmt::format(
+      "plot for [g=0:nsets-1] \"{0}\" skip 1 using 3:(column(1)==g ? column(5) : NaN):"
+      "(column(1)==g ? column(6) : NaN) \\\n"
+      "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
+      "     for [g=0:nsets-1] \"{0}\" skip 1 using 3:(column(1)==g ? column(4) : NaN) \\\n"
+      "       with {1} lw 2 lc g+1 title label[g+1]\n",
+      csv, with);
+  return gp;
+}
+
 PlotOutcome tip_t_plot(const std::vector<RunGroup>& groups, const FiguresOptions& opt,
                        const std::string& gnuplot, std::ostream& log) {
   std::string csv = "group,P_I_Pa,t_ms,R_t_mm_mean,R_t_mm_min,R_t_mm_max,seeds\n";
@@ -85,17 +102,7 @@ PlotOutcome tip_t_plot(const std::vector<RunGroup>& groups, const FiguresOptions
                                "# range (band).");
   gp += "set autoscale xfix\nset xlabel \"{/:Italic t} (ms)\"\n";
   gp += "set ylabel \"{/:Italic R}_{t} (mm), from the hole's edge\"\n";
-  gp += fmt::format("nsets = {}\n", labels.size());
-  if (!labels.empty()) {
-    gp += label_array(labels);
-    gp +=
-        "plot for [g=0:nsets-1] \"radial_tip_t.csv\" skip 1 using 3:(column(1)==g ? column(5) : "
-        "NaN):(column(1)==g ? column(6) : NaN) \\\n"
-        "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
-        "     for [g=0:nsets-1] \"radial_tip_t.csv\" skip 1 using 3:(column(1)==g ? column(4) : "
-        "NaN) \\\n"
-        "       with lines lw 2 lc g+1 title label[g+1]\n";
-  }
+  gp += band_plot("radial_tip_t.csv", labels, "lines");
   return emit_plot(figure_record("radial1", "radial_tip_t",
                                  "R_t(t), the tip radius from the hole's edge: a curve per group, "
                                  "the mean over its seeds (band: their range)"),
@@ -162,17 +169,7 @@ PlotOutcome fingers_plot(const std::vector<RunGroup>& groups,
                                "the seeds and their range.");
   gp += "set xlabel \"{/:Italic r} (mm), from the centre\"\nset ylabel \"fingers on the circle\"\n";
   gp += "set yrange [0:*]\n";
-  gp += fmt::format("nsets = {}\n", labels.size());
-  if (!labels.empty()) {
-    gp += label_array(labels);
-    gp +=
-        "plot for [g=0:nsets-1] \"radial_fingers_r.csv\" skip 1 using 3:(column(1)==g ? "
-        "column(5) : NaN):(column(1)==g ? column(6) : NaN) \\\n"
-        "       with filledcurves fs transparent solid 0.2 noborder lc g+1 notitle, \\\n"
-        "     for [g=0:nsets-1] \"radial_fingers_r.csv\" skip 1 using 3:(column(1)==g ? "
-        "column(4) : NaN) \\\n"
-        "       with steps lw 2 lc g+1 title label[g+1]\n";
-  }
+  gp += band_plot("radial_fingers_r.csv", labels, "steps");
   return emit_plot(figure_record("radial3", "radial_fingers_r",
                                  "the number of fingers on circles of growing radius in each "
                                  "run's last field (run.dump_fields), a group's mean over its "
@@ -261,11 +258,7 @@ FiguresResult write_radial_figures(const std::vector<RunData>& runs, const Figur
     profile_of_run.push_back(&profiles.back());
   }
 
-  std::string gnuplot = find_program(opt.gnuplot);
-  if (gnuplot.empty())
-    log << "aerofrac figures: "
-        << (opt.gnuplot.empty() ? std::string("drawing turned off") : "gnuplot not found")
-        << ": writing the CSVs and gnuplot scripts only\n";
+  const std::string gnuplot = find_gnuplot(opt, log);
   bool write_failed = false, plot_failed = false;
   for (PlotOutcome o :
        {tip_t_plot(groups, opt, gnuplot, log), tip_pi_plot(runs, t_common, opt, gnuplot, log),

@@ -314,8 +314,9 @@ void RunSession::write_output() {
 // session and its ETA.
 std::string RunSession::thermo_header() const {
   return fmt::format("{:>7} {:>13} {:>9} {:>11} {:>12} {:>10} {:>13} {:>8}", "output", "t (s)",
-                     "step", scene_.cell.shape == "radial" ? "R_t (m)" : "Y_t (m)", "p_max (Pa)",
-                     "KE (J)", "grain-steps/s", "ETA (s)");
+                     "step",
+                     sim_.setup().domain.shape == DomainShape::radial ? "R_t (m)" : "Y_t (m)",
+                     "p_max (Pa)", "KE (J)", "grain-steps/s", "ETA (s)");
 }
 
 std::string RunSession::thermo_row(const std::string& output, double now) const {

@@ -45,6 +45,14 @@ RunOptions options(const std::string& name) {
   return opt;
 }
 
+// A metrics table's lines without their last column, wall_s: what two runs of a scene share.
+std::vector<std::string> rows_but_wall(const std::string& csv) {
+  std::vector<std::string> rows;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
 std::string read(const fs::path& p) {
   std::ifstream f(p);
   std::stringstream ss;
@@ -101,12 +109,6 @@ TEST(RunScene, DenserMetricsRowsKeepTheStateAndSurviveAResume) {
                                      "run.output_interval=1e-4", "run.metrics_interval=2.5e-5",
                                      "render.enabled=false", "render.movie=false"});
   };
-  auto rows_but_wall = [](const std::string& csv) {
-    std::vector<std::string> rows;
-    std::istringstream in(csv);
-    for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
-    return rows;
-  };
   RunOptions whole = options("-dense");
   const RunResult a = run_scene(scene(1e-4), whole);
   EXPECT_EQ(a.state_hash, 0x1a0599ea4f436f51ULL);  // the rows do not touch the physics
@@ -133,12 +135,6 @@ TEST(RunScene, ARadialRunsTableHasTheRadialColumnsAndResumes) {
                       {"cell.shape=\"radial\"", "cell.radius=0.003", "cell.hole_radius=6e-4",
                        "gas.injection_pressure=2e5", "run.end_time=" + std::to_string(end),
                        "run.output_interval=1e-4", "render.enabled=false", "render.movie=false"});
-  };
-  auto rows_but_wall = [](const std::string& csv) {
-    std::vector<std::string> rows;
-    std::istringstream in(csv);
-    for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
-    return rows;
   };
   RunOptions whole = options("-radial");
   run_scene(scene(3e-4), whole);
