@@ -6,10 +6,16 @@
 # between a first resume of 2 steps (list rebuild and warm-up) and a second one of STEPS more.
 # Works with any aerofrac binary that has `run --resume`, so an old build can be the baseline.
 # Prints one JSON line per run (with the resumed run's state_hash), then the medians.
-# Usage: bench/late_ab.sh CACHE STEPS REPEATS BIN_A [BIN_B ...]
+# A binary given as BIN:KEY=VALUE resumes with --set KEY=VALUE (a key a resume may change, such
+# as numerics.path), so one build's two paths compare side by side.
+# Usage: bench/late_ab.sh CACHE STEPS REPEATS BIN_A[:KEY=VALUE] [BIN_B[:KEY=VALUE] ...]
 set -euo pipefail
 cache=$(realpath "$1"); steps=$2; reps=$3; shift 3
-bins=(); for b in "$@"; do bins+=("$(realpath "$b")"); done
+bins=(); sets=()
+for b in "$@"; do
+  bins+=("$(realpath "${b%%:*}")")
+  if [[ $b == *:* ]]; then sets+=("--set ${b#*:}"); else sets+=(""); fi
+done
 work=$(mktemp -d); log=$(mktemp)
 trap 'rm -rf "$work" "$log"' EXIT
 # The checkpoint header: step (int64 at byte 48) and time (float64 at 56).
@@ -21,9 +27,11 @@ for r in $(seq "$reps"); do
   for t in 1 2; do
     for k in "${!bins[@]}"; do
       rm -rf "$work/run"; cp -r "$cache" "$work/run"
-      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$warm" --threads "$t" > /dev/null
+      # shellcheck disable=SC2086 # the set is one --set KEY=VALUE or nothing
+      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$warm" ${sets[$k]} --threads "$t" > /dev/null
       cp "$work/run/summary.json" "$work/warm.json"
-      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$end" --threads "$t" > /dev/null
+      # shellcheck disable=SC2086
+      "${bins[$k]}" run --resume "$work/run" --set run.end_time="$end" ${sets[$k]} --threads "$t" > /dev/null
       python3 - "$work/warm.json" "$work/run/summary.json" "$k" "$t" "$(uptime | sed 's/.*average: //')" <<'PY' | tee -a "$log"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
@@ -38,7 +46,7 @@ PY
     done
   done
 done
-python3 - "$log" "${bins[@]}" <<'PY'
+python3 - "$log" "$@" <<'PY'
 import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 bins = sys.argv[2:]

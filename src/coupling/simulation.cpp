@@ -109,6 +109,7 @@ void Simulation::build_grains(double perturb, const StartGrains* start) {
   gd.skin = gs.skin;
   gd.friction = gs.friction;
   gd.sleeping = def.grains.sleeping;
+  gd.sums = gs.sums;
   gd.plate = gs.plate;
   // Volumes follow the grains when the store is re-sorted: keep them by id.
   grains_ = GrainSystem(gd, std::move(g));

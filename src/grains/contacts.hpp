@@ -181,6 +181,20 @@ template <bool Count, class Law>
   return touching;
 }
 
+// Grain i's wall contacts added to its pair sums (sx, sy and the elastic se): the end of both
+// contact loops (this one's and contacts_scatter.hpp's).
+template <class Law>
+inline void add_walls(const Walls& walls, const Law& law, double xi, double yi, double vxi,
+                      double vyi, double ri, double mi, double& sx, double& sy, double& se) {
+  walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
+    const NormalForce f =
+        law.force(ov, vxi * nx + vyi * ny, law.pair_coefficient(mi), Law::kUsesRadius ? ri : 0.0);
+    sx += f.total * nx;
+    sy += f.total * ny;
+    se += f.elastic;
+  });
+}
+
 // The one neighbour loop. For every grain i: the contact law's force of each touching
 // neighbour j and of each touching wall, summed in list order into i's own force, plus the sum
 // of the elastic force magnitudes that sets the plate friction (P_par). A constant body force
@@ -282,14 +296,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
       std::uint32_t touching = 0;
       // Walls and body force, then i's own force: the end of both ways.
       auto finish = [&](std::size_t i, double sx, double sy, double se) {
-        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i], mi = m[i];
-        walls.for_each_contact(xi, yi, ri, [&](double ov, double nx, double ny) {
-          const NormalForce f = law.force(ov, vxi * nx + vyi * ny, law.pair_coefficient(mi),
-                                          Law::kUsesRadius ? ri : 0.0);
-          sx += f.total * nx;
-          sy += f.total * ny;
-          se += f.elastic;
-        });
+        add_walls(walls, law, x[i], y[i], vx[i], vy[i], r[i], m[i], sx, sy, se);
         fx[i] = sx + body_fx;
         fy[i] = sy + body_fy;
         fel[i] = se;

@@ -46,6 +46,7 @@ void GrainSystem::rebuild() {
   nl_.build_pairs();
   fill_damping();
   pair_.recount = true;
+  scatter_.stride = 0;
   max_move2_ = 0.0;
   forces_fresh_ = false;  // new list order: every force is summed again
   valid_ = true;
@@ -79,6 +80,7 @@ void GrainSystem::restore_lists(long rebuild_count) {
   nl_.build_pairs();
   fill_damping();
   pair_.recount = true;
+  scatter_.stride = 0;
   forces_fresh_ = false;
   max_move2_ = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -117,8 +119,12 @@ void GrainSystem::compute_forces(const std::function<void()>& side) {
   evaluated_ += static_cast<long long>(n);
   std::visit(
       [&](const auto& law) {
-        compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy, nullptr,
-                               sleep, side);
+        if (def_.sums == ContactSums::pair_scatter)
+          compute_contact_forces_scatter(g_, nl_, scatter_, def_.walls, law, def_.body_fx,
+                                         def_.body_fy, sleep, side);
+        else
+          compute_contact_forces(g_, nl_, pair_, def_.walls, law, def_.body_fx, def_.body_fy,
+                                 nullptr, sleep, side);
       },
       def_.law);
   if (sleep) skipped_ += sleep->skipped;

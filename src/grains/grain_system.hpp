@@ -7,6 +7,7 @@
 #include "grains/cell_list.hpp"
 #include "grains/contact_law.hpp"
 #include "grains/contacts.hpp"
+#include "grains/contacts_scatter.hpp"
 #include "grains/grain_store.hpp"
 #include "grains/plate_friction.hpp"
 #include "grains/walls.hpp"
@@ -22,6 +23,7 @@ struct GrainSystemDef {
   double body_fx = 0.0, body_fy = 0.0;  // N per grain (benchmark scenes only)
   bool sort_on_rebuild = true;          // keep grains in cell order (cache locality)
   bool sleeping = true;  // reuse the contact force of grains whose inputs are unchanged
+  ContactSums sums = ContactSums::list_order;  // numerics.path: the reference or the fast loop
 };
 
 // The grains and everything the grain step needs: the store, the cell and neighbour lists, the
@@ -72,6 +74,7 @@ class GrainSystem {
   NeighborList nl_;
   GrainStore sort_scratch_;  // rebuild's gather target, swapped with the store's arrays
   PairScratch pair_;         // per-entry pair forces of the pair-once loop (contacts.hpp)
+  ScatterScratch scatter_;   // the pair-scatter loop's sums (contacts_scatter.hpp)
   double r_max_ = 0.0;
   double max_move2_ = 0.0;
   // Sleeping: quiet_[i] = 1 when grain i's position and velocity are bitwise what they were at

@@ -149,6 +149,7 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& s) {
   d.run.checkpoint_wall_minutes = 0.0;
   d.run.stop_after_tip_stall = 0.0;
   d.run.tip_stall_fraction = 0.0;
+  d.numerics.path = "reference";
   const std::string text = resolved_scene_toml(d);
   Hasher h;
   h.add_bytes(text.data(), text.size());
@@ -156,9 +157,12 @@ std::uint64_t checkpoint_scene_hash(const SceneDef& s) {
 }
 
 const std::vector<std::string>& resume_changeable_keys() {
-  static const std::vector<std::string> keys = {
-      "run.end_time", "run.checkpoint_interval", "run.checkpoint_wall_minutes",
-      "run.stop_after_tip_stall", "run.tip_stall_fraction"};
+  static const std::vector<std::string> keys = {"run.end_time",
+                                                "run.checkpoint_interval",
+                                                "run.checkpoint_wall_minutes",
+                                                "run.stop_after_tip_stall",
+                                                "run.tip_stall_fraction",
+                                                "numerics.path"};
   return keys;
 }
 

@@ -71,6 +71,13 @@ struct GasDef {
   bool outlet_open = true;
 };
 
+// How the physics is computed where several ways give the same physics but not the same bits.
+struct NumericsDef {
+  // "reference": the exact arithmetic of every golden result (bitwise reproducible forever);
+  // "fast": the validated faster path (docs/guide: numerics; bench/RESULTS.md: its seed study).
+  std::string path = "reference";
+};
+
 struct RunDef {
   double end_time = 0.003;          // s (choice)
   double output_interval = 1.5e-4;  // s
@@ -98,6 +105,7 @@ struct SceneDef {
   GrainsDef grains;
   PlatesDef plates;
   GasDef gas;
+  NumericsDef numerics;
   RunDef run;
   RenderSceneDef render;
 };

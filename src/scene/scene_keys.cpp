@@ -126,6 +126,10 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
       flag("gas.inlet_open", &d.gas.inlet_open, "false seals the inlet"),
       flag("gas.outlet_open", &d.gas.outlet_open, "false seals the outlet"),
 
+      pick("numerics.path", &d.numerics.path, {"reference", "fast"},
+           "reference: the exact arithmetic of every golden result; fast: each contact pair "
+           "added to both grains (the same physics, other bits; validated by a seed study)"),
+
       num("run.end_time", &d.run.end_time, 0, 1e3, "s", "simulated time", true),
       num("run.output_interval", &d.run.output_interval, 0, 1e3, "s",
           "simulated time between outputs", true),

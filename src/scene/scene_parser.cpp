@@ -659,6 +659,7 @@ std::string resolved_scene_toml(const SceneDef& def_in, SceneText style) {
     if (!readable && k.name == "run.tip_stall_fraction" && def.run.tip_stall_fraction == 0.0)
       continue;
     if (!readable && k.name == "grains.contact_law" && def.grains.contact_law == "linear") continue;
+    if (!readable && k.name == "numerics.path" && def.numerics.path == "reference") continue;
     // The channel writes none of the radial cell's keys, in either style: a channel's scene
     // text (and its checkpoints' scene hash) is what it was before the radial cell existed.
     if (def.cell.shape == "channel" &&

@@ -51,6 +51,10 @@ GrainSetup resolve_grains(const SceneDef& def, const Domain& dom) {
   gs.plate = PlateFriction::make(gs.stress == PlateStress::column, def.plates.gamma,
                                  def.plates.gamma_lambda, g.density, def.plates.gravity, h);
   gs.steps_per_contact = g.steps_per_contact;
+  gs.sums = pick<ContactSums>(
+      def.numerics.path,
+      {{"reference", ContactSums::list_order}, {"fast", ContactSums::pair_scatter}},
+      "numerics.path");
   PackingDef& pd = gs.packing;
   pd.width = def.cell.width;
   pd.length = def.cell.length;

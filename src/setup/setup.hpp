@@ -10,6 +10,7 @@
 #include "domain/domain.hpp"
 #include "gas/gas_grid.hpp"
 #include "grains/contact_law.hpp"
+#include "grains/contact_sums.hpp"
 #include "grains/packing.hpp"
 #include "grains/plate_friction.hpp"
 #include "scene/scene_def.hpp"
@@ -53,6 +54,7 @@ struct GrainSetup {
   // the sweep plans with before any packing exists. The run's dt is time_step() of its grains.
   double dt_bound = 0.0;
   double steps_per_contact = 20.0;
+  ContactSums sums = ContactSums::list_order;  // numerics.path
 
   bool moves() const { return mode == GrainMode::moving; }
   // The contact time of the lightest pair, two grains of mass m_min and radius r_min

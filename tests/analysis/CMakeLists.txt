@@ -44,3 +44,9 @@ if(AF_PYTHON3)
            COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/convergence_study_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/convergence_study)
 endif()
+# scripts/seed_study's verdicts on run folders with known answers (issue T's rule).
+if(AF_PYTHON3)
+  add_test(NAME analysis.seed_study_script
+           COMMAND ${AF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/seed_study_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/seed_study)
+endif()

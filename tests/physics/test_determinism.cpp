@@ -54,6 +54,15 @@ Hashes same_at_1_2_4(const char* name, const SceneDef& sc, int steps) {
   return h1;
 }
 
+// The golden scenes name the reference path (numerics.path = "reference", today's default):
+// whatever the default becomes, these hashes keep pinning the exact arithmetic of every result
+// made before the fast path existed.
+SceneDef reference_scene() {
+  SceneDef sc;
+  sc.numerics.path = "reference";
+  return sc;
+}
+
 // Pinned values; see the comment at the top before changing one.
 constexpr Hashes kGoldenGrainsOnly{0x8a57ebfc690774d5, 0xcbf29ce484222325};
 constexpr Hashes kGoldenCoupledExplicit{0x6229577738f98b97, 0xb7686902ec51f877};
@@ -63,7 +72,7 @@ constexpr Hashes kGoldenRadialExplicit{0x9c55d8c595fb85d2, 0x3a06ba118b2ee76b};
 constexpr Hashes kGoldenRadialImplicit{0x4dee3e021b564c50, 0xda5de36f6e704644};
 
 TEST(Determinism, GrainsOnlyAt124Threads) {
-  SceneDef sc;
+  SceneDef sc = reference_scene();
   sc.cell.width = sc.cell.length = 5e-3;
   sc.gas.mode = "off";
   sc.grains.initial_speed = 0.3;
@@ -73,7 +82,7 @@ TEST(Determinism, GrainsOnlyAt124Threads) {
 
 TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
   for (std::string solver : {"explicit", "implicit"}) {
-    SceneDef sc;
+    SceneDef sc = reference_scene();
     sc.cell.width = sc.cell.length = 6e-3;
     sc.gas.solver = solver;
     sc.render.enabled = false;
@@ -88,7 +97,7 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
 // by face), the grains against circular walls; explicit and implicit.
 TEST(Determinism, RadialCellAt124Threads) {
   for (std::string solver : {"explicit", "implicit"}) {
-    SceneDef sc;
+    SceneDef sc = reference_scene();
     sc.cell.shape = "radial";
     sc.cell.radius = 3e-3, sc.cell.hole_radius = 6e-4;
     sc.cell.width = sc.cell.length = 6e-3;
@@ -102,7 +111,7 @@ TEST(Determinism, RadialCellAt124Threads) {
 // A kernel wider than the grid (gas.dx = W/3) on 143 x 143 cells: below kParallelCells, so on
 // more than one thread the gas runs on one of them beside the contact loop.
 TEST(Determinism, KernelOnAFineGridAt124Threads) {
-  SceneDef sc;
+  SceneDef sc = reference_scene();
   sc.cell.width = sc.cell.length = 0.02;
   sc.gas.dx = 1.4e-4;
   sc.render.enabled = false;
@@ -112,7 +121,7 @@ TEST(Determinism, KernelOnAFineGridAt124Threads) {
 // The same kernel on 286 x 286 cells (gas.dx = W/6), above kParallelCells: the gas's, the
 // filter's and the deposit's grid loops run on all threads.
 TEST(Determinism, KernelOnAGridAboveTheThreadThresholdAt124Threads) {
-  SceneDef sc;
+  SceneDef sc = reference_scene();
   sc.cell.width = sc.cell.length = 0.02;
   sc.gas.dx = 7e-5;
   sc.render.enabled = false;
@@ -126,6 +135,39 @@ TEST(Determinism, KernelOnAGridAboveTheThreadThresholdAt124Threads) {
 // Where the gas runs beside the contact loop: on more than one thread, for the explicit solver
 // on a grid below kParallelCells, at every gas update; never on one thread or for the implicit
 // solver. (The golden tests above then pin its bits: at 2 and 4 threads they take this path.)
+// The fast path (numerics.path = "fast", grains/contacts_scatter.hpp): its own golden hashes, as
+// deterministic at 1, 2 and 4 threads as the reference's, and not the reference's bits (the key
+// takes effect). docs/numerics.md: re-pinned with the reason in the commit whenever the fast
+// path's arithmetic changes, which needs a new seed study.
+constexpr Hashes kGoldenFastGrainsOnly{0x761a3f308f48aff0, 0xcbf29ce484222325};
+constexpr Hashes kGoldenFastCoupledExplicit{0xfe1c8834f5840163, 0xb7686902ec51f877};
+
+TEST(Determinism, FastPathAt124Threads) {
+  SceneDef sc;
+  sc.numerics.path = "fast";
+  sc.cell.width = sc.cell.length = 5e-3;
+  sc.gas.mode = "off";
+  // Denser than the reference's grains-only scene: there, few grains touch more than two
+  // others, and a sum of two terms has one order (the same bits on both paths).
+  sc.grains.rho_s0 = 0.52;
+  sc.grains.initial_speed = 0.3;
+  sc.render.enabled = false;
+  const Hashes grains = same_at_1_2_4("fast grains only", sc, 600);
+  EXPECT_EQ(grains, kGoldenFastGrainsOnly);
+  SceneDef ref = sc;
+  ref.numerics.path = "reference";
+  EXPECT_NE(grains.state, run_at(ref, 2, 600).state);
+  SceneDef co;
+  co.numerics.path = "fast";
+  co.cell.width = co.cell.length = 6e-3;
+  co.render.enabled = false;
+  const Hashes coupled = same_at_1_2_4("fast coupled explicit", co, 800);
+  EXPECT_EQ(coupled, kGoldenFastCoupledExplicit);
+  // The grains' bits differ; after 800 steps the pressure's do not yet (a last-bit change of a
+  // position is below the last bit of its cloud-in-cell weights).
+  EXPECT_NE(coupled.state, kGoldenCoupledExplicit.state);
+}
+
 TEST(Determinism, TheGasRunsBesideTheContactsWhereItShould) {
   SceneDef sc;
   sc.cell.width = sc.cell.length = 4e-3;
@@ -153,24 +195,28 @@ namespace {
 
 // Sleeping grains are skipped exactly: the same state with sleeping on and off, and the skip
 // really happens (a test that skipped nothing would prove nothing).
+// On either numerics path.
 TEST(Sleeping, SameStateHashWithSleepingOnAndOff) {
-  SceneDef sc;
-  sc.cell.width = 6e-3, sc.cell.length = 8e-3;
-  sc.render.enabled = false;
-  omp_set_num_threads(2);
-  std::uint64_t h[2], g[2];
-  double fraction = 0;
-  for (int on = 0; on < 2; ++on) {
-    sc.grains.sleeping = on;
-    Simulation sim(sc);
-    for (int k = 0; k < 3000; ++k) sim.step();
-    h[on] = sim.state_hash(), g[on] = sim.gas_hash();
-    if (on) fraction = double(sim.grains().skipped()) / double(sim.grains().evaluated());
+  for (std::string path : {"reference", "fast"}) {
+    SceneDef sc;
+    sc.numerics.path = path;
+    sc.cell.width = 6e-3, sc.cell.length = 8e-3;
+    sc.render.enabled = false;
+    omp_set_num_threads(2);
+    std::uint64_t h[2], g[2];
+    double fraction = 0;
+    for (int on = 0; on < 2; ++on) {
+      sc.grains.sleeping = on;
+      Simulation sim(sc);
+      for (int k = 0; k < 3000; ++k) sim.step();
+      h[on] = sim.state_hash(), g[on] = sim.gas_hash();
+      if (on) fraction = double(sim.grains().skipped()) / double(sim.grains().evaluated());
+    }
+    std::printf("sleeping (%s): %.1f%% of grain-steps skipped\n", path.c_str(), 100 * fraction);
+    EXPECT_EQ(h[0], h[1]) << path;
+    EXPECT_EQ(g[0], g[1]) << path;
+    EXPECT_GT(fraction, 0.05) << path;
   }
-  std::printf("sleeping: %.1f%% of grain-steps skipped\n", 100 * fraction);
-  EXPECT_EQ(h[0], h[1]);
-  EXPECT_EQ(g[0], g[1]);
-  EXPECT_GT(fraction, 0.05);
 }
 
 }  // namespace

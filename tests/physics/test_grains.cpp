@@ -11,6 +11,7 @@
 #include "core/rng.hpp"
 #include "coupling/simulation.hpp"
 #include "grains/contacts.hpp"
+#include "grains/contacts_scatter.hpp"
 #include "grains/grain_system.hpp"
 #include "grains/packing.hpp"
 #include "scene/scene_def.hpp"
@@ -173,14 +174,8 @@ TEST(CellList, ContactSetAndForcesEqualBruteForceOnRandomPolydisperseSets) {
   }
 }
 
-// The pair-once loop (each pair computed by its lower-index grain, read back negated by the
-// other, recomputed across thread shares) against the plain full-list loop it replaces: every
-// grain sums its own neighbours in list order. Bitwise equal, at 1 to 4 threads, with and
-// without a skip mask, and with a ring too short to hold the pairs that reach back.
-TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
-  Rng rng(7);
-  const double W = 4e-3, L = 3e-3;
-  const std::size_t n = 3000;  // several blocks of the loop, many pairs across thread shares
+// n grains of radii 30-45 um at random in W x L, moving: a dense set with many contacts.
+GrainStore random_dense_set(Rng& rng, std::size_t n, double W, double L) {
   GrainStore g;
   g.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -189,11 +184,28 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
     g.vx[i] = rng.uniform(-0.1, 0.1), g.vy[i] = rng.uniform(-0.1, 0.1);
     g.mass[i] = 1e-8 * (1 + rng.uniform());
   }
-  const double skin = 10e-6;
+  return g;
+}
+
+// Its neighbour list (skin 10 um) in the grains' own order, not re-sorted into cell order.
+NeighborList unsorted_list(const GrainStore& g, double W, double L) {
   CellList cells;
-  cells.build(g.x.data(), g.y.data(), n, W, L, 2 * 45e-6 + skin);
+  cells.build(g.x.data(), g.y.data(), g.size(), W, L, 2 * 45e-6 + 10e-6);
   NeighborList nl;
-  nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), n, skin);
+  nl.build(cells, g.x.data(), g.y.data(), g.radius.data(), g.size(), 10e-6);
+  return nl;
+}
+
+// The pair-once loop (each pair computed by its lower-index grain, read back negated by the
+// other, recomputed across thread shares) against the plain full-list loop it replaces: every
+// grain sums its own neighbours in list order. Bitwise equal, at 1 to 4 threads, with and
+// without a skip mask, and with a ring too short to hold the pairs that reach back.
+TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
+  Rng rng(7);
+  const double W = 4e-3, L = 3e-3;
+  const std::size_t n = 3000;  // several blocks of the loop, many pairs across thread shares
+  GrainStore g = random_dense_set(rng, n, W, L);
+  NeighborList nl = unsorted_list(g, W, L);
   const auto law = SpringDashpot::from_restitution(1e4, 0.5);
   nl.build_pairs();
   ASSERT_EQ(nl.pair_i.size() * 2, nl.index.size());
@@ -284,6 +296,89 @@ TEST(Contacts, PairOnceLoopEqualsPlainFullListSumBitwise) {
               ASSERT_EQ(pair.timed, timed);
             }
           }
+  omp_set_num_threads(threads0);
+}
+
+// The pair-scatter loop (numerics.path = "fast") against the same plain full-list sums: equal
+// to round-off (its own summation order), bitwise the same at 1 to 4 threads, with and without
+// sleeping. The grains are not in cell order, so pairs reach across many blocks: the colouring
+// must keep every pair's two grains apart from any other block of its colour.
+TEST(Contacts, PairScatterLoopEqualsTheListSumsToRoundOffAtAnyThreadCount) {
+  Rng rng(11);
+  const double W = 4e-3, L = 3e-3;
+  const std::size_t n = 3000;
+  GrainStore g = random_dense_set(rng, n, W, L);
+  NeighborList nl = unsorted_list(g, W, L);
+  nl.build_pairs();
+  const auto law = SpringDashpot::from_restitution(1e4, 0.5);
+  for (std::size_t p = 0; p < nl.pair_i.size(); ++p) {
+    const double mi = g.mass[nl.pair_i[p]], mj = g.mass[nl.pair_j[p]];
+    nl.pair_damping[p] = law.pair_coefficient(mi * mj / (mi + mj));
+  }
+  const Walls walls{W, L};
+  GrainStore ref = g;
+  PairScratch pair;
+  compute_contact_forces(ref, nl, pair, walls, law, 0.0, 0.0);
+  std::vector<std::uint8_t> quiet(n);
+  for (auto& q : quiet) q = rng.uniform() < 0.9;  // some grains all of whose neighbours rest
+  const int threads0 = omp_get_max_threads();
+  for (bool with_sleep : {false, true}) {
+    GrainStore first;
+    for (int threads : {1, 2, 3, 4}) {
+      omp_set_num_threads(threads);
+      GrainStore h = g;
+      const double mark = -12345.0;
+      std::fill(h.fx.begin(), h.fx.end(), mark);
+      ScatterScratch sc;
+      std::vector<std::uint8_t> keep(n, 7);
+      SleepTest sleep;
+      sleep.quiet = quiet.data(), sleep.keep = keep.data();
+      compute_contact_forces_scatter(h, nl, sc, walls, law, 0.0, 0.0,
+                                     with_sleep ? &sleep : nullptr);
+      ASSERT_GT(sc.stride, 2u) << "unsorted grains: pairs reach across blocks";
+      for (std::size_t p = 0; p < nl.pair_i.size(); ++p)
+        ASSERT_LT(nl.pair_j[p] / 512 - nl.pair_i[p] / 512, sc.stride);
+      long kept = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        bool k = quiet[i];
+        for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) k = k && quiet[nl.index[q]];
+        if (with_sleep) {
+          ASSERT_EQ(keep[i], k ? 1 : 0) << "grain " << i;
+        }
+        if (with_sleep && k) {
+          ++kept;
+          ASSERT_EQ(h.fx[i], mark) << "kept grain " << i << " written";
+          continue;
+        }
+        const double scale = 1e-12 * (std::abs(ref.fx[i]) + std::abs(ref.fy[i]) + 1e-9);
+        ASSERT_NEAR(h.fx[i], ref.fx[i], scale) << "grain " << i << ", " << threads << " threads";
+        ASSERT_NEAR(h.fy[i], ref.fy[i], scale) << "grain " << i;
+        ASSERT_NEAR(h.f_el[i], ref.f_el[i], 1e-12 * (ref.f_el[i] + 1e-9)) << "grain " << i;
+      }
+      if (with_sleep) {
+        ASSERT_GT(kept, 10);
+        ASSERT_EQ(sleep.skipped, kept);
+      }
+      for (std::size_t i = 0; i < n; ++i) {  // the sums are cleared for the next evaluation
+        ASSERT_EQ(sc.ax[i], 0.0);
+        ASSERT_EQ(sc.ae[i], 0.0);
+      }
+      if (threads == 1) {
+        first = h;
+      } else {
+        ASSERT_EQ(std::memcmp(h.fx.data(), first.fx.data(), n * sizeof(double)), 0) << threads;
+        ASSERT_EQ(std::memcmp(h.fy.data(), first.fy.data(), n * sizeof(double)), 0) << threads;
+        ASSERT_EQ(std::memcmp(h.f_el.data(), first.f_el.data(), n * sizeof(double)), 0);
+      }
+    }
+  }
+  // Not the reference's bits: a different order of the same sums (else the path would be moot).
+  GrainStore h = g;
+  ScatterScratch sc;
+  compute_contact_forces_scatter(h, nl, sc, walls, law, 0.0, 0.0);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < n; ++i) differ += h.fx[i] != ref.fx[i];
+  EXPECT_GT(differ, n / 20);
   omp_set_num_threads(threads0);
 }
 

@@ -86,8 +86,8 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
     ++keys;
   }
   // cell.shape, cell.rim, cell.curved_boundary, grains.mode, contact_law, plates.stress,
-  // gas.mode, gas.solver, render
-  EXPECT_EQ(keys, 9);
+  // gas.mode, gas.solver, numerics.path, render
+  EXPECT_EQ(keys, 10);
   SceneDef d = small_scene();
   d.grains.mode = "frozen", d.gas.mode = "linear", d.gas.solver = "implicit";
   d.plates.stress = "sphere", d.render.density_source = "grid", d.grains.contact_law = "hertz";
@@ -100,6 +100,12 @@ TEST(SceneSetup, EveryChoiceOfEveryModeKeyResolves) {
   EXPECT_EQ(s.grains.stress, PlateStress::sphere);
   EXPECT_EQ(s.density_source, DensitySource::grid);
   EXPECT_TRUE(std::holds_alternative<HertzTsuji>(s.grains.law));
+  EXPECT_EQ(s.grains.sums, ContactSums::list_order);  // numerics.path = "reference"
+  {
+    SceneDef f = d;
+    f.numerics.path = "fast";
+    EXPECT_EQ(resolve_scene(f).grains.sums, ContactSums::pair_scatter);
+  }
   EXPECT_EQ(s.domain.shape, DomainShape::channel);
   d.cell.shape = "radial", d.cell.rim = "closed";
   const SceneSetup r = resolve_scene(d);
@@ -141,8 +147,9 @@ TEST(SceneDefHeader, EveryFieldIsAKeyAndItsUnitIsTheKeyTables) {
   std::ifstream in(std::string(AEROFRAC_SOURCE_DIR) + "/src/scene/scene_def.hpp");
   ASSERT_TRUE(in) << "src/scene/scene_def.hpp";
   const std::map<std::string, std::string> section = {
-      {"CellDef", "cell"}, {"GrainsDef", "grains"}, {"PlatesDef", "plates"},
-      {"GasDef", "gas"},   {"RunDef", "run"},       {"RenderSceneDef", "render"}};
+      {"CellDef", "cell"},         {"GrainsDef", "grains"},     {"PlatesDef", "plates"},
+      {"GasDef", "gas"},           {"NumericsDef", "numerics"}, {"RunDef", "run"},
+      {"RenderSceneDef", "render"}};
   const std::map<std::string, std::string> units = scene_key_units();
   std::set<std::string> all_units;
   for (const auto& [k, u] : units)

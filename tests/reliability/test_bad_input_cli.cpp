@@ -267,9 +267,11 @@ TEST_F(ResumeRefusals, CommandLinesThatWouldNotContinueTheSameRun) {
   expect_refused(cat(resume(), {"--set", "grains.diameter=1e-4"}),
                  "--set grains.diameter=1e-4: with --resume only run.end_time, "
                  "run.checkpoint_interval, run.checkpoint_wall_minutes, "
-                 "run.stop_after_tip_stall and run.tip_stall_fraction may change");
-  // Every key the refusal names is accepted: the stall keys too (issue R, item 14).
-  for (const char* kv : {"run.stop_after_tip_stall=1e-3", "run.tip_stall_fraction=0.5"}) {
+                 "run.stop_after_tip_stall, run.tip_stall_fraction and numerics.path may change");
+  // Every key the refusal names is accepted: the stall keys too (issue R, item 14), and the
+  // numerics path (an old run continued on the fast path, or a fast one on the reference).
+  for (const char* kv :
+       {"run.stop_after_tip_stall=1e-3", "run.tip_stall_fraction=0.5", "numerics.path=fast"}) {
     const Outcome o = run(cat(resume(), {"--set", kv}), tmp / "stall.log");
     EXPECT_EQ(o.code, 0) << kv << ": " << o.out;
   }

@@ -199,12 +199,22 @@ TEST(CheckpointState, TheCorpusV3SeedStillLoadsAndItsToyPayloadIsRefusedClearly)
 
 TEST(CheckpointState, TheSceneHashIgnoresOnlyTheKeysAResumeMayChange) {
   const SceneDef a = load_scene(std::nullopt, {});
-  for (const char* key : {"run.end_time=7", "run.checkpoint_interval=1e-3",
-                          "run.checkpoint_wall_minutes=5", "run.stop_after_tip_stall=0.1"}) {
+  for (const char* key :
+       {"run.end_time=7", "run.checkpoint_interval=1e-3", "run.checkpoint_wall_minutes=5",
+        "run.stop_after_tip_stall=0.1", "numerics.path=fast"}) {
     EXPECT_TRUE(resume_may_change(std::string(key).substr(0, std::string(key).find('='))));
     EXPECT_EQ(checkpoint_scene_hash(load_scene(std::nullopt, {key})), checkpoint_scene_hash(a))
         << key;
   }
+  // The reference path leaves the canonical text (the hash of every checkpoint made before the
+  // key existed); the readable scene.toml names it, and the fast path there.
+  EXPECT_EQ(resolved_scene_toml(a, SceneText::canonical).find("path ="), std::string::npos);
+  EXPECT_NE(resolved_scene_toml(a, SceneText::readable).find("path = \"reference\""),
+            std::string::npos);
+  EXPECT_NE(
+      resolved_scene_toml(load_scene(std::nullopt, {"numerics.path=fast"}), SceneText::readable)
+          .find("[numerics]\npath = \"fast\""),
+      std::string::npos);
   EXPECT_FALSE(resume_may_change("run.output_interval"));
   EXPECT_NE(checkpoint_scene_hash(load_scene(std::nullopt, {"run.output_interval=1e-3"})),
             checkpoint_scene_hash(a));

@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""scripts/seed_study on run folders with known answers: eight seeds at two pressures on each
+path, the fast path's metrics those of the reference plus noise far below the seed spread (every
+metric passes, exit 0); the same with the finger width shifted by two seed spreads (that metric
+alone fails, exit 3); a group with one path only (left out; no group at all: exit 2); an
+unfinished run (named, left out); the speed exponent of v ~ P_I^a from each seed's pair.
+
+Usage: seed_study_test.py SCRIPT (exit 0 when every check holds)."""
+import csv
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+
+script = sys.argv[1]
+fails = []
+
+
+def check(cond, what):
+    if not cond:
+        fails.append(what)
+
+
+def write_run(folder, path, seed, pi, speed, width, finished=True, numerics_key=True):
+    os.makedirs(folder)
+    numerics = f'[numerics]\npath = "{path}"\n' if numerics_key else ""
+    with open(os.path.join(folder, "scene.toml"), "w") as f:
+        f.write(f"[cell]\nwidth = 0.02\nlength = 0.02\n[gas]\ninjection_pressure = {pi}\n"
+                f"{numerics}[run]\nseed = {seed}\n")
+    with open(os.path.join(folder, "metrics.csv"), "w") as f:
+        f.write("t,step,tip_y,k_mean,finger_count,finger_width,wall_s\n")
+        for k in range(21):
+            t = k * 1e-4
+            tip = max(0.0, speed * (t - 2e-4))
+            f.write(f"{t},{k},{tip},{3000 + seed},{10 + seed % 3},{width},0\n")
+    if finished:
+        with open(os.path.join(folder, "summary.json"), "w") as f:
+            json.dump({"steps": 20}, f)
+
+
+def make(root, shift_width=0.0, paths=("reference", "fast")):
+    rng = random.Random(5)
+    for pi in (1e5, 3e5):
+        for seed in range(1, 9):
+            # The seed's own packing sets its speed and width; the fast path moves them by far
+            # less than the spread between seeds, as a change of summation order should.
+            speed = 2.0 * (pi / 1e5) ** 0.4 * (1 + 0.1 * rng.uniform(-1, 1))
+            width = 1e-3 * (1 + 0.1 * rng.uniform(-1, 1))
+            for path in paths:
+                eps = 1 + (1e-4 * rng.uniform(-1, 1) if path == "fast" else 0.0)
+                w = width * eps + (shift_width if path == "fast" else 0.0)
+                write_run(os.path.join(root, f"p{pi:g}-{path}-s{seed}"), path, seed, pi,
+                          speed * eps, w, numerics_key=not (path == "reference" and seed == 1))
+
+
+def study(runs, out):
+    return subprocess.run([script, out, runs], capture_output=True, text=True)
+
+
+def rows(out):
+    with open(os.path.join(out, "seed_study.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    same = os.path.join(tmp, "same")
+    make(same)
+    write_run(os.path.join(same, "unfinished"), "fast", 9, 1e5, 1.0, 1e-3, finished=False)
+    r = study(same, os.path.join(tmp, "out-same"))
+    check(r.returncode == 0, f"equal paths: exit {r.returncode}: {r.stdout} {r.stderr}")
+    check("unfinished: not finished, left out" in r.stderr, f"unfinished run: {r.stderr}")
+    got = rows(os.path.join(tmp, "out-same"))
+    metrics = {x["metric"] for x in got}
+    check(len(got) == 2 * 8 + 1, f"rows: {len(got)}")
+    check({"finger width (m)", "tip speed (m/s)", "<k> (1/m)", "Y_t at 0.5 T (m)",
+           "speed exponent a (v ~ P_I^a)"} <= metrics, f"metrics: {metrics}")
+    check(all(x["passes"] == "True" for x in got), "equal paths: a metric fails")
+    check(all(x["n_ref"] == "8" and x["n_fast"] == "8" for x in got), "8 seeds a side")
+    expo = [x for x in got if x["metric"].startswith("speed exponent")][0]
+    check(abs(float(expo["mean_ref"]) - 0.4) < 0.1, f"speed exponent {expo['mean_ref']}")
+    speed = [x for x in got if x["metric"] == "tip speed (m/s)" and float(x["pi_pa"]) == 1e5][0]
+    check(abs(float(speed["mean_ref"]) - 2.0) < 0.2, f"tip speed {speed['mean_ref']}")
+    with open(os.path.join(tmp, "out-same", "seed_study.md")) as f:
+        check("Verdict: every metric passes." in f.read(), "verdict line")
+
+    shifted = os.path.join(tmp, "shifted")
+    make(shifted, shift_width=2e-4)  # two seed spreads (the widths' sd is about 6e-5)
+    r = study(shifted, os.path.join(tmp, "out-shifted"))
+    check(r.returncode == 3, f"shifted width: exit {r.returncode}")
+    bad = {x["metric"] for x in rows(os.path.join(tmp, "out-shifted")) if x["passes"] != "True"}
+    check(bad == {"finger width (m)"}, f"shifted width: failing {bad}")
+    width = [x for x in rows(os.path.join(tmp, "out-shifted"))
+             if x["metric"] == "finger width (m)"][0]
+    check(float(width["p"]) < 0.05 and float(width["diff_over_sd"]) > 1.0 / 3.0,
+          f"shifted width: p {width['p']}, diff/sd {width['diff_over_sd']}")
+    check(math.isclose(float(width["diff"]), 2e-4, rel_tol=1e-2), f"diff {width['diff']}")
+
+    one = os.path.join(tmp, "one")
+    make(one, paths=("reference",))
+    r = study(one, os.path.join(tmp, "out-one"))
+    check(r.returncode == 2 and "no group holds runs of both paths" in r.stderr,
+          f"one path: exit {r.returncode}: {r.stderr}")
+    r = study(os.path.join(tmp, "nowhere"), os.path.join(tmp, "out-nowhere"))
+    check(r.returncode == 2 and "no such folder" in r.stderr, f"no folder: {r.stderr}")
+
+for f in fails:
+    print("FAIL:", f)
+sys.exit(1 if fails else 0)
