@@ -98,6 +98,15 @@ with tempfile.TemporaryDirectory() as tmp:
           f"shifted width: p {width['p']}, diff/sd {width['diff_over_sd']}")
     check(math.isclose(float(width["diff"]), 2e-4, rel_tol=1e-2), f"diff {width['diff']}")
 
+    # The control: the reference's seeds 1-4 against 5-8 (the fast runs left out).
+    r = subprocess.run([script, "--control", "4", os.path.join(tmp, "out-control"), same],
+                       capture_output=True, text=True)
+    check(r.returncode in (0, 3), f"control: exit {r.returncode}: {r.stderr}")
+    got = rows(os.path.join(tmp, "out-control"))
+    check(all(x["n_ref"] == "4" and x["n_fast"] == "4" for x in got), "control: 4 seeds a side")
+    with open(os.path.join(tmp, "out-control", "seed_study.md")) as f:
+        check("| seeds <= 4 | seeds > 4 |" in f.read(), "control: the sides' labels")
+
     one = os.path.join(tmp, "one")
     make(one, paths=("reference",))
     r = study(one, os.path.join(tmp, "out-one"))
