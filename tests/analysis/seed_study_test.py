@@ -33,9 +33,14 @@ def write_run(folder, path, seed, pi, speed, width, finished=True, numerics_key=
     with open(os.path.join(folder, "metrics.csv"), "w") as f:
         f.write("t,step,tip_y,k_mean,finger_count,finger_width,wall_s\n")
         for k in range(21):
-            t = k * 1e-4
+            # Rows on whole steps of the run's own dt: a little off the output times.
+            t = k * 1e-4 * (1 + 2e-5 * (seed % 3 - 1))
             tip = max(0.0, speed * (t - 2e-4))
-            f.write(f"{t},{k},{tip},{3000 + seed},{10 + seed % 3},{width},0\n")
+            # The last row's pattern differs from the one before: a study that took the row
+            # before the common time for a run ending a little after it would see it.
+            last = k == 20
+            f.write(f"{t},{k},{tip},{3000 + seed + (500 if last else 0)},{10 + seed % 3},"
+                    f"{width if last else 2 * width},0\n")
     if finished:
         with open(os.path.join(folder, "summary.json"), "w") as f:
             json.dump({"steps": 20}, f)
@@ -83,6 +88,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check(abs(float(expo["mean_ref"]) - 0.4) < 0.1, f"speed exponent {expo['mean_ref']}")
     speed = [x for x in got if x["metric"] == "tip speed (m/s)" and float(x["pi_pa"]) == 1e5][0]
     check(abs(float(speed["mean_ref"]) - 2.0) < 0.2, f"tip speed {speed['mean_ref']}")
+    k = [x for x in got if x["metric"] == "<k> (1/m)" and float(x["pi_pa"]) == 1e5][0]
+    check(abs(float(k["mean_ref"]) - 3504.5) < 1e-6, f"<k> of the last rows: {k['mean_ref']}")
     with open(os.path.join(tmp, "out-same", "seed_study.md")) as f:
         check("Verdict: every metric passes." in f.read(), "verdict line")
 
