@@ -50,6 +50,10 @@ std::vector<Rung> ladder() {
        C::perturb,
        1e-9},
       {"n20", "n = 20 (the default)", {n20}},
+      // The fast numerics path (docs/numerics.md): the same physics in another order.
+      {"fast_path",
+       "n = 20, numerics.path = \"fast\" (each contact pair added to both grains)",
+       {n20, "numerics.path=\"fast\""}},
       {"n10", "n = 10", {"grains.steps_per_contact=10"}},
       {"n5", "n = 5", {"grains.steps_per_contact=5"}},
       {"gas_every_5", "n = 20, gas every 5 grain steps", {n20, "gas.update_interval=5"}},

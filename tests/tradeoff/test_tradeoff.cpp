@@ -59,7 +59,8 @@ TEST(TradeoffLadder, TheReferenceComesFirstAndNamesAreDistinct) {
   ASSERT_FALSE(names.empty());
   EXPECT_EQ(names.front(), "reference");
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
-  for (const char* needed : {"finer", "perturbed", "n20", "implicit", "dx_half", "kernel_2d"})
+  for (const char* needed :
+       {"finer", "perturbed", "n20", "fast_path", "implicit", "dx_half", "kernel_2d"})
     EXPECT_NE(std::find(names.begin(), names.end(), needed), names.end()) << needed;
 }
 
