@@ -5,10 +5,12 @@
 # and 2 threads / MPI ranks, back to back within every repeat. Prints one line per run, then
 # per thread count the medians, the median of the per-repeat ratios (aerofrac coupled
 # grain-steps/s over LAMMPS grain-steps/s) and the 2-thread speed-ups.
-# Usage: bench/late_vs_lammps.sh CACHE STEPS REPEATS AEROFRAC [LAMMPS_STEPS]
+# AEROFRAC may be BIN:KEY=VALUE, as for bench/late_ab.sh (numerics.path=fast: the fast path).
+# Usage: bench/late_vs_lammps.sh CACHE STEPS REPEATS AEROFRAC[:KEY=VALUE] [LAMMPS_STEPS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-cache=$(realpath "$1"); steps=$2; reps=$3; bin=$(realpath "$4"); lsteps=${5:-2000}
+cache=$(realpath "$1"); steps=$2; reps=$3; lsteps=${5:-2000}
+bin=$(realpath "${4%%:*}"); if [[ $4 == *:* ]]; then bin+=":${4#*:}"; fi
 # shellcheck source=bench/lammps_peer.sh
 source "$here/lammps_peer.sh"
 log=$(mktemp); trap 'rm -f "$log"' EXIT

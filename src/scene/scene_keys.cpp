@@ -128,7 +128,8 @@ std::vector<SceneKey> scene_keys(SceneDef& d) {
 
       pick("numerics.path", &d.numerics.path, {"reference", "fast"},
            "reference: the exact arithmetic of every golden result; fast: each contact pair "
-           "added to both grains (the same physics, other bits; validated by a seed study)"),
+           "added to both grains (the same physics in another order, other bits; its seed study: "
+           "docs/numerics.md)"),
 
       num("run.end_time", &d.run.end_time, 0, 1e3, "s", "simulated time", true),
       num("run.output_interval", &d.run.output_interval, 0, 1e3, "s",
