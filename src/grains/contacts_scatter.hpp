@@ -126,11 +126,23 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-    // The side task (a small grid's gas, see compute_contact_forces) on the last thread first:
-    // the others take the first colour's blocks meanwhile (a dynamic schedule), so the two
-    // overlap until that colour's barrier.
+    // The sleeping test first, all threads: the blocks' skip below reads other blocks' flags.
+    if (sleep) {
+      long long kept = 0;
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        unsigned all = quiet[i];
+        if (all)
+          for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
+        keep[i] = static_cast<std::uint8_t>(all);
+        kept += all;
+      }  // implicit barrier
+      sleep->per_thread[t] = kept;
+    }
+    // The side task (a small grid's gas, see compute_contact_forces) on the last thread, while
+    // the others take the first colour's blocks (a dynamic schedule): the two overlap until that
+    // colour's barrier.
     if (side && t + 1 == nt) side();
-    long long kept = 0;
     std::vector<double>& bv = s.buf[t];
     for (std::size_t c = 0; c < stride; ++c) {
       // Any schedule gives the same sums (a colour's blocks write disjoint grains): dynamic,
@@ -138,19 +150,15 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t b = c; b < nb; b += stride) {
         const std::size_t b0 = b * kBlock, b1 = std::min(n, b0 + kBlock);
-        // The sleeping test of the block's own grains (read only by the finishing pass). The
-        // pairs of kept grains are computed anyway: what they add to a kept grain is dropped,
-        // and a neighbour that is not kept needs them.
-        if (sleep)
-          for (std::size_t i = b0; i < b1; ++i) {
-            unsigned all = quiet[i];
-            if (all)
-              for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
-            keep[i] = static_cast<std::uint8_t>(all);
-            kept += all;
-          }
         const std::uint32_t p0 = hoff[b0], p1 = hoff[b1];
         if (p1 == p0) continue;
+        if (keep) {  // a block whose pairs join kept grains only adds nothing anyone reads
+          unsigned all = 1;
+          for (std::size_t i = b0; i < b1; ++i) all &= keep[i];
+          if (all)
+            for (std::uint32_t p = p0; p < p1; ++p) all &= keep[pj[p]];
+          if (all) continue;
+        }
         const std::size_t np = p1 - p0;
         if (bv.size() < 5 * np) bv.resize(5 * np);  // then the touching indices and the mask
         double* __restrict px = bv.data();
@@ -172,8 +180,7 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
         }
       }  // implicit barrier: the next colour reads what this one wrote
     }
-    if (sleep) sleep->per_thread[t] = kept;
-      // Walls and body force, then each grain's own force; the sums cleared for the next call.
+    // Walls and body force, then each grain's own force; the sums cleared for the next call.
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (!(keep && keep[i])) {
