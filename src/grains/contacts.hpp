@@ -111,6 +111,17 @@ struct SleepTest {
   std::vector<long long> per_thread;    // scratch, summed in thread order
 };
 
+// 1 when grain i and every grain of its list rows are quiet: its stored force is kept. No early
+// exit: the row's loads are independent then, where a test after each one waited for it (in a
+// resting region the whole row is read either way). Both numerics paths test with this.
+inline unsigned sleep_flag(const std::uint8_t* quiet, const std::uint32_t* off,
+                           const std::uint32_t* idx, std::size_t i) {
+  unsigned all = quiet[i];
+  if (all)
+    for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
+  return all;
+}
+
 // The contact law's force of neighbour j on grain i (f n, with n from j to i) and its elastic
 // part, zeros for a pair apart; returns whether they touch. Branch-free, so that the pair pass
 // vectorises it (callers in scalar loops test the distance first; a law's formula may give NaN
@@ -280,11 +291,7 @@ void compute_contact_forces(GrainStore& g, const NeighborList& nl, PairScratch& 
         const std::uint8_t* quiet = sleep->quiet;
         std::uint8_t* keep = sleep->keep;
         for (std::size_t i = b0; i < b1; ++i) {
-          // No early exit: the row's loads are independent then, where a test after each one
-          // waited for it (in a resting region the whole row is read either way).
-          unsigned all = quiet[i];
-          if (all)
-            for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
+          const unsigned all = sleep_flag(quiet, off, idx, i);
           keep[i] = static_cast<std::uint8_t>(all);
           kept += all;
         }

@@ -22,7 +22,14 @@ struct ScatterScratch {
   // Per grain, the pair forces summed so far this evaluation (fx, fy, elastic); all zero
   // between evaluations (the finishing pass clears what it reads).
   std::vector<double> ax, ay, ae;
-  std::vector<std::vector<double>> buf;  // per thread: one block's pair forces, three runs
+  // Per thread, one block's worth: its pairs' touch mask, the touching pairs' indices and their
+  // forces (fx, fy, elastic), each the k-th touching pair's at k.
+  struct Block {
+    std::vector<std::uint8_t> mask;
+    std::vector<std::uint32_t> touching;
+    std::vector<double> px, py, pe;
+  };
+  std::vector<Block> buf;
   // Blocks b and b + stride never write the same grain (0 = not known: after a list build).
   std::uint32_t stride = 0;
 };
@@ -131,9 +138,7 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
       long long kept = 0;
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
-        unsigned all = quiet[i];
-        if (all)
-          for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) all &= quiet[idx[q]];
+        const unsigned all = sleep_flag(quiet, off, idx, i);
         keep[i] = static_cast<std::uint8_t>(all);
         kept += all;
       }  // implicit barrier
@@ -143,7 +148,7 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
     // the others take the first colour's blocks (a dynamic schedule): the two overlap until that
     // colour's barrier.
     if (side && t + 1 == nt) side();
-    std::vector<double>& bv = s.buf[t];
+    ScatterScratch::Block& bv = s.buf[t];
     for (std::size_t c = 0; c < stride; ++c) {
       // Any schedule gives the same sums (a colour's blocks write disjoint grains): dynamic,
       // for the blocks of the fingers cost more than those at rest.
@@ -160,12 +165,15 @@ void compute_contact_forces_scatter(GrainStore& g, const NeighborList& nl, Scatt
           if (all) continue;
         }
         const std::size_t np = p1 - p0;
-        if (bv.size() < 5 * np) bv.resize(5 * np);  // then the touching indices and the mask
-        double* __restrict px = bv.data();
-        double* __restrict py = px + np;
-        double* __restrict pe = py + np;
-        std::uint32_t* __restrict cand = reinterpret_cast<std::uint32_t*>(pe + np);
-        std::uint8_t* __restrict mask = reinterpret_cast<std::uint8_t*>(pe + 2 * np);
+        if (bv.mask.size() < np) {
+          bv.mask.resize(np), bv.touching.resize(np);
+          bv.px.resize(np), bv.py.resize(np), bv.pe.resize(np);
+        }
+        double* __restrict px = bv.px.data();
+        double* __restrict py = bv.py.data();
+        double* __restrict pe = bv.pe.data();
+        std::uint32_t* __restrict cand = bv.touching.data();
+        std::uint8_t* __restrict mask = bv.mask.data();
         touch_mask(p0, p1, pi, pj, x, y, r, mask);
         std::uint32_t mt = 0;
         for (std::uint32_t k = 0; k < np; ++k) {
