@@ -3,7 +3,8 @@
 path, the fast path's metrics those of the reference plus noise far below the seed spread (every
 metric passes, exit 0); the same with the finger width shifted by two seed spreads (that metric
 alone fails, exit 3); a group with one path only (left out; no group at all: exit 2); an
-unfinished run (named, left out); the speed exponent of v ~ P_I^a from each seed's pair.
+unfinished run (named, left out); the speed exponent of v ~ P_I^a from each seed's pair; the
+--power table against the normal theory.
 
 Usage: seed_study_test.py SCRIPT (exit 0 when every check holds)."""
 import csv
@@ -121,6 +122,25 @@ with tempfile.TemporaryDirectory() as tmp:
           f"one path: exit {r.returncode}: {r.stderr}")
     r = study(os.path.join(tmp, "nowhere"), os.path.join(tmp, "out-nowhere"))
     check(r.returncode == 2 and "no such folder" in r.stderr, f"no folder: {r.stderr}")
+
+# --power: the criterion's pass rate on two ensembles of the same physics, against the normal
+# theory: |diff| < sd / 3 alone holds with probability 2 Phi(sqrt(n / 18)) - 1 (0.495 at eight
+# seeds), Welch's test at 0.05 caps a metric at 0.95, so 17 tests together pass at most 0.95^17
+# = 0.42 at any n, unless the test is at 0.05 / 17.
+r = subprocess.run([script, "--power"], capture_output=True, text=True)
+check(r.returncode == 0, f"--power: exit {r.returncode}: {r.stderr}")
+table = {int(c[0]): [float(v) for v in c[1:]] for c in
+         ([x.strip() for x in line.strip("|").split("|")] for line in r.stdout.splitlines()[2:])}
+check(sorted(table) == [8, 16, 32, 70, 150, 300], f"--power: rows {sorted(table)}")
+if sorted(table) == [8, 16, 32, 70, 150, 300]:
+    check(0.42 < table[8][0] < 0.52, f"--power: one metric at 8 seeds {table[8][0]}")
+    check(0.93 < table[300][0] < 0.97, f"--power: one metric at 300 seeds {table[300][0]}")
+    check(table[300][1] < 0.5 and table[300][2] > 0.9,
+          f"--power: all 17 at 300 seeds {table[300][1]}, corrected {table[300][2]}")
+    check(math.isclose(table[8][3], 2.80 * math.sqrt(2 / 8), abs_tol=0.01),
+          f"--power: the detectable difference at 8 seeds {table[8][3]}")
+r = subprocess.run([script, "--power", "many"], capture_output=True, text=True)
+check(r.returncode == 2 and "usage" in r.stderr, f"--power many: {r.returncode} {r.stderr}")
 
 for f in fails:
     print("FAIL:", f)
