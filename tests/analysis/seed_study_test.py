@@ -105,6 +105,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check(float(width["p"]) < 0.05 and float(width["diff_over_sd"]) > 1.0 / 3.0,
           f"shifted width: p {width['p']}, diff/sd {width['diff_over_sd']}")
     check(math.isclose(float(width["diff"]), 2e-4, rel_tol=1e-2), f"diff {width['diff']}")
+    # Each seed's fast run is its reference run shifted: the paired test sees it far more surely.
+    check(float(width["paired_p"]) < 1e-6 < float(width["p"]), f"paired p {width['paired_p']}")
 
     # The control: the reference's seeds 1-4 against 5-8 (the fast runs left out).
     r = subprocess.run([script, "--control", "4", os.path.join(tmp, "out-control"), same],
@@ -112,6 +114,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode in (0, 3), f"control: exit {r.returncode}: {r.stderr}")
     got = rows(os.path.join(tmp, "out-control"))
     check(all(x["n_ref"] == "4" and x["n_fast"] == "4" for x in got), "control: 4 seeds a side")
+    check(all(math.isnan(float(x["paired_p"])) for x in got), "control: no seed is paired")
     with open(os.path.join(tmp, "out-control", "seed_study.md")) as f:
         check("| seeds <= 4 | seeds > 4 |" in f.read(), "control: the sides' labels")
 
