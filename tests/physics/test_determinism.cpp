@@ -69,7 +69,6 @@ constexpr Hashes kGoldenCoupledExplicit{0x6229577738f98b97, 0xb7686902ec51f877};
 constexpr Hashes kGoldenFineGridKernel{0xccec363d6759be76, 0xe80959d81bf7d074};
 constexpr Hashes kGoldenThreadedGridKernel{0xf9342fad2eb50b4b, 0x514cdc5ac396f7f1};
 constexpr Hashes kGoldenRadialExplicit{0x9c55d8c595fb85d2, 0x3a06ba118b2ee76b};
-constexpr Hashes kGoldenRadialImplicit{0x4dee3e021b564c50, 0xda5de36f6e704644};
 
 TEST(Determinism, GrainsOnlyAt124Threads) {
   SceneDef sc = reference_scene();
@@ -94,7 +93,11 @@ TEST(Determinism, CoupledExplicitAndImplicitAt124Threads) {
 }
 
 // The radial cell: the gas over its face table (rows of masked cells and open faces taken face
-// by face), the grains against circular walls; explicit and implicit.
+// by face), the grains against circular walls; explicit and implicit. The implicit state is
+// compared across thread counts only, as the channel's is (the top of this file): pinned once,
+// it hashed to {0x4dee3e021b564c50, 0xda5de36f6e704644} on one 2-core Zen 5 VM and to
+// {0xe66455df3ad77aac, 0x247244a8a579d040} on another, each stable there, the same GCC and
+// Eigen, -march=native resolving to other feature sets.
 TEST(Determinism, RadialCellAt124Threads) {
   for (std::string solver : {"explicit", "implicit"}) {
     SceneDef sc = reference_scene();
@@ -104,7 +107,9 @@ TEST(Determinism, RadialCellAt124Threads) {
     sc.gas.solver = solver;
     sc.render.enabled = false;
     const Hashes h = same_at_1_2_4(("radial " + solver).c_str(), sc, 800);
-    EXPECT_EQ(h, solver == "explicit" ? kGoldenRadialExplicit : kGoldenRadialImplicit);
+    if (solver == "explicit") {
+      EXPECT_EQ(h, kGoldenRadialExplicit);
+    }
   }
 }
 
